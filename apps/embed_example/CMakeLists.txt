@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.25)
+project(vkvol_embed_example LANGUAGES CXX)
+find_package(vkvol REQUIRED)
+add_executable(vkvol_embed_example main.cpp)
+target_link_libraries(vkvol_embed_example PRIVATE vkvol::engine)

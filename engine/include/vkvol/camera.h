@@ -1,0 +1,48 @@
+// Camera: look-at with an orthographic or perspective projection.
+//
+// Matrices follow Vulkan's clip space (x right, y down, depth 0..1), so image row 0 is the top
+// of the picture and `up` points up in it.
+#pragma once
+
+#include <glm/glm.hpp>
+
+#include "vkvol/volume.h"
+
+namespace vkvol {
+
+enum class Projection { Orthographic, Perspective };
+
+struct Camera {
+  Projection projection = Projection::Perspective;
+  glm::dvec3 position{0.0, 0.0, 3.0};
+  glm::dvec3 target{0.0};
+  glm::dvec3 up{0.0, 1.0, 0.0};
+  double fov_y_deg = 30.0;     // perspective: vertical field of view
+  double ortho_height = 2.0;   // orthographic: height of the view in world units
+  double near_plane = 0.0;     // 0: chosen from the volume (see clip_range)
+  double far_plane = 0.0;      // 0: chosen from the volume
+
+  // A camera looking along `view_dir` at the box centre, framing the whole box.
+  static Camera fit(const Box& box, glm::dvec3 view_dir, Projection projection, double aspect,
+                    double fov_y_deg = 30.0);
+
+  glm::dvec3 view_dir() const { return glm::normalize(target - position); }
+  glm::dmat4 view_matrix() const;
+  glm::dmat4 projection_matrix(double aspect, double near_plane, double far_plane) const;
+};
+
+// Near/far planes used for rendering: the camera's own if set, else fitted to the box so every
+// point of it in front of the eye is kept (slices behind the eye or before near are clipped).
+struct ClipRange {
+  double near_plane, far_plane;
+};
+ClipRange clip_range(const Camera& camera, const Box& box);
+
+// view_proj and its inverse for an image of the given aspect, with the clip range applied.
+struct CameraMatrices {
+  glm::dmat4 view, projection, view_proj, inv_view_proj;
+  ClipRange clip;
+};
+CameraMatrices camera_matrices(const Camera& camera, const Box& box, double aspect);
+
+}  // namespace vkvol

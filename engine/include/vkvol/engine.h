@@ -1,0 +1,78 @@
+// Engine: the Vulkan renderer. Owns the device, the uploaded volume and the pipelines.
+//
+//   auto engine = vkvol::Engine::create({});
+//   engine->set_volume(volume);
+//   auto image = engine->render(tf, camera, settings);
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "vkvol/camera.h"
+#include "vkvol/image.h"
+#include "vkvol/render_settings.h"
+#include "vkvol/result.h"
+#include "vkvol/transfer_function.h"
+#include "vkvol/volume.h"
+
+namespace vkvol {
+
+struct DeviceInfo {
+  int index = 0;
+  std::string name;
+  std::string type;       // "discrete", "integrated", "virtual", "cpu", "other"
+  std::string api_version;
+  std::string driver;
+  std::uint64_t device_local_bytes = 0;
+  std::uint32_t max_image_dimension_3d = 0;
+};
+
+struct EngineOptions {
+  // Device by name substring or index; empty: $VKVOL_DEVICE, else discrete > integrated > cpu.
+  std::string device;
+  bool validate = false;  // Khronos validation with synchronization validation
+  // Receives every validation message (warning or error). Default: print to stderr.
+  std::function<void(const std::string&)> on_validation_message;
+};
+
+struct RenderStats {
+  int slices = 0;
+  double sample_distance_world = 0.0;
+  double gpu_ms = 0.0;    // from timestamps, when the device supports them
+  double host_ms = 0.0;   // record + submit + wait + readback
+  std::uint64_t device_bytes = 0;
+};
+
+class Engine {
+ public:
+  static Result<Engine> create(const EngineOptions& options = {});
+  // Every Vulkan device the loader sees, with the index `EngineOptions::device` accepts.
+  static Result<std::vector<DeviceInfo>> list_devices();
+
+  Engine(Engine&&) noexcept;
+  Engine& operator=(Engine&&) noexcept;
+  ~Engine();
+
+  const DeviceInfo& device() const;
+  // Validation messages seen so far (0 unless validation is on).
+  std::uint64_t validation_message_count() const;
+
+  // Uploads a volume as a 3D texture of its own type; replaces the previous one. Fails with
+  // DeviceLimit when it exceeds the 3D image limit or memory.
+  Result<void> set_volume(const Volume& volume);
+  // Renders the current volume. The image is linear premultiplied RGBA composited over the
+  // background.
+  Result<Image> render(const TransferFunction& tf, const Camera& camera,
+                       const RenderSettings& settings, RenderStats* stats = nullptr);
+
+  struct Impl;
+
+ private:
+  explicit Engine(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vkvol

@@ -1,0 +1,44 @@
+// Image: linear, premultiplied RGBA in float, row 0 at the top.
+#pragma once
+
+#include <glm/glm.hpp>
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "vkvol/result.h"
+
+namespace vkvol {
+
+struct Image {
+  int width = 0, height = 0;
+  std::vector<float> rgba;  // width*height*4, premultiplied
+
+  Image() = default;
+  Image(int w, int h) : width(w), height(h), rgba(static_cast<std::size_t>(w) * h * 4, 0.0f) {}
+  glm::vec4 pixel(int x, int y) const;
+  void set_pixel(int x, int y, glm::vec4 v);
+  bool all_finite() const;
+};
+
+// Error of `test` against `reference` over all four channels.
+struct ImageError {
+  double rmse = 0.0;
+  double relative_rmse = 0.0;  // rmse / rms(reference)
+  double psnr_db = 0.0;        // against a peak of max(1, max(reference))
+  double max_abs[4] = {0, 0, 0, 0};
+};
+ImageError compare_images(const Image& test, const Image& reference);
+
+enum class ExrPixelType { Half, Float };
+
+// Writes by extension: .exr (linear premultiplied RGBA, half or float) or .png (8-bit sRGB,
+// straight alpha). The file is written under a temporary name and renamed, so a failure leaves
+// nothing at `path`.
+Result<void> write_image(const std::string& path, const Image& image,
+                         ExrPixelType exr_type = ExrPixelType::Half);
+// Reads an .exr written by vkvol or another tool (for --reference images and tests).
+Result<Image> read_exr(const std::string& path);
+
+}  // namespace vkvol

@@ -1,0 +1,33 @@
+// Settings that control one render, independent of the scene's content.
+#pragma once
+
+#include <glm/glm.hpp>
+
+#include <string_view>
+
+#include "vkvol/result.h"
+
+namespace vkvol {
+
+enum class Technique { ViewAligned };
+enum class Precision { Unorm8, Float16, Float32 };
+
+const char* to_string(Technique t);
+const char* to_string(Precision p);
+Result<Technique> parse_technique(std::string_view name);
+Result<Precision> parse_precision(std::string_view name);  // "8", "16f", "32f"
+
+struct RenderSettings {
+  Technique technique = Technique::ViewAligned;
+  int width = 512, height = 512;
+  int slices = 256;                      // across the box's depth range along the view axis
+  double sample_distance_world = 0.0;    // > 0 overrides `slices`
+  glm::dvec4 background{0.0, 0.0, 0.0, 1.0};  // straight (not premultiplied) RGBA
+  Precision precision = Precision::Float16;   // eye buffer format
+
+  static constexpr int kMaxSlices = 16384;
+  static constexpr int kMaxImageSize = 16384;
+  Result<void> validate() const;
+};
+
+}  // namespace vkvol

@@ -1,0 +1,69 @@
+// Transfer function: maps a scalar value to reflective colour and opacity.
+//
+// Opacity is given *per reference length* Δ0 (world units): α0 is the opacity of a slab of
+// thickness Δ0 of constant material. Internally it becomes extinction σ = −ln(1 − α0)/Δ0 (1/world
+// unit), so a sample of length Δ has α = 1 − exp(−σΔ) = 1 − (1 − α0)^(Δ/Δ0). All conversions use
+// log1p/expm1 so α near 0 or 1 and thousands of slices lose no precision.
+#pragma once
+
+#include <glm/glm.hpp>
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "vkvol/result.h"
+
+namespace vkvol {
+
+// Opacity of a constant-material slab of length `distance` given extinction `sigma`.
+double alpha_from_extinction(double sigma, double distance);
+// Extinction of a material whose slab of length `reference_length` has opacity `alpha_ref`.
+// α0 = 1 gives kMaxOpticalDepth/reference_length rather than infinity.
+double extinction_from_alpha(double alpha_ref, double reference_length);
+// α' = 1 − (1 − α0)^(distance/reference_length), the classic opacity correction.
+double correct_opacity(double alpha_ref, double reference_length, double distance);
+
+// Optical depth at which a reference slab counts as opaque: exp(−69) ≈ 1e-30.
+inline constexpr double kMaxOpticalDepth = 69.0;
+
+struct ControlPoint {
+  double value = 0.0;           // data value (or 0..1 of the data range when normalized)
+  glm::dvec3 color{1.0};        // reflective colour, linear RGB in [0,1]
+  double alpha = 0.0;           // opacity per reference length, [0,1]
+};
+
+// The table both the GPU and the CPU reference sample. Entry i holds (r, g, b, σ) at value
+// domain_min + i/(size−1)·(domain_max − domain_min), so both ends of the domain fall exactly on
+// texel centres; between entries it is linearly interpolated and beyond the ends clamped.
+struct TransferTable {
+  double domain_min = 0.0, domain_max = 1.0;
+  std::vector<glm::vec4> entries;
+
+  // CPU twin of a linearly filtered, clamp-to-edge 1D texture fetch (done in double).
+  glm::dvec4 lookup(double value) const;
+  // Table coordinate in [0,1] of a data value (unclamped).
+  double to_unit(double value) const { return (value - domain_min) / (domain_max - domain_min); }
+};
+
+class TransferFunction {
+ public:
+  std::vector<ControlPoint> points;  // sorted by value
+  double reference_length = 1.0;     // Δ0, world units
+  bool normalized = false;           // point values are fractions of the data range
+
+  // Parses the JSON form (see docs/FORMATS.md). `source` names the file in error messages.
+  static Result<TransferFunction> from_json(std::string_view text, std::string_view source);
+  static Result<TransferFunction> load(const std::string& path);
+  // A readable default over a data range: transparent at the low end, a warm ramp above.
+  static TransferFunction default_for(double value_min, double value_max, double reference_length);
+
+  // Checks sortedness, ranges and finiteness; the message names the offending point.
+  Result<void> validate() const;
+
+  // Bakes the table over the data range [value_min, value_max] (used when `normalized`, and as the
+  // table domain otherwise if the points lie inside it).
+  TransferTable bake(double value_min, double value_max, int size = 1024) const;
+};
+
+}  // namespace vkvol

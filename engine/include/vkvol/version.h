@@ -1,0 +1,4 @@
+#pragma once
+namespace vkvol {
+const char* version_string();
+}

@@ -1,0 +1,21 @@
+#include "vkvol/result.h"
+#include "vkvol/version.h"
+
+namespace vkvol {
+
+const char* to_string(ErrorCode code) {
+  switch (code) {
+    case ErrorCode::InvalidArgument: return "invalid argument";
+    case ErrorCode::Io: return "I/O error";
+    case ErrorCode::Parse: return "parse error";
+    case ErrorCode::Unsupported: return "unsupported";
+    case ErrorCode::DeviceLimit: return "device limit";
+    case ErrorCode::Vulkan: return "Vulkan error";
+    case ErrorCode::Internal: return "internal error";
+  }
+  return "error";
+}
+
+const char* version_string() { return VKVOL_VERSION; }
+
+}  // namespace vkvol

@@ -1,0 +1,47 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Test support shared by every test binary (fixtures, temp dirs, the GPU engine with validation).
+add_library(vkvol_test_support STATIC support/test_support.cpp)
+target_include_directories(vkvol_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support
+                           ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/shaders/shared)
+target_link_libraries(vkvol_test_support PUBLIC vkvol::engine GTest::gtest vkvol_warnings)
+target_compile_definitions(vkvol_test_support PUBLIC
+  VKVOL_CLI_PATH="$<TARGET_FILE:vkvol>" VKVOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# CPU-only tests: no Vulkan device needed.
+file(GLOB UNIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+add_executable(vkvol_unit_tests ${UNIT_SOURCES})
+target_link_libraries(vkvol_unit_tests PRIVATE vkvol_test_support GTest::gtest_main
+                      ${VTK_LIBRARIES} OpenEXR::OpenEXR)
+gtest_discover_tests(vkvol_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# Vulkan tests on the default device (lavapipe in CI), validation on.
+file(GLOB GPU_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gpu/*.cpp)
+add_executable(vkvol_gpu_tests ${GPU_SOURCES})
+target_link_libraries(vkvol_gpu_tests PRIVATE vkvol_test_support GTest::gtest_main)
+gtest_discover_tests(vkvol_gpu_tests PROPERTIES LABELS gpu DISCOVERY_TIMEOUT 60)
+
+# The CLI, driven as a user would: exit codes, stderr, files left behind.
+file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(vkvol_cli_tests ${CLI_SOURCES})
+target_link_libraries(vkvol_cli_tests PRIVATE vkvol_test_support GTest::gtest_main)
+add_dependencies(vkvol_cli_tests vkvol)
+gtest_discover_tests(vkvol_cli_tests PROPERTIES LABELS cli DISCOVERY_TIMEOUT 60)
+
+# Embedding: install into a staging prefix, then build and run apps/embed_example against it
+# with find_package(vkvol), exactly as a downstream project would.
+set(STAGE ${PROJECT_BINARY_DIR}/stage)
+add_test(NAME embed.install COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${STAGE})
+add_test(NAME embed.configure COMMAND ${CMAKE_COMMAND} -S ${PROJECT_SOURCE_DIR}/apps/embed_example
+         -B ${PROJECT_BINARY_DIR}/embed_example -G ${CMAKE_GENERATOR}
+         -DCMAKE_PREFIX_PATH=${STAGE} -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE})
+add_test(NAME embed.build COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR}/embed_example)
+add_test(NAME embed.run COMMAND ${PROJECT_BINARY_DIR}/embed_example/vkvol_embed_example
+         ${PROJECT_BINARY_DIR}/embed_example/embedded.png)
+set_tests_properties(embed.install PROPERTIES FIXTURES_SETUP embed_installed LABELS embed)
+set_tests_properties(embed.configure PROPERTIES FIXTURES_REQUIRED embed_installed
+                     FIXTURES_SETUP embed_configured LABELS embed)
+set_tests_properties(embed.build PROPERTIES FIXTURES_REQUIRED embed_configured
+                     FIXTURES_SETUP embed_built LABELS embed)
+set_tests_properties(embed.run PROPERTIES FIXTURES_REQUIRED embed_built LABELS embed)

@@ -1,0 +1,49 @@
+// Shared helpers for the test binaries.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "vkvol/engine.h"
+
+namespace vkvol::test {
+
+// A fresh directory under the system temp dir, removed when the object dies.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  std::filesystem::path path_;
+};
+
+// One Engine per test binary, created with validation (and synchronization validation) on.
+// Every validation message is recorded; GpuTest fails the test that produced one.
+Engine& shared_engine();
+std::uint64_t validation_messages_seen();
+
+class GpuTest : public ::testing::Test {
+ protected:
+  void SetUp() override;
+  void TearDown() override;
+  Engine& engine() { return shared_engine(); }
+
+ private:
+  std::uint64_t messages_before_ = 0;
+};
+
+// Runs a command line through /bin/sh, capturing stderr and stdout; returns the exit status.
+struct CommandResult {
+  int exit_code = -1;
+  std::string out, err;
+};
+CommandResult run_command(const std::string& command_line);
+
+}  // namespace vkvol::test
