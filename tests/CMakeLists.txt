@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Test support shared by every test binary (fixtures, temp dirs, the GPU engine with validation).
-add_library(vkvol_test_support STATIC support/test_support.cpp)
+add_library(vkvol_test_support STATIC support/test_support.cpp support/test_volumes.cpp)
 target_include_directories(vkvol_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support
                            ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/shaders/shared)
 target_link_libraries(vkvol_test_support PUBLIC vkvol::engine GTest::gtest vkvol_warnings)

@@ -1,0 +1,31 @@
+// The eye buffer: the colour attachment the slices composite into, and its readback to an Image.
+#pragma once
+
+#include "vk/buffer.h"
+#include "vk/image.h"
+#include "vkvol/image.h"
+#include "vkvol/render_settings.h"
+
+namespace vkvol::render {
+
+VkFormat eye_format(Precision precision);
+
+class EyeTarget {
+ public:
+  // (Re)creates the attachment and readback buffer when size or format change.
+  Result<void> ensure(vk::Context& ctx, int width, int height, VkFormat format);
+  vk::Image& image() { return image_; }
+
+  // Copies the attachment to the readback buffer. Enters: ColorAttachment; leaves: TransferSrc.
+  void record_readback(VkCommandBuffer cmd);
+  // After the submission finished: converts the texels to linear float RGBA. Fails if any value
+  // is not finite (a NaN must never reach an output).
+  Result<Image> read(vk::Context& ctx) const;
+
+ private:
+  vk::Image image_;
+  vk::Buffer readback_;
+  int width_ = 0, height_ = 0;
+};
+
+}  // namespace vkvol::render

@@ -1,0 +1,32 @@
+// The baked transfer table as a 1D RGBA32F texture: (r, g, b, σ) per entry. Re-uploaded only
+// when the table changes.
+#pragma once
+
+#include <vector>
+
+#include "vk/commands.h"
+#include "vk/image.h"
+#include "vkvol/transfer_function.h"
+
+namespace vkvol::render {
+
+class TransferTexture {
+ public:
+  // Leaves the image in SampledFragment use.
+  Result<void> update(vk::Context& ctx, vk::Commands& commands, const TransferTable& table);
+  vk::Image& image() { return image_; }
+  bool valid() const { return static_cast<bool>(image_.get()); }
+  // Set when update() replaced the image (descriptors must be rewritten).
+  bool image_replaced() const { return replaced_; }
+
+  // Table coordinate of the texture = data value · x + y, for a table of `size` entries at texel
+  // centres spanning [domain_min, domain_max].
+  static glm::dvec2 value_to_texcoord(const TransferTable& table);
+
+ private:
+  vk::Image image_;
+  std::vector<glm::vec4> uploaded_;
+  bool replaced_ = false;
+};
+
+}  // namespace vkvol::render

@@ -1,0 +1,83 @@
+#include "vk/commands.h"
+
+#include <cstdint>
+#include <limits>
+
+#include "vk/check.h"
+
+namespace vkvol::vk {
+
+Result<Commands> Commands::create(Context& ctx) {
+  Commands c;
+  c.ctx_ = &ctx;
+  VkCommandPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+  pool_info.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+  pool_info.queueFamilyIndex = ctx.queue_family();
+  VkCommandPool pool = VK_NULL_HANDLE;
+  VKVOL_VK_CHECK(vkCreateCommandPool(ctx.device(), &pool_info, nullptr, &pool));
+  c.pool_ = Unique<VkCommandPool>(ctx.device(), pool, vkDestroyCommandPool);
+
+  VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+  alloc.commandPool = pool;
+  alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+  alloc.commandBufferCount = 1;
+  VKVOL_VK_CHECK(vkAllocateCommandBuffers(ctx.device(), &alloc, &c.cmd_));
+
+  VkFenceCreateInfo fence_info{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+  VkFence fence = VK_NULL_HANDLE;
+  VKVOL_VK_CHECK(vkCreateFence(ctx.device(), &fence_info, nullptr, &fence));
+  c.fence_ = Unique<VkFence>(ctx.device(), fence, vkDestroyFence);
+
+  if (ctx.timestamps_supported()) {
+    VkQueryPoolCreateInfo q{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+    q.queryType = VK_QUERY_TYPE_TIMESTAMP;
+    q.queryCount = 2;
+    VkQueryPool qp = VK_NULL_HANDLE;
+    VKVOL_VK_CHECK(vkCreateQueryPool(ctx.device(), &q, nullptr, &qp));
+    c.queries_ = Unique<VkQueryPool>(ctx.device(), qp, vkDestroyQueryPool);
+  }
+  return c;
+}
+
+Result<VkCommandBuffer> Commands::begin() {
+  VKVOL_VK_CHECK(vkResetCommandBuffer(cmd_, 0));
+  VkCommandBufferBeginInfo info{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+  info.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+  VKVOL_VK_CHECK(vkBeginCommandBuffer(cmd_, &info));
+  timed_ = false;
+  gpu_ms_ = 0.0;
+  if (queries_) vkCmdResetQueryPool(cmd_, queries_.get(), 0, 2);
+  return cmd_;
+}
+
+void Commands::write_start_timestamp() {
+  if (queries_) vkCmdWriteTimestamp2(cmd_, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, queries_.get(), 0);
+}
+
+void Commands::write_end_timestamp() {
+  if (!queries_) return;
+  vkCmdWriteTimestamp2(cmd_, VK_PIPELINE_STAGE_2_BOTTOM_OF_PIPE_BIT, queries_.get(), 1);
+  timed_ = true;
+}
+
+Result<void> Commands::submit_and_wait() {
+  VKVOL_VK_CHECK(vkEndCommandBuffer(cmd_));
+  VkCommandBufferSubmitInfo cmd_info{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
+  cmd_info.commandBuffer = cmd_;
+  VkSubmitInfo2 submit{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
+  submit.commandBufferInfoCount = 1;
+  submit.pCommandBufferInfos = &cmd_info;
+  VKVOL_VK_CHECK(vkQueueSubmit2(ctx_->queue(), 1, &submit, fence_.get()));
+  VkFence fence = fence_.get();
+  VKVOL_VK_CHECK(vkWaitForFences(ctx_->device(), 1, &fence, VK_TRUE, std::numeric_limits<std::uint64_t>::max()));
+  VKVOL_VK_CHECK(vkResetFences(ctx_->device(), 1, &fence));
+  if (timed_) {
+    std::uint64_t ticks[2] = {0, 0};
+    VKVOL_VK_CHECK(vkGetQueryPoolResults(ctx_->device(), queries_.get(), 0, 2, sizeof(ticks), ticks,
+                                         sizeof(std::uint64_t), VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+    gpu_ms_ = double(ticks[1] - ticks[0]) * double(ctx_->properties().limits.timestampPeriod) * 1e-6;
+  }
+  return {};
+}
+
+}  // namespace vkvol::vk

@@ -1,0 +1,139 @@
+#include "vk/pipeline.h"
+
+#include "vk/check.h"
+
+namespace vkvol::vk {
+
+Result<Unique<VkShaderModule>> create_shader_module(Context& ctx, std::span<const std::uint32_t> spirv) {
+  VkShaderModuleCreateInfo info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+  info.codeSize = spirv.size_bytes();
+  info.pCode = spirv.data();
+  VkShaderModule m = VK_NULL_HANDLE;
+  VKVOL_VK_CHECK(vkCreateShaderModule(ctx.device(), &info, nullptr, &m));
+  return Unique<VkShaderModule>(ctx.device(), m, vkDestroyShaderModule);
+}
+
+Result<Unique<VkDescriptorSetLayout>> create_descriptor_set_layout(
+    Context& ctx, std::span<const VkDescriptorSetLayoutBinding> bindings) {
+  VkDescriptorSetLayoutCreateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+  info.bindingCount = static_cast<std::uint32_t>(bindings.size());
+  info.pBindings = bindings.data();
+  VkDescriptorSetLayout l = VK_NULL_HANDLE;
+  VKVOL_VK_CHECK(vkCreateDescriptorSetLayout(ctx.device(), &info, nullptr, &l));
+  return Unique<VkDescriptorSetLayout>(ctx.device(), l, vkDestroyDescriptorSetLayout);
+}
+
+Result<Unique<VkPipelineLayout>> create_pipeline_layout(Context& ctx, std::span<const VkDescriptorSetLayout> sets,
+                                                        std::span<const VkPushConstantRange> push_constants) {
+  VkPipelineLayoutCreateInfo info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+  info.setLayoutCount = static_cast<std::uint32_t>(sets.size());
+  info.pSetLayouts = sets.data();
+  info.pushConstantRangeCount = static_cast<std::uint32_t>(push_constants.size());
+  info.pPushConstantRanges = push_constants.data();
+  VkPipelineLayout l = VK_NULL_HANDLE;
+  VKVOL_VK_CHECK(vkCreatePipelineLayout(ctx.device(), &info, nullptr, &l));
+  return Unique<VkPipelineLayout>(ctx.device(), l, vkDestroyPipelineLayout);
+}
+
+Result<Unique<VkPipeline>> create_slice_pipeline(Context& ctx, const SlicePipelineDesc& desc) {
+  VKVOL_ASSIGN(auto vert, create_shader_module(ctx, desc.vertex_spirv));
+  VKVOL_ASSIGN(auto frag, create_shader_module(ctx, desc.fragment_spirv));
+
+  VkPipelineShaderStageCreateInfo stages[2] = {
+      {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_VERTEX_BIT, vert.get(), "main",
+       nullptr},
+      {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_FRAGMENT_BIT, frag.get(),
+       "main", desc.fragment_specialization}};
+
+  VkVertexInputBindingDescription binding{0, desc.vertex_stride, VK_VERTEX_INPUT_RATE_VERTEX};
+  VkVertexInputAttributeDescription attribute{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0};
+  VkPipelineVertexInputStateCreateInfo vertex_input{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+  vertex_input.vertexBindingDescriptionCount = 1;
+  vertex_input.pVertexBindingDescriptions = &binding;
+  vertex_input.vertexAttributeDescriptionCount = 1;
+  vertex_input.pVertexAttributeDescriptions = &attribute;
+
+  VkPipelineInputAssemblyStateCreateInfo assembly{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
+  assembly.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+
+  VkPipelineViewportStateCreateInfo viewport{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
+  viewport.viewportCount = 1;
+  viewport.scissorCount = 1;
+
+  VkPipelineRasterizationStateCreateInfo raster{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
+  raster.polygonMode = VK_POLYGON_MODE_FILL;
+  raster.cullMode = VK_CULL_MODE_NONE;
+  raster.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+  raster.lineWidth = 1.0f;
+
+  VkPipelineMultisampleStateCreateInfo multisample{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
+  multisample.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
+
+  VkPipelineDepthStencilStateCreateInfo depth{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
+
+  VkPipelineColorBlendAttachmentState blend{};
+  blend.blendEnable = VK_TRUE;
+  if (desc.blend == Blend::Over) {
+    blend.srcColorBlendFactor = VK_BLEND_FACTOR_ONE;
+    blend.dstColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+  } else {
+    blend.srcColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_DST_ALPHA;
+    blend.dstColorBlendFactor = VK_BLEND_FACTOR_ONE;
+  }
+  blend.srcAlphaBlendFactor = blend.srcColorBlendFactor;
+  blend.dstAlphaBlendFactor = blend.dstColorBlendFactor;
+  blend.colorBlendOp = blend.alphaBlendOp = VK_BLEND_OP_ADD;
+  blend.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT |
+                         VK_COLOR_COMPONENT_A_BIT;
+  VkPipelineColorBlendStateCreateInfo blend_state{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
+  blend_state.attachmentCount = 1;
+  blend_state.pAttachments = &blend;
+
+  const VkDynamicState dynamic_states[] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+  VkPipelineDynamicStateCreateInfo dynamic{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
+  dynamic.dynamicStateCount = 2;
+  dynamic.pDynamicStates = dynamic_states;
+
+  VkPipelineRenderingCreateInfo rendering{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
+  rendering.colorAttachmentCount = 1;
+  rendering.pColorAttachmentFormats = &desc.color_format;
+
+  VkGraphicsPipelineCreateInfo info{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO, &rendering};
+  info.stageCount = 2;
+  info.pStages = stages;
+  info.pVertexInputState = &vertex_input;
+  info.pInputAssemblyState = &assembly;
+  info.pViewportState = &viewport;
+  info.pRasterizationState = &raster;
+  info.pMultisampleState = &multisample;
+  info.pDepthStencilState = &depth;
+  info.pColorBlendState = &blend_state;
+  info.pDynamicState = &dynamic;
+  info.layout = desc.layout;
+  VkPipeline p = VK_NULL_HANDLE;
+  VKVOL_VK_CHECK(vkCreateGraphicsPipelines(ctx.device(), VK_NULL_HANDLE, 1, &info, nullptr, &p));
+  return Unique<VkPipeline>(ctx.device(), p, vkDestroyPipeline);
+}
+
+Result<Unique<VkDescriptorPool>> create_descriptor_pool(Context& ctx, std::span<const VkDescriptorPoolSize> sizes,
+                                                        std::uint32_t max_sets) {
+  VkDescriptorPoolCreateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+  info.maxSets = max_sets;
+  info.poolSizeCount = static_cast<std::uint32_t>(sizes.size());
+  info.pPoolSizes = sizes.data();
+  VkDescriptorPool p = VK_NULL_HANDLE;
+  VKVOL_VK_CHECK(vkCreateDescriptorPool(ctx.device(), &info, nullptr, &p));
+  return Unique<VkDescriptorPool>(ctx.device(), p, vkDestroyDescriptorPool);
+}
+
+Result<VkDescriptorSet> allocate_descriptor_set(Context& ctx, VkDescriptorPool pool, VkDescriptorSetLayout layout) {
+  VkDescriptorSetAllocateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+  info.descriptorPool = pool;
+  info.descriptorSetCount = 1;
+  info.pSetLayouts = &layout;
+  VkDescriptorSet set = VK_NULL_HANDLE;
+  VKVOL_VK_CHECK(vkAllocateDescriptorSets(ctx.device(), &info, &set));
+  return set;
+}
+
+}  // namespace vkvol::vk

@@ -1,0 +1,33 @@
+#include "vk/upload.h"
+
+#include <cstring>
+
+#include "vk/buffer.h"
+
+namespace vkvol::vk {
+
+Result<void> upload_image(Context& ctx, Commands& commands, Image& image, std::span<const std::byte> texels,
+                          ImageUse final_use) {
+  VKVOL_ASSIGN(Buffer staging, Buffer::create(ctx, texels.size(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                                              BufferKind::Staging, "staging buffer"));
+  std::memcpy(staging.mapped(), texels.data(), texels.size());
+  VKVOL_TRY(staging.flush(ctx));
+
+  VKVOL_ASSIGN(VkCommandBuffer cmd, commands.begin());
+  BarrierBatch to_dst;
+  image.set_use(ImageUse::Undefined);  // the whole image is overwritten
+  to_dst.transition(image, ImageUse::TransferDst);
+  to_dst.record(cmd);
+
+  VkBufferImageCopy region{};
+  region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, image.layers()};
+  region.imageExtent = image.extent();
+  vkCmdCopyBufferToImage(cmd, staging.get(), image.get(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+
+  BarrierBatch to_final;
+  to_final.transition(image, final_use);
+  to_final.record(cmd);
+  return commands.submit_and_wait();
+}
+
+}  // namespace vkvol::vk

@@ -1,0 +1,27 @@
+#version 460
+// Emission–absorption slice: classify the trilinear sample through the transfer table and emit
+// premultiplied colour with the opacity of this slice's path length.
+#extension GL_GOOGLE_include_directive : require
+#include "slice_params.h"
+#include "optics.glsl"
+
+layout(set = 0, binding = 0) uniform sampler3D volume_tex;
+layout(set = 0, binding = 1) uniform sampler1D table_tex;
+layout(set = 0, binding = 2, std140) uniform Params { SliceParams params; };
+
+layout(location = 0) in vec3 world;
+layout(location = 0) out vec4 out_color;
+
+void main() {
+  vec3 tex = world * params.world_to_texel_scale.xyz + params.world_to_texel_offset.xyz;
+  float s = texture(volume_tex, tex).r;
+  vec4 entry = texture(table_tex, s * params.table_map.x + params.table_map.y);  // (rgb, σ)
+
+  // Under perspective the ray crosses the gap between two planes at an angle: d / cos θ.
+  float path = params.axis_spacing.w;
+  if (params.eye_perspective.w > 0.5)
+    path /= max(dot(normalize(world - params.eye_perspective.xyz), params.axis_spacing.xyz), 1e-4);
+
+  float a = alpha_from_extinction(entry.a, path);
+  out_color = vec4(entry.rgb * a, a);
+}

@@ -1,0 +1,48 @@
+#include "test_volumes.h"
+
+#include <cmath>
+
+namespace vkvol::test {
+
+Volume smooth_blobs(int n, VoxelType type) {
+  const double h = 2.0 / (n - 1);
+  Volume v = Volume::create({n, n, n}, type, glm::dvec3(h), glm::dvec3(-1.0)).value();
+  const glm::dvec3 centres[3] = {{-0.3, -0.2, 0.1}, {0.35, 0.25, -0.2}, {0.0, 0.3, 0.4}};
+  const double radii[3] = {0.35, 0.3, 0.25};
+  const double full = type == VoxelType::UInt8 ? 255.0 : type == VoxelType::Float32 ? 1.0 : 65535.0;
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const glm::dvec3 p = glm::dvec3(-1.0) + h * glm::dvec3(i, j, k);
+        double s = 0.0;
+        for (int b = 0; b < 3; ++b) {
+          const double r = glm::length(p - centres[b]) / radii[b];
+          s += std::exp(-r * r);
+        }
+        v.set_value(i, j, k, std::min(s, 1.0) * full);
+      }
+  v.update_range();
+  return v;
+}
+
+Volume constant_volume(glm::ivec3 dims, double value, glm::dvec3 spacing) {
+  Volume v = Volume::create(dims, VoxelType::Float32, spacing).value();
+  for (int k = 0; k < dims.z; ++k)
+    for (int j = 0; j < dims.y; ++j)
+      for (int i = 0; i < dims.x; ++i) v.set_value(i, j, k, value);
+  v.update_range();
+  return v;
+}
+
+TransferFunction ramp_tf(double max_alpha, double reference_length) {
+  TransferFunction tf;
+  tf.normalized = true;
+  tf.reference_length = reference_length;
+  tf.points = {{0.0, {0.0, 0.0, 0.0}, 0.0},
+               {0.2, {0.2, 0.3, 0.9}, 0.2 * max_alpha},
+               {0.6, {0.9, 0.5, 0.2}, 0.6 * max_alpha},
+               {1.0, {1.0, 1.0, 0.9}, max_alpha}};
+  return tf;
+}
+
+}  // namespace vkvol::test
