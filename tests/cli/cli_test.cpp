@@ -1,1 +1,236 @@
+// Drives the vkvol binary as a user would: exit status, the one-line error on stderr, and the files
+// left behind.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <sstream>
+#include <string>
+#include <vector>
+
 #include "test_support.h"
+
+namespace vkvol {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Single-quotes each argument for /bin/sh ('?' in demo specs would otherwise glob).
+test::CommandResult vkvol(std::initializer_list<std::string> args) {
+  std::string line = std::string("'") + VKVOL_CLI_PATH + "'";
+  for (const std::string& a : args) {
+    std::string quoted = "'";
+    for (char c : a) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    line += " " + quoted + "'";
+  }
+  return test::run_command(line);
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream ss(text);
+  for (std::string l; std::getline(ss, l);) {
+    if (!l.empty()) out.push_back(l);
+  }
+  return out;
+}
+
+// The failure contract: the exit status, and stderr is exactly one "vkvol: error:" line.
+void expect_failure(const test::CommandResult& r, int exit_code, const std::string& needle = "") {
+  EXPECT_EQ(r.exit_code, exit_code) << r.err;
+  const std::vector<std::string> err = lines(r.err);
+  ASSERT_EQ(err.size(), 1u) << r.err;
+  EXPECT_EQ(err[0].rfind("vkvol: error: ", 0), 0u) << err[0];
+  if (!needle.empty()) {
+    EXPECT_NE(err[0].find(needle), std::string::npos) << err[0];
+  }
+}
+
+std::size_t entries_in(const fs::path& dir) {
+  std::size_t n = 0;
+  for (auto it = fs::recursive_directory_iterator(dir); it != fs::recursive_directory_iterator(); ++it) ++n;
+  return n;
+}
+
+void write_file(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+TEST(Cli, HelpAndVersionExitZero) {
+  const auto help = vkvol({"--help"});
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.out.find("vkvol render"), std::string::npos);
+  // Every flag states its default: one "[default:" per flag line (wrapped lines carry it below).
+  std::size_t flag_lines = 0, defaults = 0;
+  for (const std::string& l : lines(help.out)) {
+    if (l.rfind("  -", 0) == 0) ++flag_lines;
+    if (l.find("[default:") != std::string::npos) ++defaults;
+  }
+  EXPECT_GT(flag_lines, 25u);
+  EXPECT_EQ(defaults, flag_lines);
+
+  EXPECT_EQ(vkvol({"-h"}).exit_code, 0);
+  const auto render_help = vkvol({"render", "--help"});
+  EXPECT_EQ(render_help.exit_code, 0);
+  EXPECT_NE(render_help.out.find("--slices"), std::string::npos);
+  const auto version = vkvol({"--version"});
+  EXPECT_EQ(version.exit_code, 0);
+  EXPECT_EQ(version.out.rfind("vkvol ", 0), 0u);
+}
+
+TEST(Cli, MissingSubcommandPrintsHelpAndExitsTwo) {
+  const auto r = vkvol({});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("vkvol render"), std::string::npos);
+  EXPECT_TRUE(r.out.empty());
+  expect_failure(vkvol({"paint"}), 2, "unknown command");
+}
+
+TEST(Cli, UsageErrorsExitTwo) {
+  test::TempDir dir;
+  const std::string out = dir.file("x.png");
+  expect_failure(vkvol({"render", "--frobnicate", "-o", out}), 2, "--frobnicate");
+  expect_failure(vkvol({"render", "-o", out, "--slices"}), 2, "missing value");
+  expect_failure(vkvol({"render", "--slices", "12x", "-o", out}), 2, "--slices");
+  expect_failure(vkvol({"render", "--slices", "0", "-o", out}), 2, "--slices");
+  expect_failure(vkvol({"render", "--slices", "100000", "-o", out}), 2, "--slices");
+  expect_failure(vkvol({"render", "--technique", "splatting", "-o", out}), 2, "splatting");
+  expect_failure(vkvol({"render", "--precision", "64f", "-o", out}), 2, "--precision");
+  expect_failure(vkvol({"render", "--camera-dir", "0,0", "-o", out}), 2, "--camera-dir");
+  expect_failure(vkvol({"render", "--background", "0,0,0,2", "-o", out}), 2, "--background");
+  expect_failure(vkvol({"render", "--volume", "demo:shell?n=16", "-o", dir.file("x.jpg")}), 2, "extension");
+  expect_failure(vkvol({"render", "--volume", "demo:shell?n=16"}), 2, "-o");
+  expect_failure(vkvol({"info"}), 2);
+  expect_failure(vkvol({"info", "--devices", "--frob"}), 2, "--frob");
+  EXPECT_EQ(entries_in(dir.path()), 0u);
+}
+
+TEST(Cli, BadSizeExitsTwo) {
+  test::TempDir dir;
+  for (const char* size : {"64", "0x64", "64x", "x64", "64x-1", "64x64x2", "99999x64", "axb"}) {
+    expect_failure(vkvol({"render", "--size", size, "-o", dir.file("x.png")}), 2, "--size");
+  }
+  EXPECT_EQ(entries_in(dir.path()), 0u);
+}
+
+TEST(Cli, BadRawDims) {
+  test::TempDir dir;
+  const std::string raw = dir.file("v.raw");
+  write_file(raw, std::string(10, '\0'));
+  const std::string out = dir.file("x.png");
+  expect_failure(vkvol({"render", "--volume", raw, "--raw-dims", "4,0,4", "--raw-type", "uint8", "-o", out}), 2,
+                 "--raw-dims");
+  expect_failure(vkvol({"render", "--volume", raw, "--raw-dims", "4,4", "--raw-type", "uint8", "-o", out}), 2,
+                 "--raw-dims");
+  expect_failure(vkvol({"info", raw, "--raw-dims", "4,4,2.5", "--raw-type", "uint8"}), 2, "--raw-dims");
+  // Well-formed dims that do not match the file: a runtime failure of the loader.
+  expect_failure(vkvol({"render", "--volume", raw, "--raw-dims", "4,4,4", "--raw-type", "uint8", "-o", out}), 1);
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(entries_in(dir.path()), 1u);
+}
+
+TEST(Cli, MissingVolumeFileExitsOne) {
+  test::TempDir dir;
+  const std::string out = dir.file("x.png");
+  expect_failure(vkvol({"render", "--volume", dir.file("missing.vti"), "-o", out}), 1, "missing.vti");
+  expect_failure(vkvol({"info", dir.file("missing.vti")}), 1, "missing.vti");
+  EXPECT_EQ(entries_in(dir.path()), 0u);
+}
+
+TEST(Cli, SceneErrorsExitOneAndNameTheKey) {
+  test::TempDir dir;
+  const std::string scene = dir.file("scene.json");
+  const std::string out = dir.file("x.png");
+
+  write_file(scene, R"({"volume": "demo:shell?n=16", "camera": {"fvo": 30}})");
+  expect_failure(vkvol({"render", scene, "-o", out}), 1, "unknown key 'camera.fvo'");
+
+  write_file(scene, R"({"volume": "demo:shell?n=16", "slices": "many"})");
+  expect_failure(vkvol({"render", scene, "-o", out}), 1, "'slices'");
+
+  write_file(scene, R"({"volume": "demo:shell?n=16", "slices": 99999})");
+  expect_failure(vkvol({"render", scene, "-o", out}), 1, "'slices'");
+
+  write_file(scene, R"({"volume": "demo:shell?n=16", "image": {"width": 64, "height": 64}, )");
+  expect_failure(vkvol({"render", scene, "-o", out}), 1, "scene.json");
+
+  expect_failure(vkvol({"render", dir.file("nope.json"), "-o", out}), 1, "nope.json");
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(entries_in(dir.path()), 1u);  // just the scene
+}
+
+TEST(Cli, UnwritableOutputExitsOneBeforeRendering) {
+  test::TempDir dir;
+  write_file(dir.file("plain"), "not a directory");
+  // Root ignores permissions, so use a missing directory and a parent that is a regular file.
+  expect_failure(vkvol({"render", "--volume", "demo:shell?n=16", "-o", dir.file("missing/x.png")}), 1, "missing");
+  expect_failure(vkvol({"render", "--volume", "demo:shell?n=16", "-o", dir.file("plain/x.exr")}), 1, "plain");
+  EXPECT_EQ(entries_in(dir.path()), 1u);
+}
+
+TEST(Cli, InfoPrintsDims) {
+  const auto r = vkvol({"info", "demo:shell?n=16"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("16x16x16"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("value range"), std::string::npos) << r.out;
+}
+
+// Needs the GPU engine and the demo volumes.
+TEST(Cli, SmallRenderWritesPngAndExr) {
+  test::TempDir dir;
+  for (const char* name : {"x.png", "x.exr"}) {
+    const std::string out = dir.file(name);
+    const auto r = vkvol({"render", "--volume", "demo:cloud?n=32", "--size", "64x64", "--slices", "32", "-o", out});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_TRUE(fs::exists(out)) << name;
+    if (fs::exists(out)) {
+      EXPECT_GT(fs::file_size(out), 0u);
+    }
+    EXPECT_NE(r.err.find("vkvol: rendered 64x64"), std::string::npos) << r.err;
+  }
+}
+
+TEST(Cli, ReferenceRenderFromSceneWithRelativeOutput) {
+  test::TempDir dir;
+  const std::string scene = dir.file("scene.json");
+  write_file(scene, R"({"volume": "demo:shell?n=16", "image": {"width": 24, "height": 16},
+                        "output": "out.exr", "camera": {"projection": "orthographic"}})");
+  const auto r = vkvol({"render", scene, "--reference", "--quiet"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;  // --quiet
+  EXPECT_TRUE(fs::exists(dir.file("out.exr")));
+}
+
+TEST(Cli, FlagsOverrideTheScene) {
+  test::TempDir dir;
+  const std::string scene = dir.file("scene.json");
+  write_file(scene, R"({"volume": "demo:missing-demo", "output": "scene_out.exr",
+                        "image": {"width": 16, "height": 16}})");
+  const auto r = vkvol({"render", scene, "--volume", "demo:shell?n=16", "--reference", "--size", "8x8", "--quiet",
+                        "-o", dir.file("flag_out.exr")});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir.file("flag_out.exr")));
+  EXPECT_FALSE(fs::exists(dir.file("scene_out.exr")));
+}
+
+// Needs a Vulkan loader; runs on lavapipe.
+TEST(Cli, UnknownDeviceExitsOne) {
+  test::TempDir dir;
+  const std::string out = dir.file("x.png");
+  expect_failure(vkvol({"render", "--quiet", "--device", "no-such-gpu", "--volume", "demo:shell?n=16", "--size",
+                        "8x8", "-o", out}),
+                 1, "no-such-gpu");
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Cli, ValidatedRenderSucceeds) {
+  test::TempDir dir;
+  const std::string out = dir.file("x.png");
+  const auto r = vkvol({"render", "--validate", "--volume", "demo:shell?n=16", "--size", "32x32", "--slices", "16",
+                        "-o", out});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err.find("validation"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(out));
+}
+
+}  // namespace
+}  // namespace vkvol

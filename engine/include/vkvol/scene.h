@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "vkvol/camera.h"
 #include "vkvol/image.h"
@@ -32,6 +33,18 @@ struct CameraSpec {
   Camera resolve(const Box& box, double aspect) const;
 };
 
+// A light as written in a scene. Parsed and kept for the illumination techniques; the
+// view-aligned technique ignores it.
+enum class LightType { Directional, Point };
+
+struct Light {
+  LightType type = LightType::Directional;
+  glm::dvec3 direction{0.0, -1.0, 0.0};  // directional: the direction the light travels
+  glm::dvec3 position{0.0};              // point: world position
+  glm::dvec3 color{1.0};                 // linear RGB, >= 0
+  double intensity = 1.0;                // >= 0, scales color
+};
+
 struct Scene {
   std::string volume = "demo:cloud";          // path or demo:NAME
   LoadOptions load;
@@ -40,6 +53,7 @@ struct Scene {
   RenderSettings render;
   std::string output;                         // .png or .exr; empty: the CLI's -o is required
   bool exr_float = false;                     // EXR pixels as 32-bit float instead of half
+  std::vector<Light> lights;
 };
 
 // Parses a scene. Relative paths inside it are resolved against `base_dir`. Unknown keys and bad

@@ -1,8 +1,85 @@
 #include "vkvol/render_settings.h"
+
+#include <cmath>
+#include <sstream>
+#include <string>
+
 namespace vkvol {
-const char* to_string(Technique) { return "view-aligned"; }
-const char* to_string(Precision) { return "16f"; }
-Result<Technique> parse_technique(std::string_view) { return make_error(ErrorCode::Unsupported, "not implemented yet"); }
-Result<Precision> parse_precision(std::string_view) { return make_error(ErrorCode::Unsupported, "not implemented yet"); }
-Result<void> RenderSettings::validate() const { return {}; }
+
+namespace {
+
+std::string number_text(double v) {
+  std::ostringstream ss;
+  ss.precision(17);
+  ss << v;
+  return ss.str();
+}
+
+}  // namespace
+
+const char* to_string(Technique t) {
+  switch (t) {
+    case Technique::ViewAligned: return "view-aligned";
+  }
+  return "unknown";
+}
+
+const char* to_string(Precision p) {
+  switch (p) {
+    case Precision::Unorm8: return "8";
+    case Precision::Float16: return "16f";
+    case Precision::Float32: return "32f";
+  }
+  return "unknown";
+}
+
+Result<Technique> parse_technique(std::string_view name) {
+  if (name == "view-aligned") return Technique::ViewAligned;
+  return make_error(ErrorCode::InvalidArgument,
+                    "unknown technique '" + std::string(name) + "' (available: view-aligned)");
+}
+
+Result<Precision> parse_precision(std::string_view name) {
+  if (name == "8") return Precision::Unorm8;
+  if (name == "16f") return Precision::Float16;
+  if (name == "32f") return Precision::Float32;
+  return make_error(ErrorCode::InvalidArgument,
+                    "unknown precision '" + std::string(name) + "' (expected 8, 16f or 32f)");
+}
+
+Result<void> RenderSettings::validate() const {
+  auto bad = [](const std::string& message) { return make_error(ErrorCode::InvalidArgument, message); };
+  if (width < 1 || width > kMaxImageSize) {
+    return bad("width must be in [1, " + std::to_string(kMaxImageSize) + "] (got " + std::to_string(width) + ")");
+  }
+  if (height < 1 || height > kMaxImageSize) {
+    return bad("height must be in [1, " + std::to_string(kMaxImageSize) + "] (got " + std::to_string(height) + ")");
+  }
+  if (slices < 1 || slices > kMaxSlices) {
+    return bad("slices must be in [1, " + std::to_string(kMaxSlices) + "] (got " + std::to_string(slices) + ")");
+  }
+  if (!std::isfinite(sample_distance_world) || sample_distance_world < 0.0) {
+    return bad("sample_distance must be finite and >= 0 (got " + number_text(sample_distance_world) + ")");
+  }
+  static constexpr const char* kChannel[4] = {"r", "g", "b", "a"};
+  for (int c = 0; c < 4; ++c) {
+    const double v = background[c];
+    const std::string name = std::string("background.") + kChannel[c];
+    if (!std::isfinite(v)) return bad(name + " must be finite");
+    if (v < 0.0) return bad(name + " must be >= 0 (got " + number_text(v) + ")");
+    if (c == 3 && v > 1.0) return bad(name + " must be in [0, 1] (got " + number_text(v) + ")");
+  }
+  switch (technique) {
+    case Technique::ViewAligned: break;
+    default: return bad("technique has an unknown value");
+  }
+  switch (precision) {
+    case Precision::Unorm8:
+    case Precision::Float16:
+    case Precision::Float32: break;
+    default: return bad("precision has an unknown value");
+  }
+  return {};
+}
+
 }  // namespace vkvol

@@ -1,6 +1,351 @@
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "scene/json_util.h"
+#include "scene/transfer_function_json.h"
 #include "vkvol/scene.h"
+
 namespace vkvol {
-Camera CameraSpec::resolve(const Box&, double) const { return {}; }
-Result<Scene> parse_scene_json(std::string_view, std::string_view, const std::string&) { return make_error(ErrorCode::Unsupported, "not implemented yet"); }
-Result<Scene> load_scene_file(const std::string&) { return make_error(ErrorCode::Unsupported, "not implemented yet"); }
+
+namespace {
+
+using json_util::error_at;
+using json_util::Json;
+using json_util::Where;
+
+std::string number_text(double v) {
+  std::ostringstream ss;
+  ss.precision(17);
+  ss << v;
+  return ss.str();
+}
+
+// Relative paths in a scene are relative to the scene file, not the working directory.
+std::string resolve_path(const std::string& path, const std::string& base_dir) {
+  if (base_dir.empty() || path.empty() || is_demo_source(path)) return path;
+  const std::filesystem::path p(path);
+  if (p.is_absolute()) return path;
+  return (std::filesystem::path(base_dir) / p).lexically_normal().string();
+}
+
+Result<glm::dvec3> get_nonzero_vec3(const Json& j, const Where& w) {
+  VKVOL_ASSIGN(const glm::dvec3 v, json_util::get_vec<3>(j, w));
+  if (!(glm::length(v) > 0.0)) return error_at(ErrorCode::InvalidArgument, w, "must not be the zero vector");
+  return v;
+}
+
+Result<double> get_number_at_least(const Json& j, const Where& w, double lo, bool strict) {
+  VKVOL_ASSIGN(const double v, json_util::get_number(j, w));
+  if (strict ? !(v > lo) : !(v >= lo)) {
+    return error_at(ErrorCode::InvalidArgument, w,
+                    std::string("must be ") + (strict ? "> " : ">= ") + number_text(lo) + " (got " +
+                        number_text(v) + ")");
+  }
+  return v;
+}
+
+Result<void> parse_raw(const Json& j, const Where& where, RawLayout& raw) {
+  using namespace json_util;
+  VKVOL_TRY(expect_object(j, where));
+  VKVOL_TRY(check_keys(j, where, {"dims", "type", "spacing", "origin", "big_endian", "header_bytes"}));
+  if (auto it = j.find("dims"); it != j.end()) {
+    const Where w = where.key("dims");
+    if (!it->is_array() || it->size() != 3) return error_at(ErrorCode::Parse, w, "must be an array of 3 integers");
+    for (int a = 0; a < 3; ++a) {
+      VKVOL_ASSIGN(raw.dims[a], get_int_in((*it)[static_cast<std::size_t>(a)],
+                                           w.index(static_cast<std::size_t>(a)), 1, INT32_MAX));
+    }
+  }
+  if (auto it = j.find("type"); it != j.end()) {
+    const Where w = where.key("type");
+    VKVOL_ASSIGN(raw.type, get_string(*it, w));
+    bool known = false;
+    for (const char* t : {"uint8", "int8", "uint16", "int16", "uint32", "int32", "float32", "float64"}) {
+      known = known || raw.type == t;
+    }
+    if (!known) {
+      return error_at(ErrorCode::InvalidArgument, w,
+                      "must be one of uint8 int8 uint16 int16 uint32 int32 float32 float64 (got \"" +
+                          raw.type + "\")");
+    }
+  }
+  if (auto it = j.find("spacing"); it != j.end()) {
+    const Where w = where.key("spacing");
+    VKVOL_ASSIGN(raw.spacing, get_vec<3>(*it, w));
+    for (int a = 0; a < 3; ++a) {
+      if (!(raw.spacing[a] > 0.0)) {
+        return error_at(ErrorCode::InvalidArgument, w.index(static_cast<std::size_t>(a)), "must be > 0");
+      }
+    }
+  }
+  if (auto it = j.find("origin"); it != j.end()) {
+    VKVOL_ASSIGN(raw.origin, get_vec<3>(*it, where.key("origin")));
+  }
+  if (auto it = j.find("big_endian"); it != j.end()) {
+    VKVOL_ASSIGN(raw.big_endian, get_bool(*it, where.key("big_endian")));
+  }
+  if (auto it = j.find("header_bytes"); it != j.end()) {
+    const Where w = where.key("header_bytes");
+    VKVOL_ASSIGN(const std::int64_t h, get_integer(*it, w));
+    if (h < 0) return error_at(ErrorCode::InvalidArgument, w, "must be >= 0");
+    raw.header_bytes = static_cast<std::uint64_t>(h);
+  }
+  return {};
+}
+
+Result<void> parse_volume(const Json& j, const Where& where, const std::string& base_dir, Scene& scene) {
+  using namespace json_util;
+  if (j.is_string()) {
+    scene.volume = resolve_path(j.get<std::string>(), base_dir);
+    if (scene.volume.empty()) return error_at(ErrorCode::InvalidArgument, where, "must not be empty");
+    return {};
+  }
+  if (!j.is_object()) return error_at(ErrorCode::Parse, where, "must be a string or an object");
+  VKVOL_TRY(check_keys(j, where, {"source", "component", "raw"}));
+  const auto source = j.find("source");
+  if (source == j.end()) return error_at(ErrorCode::Parse, where.key("source"), "is required");
+  VKVOL_ASSIGN(const std::string s, get_string(*source, where.key("source")));
+  if (s.empty()) return error_at(ErrorCode::InvalidArgument, where.key("source"), "must not be empty");
+  scene.volume = resolve_path(s, base_dir);
+  if (auto it = j.find("component"); it != j.end()) {
+    VKVOL_ASSIGN(scene.load.component, get_int_in(*it, where.key("component"), -1, 1 << 20));
+  }
+  if (auto it = j.find("raw"); it != j.end()) VKVOL_TRY(parse_raw(*it, where.key("raw"), scene.load.raw));
+  return {};
+}
+
+Result<void> parse_camera(const Json& j, const Where& where, CameraSpec& cam) {
+  using namespace json_util;
+  VKVOL_TRY(expect_object(j, where));
+  VKVOL_TRY(check_keys(j, where, {"projection", "direction", "position", "target", "up", "fov_deg",
+                                  "ortho_height", "near", "far"}));
+  if (auto it = j.find("projection"); it != j.end()) {
+    const Where w = where.key("projection");
+    VKVOL_ASSIGN(const std::string p, get_string(*it, w));
+    if (p == "perspective") {
+      cam.projection = Projection::Perspective;
+    } else if (p == "orthographic") {
+      cam.projection = Projection::Orthographic;
+    } else {
+      return error_at(ErrorCode::InvalidArgument, w,
+                      "must be \"perspective\" or \"orthographic\" (got \"" + p + "\")");
+    }
+  }
+  if (auto it = j.find("direction"); it != j.end()) {
+    VKVOL_ASSIGN(cam.direction, get_nonzero_vec3(*it, where.key("direction")));
+  }
+  if (auto it = j.find("position"); it != j.end()) {
+    VKVOL_ASSIGN(cam.position, get_vec<3>(*it, where.key("position")));
+  }
+  if (auto it = j.find("target"); it != j.end()) {
+    VKVOL_ASSIGN(cam.target, get_vec<3>(*it, where.key("target")));
+  }
+  if (cam.position && cam.target && !(glm::length(*cam.position - *cam.target) > 0.0)) {
+    return error_at(ErrorCode::InvalidArgument, where.key("target"), "must differ from camera.position");
+  }
+  if (auto it = j.find("up"); it != j.end()) {
+    VKVOL_ASSIGN(cam.up, get_nonzero_vec3(*it, where.key("up")));
+  }
+  if (auto it = j.find("fov_deg"); it != j.end()) {
+    const Where w = where.key("fov_deg");
+    VKVOL_ASSIGN(cam.fov_y_deg, get_number(*it, w));
+    if (!(cam.fov_y_deg > 0.0 && cam.fov_y_deg < 180.0)) {
+      return error_at(ErrorCode::InvalidArgument, w,
+                      "must be in (0, 180) degrees (got " + number_text(cam.fov_y_deg) + ")");
+    }
+  }
+  if (auto it = j.find("ortho_height"); it != j.end()) {
+    VKVOL_ASSIGN(cam.ortho_height, get_number_at_least(*it, where.key("ortho_height"), 0.0, true));
+  }
+  if (auto it = j.find("near"); it != j.end()) {
+    VKVOL_ASSIGN(cam.near_plane, get_number_at_least(*it, where.key("near"), 0.0, false));
+  }
+  if (auto it = j.find("far"); it != j.end()) {
+    VKVOL_ASSIGN(cam.far_plane, get_number_at_least(*it, where.key("far"), 0.0, false));
+  }
+  if (cam.near_plane > 0.0 && cam.far_plane > 0.0 && !(cam.far_plane > cam.near_plane)) {
+    return error_at(ErrorCode::InvalidArgument, where.key("far"), "must be greater than camera.near");
+  }
+  return {};
+}
+
+Result<void> parse_lights(const Json& j, const Where& where, std::vector<Light>& lights) {
+  using namespace json_util;
+  if (!j.is_array()) return error_at(ErrorCode::Parse, where, "must be an array");
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    const Json& lj = j[i];
+    const Where w = where.index(i);
+    VKVOL_TRY(expect_object(lj, w));
+    VKVOL_TRY(check_keys(lj, w, {"type", "direction", "position", "color", "intensity"}));
+    Light light;
+    if (auto it = lj.find("type"); it != lj.end()) {
+      VKVOL_ASSIGN(const std::string t, get_string(*it, w.key("type")));
+      if (t == "directional") {
+        light.type = LightType::Directional;
+      } else if (t == "point") {
+        light.type = LightType::Point;
+      } else {
+        return error_at(ErrorCode::InvalidArgument, w.key("type"),
+                        "must be \"directional\" or \"point\" (got \"" + t + "\")");
+      }
+    }
+    if (auto it = lj.find("direction"); it != lj.end()) {
+      VKVOL_ASSIGN(light.direction, get_nonzero_vec3(*it, w.key("direction")));
+    }
+    if (auto it = lj.find("position"); it != lj.end()) {
+      VKVOL_ASSIGN(light.position, get_vec<3>(*it, w.key("position")));
+    }
+    if (auto it = lj.find("color"); it != lj.end()) {
+      VKVOL_ASSIGN(light.color, get_vec<3>(*it, w.key("color")));
+      for (int c = 0; c < 3; ++c) {
+        if (light.color[c] < 0.0) {
+          return error_at(ErrorCode::InvalidArgument, w.key("color").index(static_cast<std::size_t>(c)),
+                          "must be >= 0");
+        }
+      }
+    }
+    if (auto it = lj.find("intensity"); it != lj.end()) {
+      VKVOL_ASSIGN(light.intensity, get_number_at_least(*it, w.key("intensity"), 0.0, false));
+    }
+    lights.push_back(light);
+  }
+  return {};
+}
+
+Result<void> parse_background(const Json& j, const Where& where, glm::dvec4& background) {
+  VKVOL_ASSIGN(background, json_util::get_vec<4>(j, where));
+  for (int c = 0; c < 4; ++c) {
+    const Where w = where.index(static_cast<std::size_t>(c));
+    if (background[c] < 0.0) return error_at(ErrorCode::InvalidArgument, w, "must be >= 0");
+    if (c == 3 && background[c] > 1.0) return error_at(ErrorCode::InvalidArgument, w, "(alpha) must be <= 1");
+  }
+  return {};
+}
+
+Result<std::string> read_text_file(const std::string& path, const char* what) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) return make_error(ErrorCode::Io, std::string("cannot open ") + what + " '" + path + "'");
+  std::ostringstream ss;
+  ss << file.rdbuf();
+  if (file.bad()) return make_error(ErrorCode::Io, std::string("cannot read ") + what + " '" + path + "'");
+  return ss.str();
+}
+
+}  // namespace
+
+Camera CameraSpec::resolve(const Box& box, double aspect) const {
+  const bool explicit_view = position.has_value();
+  glm::dvec3 view_dir = direction;
+  if (explicit_view) {
+    const glm::dvec3 to_target = target.value_or(box.center()) - *position;
+    if (glm::length(to_target) > 0.0) view_dir = to_target;
+  }
+  if (!(glm::length(view_dir) > 0.0)) view_dir = CameraSpec{}.direction;
+
+  // Fitting gives the framing (distance, ortho height) even for an explicit look-at.
+  Camera camera = Camera::fit(box, glm::normalize(view_dir), projection, aspect, fov_y_deg);
+  if (explicit_view) {
+    camera.position = *position;
+    camera.target = target.value_or(box.center());
+  } else if (target) {
+    // Fitted distance and direction, aimed at the given point instead of the box centre.
+    const glm::dvec3 shift = *target - camera.target;
+    camera.position += shift;
+    camera.target += shift;
+  }
+  camera.projection = projection;
+  camera.fov_y_deg = fov_y_deg;
+  // Keep the fitted up unless the requested one is more than ~1° away from the view axis.
+  const glm::dvec3 d = camera.target - camera.position;
+  if (glm::length(glm::cross(glm::normalize(up), glm::normalize(d))) > 0.0175) camera.up = up;
+  if (ortho_height) camera.ortho_height = *ortho_height;
+  if (near_plane > 0.0) camera.near_plane = near_plane;
+  if (far_plane > 0.0) camera.far_plane = far_plane;
+  return camera;
+}
+
+Result<Scene> parse_scene_json(std::string_view text, std::string_view source,
+                               const std::string& base_dir) {
+  using namespace json_util;
+  VKVOL_ASSIGN(const Json j, parse_text(text, source));
+  if (!j.is_object()) return make_error(ErrorCode::Parse, std::string(source) + ": a scene must be a JSON object");
+  const Where root{source, ""};
+  VKVOL_TRY(check_keys(j, root, {"volume", "transfer_function", "camera", "lights", "technique", "slices",
+                                 "sample_distance", "image", "background", "precision", "output",
+                                 "exr_pixel_type"}));
+  Scene scene;
+  if (auto it = j.find("volume"); it != j.end()) VKVOL_TRY(parse_volume(*it, root.key("volume"), base_dir, scene));
+  if (auto it = j.find("transfer_function"); it != j.end()) {
+    const Where w = root.key("transfer_function");
+    if (it->is_string()) {
+      const std::string path = resolve_path(it->get<std::string>(), base_dir);
+      if (path.empty()) return error_at(ErrorCode::InvalidArgument, w, "must not be empty");
+      VKVOL_ASSIGN(scene.transfer_function, TransferFunction::load(path));
+    } else if (it->is_object()) {
+      VKVOL_ASSIGN(scene.transfer_function, transfer_function_from_json(*it, w));
+    } else {
+      return error_at(ErrorCode::Parse, w, "must be an object or a file path");
+    }
+  }
+  if (auto it = j.find("camera"); it != j.end()) VKVOL_TRY(parse_camera(*it, root.key("camera"), scene.camera));
+  if (auto it = j.find("lights"); it != j.end()) VKVOL_TRY(parse_lights(*it, root.key("lights"), scene.lights));
+  if (auto it = j.find("technique"); it != j.end()) {
+    const Where w = root.key("technique");
+    VKVOL_ASSIGN(const std::string name, get_string(*it, w));
+    auto t = parse_technique(name);
+    if (!t.ok()) return error_at(ErrorCode::InvalidArgument, w, t.error().message);
+    scene.render.technique = *t;
+  }
+  if (auto it = j.find("slices"); it != j.end()) {
+    VKVOL_ASSIGN(scene.render.slices, get_int_in(*it, root.key("slices"), 1, RenderSettings::kMaxSlices));
+  }
+  if (auto it = j.find("sample_distance"); it != j.end()) {
+    VKVOL_ASSIGN(scene.render.sample_distance_world,
+                 get_number_at_least(*it, root.key("sample_distance"), 0.0, false));
+  }
+  if (auto it = j.find("image"); it != j.end()) {
+    const Where w = root.key("image");
+    VKVOL_TRY(expect_object(*it, w));
+    VKVOL_TRY(check_keys(*it, w, {"width", "height"}));
+    if (auto wi = it->find("width"); wi != it->end()) {
+      VKVOL_ASSIGN(scene.render.width, get_int_in(*wi, w.key("width"), 1, RenderSettings::kMaxImageSize));
+    }
+    if (auto hi = it->find("height"); hi != it->end()) {
+      VKVOL_ASSIGN(scene.render.height, get_int_in(*hi, w.key("height"), 1, RenderSettings::kMaxImageSize));
+    }
+  }
+  if (auto it = j.find("background"); it != j.end()) {
+    VKVOL_TRY(parse_background(*it, root.key("background"), scene.render.background));
+  }
+  if (auto it = j.find("precision"); it != j.end()) {
+    const Where w = root.key("precision");
+    VKVOL_ASSIGN(const std::string name, get_string(*it, w));
+    auto p = parse_precision(name);
+    if (!p.ok()) return error_at(ErrorCode::InvalidArgument, w, p.error().message);
+    scene.render.precision = *p;
+  }
+  if (auto it = j.find("output"); it != j.end()) {
+    VKVOL_ASSIGN(const std::string out, get_string(*it, root.key("output")));
+    scene.output = resolve_path(out, base_dir);
+  }
+  if (auto it = j.find("exr_pixel_type"); it != j.end()) {
+    const Where w = root.key("exr_pixel_type");
+    VKVOL_ASSIGN(const std::string t, get_string(*it, w));
+    if (t == "float") {
+      scene.exr_float = true;
+    } else if (t != "half") {
+      return error_at(ErrorCode::InvalidArgument, w, "must be \"half\" or \"float\" (got \"" + t + "\")");
+    }
+  }
+  return scene;
+}
+
+Result<Scene> load_scene_file(const std::string& path) {
+  VKVOL_ASSIGN(const std::string text, read_text_file(path, "scene file"));
+  return parse_scene_json(text, path, std::filesystem::path(path).parent_path().string());
+}
+
 }  // namespace vkvol

@@ -1,12 +1,250 @@
 #include "vkvol/transfer_function.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "scene/json_util.h"
+#include "scene/transfer_function_json.h"
+
 namespace vkvol {
-double alpha_from_extinction(double, double) { return 0; }
-double extinction_from_alpha(double, double) { return 0; }
-double correct_opacity(double, double, double) { return 0; }
-glm::dvec4 TransferTable::lookup(double) const { return {}; }
-Result<TransferFunction> TransferFunction::from_json(std::string_view, std::string_view) { return make_error(ErrorCode::Unsupported, "not implemented yet"); }
-Result<TransferFunction> TransferFunction::load(const std::string&) { return make_error(ErrorCode::Unsupported, "not implemented yet"); }
-TransferFunction TransferFunction::default_for(double, double, double) { return {}; }
-Result<void> TransferFunction::validate() const { return {}; }
-TransferTable TransferFunction::bake(double, double, int) const { return {}; }
+
+namespace {
+
+// Clamps to [0,1]; NaN becomes 0 so a bad value can never poison a table.
+double clamp_unit(double a) { return a > 0.0 ? std::min(a, 1.0) : 0.0; }
+
+// Optical depth −ln(1 − α0) of one reference slab, capped so α0 = 1 stays finite.
+double optical_depth(double alpha_ref) {
+  return std::min(-std::log1p(-clamp_unit(alpha_ref)), kMaxOpticalDepth);
+}
+
+std::string number_text(double v) {
+  std::ostringstream ss;
+  ss.precision(17);
+  ss << v;
+  return ss.str();
+}
+
+}  // namespace
+
+double alpha_from_extinction(double sigma, double distance) {
+  // expm1 keeps full relative precision for the tiny σΔ of thousands of thin slices.
+  return -std::expm1(-std::max(sigma, 0.0) * std::max(distance, 0.0));
+}
+
+double extinction_from_alpha(double alpha_ref, double reference_length) {
+  return optical_depth(alpha_ref) / reference_length;
+}
+
+double correct_opacity(double alpha_ref, double reference_length, double distance) {
+  // 1 − (1 − α0)^(Δ/Δ0) via log1p/expm1: exact to a few ulp for α0 near 0 and near 1.
+  return -std::expm1(-(std::max(distance, 0.0) / reference_length) * optical_depth(alpha_ref));
+}
+
+glm::dvec4 TransferTable::lookup(double value) const {
+  if (entries.empty()) return glm::dvec4(0.0);
+  const int size = static_cast<int>(entries.size());
+  double t = to_unit(value);
+  t = t > 0.0 ? std::min(t, 1.0) : 0.0;  // also maps NaN to the first texel
+  const double u = t * (size - 1);
+  const int i0 = std::min(static_cast<int>(std::floor(u)), size - 1);
+  const int i1 = std::min(i0 + 1, size - 1);
+  const double f = u - i0;
+  const glm::dvec4 a(entries[static_cast<std::size_t>(i0)]);
+  const glm::dvec4 b(entries[static_cast<std::size_t>(i1)]);
+  return a + (b - a) * f;
+}
+
+Result<TransferFunction> transfer_function_from_json(const json_util::Json& j,
+                                                     const json_util::Where& where) {
+  using namespace json_util;
+  VKVOL_TRY(expect_object(j, where));
+  VKVOL_TRY(check_keys(j, where, {"reference_length", "value_space", "points"}));
+  TransferFunction tf;
+  if (auto it = j.find("reference_length"); it != j.end()) {
+    const Where w = where.key("reference_length");
+    VKVOL_ASSIGN(tf.reference_length, get_number(*it, w));
+    if (!(tf.reference_length > 0.0)) {
+      return error_at(ErrorCode::InvalidArgument, w, "must be > 0 (got " + number_text(tf.reference_length) + ")");
+    }
+  }
+  if (auto it = j.find("value_space"); it != j.end()) {
+    const Where w = where.key("value_space");
+    VKVOL_ASSIGN(const std::string space, get_string(*it, w));
+    if (space == "normalized") {
+      tf.normalized = true;
+    } else if (space != "data") {
+      return error_at(ErrorCode::InvalidArgument, w, "must be \"data\" or \"normalized\" (got \"" + space + "\")");
+    }
+  }
+  const auto points_it = j.find("points");
+  if (points_it == j.end()) return error_at(ErrorCode::Parse, where.key("points"), "is required");
+  const Where pw = where.key("points");
+  if (!points_it->is_array()) return error_at(ErrorCode::Parse, pw, "must be an array");
+  for (std::size_t i = 0; i < points_it->size(); ++i) {
+    const Json& pj = (*points_it)[i];
+    const Where w = pw.index(i);
+    VKVOL_TRY(expect_object(pj, w));
+    VKVOL_TRY(check_keys(pj, w, {"value", "color", "alpha"}));
+    ControlPoint p;
+    const auto value_it = pj.find("value");
+    if (value_it == pj.end()) return error_at(ErrorCode::Parse, w.key("value"), "is required");
+    VKVOL_ASSIGN(p.value, get_number(*value_it, w.key("value")));
+    if (auto it = pj.find("color"); it != pj.end()) {
+      VKVOL_ASSIGN(p.color, get_vec<3>(*it, w.key("color")));
+      for (int c = 0; c < 3; ++c) {
+        if (p.color[c] < 0.0 || p.color[c] > 1.0) {
+          return error_at(ErrorCode::InvalidArgument, w.key("color").index(static_cast<std::size_t>(c)),
+                          "must be in [0, 1] (got " + number_text(p.color[c]) + ")");
+        }
+      }
+    }
+    if (auto it = pj.find("alpha"); it != pj.end()) {
+      VKVOL_ASSIGN(p.alpha, get_number(*it, w.key("alpha")));
+      if (p.alpha < 0.0 || p.alpha > 1.0) {
+        return error_at(ErrorCode::InvalidArgument, w.key("alpha"),
+                        "must be in [0, 1] (got " + number_text(p.alpha) + ")");
+      }
+    }
+    if (!tf.points.empty() && p.value < tf.points.back().value) {
+      return error_at(ErrorCode::InvalidArgument, w.key("value"),
+                      "must not be less than the previous point's value (" +
+                          number_text(tf.points.back().value) + "); points are sorted by value");
+    }
+    tf.points.push_back(p);
+  }
+  return tf;
+}
+
+Result<TransferFunction> TransferFunction::from_json(std::string_view text, std::string_view source) {
+  VKVOL_ASSIGN(const json_util::Json j, json_util::parse_text(text, source));
+  if (!j.is_object()) {
+    return make_error(ErrorCode::Parse, std::string(source) + ": a transfer function must be a JSON object");
+  }
+  return transfer_function_from_json(j, json_util::Where{source, ""});
+}
+
+Result<TransferFunction> TransferFunction::load(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) return make_error(ErrorCode::Io, "cannot open transfer function '" + path + "'");
+  std::ostringstream ss;
+  ss << file.rdbuf();
+  if (file.bad()) return make_error(ErrorCode::Io, "cannot read transfer function '" + path + "'");
+  return from_json(ss.str(), path);
+}
+
+TransferFunction TransferFunction::default_for(double value_min, double value_max,
+                                               double reference_length) {
+  // Normalized, so the same ramp reads well for any data range; the range is applied at bake().
+  (void)value_min;
+  (void)value_max;
+  TransferFunction tf;
+  tf.normalized = true;
+  tf.reference_length =
+      std::isfinite(reference_length) && reference_length > 0.0 ? reference_length : 1.0;
+  tf.points = {
+      {0.00, {0.00, 0.00, 0.00}, 0.00},
+      {0.10, {0.50, 0.08, 0.02}, 0.00},
+      {0.35, {0.90, 0.30, 0.05}, 0.01},
+      {0.65, {1.00, 0.70, 0.25}, 0.08},
+      {1.00, {1.00, 0.97, 0.90}, 0.50},
+  };
+  return tf;
+}
+
+Result<void> TransferFunction::validate() const {
+  if (!std::isfinite(reference_length) || !(reference_length > 0.0)) {
+    return make_error(ErrorCode::InvalidArgument,
+                      "transfer function: reference_length must be finite and > 0 (got " +
+                          number_text(reference_length) + ")");
+  }
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const ControlPoint& p = points[i];
+    const std::string name = "transfer function: points[" + std::to_string(i) + "]";
+    if (!std::isfinite(p.value)) {
+      return make_error(ErrorCode::InvalidArgument, name + ".value must be finite");
+    }
+    if (i > 0 && p.value < points[i - 1].value) {
+      return make_error(ErrorCode::InvalidArgument,
+                        name + ".value " + number_text(p.value) + " is less than points[" +
+                            std::to_string(i - 1) + "].value " + number_text(points[i - 1].value) +
+                            "; points must be sorted by value");
+    }
+    for (int c = 0; c < 3; ++c) {
+      if (!(p.color[c] >= 0.0 && p.color[c] <= 1.0)) {
+        return make_error(ErrorCode::InvalidArgument, name + ".color[" + std::to_string(c) +
+                                                          "] must be in [0, 1] (got " +
+                                                          number_text(p.color[c]) + ")");
+      }
+    }
+    if (!(p.alpha >= 0.0 && p.alpha <= 1.0)) {
+      return make_error(ErrorCode::InvalidArgument,
+                        name + ".alpha must be in [0, 1] (got " + number_text(p.alpha) + ")");
+    }
+  }
+  return {};
+}
+
+TransferTable TransferFunction::bake(double value_min, double value_max, int size) const {
+  size = std::max(size, 2);
+  TransferTable table;
+  if (normalized || points.empty()) {
+    table.domain_min = std::min(value_min, value_max);
+    table.domain_max = std::max(value_min, value_max);
+  } else {
+    table.domain_min = points.front().value;
+    table.domain_max = points.back().value;
+  }
+  if (!(table.domain_max > table.domain_min)) {
+    // A constant volume (or a single point): widen so to_unit() stays defined.
+    table.domain_min -= 0.5;
+    table.domain_max += 0.5;
+  }
+
+  // Point values in the table's coordinate: data values, or fractions of [value_min, value_max].
+  const double lo = std::min(value_min, value_max);
+  const double span = std::max(value_min, value_max) - lo;
+  auto point_space = [&](double v) {
+    if (!normalized) return v;
+    return span > 0.0 ? (v - lo) / span : 0.5;  // constant data sits mid-ramp
+  };
+
+  table.entries.resize(static_cast<std::size_t>(size));
+  const double width = table.domain_max - table.domain_min;
+  for (int i = 0; i < size; ++i) {
+    glm::dvec3 color(0.0);
+    double alpha = 0.0;
+    if (!points.empty()) {
+      // The last entry is exactly domain_max, so the end points fall on texel centres.
+      const double v = i == size - 1 ? table.domain_max
+                                     : table.domain_min + width * i / (size - 1);
+      const double x = point_space(v);
+      const auto upper = std::upper_bound(points.begin(), points.end(), x,
+                                          [](double xv, const ControlPoint& p) { return xv < p.value; });
+      if (upper == points.begin()) {
+        color = points.front().color;
+        alpha = points.front().alpha;
+      } else if (upper == points.end()) {
+        color = points.back().color;
+        alpha = points.back().alpha;
+      } else {
+        // p0.value <= x < p1.value, so the segment has positive width even after a step.
+        const ControlPoint& p0 = *(upper - 1);
+        const ControlPoint& p1 = *upper;
+        const double f = (x - p0.value) / (p1.value - p0.value);
+        color = glm::mix(p0.color, p1.color, f);
+        alpha = p0.alpha + (p1.alpha - p0.alpha) * f;
+      }
+    }
+    const double sigma = extinction_from_alpha(alpha, reference_length);
+    table.entries[static_cast<std::size_t>(i)] =
+        glm::vec4(static_cast<float>(color.r), static_cast<float>(color.g),
+                  static_cast<float>(color.b), static_cast<float>(sigma));
+  }
+  return table;
+}
+
 }  // namespace vkvol
