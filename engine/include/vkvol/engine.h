@@ -8,11 +8,13 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "vkvol/camera.h"
 #include "vkvol/image.h"
+#include "vkvol/light.h"
 #include "vkvol/render_settings.h"
 #include "vkvol/result.h"
 #include "vkvol/transfer_function.h"
@@ -64,9 +66,14 @@ class Engine {
   // DeviceLimit when it exceeds the 3D image limit or memory.
   Result<void> set_volume(const Volume& volume);
   // Renders the current volume. The image is linear premultiplied RGBA composited over the
-  // background.
-  Result<Image> render(const TransferFunction& tf, const Camera& camera,
+  // background. `lights` is used by the lit techniques (half-angle needs exactly one) and
+  // ignored by the emission–absorption ones.
+  Result<Image> render(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
                        const RenderSettings& settings, RenderStats* stats = nullptr);
+  Result<Image> render(const TransferFunction& tf, const Camera& camera, const RenderSettings& settings,
+                       RenderStats* stats = nullptr) {
+    return render(tf, camera, {}, settings, stats);
+  }
 
   struct Impl;
 

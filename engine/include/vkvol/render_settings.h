@@ -9,7 +9,11 @@
 
 namespace vkvol {
 
-enum class Technique { ViewAligned };
+enum class Technique {
+  ViewAligned,  // emission–absorption, slices perpendicular to the view axis
+  AxisAligned,  // emission–absorption, three stacks of axis-aligned 2D slices
+  HalfAngle,    // single scattering with volumetric shadows from one light
+};
 enum class Precision { Unorm8, Float16, Float32 };
 
 const char* to_string(Technique t);
@@ -23,7 +27,11 @@ struct RenderSettings {
   int slices = 256;                      // across the box's depth range along the view axis
   double sample_distance_world = 0.0;    // > 0 overrides `slices`
   glm::dvec4 background{0.0, 0.0, 0.0, 1.0};  // straight (not premultiplied) RGBA
-  Precision precision = Precision::Float16;   // eye buffer format
+  Precision precision = Precision::Float16;   // eye (and light) buffer format
+
+  // Half-angle lighting.
+  int light_buffer_width = 0, light_buffer_height = 0;  // 0: the image size
+  double phase_g = 0.0;  // Henyey–Greenstein asymmetry in (−1, 1); 0 is isotropic (1/4π)
 
   static constexpr int kMaxSlices = 16384;
   static constexpr int kMaxImageSize = 16384;

@@ -10,6 +10,7 @@
 
 #include "vkvol/camera.h"
 #include "vkvol/image.h"
+#include "vkvol/light.h"
 #include "vkvol/render_settings.h"
 #include "vkvol/result.h"
 #include "vkvol/transfer_function.h"
@@ -31,18 +32,6 @@ struct CameraSpec {
 
   // Resolves to a concrete camera for a volume box and image aspect.
   Camera resolve(const Box& box, double aspect) const;
-};
-
-// A light as written in a scene. Parsed and kept for the illumination techniques; the
-// view-aligned technique ignores it.
-enum class LightType { Directional, Point };
-
-struct Light {
-  LightType type = LightType::Directional;
-  glm::dvec3 direction{0.0, -1.0, 0.0};  // directional: the direction the light travels
-  glm::dvec3 position{0.0};              // point: world position
-  glm::dvec3 color{1.0};                 // linear RGB, >= 0
-  double intensity = 1.0;                // >= 0, scales color
 };
 
 struct Scene {

@@ -4,10 +4,10 @@
 #include <optional>
 
 #include "render/eye_target.h"
+#include "render/frame.h"
 #include "render/transfer_texture.h"
 #include "render/view_aligned.h"
 #include "render/volume_texture.h"
-#include "slicing/view_slices.h"
 #include "vk/commands.h"
 #include "vk/context.h"
 
@@ -19,8 +19,11 @@ struct Engine::Impl {
   vk::Commands commands;
   std::optional<render::VolumeTexture> volume;
   render::TransferTexture table;
-  render::EyeTarget target;
+  render::EyeTarget eye;
+  // Techniques are created on first use, so a scene pays only for the pipelines it needs.
   std::optional<render::ViewAligned> view_aligned;
+
+  Result<void> record(render::Frame& frame);
 };
 
 Engine::Engine(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -52,8 +55,30 @@ Result<void> Engine::set_volume(const Volume& volume) {
   return {};
 }
 
-Result<Image> Engine::render(const TransferFunction& tf, const Camera& camera, const RenderSettings& settings,
-                             RenderStats* stats) {
+template <class Technique>
+Result<Technique*> lazily(vk::Context& ctx, std::optional<Technique>& slot) {
+  if (!slot) {
+    VKVOL_ASSIGN(auto created, Technique::create(ctx));
+    slot.emplace(std::move(created));
+  }
+  return &*slot;
+}
+
+Result<void> Engine::Impl::record(render::Frame& frame) {
+  switch (frame.settings.technique) {
+    case Technique::ViewAligned: {
+      VKVOL_ASSIGN(auto* technique, lazily(*ctx, view_aligned));
+      return technique->record(frame);
+    }
+    case Technique::AxisAligned:
+    case Technique::HalfAngle: break;
+  }
+  return make_error(ErrorCode::Unsupported,
+                    std::string("technique ") + to_string(frame.settings.technique) + " is not available yet");
+}
+
+Result<Image> Engine::render(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
+                             const RenderSettings& settings, RenderStats* stats) {
   const auto host_start = std::chrono::steady_clock::now();
   VKVOL_TRY(settings.validate());
   VKVOL_TRY(tf.validate());
@@ -63,44 +88,22 @@ Result<Image> Engine::render(const TransferFunction& tf, const Camera& camera, c
 
   const TransferTable table = tf.bake(volume.value_min(), volume.value_max());
   VKVOL_TRY(impl_->table.update(ctx, impl_->commands, table));
-
-  const Box box = volume.bounds();
-  const CameraMatrices m = camera_matrices(camera, box, double(settings.width) / double(settings.height));
-  const slicing::SlicePlan plan =
-      slicing::plan_view_slices(box, camera, m.clip, settings.slices, settings.sample_distance_world);
-  const std::vector<glm::vec3> triangles = slicing::triangulate_slices(box, plan);
-
-  gpu::SliceParams params{};
-  params.view_proj = glm::mat4(m.view_proj);
-  params.eye_perspective = glm::vec4(glm::vec3(camera.position), camera.projection == Projection::Perspective ? 1 : 0);
-  params.axis_spacing = glm::vec4(glm::vec3(plan.axis), float(plan.spacing_world));
-  params.world_to_texel_scale = glm::vec4(glm::vec3(volume.world_to_texel_scale()), 0.0f);
-  params.world_to_texel_offset = glm::vec4(glm::vec3(volume.world_to_texel_offset()), 0.0f);
-  // sampled texel → data value → table coordinate, folded into one affine map in double.
-  const glm::dvec2 to_table = render::TransferTexture::value_to_texcoord(table);
-  params.table_map = glm::vec4(float(volume.sample_scale() * to_table.x),
-                               float(volume.sample_bias() * to_table.x + to_table.y), 0.0f, 0.0f);
-
-  const glm::dvec4 bg = settings.background;
-  const glm::vec4 clear(glm::dvec3(bg) * bg.a, bg.a);
-
-  VKVOL_TRY(impl_->target.ensure(ctx, settings.width, settings.height, render::eye_format(settings.precision)));
-  if (!impl_->view_aligned) {
-    VKVOL_ASSIGN(auto technique, render::ViewAligned::create(ctx));
-    impl_->view_aligned.emplace(std::move(technique));
-  }
+  const CameraMatrices matrices =
+      camera_matrices(camera, volume.bounds(), double(settings.width) / double(settings.height));
+  VKVOL_TRY(impl_->eye.ensure(ctx, settings.width, settings.height, render::eye_format(settings.precision)));
 
   VKVOL_ASSIGN(VkCommandBuffer cmd, impl_->commands.begin());
+  render::Frame frame{ctx, cmd, impl_->eye, volume, impl_->table, table, camera, matrices, settings, lights};
   impl_->commands.write_start_timestamp();
-  VKVOL_TRY(impl_->view_aligned->record(ctx, cmd, impl_->target, volume, impl_->table, params, triangles, clear));
-  impl_->target.record_readback(cmd);
+  VKVOL_TRY(impl_->record(frame));
+  impl_->eye.record_readback(cmd);
   impl_->commands.write_end_timestamp();
   VKVOL_TRY(impl_->commands.submit_and_wait());
-  VKVOL_ASSIGN(Image image, impl_->target.read(ctx));
+  VKVOL_ASSIGN(Image image, impl_->eye.read(ctx, settings.background));
 
   if (stats) {
-    stats->slices = static_cast<int>(plan.depths.size());
-    stats->sample_distance_world = plan.spacing_world;
+    stats->slices = frame.slices_drawn;
+    stats->sample_distance_world = frame.slice_spacing_world;
     stats->gpu_ms = impl_->commands.gpu_ms();
     stats->host_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - host_start).count();
     stats->device_bytes = ctx.allocated_bytes();

@@ -56,7 +56,7 @@ void EyeTarget::record_readback(VkCommandBuffer cmd) {
   to_host.record(cmd);
 }
 
-Result<Image> EyeTarget::read(vk::Context& ctx) const {
+Result<Image> EyeTarget::read(vk::Context& ctx, glm::dvec4 background) const {
   VKVOL_TRY(readback_.invalidate(ctx));
   Image out(width_, height_);
   const std::size_t n = out.rgba.size();
@@ -73,6 +73,14 @@ Result<Image> EyeTarget::read(vk::Context& ctx) const {
     }
     default: std::memcpy(out.rgba.data(), readback_.mapped(), n * sizeof(float)); break;
   }
+  // The techniques composite onto transparent black; the background goes under, in float, so
+  // it costs no precision of the eye buffer and one rule serves front-to-back and back-to-front.
+  const glm::vec4 bg(glm::dvec3(background) * background.a, background.a);
+  if (bg != glm::vec4(0.0f))
+    for (std::size_t i = 0; i < n; i += 4) {
+      const float t = 1.0f - out.rgba[i + 3];
+      for (int c = 0; c < 4; ++c) out.rgba[i + c] += t * bg[c];
+    }
   for (float v : out.rgba)
     if (!std::isfinite(v))
       return make_error(ErrorCode::Internal, "the rendered image contains NaN or Inf; refusing to return it");

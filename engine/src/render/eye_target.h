@@ -18,9 +18,10 @@ class EyeTarget {
 
   // Copies the attachment to the readback buffer. Enters: ColorAttachment; leaves: TransferSrc.
   void record_readback(VkCommandBuffer cmd);
-  // After the submission finished: converts the texels to linear float RGBA. Fails if any value
-  // is not finite (a NaN must never reach an output).
-  Result<Image> read(vk::Context& ctx) const;
+  // After the submission finished: converts the texels to linear float RGBA and composites them
+  // over `background` (straight RGBA) in float: out = C + (1 − A)·bg·bg.a. Fails if any value is
+  // not finite (a NaN must never reach an output).
+  Result<Image> read(vk::Context& ctx, glm::dvec4 background) const;
 
  private:
   vk::Image image_;

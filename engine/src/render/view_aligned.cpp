@@ -2,6 +2,7 @@
 
 #include <cstring>
 
+#include "slicing/view_slices.h"
 #include "vk/check.h"
 #include "vkvol_shaders.h"
 
@@ -42,19 +43,38 @@ Result<VkPipeline> ViewAligned::pipeline_for(vk::Context& ctx, VkFormat format) 
   return handle;
 }
 
-Result<void> ViewAligned::record(vk::Context& ctx, VkCommandBuffer cmd, EyeTarget& target, VolumeTexture& volume,
-                                 TransferTexture& table, const gpu::SliceParams& params,
-                                 std::span<const glm::vec3> triangles, glm::vec4 clear_premultiplied) {
+Result<void> ViewAligned::record(Frame& frame) {
+  vk::Context& ctx = frame.ctx;
+  const VkCommandBuffer cmd = frame.cmd;
+  EyeTarget& target = frame.eye;
+  VolumeTexture& volume = frame.volume;
+  TransferTexture& table = frame.table;
   VKVOL_ASSIGN(VkPipeline pipeline, pipeline_for(ctx, target.image().format()));
+
+  const Box box = volume.bounds();
+  const slicing::SlicePlan plan = slicing::plan_view_slices(box, frame.camera, frame.matrices.clip,
+                                                            frame.settings.slices, frame.settings.sample_distance_world);
+  const std::vector<glm::vec3> triangles = slicing::triangulate_slices(box, plan);
+  frame.slices_drawn = static_cast<int>(plan.depths.size());
+  frame.slice_spacing_world = plan.spacing_world;
+
+  gpu::SliceParams params{};
+  params.view_proj = glm::mat4(frame.matrices.view_proj);
+  params.eye_perspective =
+      glm::vec4(glm::vec3(frame.camera.position), frame.camera.projection == Projection::Perspective ? 1.0f : 0.0f);
+  params.axis_spacing = glm::vec4(glm::vec3(plan.axis), float(plan.spacing_world));
+  params.world_to_texel_scale = glm::vec4(glm::vec3(volume.world_to_texel_scale()), 0.0f);
+  params.world_to_texel_offset = glm::vec4(glm::vec3(volume.world_to_texel_offset()), 0.0f);
+  params.table_map = table_map(frame);
 
   // Host data for this render: the previous submission has completed, so overwriting is safe.
   std::memcpy(params_.mapped(), &params, sizeof(params));
-  const VkDeviceSize vertex_bytes = std::max<VkDeviceSize>(triangles.size_bytes(), sizeof(glm::vec3) * 3);
+  const VkDeviceSize vertex_bytes = std::max<VkDeviceSize>(triangles.size() * sizeof(glm::vec3), sizeof(glm::vec3) * 3);
   if (!vertices_.get() || vertices_.size() < vertex_bytes) {
     VKVOL_ASSIGN(vertices_, vk::Buffer::create(ctx, vertex_bytes + vertex_bytes / 2, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
                                                vk::BufferKind::Dynamic, "slice vertices"));
   }
-  if (!triangles.empty()) std::memcpy(vertices_.mapped(), triangles.data(), triangles.size_bytes());
+  if (!triangles.empty()) std::memcpy(vertices_.mapped(), triangles.data(), triangles.size() * sizeof(glm::vec3));
   VKVOL_TRY(params_.flush(ctx));
   VKVOL_TRY(vertices_.flush(ctx));
 
@@ -92,8 +112,7 @@ Result<void> ViewAligned::record(vk::Context& ctx, VkCommandBuffer cmd, EyeTarge
   color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
   color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
   color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-  color.clearValue.color = {{clear_premultiplied.r, clear_premultiplied.g, clear_premultiplied.b,
-                             clear_premultiplied.a}};
+  color.clearValue.color = {{0.0f, 0.0f, 0.0f, 0.0f}};
   VkRenderingInfo rendering{VK_STRUCTURE_TYPE_RENDERING_INFO};
   rendering.renderArea = {{0, 0}, {extent.width, extent.height}};
   rendering.layerCount = 1;

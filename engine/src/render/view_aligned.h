@@ -7,9 +7,7 @@
 #include <map>
 #include <span>
 
-#include "render/eye_target.h"
-#include "render/transfer_texture.h"
-#include "render/volume_texture.h"
+#include "render/frame.h"
 #include "slice_params.h"
 #include "vk/buffer.h"
 #include "vk/pipeline.h"
@@ -20,12 +18,10 @@ class ViewAligned {
  public:
   static Result<ViewAligned> create(vk::Context& ctx);
 
-  // Clears `target` to `clear_premultiplied` and composites the slice triangles (already in
-  // back-to-front order) into it. Reads volume and table (SampledFragment). Enters: target in any
-  // use; leaves: ColorAttachment.
-  Result<void> record(vk::Context& ctx, VkCommandBuffer cmd, EyeTarget& target, VolumeTexture& volume,
-                      TransferTexture& table, const gpu::SliceParams& params, std::span<const glm::vec3> triangles,
-                      glm::vec4 clear_premultiplied);
+  // Plans the slices, clears the eye buffer and composites the slices back to front into it.
+  // Reads volume and table (SampledFragment). Enters: eye buffer in any use; leaves:
+  // ColorAttachment.
+  Result<void> record(Frame& frame);
 
  private:
   Result<VkPipeline> pipeline_for(vk::Context& ctx, VkFormat format);

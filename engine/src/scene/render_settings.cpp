@@ -20,6 +20,8 @@ std::string number_text(double v) {
 const char* to_string(Technique t) {
   switch (t) {
     case Technique::ViewAligned: return "view-aligned";
+    case Technique::AxisAligned: return "axis-aligned";
+    case Technique::HalfAngle: return "half-angle";
   }
   return "unknown";
 }
@@ -35,8 +37,10 @@ const char* to_string(Precision p) {
 
 Result<Technique> parse_technique(std::string_view name) {
   if (name == "view-aligned") return Technique::ViewAligned;
+  if (name == "axis-aligned") return Technique::AxisAligned;
+  if (name == "half-angle") return Technique::HalfAngle;
   return make_error(ErrorCode::InvalidArgument,
-                    "unknown technique '" + std::string(name) + "' (available: view-aligned)");
+                    "unknown technique '" + std::string(name) + "' (available: view-aligned, axis-aligned, half-angle)");
 }
 
 Result<Precision> parse_precision(std::string_view name) {
@@ -70,9 +74,16 @@ Result<void> RenderSettings::validate() const {
     if (c == 3 && v > 1.0) return bad(name + " must be in [0, 1] (got " + number_text(v) + ")");
   }
   switch (technique) {
-    case Technique::ViewAligned: break;
+    case Technique::ViewAligned:
+    case Technique::AxisAligned:
+    case Technique::HalfAngle: break;
     default: return bad("technique has an unknown value");
   }
+  if (light_buffer_width < 0 || light_buffer_width > kMaxImageSize || light_buffer_height < 0 ||
+      light_buffer_height > kMaxImageSize)
+    return bad("light buffer size must be in [1, " + std::to_string(kMaxImageSize) + "] (or 0 for the image size)");
+  if (!std::isfinite(phase_g) || phase_g <= -1.0 || phase_g >= 1.0)
+    return bad("phase_g must be in (-1, 1) (got " + number_text(phase_g) + ")");
   switch (precision) {
     case Precision::Unorm8:
     case Precision::Float16:

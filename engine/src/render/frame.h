@@ -1,0 +1,38 @@
+// What every technique needs to record one frame: the device, the shared GPU resources and the
+// CPU-side description of the view. Built once per render by the engine.
+#pragma once
+
+#include <span>
+
+#include "render/eye_target.h"
+#include "render/transfer_texture.h"
+#include "render/volume_texture.h"
+#include "vkvol/camera.h"
+#include "vkvol/light.h"
+#include "vkvol/render_settings.h"
+#include "vkvol/transfer_function.h"
+
+namespace vkvol::render {
+
+struct Frame {
+  vk::Context& ctx;
+  VkCommandBuffer cmd;
+  EyeTarget& eye;            // cleared to transparent by the technique; background added on read
+  VolumeTexture& volume;
+  TransferTexture& table;
+  const TransferTable& table_data;
+  const Camera& camera;
+  const CameraMatrices& matrices;
+  const RenderSettings& settings;
+  std::span<const Light> lights;
+
+  // Filled in by the technique, for RenderStats.
+  int slices_drawn = 0;
+  double slice_spacing_world = 0.0;
+};
+
+// Texture-coordinate maps shared by the slice shaders: world → volume texel, and sampled
+// value → transfer-table coordinate (texel value → data value → table, folded in double).
+glm::vec4 table_map(const Frame& frame);
+
+}  // namespace vkvol::render
