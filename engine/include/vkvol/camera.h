@@ -33,6 +33,7 @@ struct Camera {
 
 // Near/far planes used for rendering: the camera's own if set, else fitted to the box so every
 // point of it in front of the eye is kept (slices behind the eye or before near are clipped).
+// The fitted perspective near plane is conservative for any image aspect up to 4:1.
 struct ClipRange {
   double near_plane, far_plane;
 };

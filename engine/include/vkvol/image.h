@@ -22,7 +22,8 @@ struct Image {
   bool all_finite() const;
 };
 
-// Error of `test` against `reference` over all four channels.
+// Error of `test` against `reference` over all four channels. The sizes must match (asserted;
+// release builds report infinite errors). PSNR is capped at 999 dB, so identical images give 999.
 struct ImageError {
   double rmse = 0.0;
   double relative_rmse = 0.0;  // rmse / rms(reference)

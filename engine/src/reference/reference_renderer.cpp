@@ -1,4 +1,218 @@
-#include "vkvol/reference.h"
+#include "reference/reference_renderer.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <new>
+#include <string>
+#include <thread>
+#include <vector>
+
 namespace vkvol {
-Result<Image> render_reference(const Volume&, const TransferFunction&, const Camera&, const RenderSettings&, const ReferenceOptions&) { return make_error(ErrorCode::Unsupported, "not implemented yet"); }
+namespace reference {
+
+namespace {
+
+// A ray may take at most this many steps across the box's diagonal; smaller steps are refused
+// as a caller error rather than left to run for hours.
+constexpr double kMaxStepsPerRay = 1e7;
+// Transmittance below which the rest of a ray cannot change any channel by more than this.
+constexpr double kOpaqueTransmittance = 1e-14;
+
+bool finite(glm::dvec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+bool finite(const glm::dmat4& m) {
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r)
+      if (!std::isfinite(m[c][r])) return false;
+  return true;
+}
+
+struct Setup {
+  Box box;
+  CameraMatrices matrices;
+  TransferTable table;
+  double step_world = 0.0;
+  int threads = 1;
+  glm::dvec4 background{0.0};  // premultiplied
+};
+
+Result<Setup> prepare(const Volume& volume, const TransferFunction& tf, const Camera& camera,
+                      const RenderSettings& settings, const ReferenceOptions& options) {
+  VKVOL_TRY(settings.validate());
+  if (settings.width < 1 || settings.height < 1 || settings.width > RenderSettings::kMaxImageSize ||
+      settings.height > RenderSettings::kMaxImageSize)
+    return make_error(ErrorCode::InvalidArgument,
+                      "render_reference: image size " + std::to_string(settings.width) + "x" +
+                          std::to_string(settings.height) + " is outside 1.." +
+                          std::to_string(RenderSettings::kMaxImageSize));
+  const glm::dvec4 bg = settings.background;
+  if (!finite(glm::dvec3(bg)) || !std::isfinite(bg.a))
+    return make_error(ErrorCode::InvalidArgument, "render_reference: background must be finite");
+  const glm::ivec3 dims = volume.dims();
+  if (dims.x < 1 || dims.y < 1 || dims.z < 1 || volume.voxel_count() == 0)
+    return make_error(ErrorCode::InvalidArgument, "render_reference: the volume is empty");
+  VKVOL_TRY(tf.validate());
+
+  if (!finite(camera.position) || !finite(camera.target) || !finite(camera.up))
+    return make_error(ErrorCode::InvalidArgument,
+                      "render_reference: camera vectors must be finite");
+  const glm::dvec3 offset = camera.target - camera.position;
+  const double up_length = glm::length(camera.up);
+  if (!(glm::length(offset) > 0.0) ||
+      !(glm::length(glm::cross(glm::normalize(offset), camera.up)) > 1e-12 * up_length))
+    return make_error(ErrorCode::InvalidArgument,
+                      "render_reference: camera target equals its position or up is parallel to "
+                      "the view direction");
+  if (camera.projection == Projection::Perspective &&
+      !(camera.fov_y_deg > 0.0 && camera.fov_y_deg < 180.0))
+    return make_error(ErrorCode::InvalidArgument,
+                      "render_reference: fov_y_deg must be in (0, 180)");
+  if (camera.projection == Projection::Orthographic &&
+      !(camera.ortho_height > 0.0 && std::isfinite(camera.ortho_height)))
+    return make_error(ErrorCode::InvalidArgument, "render_reference: ortho_height must be > 0");
+
+  const glm::dvec3 spacing = volume.spacing();
+  const double step = options.step_world == 0.0
+                          ? 0.25 * std::min({spacing.x, spacing.y, spacing.z})
+                          : options.step_world;
+  if (!(step > 0.0) || !std::isfinite(step))
+    return make_error(ErrorCode::InvalidArgument,
+                      "render_reference: step_world must be finite and >= 0 (0: automatic)");
+  Setup s;
+  s.box = volume.bounds();
+  if (s.box.diagonal() / step > kMaxStepsPerRay)
+    return make_error(ErrorCode::InvalidArgument,
+                      "render_reference: step_world " + std::to_string(step) +
+                          " needs more than 1e7 steps across the volume");
+  if (options.threads < 0)
+    return make_error(ErrorCode::InvalidArgument, "render_reference: threads must be >= 0");
+
+  s.step_world = step;
+  s.matrices = camera_matrices(camera, s.box, double(settings.width) / double(settings.height));
+  if (!finite(s.matrices.inv_view_proj) || !finite(s.matrices.view_proj))
+    return make_error(ErrorCode::InvalidArgument,
+                      "render_reference: the camera gives a singular view-projection matrix");
+  s.table = tf.bake(volume.value_min(), volume.value_max());  // the call the GPU path makes
+  if (s.table.entries.empty())
+    return make_error(ErrorCode::Internal, "render_reference: the transfer table is empty");
+  const unsigned hw =
+      options.threads > 0 ? unsigned(options.threads) : std::thread::hardware_concurrency();
+  s.threads = int(std::clamp(hw, 1u, unsigned(settings.height)));
+  s.background = glm::dvec4(glm::dvec3(bg) * bg.a, bg.a);
+  return s;
+}
+
+glm::dvec3 unproject(const glm::dmat4& inv_view_proj, double x, double y, double depth) {
+  const glm::dvec4 q = inv_view_proj * glm::dvec4(x, y, depth, 1.0);
+  return glm::dvec3(q) / q.w;
+}
+
+// Premultiplied colour of pixel (x, y) over the background. The ray runs from the near plane
+// (ndc depth 0) to the far plane (depth 1) through the pixel centre, exactly the segment the
+// rasterizer keeps, for either projection; it is clipped to the box by slabs.
+glm::dvec4 shade_pixel(const Volume& volume, const Setup& s, int x, int y, int width, int height) {
+  const double nx = (x + 0.5) / width * 2.0 - 1.0;
+  const double ny = (y + 0.5) / height * 2.0 - 1.0;
+  const glm::dvec3 p0 = unproject(s.matrices.inv_view_proj, nx, ny, 0.0);
+  const glm::dvec3 p1 = unproject(s.matrices.inv_view_proj, nx, ny, 1.0);
+  const double length = glm::length(p1 - p0);
+  if (!(length > 0.0) || !std::isfinite(length)) return s.background;
+  const glm::dvec3 dir = (p1 - p0) / length;
+
+  double t0 = 0.0, t1 = length;
+  for (int a = 0; a < 3; ++a) {
+    if (dir[a] == 0.0) {
+      if (p0[a] < s.box.min[a] || p0[a] > s.box.max[a]) return s.background;
+      continue;
+    }
+    double ta = (s.box.min[a] - p0[a]) / dir[a];
+    double tb = (s.box.max[a] - p0[a]) / dir[a];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+  }
+  if (!(t0 < t1)) return s.background;
+
+  // Front to back: C += T·α·c, T *= 1 − α (emission–absorption, α = 1 − exp(−σh)), midpoint
+  // samples, the last step shortened to end exactly at the exit point.
+  const double h = s.step_world;
+  glm::dvec3 color(0.0);
+  double transmittance = 1.0;
+  for (long long i = 0;; ++i) {
+    const double sa = t0 + double(i) * h;
+    if (sa >= t1) break;
+    const double sb = std::min(sa + h, t1);
+    const glm::dvec3 p = p0 + dir * (0.5 * (sa + sb));
+    const glm::dvec4 e = s.table.lookup(volume.sample_voxel(volume.world_to_voxel(p)));
+    const double alpha = alpha_from_extinction(e.a, sb - sa);
+    color += transmittance * alpha * glm::dvec3(e);
+    transmittance *= 1.0 - alpha;
+    if (transmittance < kOpaqueTransmittance) break;
+  }
+  return {color + transmittance * glm::dvec3(s.background),
+          (1.0 - transmittance) + transmittance * s.background.a};
+}
+
+// Runs `store(x, y, rgba)` for every pixel. Rows are handed out to the workers one at a time;
+// each pixel depends on nothing but its coordinates, so the result is the same for any count.
+template <class Store>
+void for_each_pixel(const Volume& volume, const Setup& s, int width, int height, Store store) {
+  std::atomic<int> next_row{0};
+  auto work = [&] {
+    for (int y = next_row++; y < height; y = next_row++)
+      for (int x = 0; x < width; ++x) store(x, y, shade_pixel(volume, s, x, y, width, height));
+  };
+  std::vector<std::thread> pool;
+  for (int i = 1; i < s.threads; ++i) {
+    try {
+      pool.emplace_back(work);
+    } catch (const std::exception&) {
+      break;  // no more threads: the ones started and this one finish the rows
+    }
+  }
+  work();
+  for (std::thread& t : pool) t.join();
+}
+
+}  // namespace
+
+Result<DoubleImage> render_reference_double(const Volume& volume, const TransferFunction& tf,
+                                            const Camera& camera, const RenderSettings& settings,
+                                            const ReferenceOptions& options) {
+  try {
+    VKVOL_ASSIGN(const Setup s, prepare(volume, tf, camera, settings, options));
+    DoubleImage image;
+    image.width = settings.width;
+    image.height = settings.height;
+    image.pixels.assign(std::size_t(settings.width) * std::size_t(settings.height),
+                        glm::dvec4(0.0));
+    for_each_pixel(volume, s, settings.width, settings.height, [&](int x, int y, glm::dvec4 v) {
+      image.pixels[std::size_t(y) * std::size_t(settings.width) + x] = v;
+    });
+    return image;
+  } catch (const std::bad_alloc&) {
+    return make_error(ErrorCode::DeviceLimit, "render_reference: out of host memory for the image");
+  }
+}
+
+}  // namespace reference
+
+Result<Image> render_reference(const Volume& volume, const TransferFunction& tf,
+                               const Camera& camera, const RenderSettings& settings,
+                               const ReferenceOptions& options) {
+  try {
+    VKVOL_ASSIGN(const reference::Setup s,
+                 reference::prepare(volume, tf, camera, settings, options));
+    Image image(settings.width, settings.height);
+    reference::for_each_pixel(
+        volume, s, settings.width, settings.height,
+        [&](int x, int y, glm::dvec4 v) { image.set_pixel(x, y, glm::vec4(v)); });
+    return image;
+  } catch (const std::bad_alloc&) {
+    return make_error(ErrorCode::DeviceLimit, "render_reference: out of host memory for the image");
+  }
+}
+
 }  // namespace vkvol

@@ -1,8 +1,136 @@
 #include "vkvol/camera.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <glm/gtc/matrix_transform.hpp>
+
 namespace vkvol {
-Camera Camera::fit(const Box&, glm::dvec3, Projection, double, double) { return {}; }
-glm::dmat4 Camera::view_matrix() const { return glm::dmat4(1.0); }
-glm::dmat4 Camera::projection_matrix(double, double, double) const { return glm::dmat4(1.0); }
-ClipRange clip_range(const Camera&, const Box&) { return {0.1, 10.0}; }
-CameraMatrices camera_matrices(const Camera&, const Box&, double) { return {}; }
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kFitMargin = 1.02;  // the bounding sphere fills 98% of the tighter half-angle
+// clip_range knows no aspect; its perspective near plane is safe for images up to this wide.
+constexpr double kMaxClipAspect = 4.0;
+
+double radians(double deg) { return deg * (kPi / 180.0); }
+
+bool finite(glm::dvec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+}  // namespace
+
+Camera Camera::fit(const Box& box, glm::dvec3 view_dir, Projection projection, double aspect,
+                   double fov_y_deg) {
+  Camera cam;
+  cam.projection = projection;
+  glm::dvec3 dir = glm::length(view_dir) > 0.0 ? glm::normalize(view_dir) : glm::dvec3(0, 0, -1);
+  if (!finite(dir)) dir = glm::dvec3(0, 0, -1);
+  if (!(aspect > 0.0) || !std::isfinite(aspect)) aspect = 1.0;
+  if (!(fov_y_deg > 0.0 && fov_y_deg < 180.0)) fov_y_deg = 30.0;
+
+  const double r0 = 0.5 * box.diagonal();
+  const double r = (r0 > 0.0 && std::isfinite(r0)) ? r0 : 1.0;
+  cam.target = box.center();
+  // Within ~1° of vertical, world y cannot be `up`; z·sign(dir.y) is what y projects to for a
+  // camera looking towards -z that tilts down (or up) to the vertical, so the picture continues.
+  if (std::abs(dir.y) > std::cos(radians(1.0)))
+    cam.up = glm::dvec3(0.0, 0.0, dir.y > 0.0 ? 1.0 : -1.0);
+  else
+    cam.up = glm::dvec3(0.0, 1.0, 0.0);
+
+  if (projection == Projection::Perspective) {
+    cam.fov_y_deg = fov_y_deg;
+    // A sphere of radius r fits a cone of half-angle θ from distance r / sin θ; the tighter of
+    // the vertical and horizontal half-angles decides.
+    const double tan_v = std::tan(radians(0.5 * fov_y_deg));
+    const double half = std::min(std::atan(tan_v), std::atan(tan_v * aspect));
+    const double distance = kFitMargin * r / std::sin(half);
+    cam.position = cam.target - dir * distance;
+  } else {
+    cam.fov_y_deg = fov_y_deg;
+    cam.ortho_height = kFitMargin * 2.0 * r * std::max(1.0, 1.0 / aspect);
+    cam.position = cam.target - dir * (2.0 * r);
+  }
+  return cam;
+}
+
+glm::dmat4 Camera::view_matrix() const { return glm::lookAt(position, target, up); }
+
+glm::dmat4 Camera::projection_matrix(double aspect, double near_p, double far_p) const {
+  glm::dmat4 p;
+  if (projection == Projection::Perspective) {
+    p = glm::perspective(radians(fov_y_deg), aspect, near_p, far_p);
+  } else {
+    const double h = 0.5 * ortho_height, w = h * aspect;
+    p = glm::ortho(-w, w, -h, h, near_p, far_p);
+  }
+  p[1][1] = -p[1][1];  // Vulkan's y points down: row 0 of the image is the top
+  return p;
+}
+
+ClipRange clip_range(const Camera& camera, const Box& box) {
+  const glm::dvec3 eye = camera.position;
+  const glm::dvec3 axis = camera.view_dir();
+  const double diag0 = box.diagonal();
+  const double scale = (diag0 > 0.0 && std::isfinite(diag0)) ? diag0 : 1.0;
+
+  // Depth is linear over the box, so its extremes are at corners.
+  double zmin = std::numeric_limits<double>::infinity(), zmax = -zmin;
+  for (int c = 0; c < 8; ++c) {
+    const glm::dvec3 p{(c & 1) ? box.max.x : box.min.x, (c & 2) ? box.max.y : box.min.y,
+                       (c & 4) ? box.max.z : box.min.z};
+    const double z = glm::dot(p - eye, axis);
+    zmin = std::min(zmin, z);
+    zmax = std::max(zmax, z);
+  }
+  if (!std::isfinite(zmin) || !std::isfinite(zmax)) {
+    zmin = 0.0;
+    zmax = scale;
+  }
+
+  double far_p = zmax + 0.01 * std::abs(zmax) + 1e-6 * scale;
+  double near_p;
+  if (camera.projection == Projection::Perspective) {
+    const glm::dvec3 nearest = glm::clamp(eye, box.min, box.max);
+    const double dist = glm::length(eye - nearest);
+    if (!(dist > 0.0)) {
+      near_p = 1e-3 * scale;  // eye inside the box (or on it)
+    } else {
+      // Every box point is at least `dist` from the eye, and a point inside the frustum at
+      // distance ρ has depth ≥ ρ·cos φ, φ the angle of the frustum's corner ray. When the whole
+      // box is in front, its nearest corner depth bounds all of it too; either bound is safe.
+      const double tan_v = std::tan(radians(0.5 * camera.fov_y_deg));
+      const double tan_corner_sq = tan_v * tan_v * (1.0 + kMaxClipAspect * kMaxClipAspect);
+      const double cos_corner = 1.0 / std::sqrt(1.0 + tan_corner_sq);
+      near_p = std::max({0.99 * zmin, 0.99 * dist * cos_corner, 1e-4 * scale});
+    }
+  } else {
+    near_p = std::max(zmin - 1e-3 * scale, 0.0);
+  }
+
+  if (camera.near_plane > 0.0 && std::isfinite(camera.near_plane)) near_p = camera.near_plane;
+  if (camera.far_plane > 0.0 && std::isfinite(camera.far_plane)) far_p = camera.far_plane;
+  if (!(near_p < far_p)) {
+    // Nothing of the box lies in the range (or the caller's planes are inverted): keep a valid,
+    // thin range so matrices stay finite; the slice plan then comes out empty.
+    if (camera.far_plane > 0.0 && !(camera.near_plane > 0.0))
+      near_p = far_p * 1e-3;
+    else
+      far_p = near_p + std::max(near_p, 1e-6 * scale);
+  }
+  return {near_p, far_p};
+}
+
+CameraMatrices camera_matrices(const Camera& camera, const Box& box, double aspect) {
+  CameraMatrices m;
+  m.clip = clip_range(camera, box);
+  m.view = camera.view_matrix();
+  m.projection = camera.projection_matrix(aspect, m.clip.near_plane, m.clip.far_plane);
+  m.view_proj = m.projection * m.view;
+  m.inv_view_proj = glm::inverse(m.view_proj);
+  return m;
+}
+
 }  // namespace vkvol

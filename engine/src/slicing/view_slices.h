@@ -21,10 +21,14 @@ struct SlicePlan {
 // Slices across the box's depth range along the view axis, clipped to [near, far]. With
 // `sample_distance_world > 0` the planes sit at integer multiples of it (stable as the camera
 // moves); otherwise `slices` planes split the depth range evenly, one at each interval's centre.
+// At most RenderSettings::kMaxSlices planes: `slices` is clamped to it, and a sample distance that
+// would need more is raised to the smallest integer multiple of itself that fits (spacing_world
+// reports the distance used). An empty range (box outside [near, far]) gives no planes.
 SlicePlan plan_view_slices(const Box& box, const Camera& camera, const ClipRange& clip, int slices,
                            double sample_distance_world);
 
-// Triangle list (world positions) of every slice's polygon, in the plan's back-to-front order.
+// Triangle list (world positions) of every slice's polygon, in the plan's back-to-front order;
+// each polygon is a fan, wound counter-clockwise about the view axis.
 std::vector<glm::vec3> triangulate_slices(const Box& box, const SlicePlan& plan);
 
 }  // namespace vkvol::slicing
