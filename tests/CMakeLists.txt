@@ -13,7 +13,7 @@ target_compile_definitions(vkvol_test_support PUBLIC
 file(GLOB UNIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 add_executable(vkvol_unit_tests ${UNIT_SOURCES})
 target_link_libraries(vkvol_unit_tests PRIVATE vkvol_test_support GTest::gtest_main
-                      ${VTK_LIBRARIES} OpenEXR::OpenEXR)
+                      ${VTK_LIBRARIES} OpenEXR::OpenEXR PNG::PNG)
 gtest_discover_tests(vkvol_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # Vulkan tests on the default device (lavapipe in CI), validation on.

@@ -1,5 +1,154 @@
+// Built-in procedural volumes. Each is a pure function of the world position over [-1,1]^3,
+// so any resolution samples the same field.
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <numbers>
+#include <string>
+
 #include "vkvol/volume_io.h"
+
 namespace vkvol {
-Result<Volume> make_demo_volume(std::string_view) { return make_error(ErrorCode::Unsupported, "not implemented yet"); }
-bool is_demo_source(std::string_view s) { return s.rfind("demo:", 0) == 0; }
+namespace {
+
+constexpr std::string_view kPrefix = "demo:";
+constexpr const char* kNames = "cloud, marschner-lobb, shell";
+
+double smoothstep(double e0, double e1, double x) {
+  const double t = std::clamp((x - e0) / (e1 - e0), 0.0, 1.0);
+  return t * t * (3.0 - 2.0 * t);
+}
+
+// A 32-bit integer hash (lowbias32); deterministic on every platform, unlike std::rand.
+std::uint32_t hash32(std::uint32_t x) {
+  x ^= x >> 16;
+  x *= 0x7feb352dU;
+  x ^= x >> 15;
+  x *= 0x846ca68bU;
+  x ^= x >> 16;
+  return x;
+}
+double hash_unit(std::uint32_t a, std::uint32_t b = 0, std::uint32_t c = 0) {
+  return double(hash32(a ^ hash32(b ^ hash32(c + 0x9e3779b9U)))) / 4294967295.0;
+}
+
+// Value noise on an integer lattice with smooth (C1) interpolation.
+double value_noise(glm::dvec3 p) {
+  const glm::dvec3 f = glm::floor(p);
+  const glm::dvec3 t = p - f;
+  const glm::dvec3 w = t * t * (3.0 - 2.0 * t);
+  auto lattice = [&](int dx, int dy, int dz) {
+    return hash_unit(std::uint32_t(int(f.x) + dx + 1000), std::uint32_t(int(f.y) + dy + 1000),
+                     std::uint32_t(int(f.z) + dz + 1000));
+  };
+  double x[2][2];
+  for (int dz = 0; dz < 2; ++dz)
+    for (int dy = 0; dy < 2; ++dy) x[dz][dy] = lattice(0, dy, dz) + w.x * (lattice(1, dy, dz) - lattice(0, dy, dz));
+  const double y0 = x[0][0] + w.y * (x[0][1] - x[0][0]);
+  const double y1 = x[1][0] + w.y * (x[1][1] - x[1][0]);
+  return y0 + w.z * (y1 - y0);
+}
+
+struct Blob {
+  glm::dvec3 center;
+  double radius, density;
+};
+
+const std::array<Blob, 16>& cloud_blobs() {
+  static const std::array<Blob, 16> blobs = [] {
+    std::array<Blob, 16> b{};
+    for (std::uint32_t i = 0; i < b.size(); ++i) {
+      b[i].center = glm::dvec3(hash_unit(i, 1), hash_unit(i, 2), hash_unit(i, 3)) * 1.1 - 0.55;
+      b[i].radius = 0.15 + 0.2 * hash_unit(i, 4);
+      b[i].density = 0.4 + 0.6 * hash_unit(i, 5);
+    }
+    return b;
+  }();
+  return blobs;
+}
+
+double cloud(glm::dvec3 p) {
+  double sum = 0.0;
+  for (const Blob& b : cloud_blobs()) {
+    const glm::dvec3 d = p - b.center;
+    sum += b.density * std::exp(-glm::dot(d, d) / (2.0 * b.radius * b.radius));
+  }
+  sum *= 0.75 + 0.5 * value_noise(p * 3.0 + 17.0);
+  // 1 - exp(-x) clamps to [0,1) smoothly instead of cutting the densest cores flat.
+  const double density = 1.0 - std::exp(-1.5 * sum);
+  double fade = 1.0;
+  for (int a = 0; a < 3; ++a) fade *= smoothstep(0.0, 0.2, 1.0 - std::fabs(p[a]));
+  return density * fade;
+}
+
+// Marschner & Lobb 1994, eq. 1 with fM = 6, alpha = 0.25.
+double marschner_lobb(glm::dvec3 p) {
+  constexpr double kFm = 6.0, kAlpha = 0.25, kPi = std::numbers::pi;
+  const double r = std::sqrt(p.x * p.x + p.y * p.y);
+  const double rho_r = std::cos(2.0 * kPi * kFm * std::cos(kPi * r / 2.0));
+  return (1.0 - std::sin(kPi * p.z / 2.0) + kAlpha * (1.0 + rho_r)) / (2.0 * (1.0 + kAlpha));
+}
+
+double shell(glm::dvec3 p) {
+  constexpr double kRadius = 0.6, kHalfThickness = 0.075, kEdge = 0.05;
+  const double r = glm::length(p);
+  const double inner = kRadius - kHalfThickness, outer = kRadius + kHalfThickness;
+  return smoothstep(inner - kEdge / 2, inner + kEdge / 2, r) *
+         (1.0 - smoothstep(outer - kEdge / 2, outer + kEdge / 2, r));
+}
+
+}  // namespace
+
+bool is_demo_source(std::string_view s) { return s.substr(0, kPrefix.size()) == kPrefix; }
+
+Result<Volume> make_demo_volume(std::string_view spec) {
+  const std::string spec_s(spec);
+  if (!is_demo_source(spec))
+    return make_error(ErrorCode::InvalidArgument, "'" + spec_s + "' is not a demo volume (demo:NAME)");
+  std::string_view rest = spec.substr(kPrefix.size());
+  std::string_view name = rest, query;
+  if (const std::size_t q = rest.find('?'); q != std::string_view::npos) {
+    name = rest.substr(0, q);
+    query = rest.substr(q + 1);
+  }
+  int n = 64;
+  while (!query.empty()) {
+    const std::size_t amp = query.find('&');
+    const std::string_view param = query.substr(0, amp);
+    query = amp == std::string_view::npos ? std::string_view{} : query.substr(amp + 1);
+    if (param.substr(0, 2) != "n=")
+      return make_error(ErrorCode::InvalidArgument,
+                        spec_s + ": unknown parameter '" + std::string(param) + "'; the only parameter is n");
+    const std::string_view value = param.substr(2);
+    const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), n);
+    if (ec != std::errc() || end != value.data() + value.size() || value.empty() || n < 2 || n > 1024)
+      return make_error(ErrorCode::InvalidArgument,
+                        spec_s + ": n must be an integer from 2 to 1024, got '" + std::string(value) + "'");
+  }
+  std::function<double(glm::dvec3)> field;
+  if (name == "cloud") field = cloud;
+  else if (name == "marschner-lobb") field = marschner_lobb;
+  else if (name == "shell") field = shell;
+  else
+    return make_error(ErrorCode::InvalidArgument,
+                      spec_s + ": unknown demo volume '" + std::string(name) + "'; available: " + kNames);
+
+  const double step = 2.0 / double(n - 1);
+  VKVOL_ASSIGN(Volume volume, Volume::create(glm::ivec3(n), VoxelType::Float32, glm::dvec3(step), glm::dvec3(-1.0)));
+  float* out = reinterpret_cast<float*>(volume.data());
+  // -1 + 2i/(n-1) rather than -1 + i*step: grids whose sizes share points hit them exactly.
+  auto coord = [n](int i) { return -1.0 + 2.0 * double(i) / double(n - 1); };
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+        out[(std::size_t(k) * std::size_t(n) + std::size_t(j)) * std::size_t(n) + std::size_t(i)] =
+            static_cast<float>(std::clamp(field({coord(i), coord(j), coord(k)}), 0.0, 1.0));
+  volume.update_range();
+  volume.description = "demo:" + std::string(name) + " (n=" + std::to_string(n) + ")";
+  return volume;
+}
+
 }  // namespace vkvol

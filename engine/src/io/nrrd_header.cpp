@@ -1,0 +1,230 @@
+#include "io/nrrd_header.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+#include <vector>
+
+namespace vkvol::io {
+namespace {
+
+std::string trim(std::string_view s) {
+  std::size_t b = 0, e = s.size();
+  while (b < e && std::isspace(static_cast<unsigned char>(s[b]))) ++b;
+  while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1]))) --e;
+  return std::string(s.substr(b, e - b));
+}
+
+std::vector<std::string> split_ws(const std::string& s) {
+  std::istringstream in(s);
+  std::vector<std::string> out;
+  for (std::string t; in >> t;) out.push_back(t);
+  return out;
+}
+
+bool parse_double(const std::string& s, double& out) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  out = std::strtod(s.c_str(), &end);
+  return end == s.c_str() + s.size();
+}
+
+bool parse_int(const std::string& s, long long& out) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  errno = 0;
+  out = std::strtoll(s.c_str(), &end, 10);
+  return errno == 0 && end == s.c_str() + s.size();
+}
+
+// "(a,b,c)" with exactly three finite numbers.
+bool parse_vector3(const std::string& s, glm::dvec3& out) {
+  if (s.size() < 2 || s.front() != '(' || s.back() != ')') return false;
+  std::string body = s.substr(1, s.size() - 2);
+  std::istringstream in(body);
+  std::string part;
+  int n = 0;
+  while (std::getline(in, part, ',')) {
+    double v = 0;
+    if (n >= 3 || !parse_double(trim(part), v) || !std::isfinite(v)) return false;
+    out[n++] = v;
+  }
+  return n == 3;
+}
+
+struct TypeName {
+  const char* name;
+  const char* canonical;
+  std::size_t size;
+};
+// The spellings vtkNrrdReader accepts.
+const TypeName kTypes[] = {
+    {"signed char", "int8", 1}, {"int8", "int8", 1}, {"int8_t", "int8", 1},
+    {"uchar", "uint8", 1}, {"unsigned char", "uint8", 1}, {"uint8", "uint8", 1}, {"uint8_t", "uint8", 1},
+    {"short", "int16", 2}, {"short int", "int16", 2}, {"signed short", "int16", 2},
+    {"signed short int", "int16", 2}, {"int16", "int16", 2}, {"int16_t", "int16", 2},
+    {"ushort", "uint16", 2}, {"unsigned short", "uint16", 2}, {"unsigned short int", "uint16", 2},
+    {"uint16", "uint16", 2}, {"uint16_t", "uint16", 2},
+    {"int", "int32", 4}, {"signed int", "int32", 4}, {"int32", "int32", 4}, {"int32_t", "int32", 4},
+    {"uint", "uint32", 4}, {"unsigned int", "uint32", 4}, {"uint32", "uint32", 4}, {"uint32_t", "uint32", 4},
+    {"longlong", "int64", 8}, {"long long", "int64", 8}, {"long long int", "int64", 8},
+    {"signed long long", "int64", 8}, {"signed long long int", "int64", 8}, {"int64", "int64", 8},
+    {"int64_t", "int64", 8},
+    {"ulonglong", "uint64", 8}, {"unsigned long long", "uint64", 8}, {"unsigned long long int", "uint64", 8},
+    {"uint64", "uint64", 8}, {"uint64_t", "uint64", 8},
+    {"float", "float", 4}, {"double", "double", 8},
+};
+
+}  // namespace
+
+Result<NrrdHeader> parse_nrrd_header(std::string_view text, const std::string& path) {
+  auto fail = [&](const std::string& what) { return make_error(ErrorCode::Parse, path + ": " + what); };
+  if (text.substr(0, 4) != "NRRD") return fail("not a NRRD file (no NRRD magic)");
+
+  // The header ends at the first blank line (the rule vtkNrrdReader uses), or at the end of a
+  // detached header.
+  std::size_t header_end = std::string_view::npos, data_offset = 0;
+  for (std::size_t p = text.find('\n', 1); p != std::string_view::npos; p = text.find('\n', p + 1)) {
+    if (p + 1 < text.size() && text[p + 1] == '\n') {
+      header_end = p + 1;
+      data_offset = p + 2;
+      break;
+    }
+    if (p + 2 < text.size() && text[p + 1] == '\r' && text[p + 2] == '\n') {
+      header_end = p + 1;
+      data_offset = p + 3;
+      break;
+    }
+  }
+  const std::string_view header = text.substr(0, header_end);
+
+  NrrdHeader h;
+  int dimension = 0;
+  std::vector<long long> sizes;
+  std::vector<std::string> directions;
+  std::vector<double> spacings;
+  std::string data_file;
+
+  std::size_t line_start = header.find('\n');
+  int line_no = 1;
+  while (line_start != std::string_view::npos && line_start + 1 < header.size()) {
+    const std::size_t next = header.find('\n', line_start + 1);
+    std::string line(header.substr(line_start + 1, next == std::string_view::npos ? std::string_view::npos
+                                                                                 : next - line_start - 1));
+    line_start = next;
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) break;
+    if (line[0] == '#') continue;
+    const std::size_t colon = line.find(": ");
+    if (colon == std::string::npos) {
+      if (line.find(":=") != std::string::npos) continue;  // key/value pair
+      return fail("line " + std::to_string(line_no) + " is not a NRRD field");
+    }
+    const std::string field = line.substr(0, colon);
+    const std::string value = trim(line.substr(colon + 2));
+    const std::string where = "field '" + field + "'";
+    if (field == "dimension") {
+      long long d = 0;
+      if (!parse_int(value, d)) return fail(where + " is not an integer");
+      if (d != 3 && d != 4)
+        return fail("only 3D NRRD files (or 4D with a leading component axis) are supported, dimension is " +
+                    value);
+      dimension = int(d);
+    } else if (field == "sizes") {
+      if (dimension == 0) return fail("'sizes' comes before 'dimension'");
+      for (const auto& t : split_ws(value)) {
+        long long s = 0;
+        if (!parse_int(t, s) || s < 1 || s > (1 << 30)) return fail(where + " has an invalid size '" + t + "'");
+        sizes.push_back(s);
+      }
+      if (int(sizes.size()) != dimension) return fail(where + " must list " + std::to_string(dimension) + " sizes");
+    } else if (field == "spacings") {
+      if (dimension == 0) return fail("'spacings' comes before 'dimension'");
+      for (const auto& t : split_ws(value)) {
+        double s = 0;
+        if (!parse_double(t, s)) return fail(where + " has an invalid spacing '" + t + "'");
+        spacings.push_back(s);
+      }
+      if (int(spacings.size()) != dimension)
+        return fail(where + " must list " + std::to_string(dimension) + " spacings");
+    } else if (field == "type") {
+      for (const auto& t : kTypes)
+        if (value == t.name) {
+          h.type = t.canonical;
+          h.type_size = t.size;
+        }
+      if (h.type.empty()) return make_error(ErrorCode::Unsupported, path + ": unsupported NRRD type '" + value + "'");
+    } else if (field == "encoding") {
+      std::string e = value;
+      for (auto& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
+      if (e == "raw") h.encoding = "raw";
+      else if (e == "ascii" || e == "txt" || e == "text") h.encoding = "ascii";
+      else if (e == "gzip" || e == "gz") h.encoding = "gzip";
+      else return make_error(ErrorCode::Unsupported, path + ": unsupported NRRD encoding '" + value + "'");
+    } else if (field == "endian") {
+      if (value != "little" && value != "big") return fail(where + " must be little or big");
+    } else if (field == "data file" || field == "datafile") {
+      // vtkNrrdReader treats several words as a file pattern for snprintf; only a plain name is
+      // passed through.
+      if (value.empty() || value.find_first_of(" \t%") != std::string::npos || value.rfind("LIST", 0) == 0)
+        return make_error(ErrorCode::Unsupported,
+                          path + ": only a single detached data file is supported, got '" + value + "'");
+      data_file = value;
+    } else if (field == "space") {
+      if (value.find("time") != std::string::npos)
+        return make_error(ErrorCode::Unsupported, path + ": NRRD spaces with time are not supported");
+      h.left_handed_space = value == "left-anterior-superior" || value == "LAS" || value == "3D-left-handed";
+    } else if (field == "space dimension") {
+      if (value != "3") return make_error(ErrorCode::Unsupported, path + ": only a 3D NRRD space is supported");
+    } else if (field == "space origin") {
+      if (!parse_vector3(value, h.geometry.origin)) return fail(where + " must be (x,y,z)");
+    } else if (field == "space directions") {
+      directions = split_ws(value);
+    } else if (field == "line skip" || field == "lineskip" || field == "byte skip" || field == "byteskip") {
+      if (value != "0") return make_error(ErrorCode::Unsupported, path + ": NRRD " + field + " is not supported");
+    }
+    // Other fields (kinds, units, labels, content, ...) do not change the layout.
+  }
+
+  if (dimension == 0) return fail("missing field 'dimension'");
+  if (sizes.empty()) return fail("missing field 'sizes'");
+  if (h.type.empty()) return fail("missing field 'type'");
+  if (h.encoding.empty()) return fail("missing field 'encoding'");
+  const int first = dimension - 3;  // index of the first spatial axis
+  h.components = dimension == 4 ? int(sizes[0]) : 1;
+  for (int a = 0; a < 3; ++a) h.geometry.dims[a] = int(sizes[first + a]);
+  h.dims = h.geometry.dims;
+
+  if (!directions.empty()) {
+    if (int(directions.size()) != dimension)
+      return fail("field 'space directions' must list " + std::to_string(dimension) + " entries");
+    if (dimension == 4 && directions[0] != "none")
+      return fail("field 'space directions' must be 'none' for the component axis");
+    for (int a = 0; a < 3; ++a) {
+      glm::dvec3 v{0.0};
+      if (!parse_vector3(directions[first + a], v))
+        return fail("field 'space directions' entry '" + directions[first + a] + "' must be (x,y,z)");
+      const double len = glm::length(v);
+      if (len == 0.0) return fail("field 'space directions' has a zero vector");
+      h.geometry.spacing[a] = len;
+      for (int r = 0; r < 3; ++r) h.geometry.direction[r * 3 + a] = v[r] / len;
+    }
+  } else if (!spacings.empty()) {
+    for (int a = 0; a < 3; ++a) h.geometry.spacing[a] = spacings[first + a];
+  }
+
+  if (data_file.empty()) {
+    if (header_end == std::string_view::npos) return fail("no blank line ends the header and no data file is named");
+    h.data_file = path;
+    h.data_offset = data_offset;
+  } else {
+    const std::filesystem::path df(data_file);
+    h.data_file = df.is_absolute() ? data_file : (std::filesystem::path(path).parent_path() / df).string();
+    h.data_offset = 0;
+  }
+  return h;
+}
+
+}  // namespace vkvol::io

@@ -1,0 +1,17 @@
+// Volume formats read through VTK. This header is VTK-free so the dispatcher need not see VTK.
+#pragma once
+
+#include <string>
+
+#include "vkvol/result.h"
+#include "vkvol/volume.h"
+
+namespace vkvol::io {
+
+enum class VtkFormat { XmlImageData, LegacyVtk, MetaImage, Nrrd, DicomSeries };
+
+// Reads `path` (a directory for DicomSeries). `component` selects one of several components;
+// -1 requires a single one.
+Result<Volume> load_vtk_volume(const std::string& path, VtkFormat format, int component);
+
+}  // namespace vkvol::io
