@@ -286,7 +286,43 @@ std::vector<Flag> render_flags() {
       {"-o", true,
        [](CliOptions& o, std::string_view v) -> Result<void> {
          if (v.empty()) return usage("-o: must not be empty");
-         o.output = std::string(v);
+         o.outputs.emplace_back(v);
+         return {};
+       }},
+      {"--light-dir", true,
+       [](CliOptions& o, std::string_view v) -> Result<void> {
+         VKVOL_ASSIGN(o.light_dir, parse_direction("--light-dir", v));
+         return {};
+       }},
+      {"--light-pos", true,
+       [](CliOptions& o, std::string_view v) -> Result<void> {
+         VKVOL_ASSIGN(o.light_pos, parse_vec3("--light-pos", v));
+         return {};
+       }},
+      {"--light-color", true,
+       [](CliOptions& o, std::string_view v) -> Result<void> {
+         VKVOL_ASSIGN(const glm::dvec3 c, parse_vec3("--light-color", v));
+         if (c.x < 0.0 || c.y < 0.0 || c.z < 0.0) return usage("--light-color: components must be >= 0");
+         o.light_color = c;
+         return {};
+       }},
+      {"--light-intensity", true,
+       [](CliOptions& o, std::string_view v) -> Result<void> {
+         VKVOL_ASSIGN(const double i, parse_double("--light-intensity", v));
+         if (i < 0.0) return usage("--light-intensity: must be >= 0");
+         o.light_intensity = i;
+         return {};
+       }},
+      {"--light-buffer", true,
+       [](CliOptions& o, std::string_view v) -> Result<void> {
+         VKVOL_ASSIGN(o.light_buffer, parse_size("--light-buffer", v));
+         return {};
+       }},
+      {"--phase-g", true,
+       [](CliOptions& o, std::string_view v) -> Result<void> {
+         VKVOL_ASSIGN(const double g, parse_double("--phase-g", v));
+         if (!(g > -1.0 && g < 1.0)) return usage("--phase-g: must be in (-1, 1), got '" + std::string(v) + "'");
+         o.phase_g = g;
          return {};
        }},
   };
@@ -386,8 +422,13 @@ Result<CliOptions> parse_command_line(const std::vector<std::string>& args) {
     }
     return options;
   }
+  if (first == "switching-report") {
+    options.command = Command::SwitchingReport;
+    options.command_args.assign(args.begin() + 1, args.end());
+    return options;
+  }
   if (!first.empty() && first[0] == '-') return usage("unknown option '" + first + "' (see vkvol --help)");
-  return usage("unknown command '" + first + "' (expected render or info; see vkvol --help)");
+  return usage("unknown command '" + first + "' (expected render, info or switching-report; see vkvol --help)");
 }
 
 namespace {
@@ -404,7 +445,7 @@ std::string render_section() {
     << s.volume
     << "]\n"
        "  --tf FILE               transfer function JSON [default: a warm ramp over the data range]\n"
-       "  --technique NAME        view-aligned [default: "
+       "  --technique NAME        view-aligned, axis-aligned or half-angle [default: "
     << to_string(r.technique)
     << "]\n"
        "  --slices N              slices across the volume's depth [default: "
@@ -479,7 +520,10 @@ std::string info_help_text() { return info_section() + "\n" + volume_help_text()
 std::string help_text() {
   return "vkvol: slice-based volume rendering on Vulkan\n\n"
          "Usage:\n" +
-         render_section() + "\n" + info_section() + "\n" + volume_help_text() +
+         render_section() + "\n" + info_section() + "\n" +
+         "vkvol switching-report [SCENE.json] [options]\n"
+         "  Axis- vs view-aligned across a stack switch (see vkvol switching-report --help).\n\n" +
+         volume_help_text() +
          "\n"
          "  -h, --help              this help [default: off]\n"
          "  --version               print the version [default: off]\n\n"

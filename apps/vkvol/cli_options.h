@@ -9,12 +9,13 @@
 #include <string>
 #include <vector>
 
+#include "vkvol/light.h"
 #include "vkvol/render_settings.h"
 #include "vkvol/result.h"
 
 namespace vkvol::cli {
 
-enum class Command { None, Help, Version, Render, Info };
+enum class Command { None, Help, Version, Render, Info, SwitchingReport };
 
 struct CliOptions {
   Command command = Command::None;
@@ -39,7 +40,13 @@ struct CliOptions {
   bool reference = false;                      // --reference: CPU renderer instead of the GPU
   double reference_step = 0.0;                 // --reference-step; 0: the reference's default
   bool quiet = false;                          // --quiet
-  std::string output;                          // -o; empty: the scene's "output"
+  std::vector<std::string> outputs;            // -o, repeatable; empty: the scene's "output"
+
+  // the light (half-angle); any of these replaces the scene's first light or the default one
+  std::optional<glm::dvec3> light_dir, light_pos, light_color;
+  std::optional<double> light_intensity;
+  std::optional<glm::ivec2> light_buffer;      // --light-buffer WxH
+  std::optional<double> phase_g;               // --phase-g
 
   // volume loading (render and info)
   std::optional<glm::ivec3> raw_dims;
@@ -52,6 +59,9 @@ struct CliOptions {
   // info
   std::string info_source;  // positional FILE|demo:NAME
   bool list_devices = false;
+
+  // switching-report: the words after the command, parsed by switching_report.cpp
+  std::vector<std::string> command_args;
 };
 
 // Parses argv[1..]. Every error is a usage error (the caller exits 2); the message is one line.

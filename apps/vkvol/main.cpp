@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "cli_options.h"
+#include "switching_report.h"
 #include "vkvol/engine.h"
 #include "vkvol/image.h"
 #include "vkvol/reference.h"
@@ -117,6 +118,16 @@ void apply_volume_flags(const CliOptions& o, LoadOptions& load) {
   if (o.component) load.component = *o.component;
 }
 
+// The light a lit technique gets when the scene names none: white, from above and slightly
+// behind the left shoulder of a default camera, with irradiance 4π so that unshadowed isotropic
+// single scattering (phase 1/4π) returns the reflective colour.
+Light default_light() {
+  Light light;
+  light.direction = glm::normalize(glm::dvec3(0.4, -1.0, -0.3));
+  light.intensity = 4.0 * 3.14159265358979323846;
+  return light;
+}
+
 // Flags override the scene; a flag that changes how the camera is placed drops the scene's
 // explicit look-at so the two never mix.
 void apply_render_flags(const CliOptions& o, Scene& scene) {
@@ -143,7 +154,26 @@ void apply_render_flags(const CliOptions& o, Scene& scene) {
   if (o.camera_up) cam.up = *o.camera_up;
   if (o.fov_deg) cam.fov_y_deg = *o.fov_deg;
   if (o.ortho) cam.projection = Projection::Orthographic;
-  if (!o.output.empty()) scene.output = o.output;
+  if (o.light_buffer) {
+    scene.render.light_buffer_width = o.light_buffer->x;
+    scene.render.light_buffer_height = o.light_buffer->y;
+  }
+  if (o.phase_g) scene.render.phase_g = *o.phase_g;
+  if (o.light_dir || o.light_pos || o.light_color || o.light_intensity) {
+    Light light = scene.lights.empty() ? default_light() : scene.lights.front();
+    if (o.light_dir) {
+      light.type = LightType::Directional;
+      light.direction = *o.light_dir;
+    }
+    if (o.light_pos) {
+      light.type = LightType::Point;
+      light.position = *o.light_pos;
+    }
+    if (o.light_color) light.color = *o.light_color;
+    if (o.light_intensity) light.intensity = *o.light_intensity;
+    scene.lights.assign(1, light);
+  }
+  if (scene.render.technique == Technique::HalfAngle && scene.lights.empty()) scene.lights.push_back(default_light());
 }
 
 int run_render(const CliOptions& o) {
@@ -166,17 +196,22 @@ int run_render(const CliOptions& o) {
     if (!tf.ok()) return report(tf.error());
     scene.transfer_function = std::move(tf).value();
   }
-  if (scene.output.empty()) {
+  const std::vector<std::string> outputs =
+      o.outputs.empty() ? (scene.output.empty() ? std::vector<std::string>{} : std::vector<std::string>{scene.output})
+                        : o.outputs;
+  if (outputs.empty()) {
     return report(Failure{kExitUsage, "no output file: pass -o OUT.png|OUT.exr (or \"output\" in the scene)"});
   }
   if (auto r = scene.render.validate(); !r.ok()) return report(r.error());
   if (o.camera_pos && o.camera_target && *o.camera_pos == *o.camera_target) {
     return report(Failure{kExitUsage, "--camera-pos and --camera-target must differ"});
   }
-  if (auto r = check_output_path(scene.output); !r.ok()) {
-    // A bad -o is a usage error; a bad "output" in the scene file is the file's problem.
-    const bool from_flag = !o.output.empty();
-    return report(r.error(), from_flag && r.error().code == ErrorCode::InvalidArgument ? kExitUsage : kExitFailure);
+  for (const std::string& output : outputs) {
+    if (auto r = check_output_path(output); !r.ok()) {
+      // A bad -o is a usage error; a bad "output" in the scene file is the file's problem.
+      const bool from_flag = !o.outputs.empty();
+      return report(r.error(), from_flag && r.error().code == ErrorCode::InvalidArgument ? kExitUsage : kExitFailure);
+    }
   }
 
   const Stopwatch load_time;
@@ -208,7 +243,7 @@ int run_render(const CliOptions& o) {
   if (o.reference) {
     ReferenceOptions ref;
     ref.step_world = o.reference_step;
-    auto rendered = render_reference(volume, tf, camera, settings, ref);
+    auto rendered = render_reference(volume, tf, camera, scene.lights, settings, ref);
     if (!rendered.ok()) return report(rendered.error());
     image = std::move(rendered).value();
     where = "the CPU";
@@ -227,7 +262,7 @@ int run_render(const CliOptions& o) {
     if (!engine.ok()) return report(engine.error());
     if (auto r = engine->set_volume(volume); !r.ok()) return report(r.error());
     RenderStats stats;
-    auto rendered = engine->render(tf, camera, settings, &stats);
+    auto rendered = engine->render(tf, camera, scene.lights, settings, &stats);
     if (!rendered.ok()) return report(rendered.error());
     image = std::move(rendered).value();
     where = engine->device().name;
@@ -250,10 +285,15 @@ int run_render(const CliOptions& o) {
   }
 
   const ExrPixelType exr_type = scene.exr_float ? ExrPixelType::Float : ExrPixelType::Half;
-  if (auto r = write_image(scene.output, image, exr_type); !r.ok()) return report(r.error());
-  if (verbose) {
-    std::cerr << "vkvol: wrote " << scene.output << " (" << static_cast<long>(total.ms()) << " ms total)\n";
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    if (auto r = write_image(outputs[i], image, exr_type); !r.ok()) {
+      // All or nothing: take back the outputs this run already wrote.
+      for (std::size_t j = 0; j < i; ++j) std::filesystem::remove(outputs[j]);
+      return report(r.error());
+    }
+    if (verbose) std::cerr << "vkvol: wrote " << outputs[i] << "\n";
   }
+  if (verbose) std::cerr << "vkvol: done in " << static_cast<long>(total.ms()) << " ms\n";
   return kExitOk;
 }
 
@@ -309,7 +349,9 @@ int run_info(const CliOptions& o) {
             << "box:          [" << vec_text(box.min) << "] .. [" << vec_text(box.max) << "]\n"
             << "value range:  " << v.value_min() << " .. " << v.value_max() << "\n"
             << "host bytes:   " << v.size_bytes() << " (" << bytes_text(v.size_bytes()) << ")\n"
-            << "GPU texture:  " << texture_bytes << " (" << bytes_text(texture_bytes) << ")\n";
+            << "GPU texture:  " << texture_bytes << " (" << bytes_text(texture_bytes) << ")\n"
+            // One 2D array per axis, each holding every voxel once; built on first axis-aligned render.
+            << "axis-aligned stacks: " << 3 * texture_bytes << " bytes (" << bytes_text(3 * texture_bytes) << ")\n";
   return kExitOk;
 }
 
@@ -330,6 +372,7 @@ int run(int argc, char** argv) {
       return kExitOk;
     case Command::Render: return run_render(o);
     case Command::Info: return run_info(o);
+    case Command::SwitchingReport: return run_switching_report(o.command_args);
   }
   return kExitUsage;
 }

@@ -4,7 +4,10 @@
 #pragma once
 
 #include "vkvol/camera.h"
+#include <span>
+
 #include "vkvol/image.h"
+#include "vkvol/light.h"
 #include "vkvol/render_settings.h"
 #include "vkvol/result.h"
 #include "vkvol/transfer_function.h"
@@ -13,13 +16,25 @@
 namespace vkvol {
 
 struct ReferenceOptions {
-  double step_world = 0.0;  // 0: a quarter of the smallest voxel spacing
-  int threads = 0;          // 0: all hardware threads
+  double step_world = 0.0;        // 0: a quarter of the smallest voxel spacing
+  int threads = 0;                // 0: all hardware threads
+  // Single scattering: transmittance to the light is marched with `light_step_world` (0: the
+  // eye step) at the nodes of a grid with `light_nodes_per_voxel` nodes per voxel spacing.
+  double light_step_world = 0.0;
+  double light_nodes_per_voxel = 2.0;
 };
 
-// Emission–absorption: I = I_B·T(0) + ∫ T(s) σ(s) c(s) ds, with per-step α = 1 − exp(−σ·h).
-Result<Image> render_reference(const Volume& volume, const TransferFunction& tf,
-                               const Camera& camera, const RenderSettings& settings,
+// The optical model of `settings.technique`:
+//  - view- and axis-aligned: emission–absorption, I = I_B·T(0) + ∫ T(s) σ(s) c(s) ds;
+//  - half-angle: single scattering of lights[0] (exactly one light),
+//    I = I_B·T(0) + ∫ T(s) σ(s) c(s) p(θ) L T_light(s) ds (docs/MODEL.md).
+// Per step α = 1 − exp(−σ·h), midpoint samples.
+Result<Image> render_reference(const Volume& volume, const TransferFunction& tf, const Camera& camera,
+                               std::span<const Light> lights, const RenderSettings& settings,
                                const ReferenceOptions& options = {});
+inline Result<Image> render_reference(const Volume& volume, const TransferFunction& tf, const Camera& camera,
+                                      const RenderSettings& settings, const ReferenceOptions& options = {}) {
+  return render_reference(volume, tf, camera, {}, settings, options);
+}
 
 }  // namespace vkvol

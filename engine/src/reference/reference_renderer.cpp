@@ -1,5 +1,9 @@
 #include "reference/reference_renderer.h"
 
+#include <optional>
+
+#include "reference/light_transmittance.h"
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -36,10 +40,27 @@ struct Setup {
   double step_world = 0.0;
   int threads = 1;
   glm::dvec4 background{0.0};  // premultiplied
+  // Single scattering (half-angle); empty for emission–absorption.
+  struct Lighting {
+    Light light;
+    glm::dvec3 radiance;  // colour · intensity
+    double phase_g;
+    TransmittanceGrid transmittance;
+  };
+  std::optional<Lighting> lighting;
 };
 
+constexpr double kInvFourPi = 0.07957747154594767;
+
+// Henyey–Greenstein; cos_theta between the light's travel and the scattered (eye-bound) ray.
+double phase_hg(double cos_theta, double g) {
+  const double denom = 1.0 + g * g - 2.0 * g * cos_theta;
+  return kInvFourPi * (1.0 - g * g) / (denom * std::sqrt(denom));
+}
+
 Result<Setup> prepare(const Volume& volume, const TransferFunction& tf, const Camera& camera,
-                      const RenderSettings& settings, const ReferenceOptions& options) {
+                      std::span<const Light> lights, const RenderSettings& settings,
+                      const ReferenceOptions& options) {
   VKVOL_TRY(settings.validate());
   if (settings.width < 1 || settings.height < 1 || settings.width > RenderSettings::kMaxImageSize ||
       settings.height > RenderSettings::kMaxImageSize)
@@ -101,6 +122,18 @@ Result<Setup> prepare(const Volume& volume, const TransferFunction& tf, const Ca
       options.threads > 0 ? unsigned(options.threads) : std::thread::hardware_concurrency();
   s.threads = int(std::clamp(hw, 1u, unsigned(settings.height)));
   s.background = glm::dvec4(glm::dvec3(bg) * bg.a, bg.a);
+  if (settings.technique == Technique::HalfAngle) {
+    if (lights.size() != 1)
+      return make_error(ErrorCode::InvalidArgument, "render_reference: half-angle needs exactly one light (got " +
+                                                        std::to_string(lights.size()) + ")");
+    const Light& light = lights[0];
+    if (light.type == LightType::Directional && !(glm::length(light.direction) > 0.0))
+      return make_error(ErrorCode::InvalidArgument, "render_reference: the light direction is zero");
+    const double light_step = options.light_step_world > 0.0 ? options.light_step_world : step;
+    s.lighting = Setup::Lighting{light, light.color * light.intensity, settings.phase_g,
+                                 TransmittanceGrid::build(volume, s.table, light, options.light_nodes_per_voxel,
+                                                          light_step, s.threads)};
+  }
   return s;
 }
 
@@ -147,7 +180,21 @@ glm::dvec4 shade_pixel(const Volume& volume, const Setup& s, int x, int y, int w
     const glm::dvec3 p = p0 + dir * (0.5 * (sa + sb));
     const glm::dvec4 e = s.table.lookup(volume.sample_voxel(volume.world_to_voxel(p)));
     const double alpha = alpha_from_extinction(e.a, sb - sa);
-    color += transmittance * alpha * glm::dvec3(e);
+    glm::dvec3 emitted(e);
+    if (s.lighting) {
+      const Light& light = s.lighting->light;
+      glm::dvec3 l, radiance = s.lighting->radiance;
+      if (light.type == LightType::Directional) {
+        l = glm::normalize(light.direction);
+      } else {
+        const glm::dvec3 d = p - light.position;
+        const double r2 = glm::dot(d, d);
+        l = r2 > 0.0 ? d / std::sqrt(r2) : glm::dvec3(0.0, -1.0, 0.0);
+        radiance /= std::max(r2, 1e-12);
+      }
+      emitted *= phase_hg(glm::dot(l, -dir), s.lighting->phase_g) * radiance * s.lighting->transmittance.at(p);
+    }
+    color += transmittance * alpha * emitted;
     transmittance *= 1.0 - alpha;
     if (transmittance < kOpaqueTransmittance) break;
   }
@@ -179,10 +226,10 @@ void for_each_pixel(const Volume& volume, const Setup& s, int width, int height,
 }  // namespace
 
 Result<DoubleImage> render_reference_double(const Volume& volume, const TransferFunction& tf,
-                                            const Camera& camera, const RenderSettings& settings,
-                                            const ReferenceOptions& options) {
+                                            const Camera& camera, std::span<const Light> lights,
+                                            const RenderSettings& settings, const ReferenceOptions& options) {
   try {
-    VKVOL_ASSIGN(const Setup s, prepare(volume, tf, camera, settings, options));
+    VKVOL_ASSIGN(const Setup s, prepare(volume, tf, camera, lights, settings, options));
     DoubleImage image;
     image.width = settings.width;
     image.height = settings.height;
@@ -199,12 +246,12 @@ Result<DoubleImage> render_reference_double(const Volume& volume, const Transfer
 
 }  // namespace reference
 
-Result<Image> render_reference(const Volume& volume, const TransferFunction& tf,
-                               const Camera& camera, const RenderSettings& settings,
+Result<Image> render_reference(const Volume& volume, const TransferFunction& tf, const Camera& camera,
+                               std::span<const Light> lights, const RenderSettings& settings,
                                const ReferenceOptions& options) {
   try {
     VKVOL_ASSIGN(const reference::Setup s,
-                 reference::prepare(volume, tf, camera, settings, options));
+                 reference::prepare(volume, tf, camera, lights, settings, options));
     Image image(settings.width, settings.height);
     reference::for_each_pixel(
         volume, s, settings.width, settings.height,

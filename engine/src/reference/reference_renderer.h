@@ -19,7 +19,12 @@ struct DoubleImage {
 
 // Same inputs, checks and result as render_reference, without rounding to float.
 Result<DoubleImage> render_reference_double(const Volume& volume, const TransferFunction& tf,
-                                            const Camera& camera, const RenderSettings& settings,
-                                            const ReferenceOptions& options = {});
+                                            const Camera& camera, std::span<const Light> lights,
+                                            const RenderSettings& settings, const ReferenceOptions& options = {});
+inline Result<DoubleImage> render_reference_double(const Volume& volume, const TransferFunction& tf,
+                                                   const Camera& camera, const RenderSettings& settings,
+                                                   const ReferenceOptions& options = {}) {
+  return render_reference_double(volume, tf, camera, {}, settings, options);
+}
 
 }  // namespace vkvol::reference

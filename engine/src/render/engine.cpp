@@ -3,8 +3,10 @@
 #include <chrono>
 #include <optional>
 
+#include "render/axis_aligned.h"
 #include "render/eye_target.h"
 #include "render/frame.h"
+#include "render/half_angle.h"
 #include "render/transfer_texture.h"
 #include "render/view_aligned.h"
 #include "render/volume_texture.h"
@@ -22,6 +24,8 @@ struct Engine::Impl {
   render::EyeTarget eye;
   // Techniques are created on first use, so a scene pays only for the pipelines it needs.
   std::optional<render::ViewAligned> view_aligned;
+  std::optional<render::AxisAligned> axis_aligned;
+  std::optional<render::HalfAngle> half_angle;
 
   Result<void> record(render::Frame& frame);
 };
@@ -50,6 +54,7 @@ std::uint64_t Engine::validation_message_count() const { return impl_->ctx->vali
 
 Result<void> Engine::set_volume(const Volume& volume) {
   impl_->volume.reset();  // free the old texture first: two large volumes may not fit together
+  if (impl_->axis_aligned) impl_->axis_aligned->release_stacks();  // rebuilt from the new volume
   VKVOL_ASSIGN(auto texture, render::VolumeTexture::upload(*impl_->ctx, impl_->commands, volume));
   impl_->volume.emplace(std::move(texture));
   return {};
@@ -70,8 +75,14 @@ Result<void> Engine::Impl::record(render::Frame& frame) {
       VKVOL_ASSIGN(auto* technique, lazily(*ctx, view_aligned));
       return technique->record(frame);
     }
-    case Technique::AxisAligned:
-    case Technique::HalfAngle: break;
+    case Technique::HalfAngle: {
+      VKVOL_ASSIGN(auto* technique, lazily(*ctx, half_angle));
+      return technique->record(frame);
+    }
+    case Technique::AxisAligned: {
+      VKVOL_ASSIGN(auto* technique, lazily(*ctx, axis_aligned));
+      return technique->record(frame);
+    }
   }
   return make_error(ErrorCode::Unsupported,
                     std::string("technique ") + to_string(frame.settings.technique) + " is not available yet");

@@ -50,7 +50,8 @@ Result<VolumeTexture> VolumeTexture::upload(vk::Context& ctx, vk::Commands& comm
   desc.type = VK_IMAGE_TYPE_3D;
   desc.format = format;
   desc.extent = {std::uint32_t(d.x), std::uint32_t(d.y), std::uint32_t(d.z)};
-  desc.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+  // TransferSrc: the axis-aligned slice stacks are built from this texture.
+  desc.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
   const std::string what = "volume " + std::to_string(d.x) + "x" + std::to_string(d.y) + "x" + std::to_string(d.z) +
                            " " + to_string(volume.type());
   desc.what = what.c_str();

@@ -41,7 +41,7 @@ Result<Unique<VkPipeline>> create_slice_pipeline(Context& ctx, const SlicePipeli
 
   VkPipelineShaderStageCreateInfo stages[2] = {
       {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_VERTEX_BIT, vert.get(), "main",
-       nullptr},
+       desc.vertex_specialization},
       {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_FRAGMENT_BIT, frag.get(),
        "main", desc.fragment_specialization}};
 
@@ -73,15 +73,21 @@ Result<Unique<VkPipeline>> create_slice_pipeline(Context& ctx, const SlicePipeli
 
   VkPipelineColorBlendAttachmentState blend{};
   blend.blendEnable = VK_TRUE;
-  if (desc.blend == Blend::Over) {
-    blend.srcColorBlendFactor = VK_BLEND_FACTOR_ONE;
-    blend.dstColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
-  } else {
-    blend.srcColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_DST_ALPHA;
-    blend.dstColorBlendFactor = VK_BLEND_FACTOR_ONE;
+  switch (desc.blend) {
+    case Blend::Over:
+      blend.srcColorBlendFactor = blend.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+      blend.dstColorBlendFactor = blend.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+      break;
+    case Blend::Under:
+      blend.srcColorBlendFactor = blend.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_DST_ALPHA;
+      blend.dstColorBlendFactor = blend.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+      break;
+    case Blend::AccumulateOpacity:
+      blend.srcColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_DST_COLOR;
+      blend.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_DST_ALPHA;
+      blend.dstColorBlendFactor = blend.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+      break;
   }
-  blend.srcAlphaBlendFactor = blend.srcColorBlendFactor;
-  blend.dstAlphaBlendFactor = blend.dstColorBlendFactor;
   blend.colorBlendOp = blend.alphaBlendOp = VK_BLEND_OP_ADD;
   blend.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT |
                          VK_COLOR_COMPONENT_A_BIT;

@@ -23,6 +23,7 @@ Result<Unique<VkPipelineLayout>> create_pipeline_layout(Context& ctx, std::span<
 enum class Blend {
   Over,   // premultiplied back-to-front: dst = src + (1 − αsrc)·dst
   Under,  // premultiplied front-to-back: dst = (1 − αdst)·src + dst
+  AccumulateOpacity,  // per channel: dst = dst + (1 − dst)·src (light buffers: 1 − transmittance)
 };
 
 struct SlicePipelineDesc {
@@ -32,6 +33,7 @@ struct SlicePipelineDesc {
   VkFormat color_format = VK_FORMAT_R16G16B16A16_SFLOAT;
   Blend blend = Blend::Over;
   std::uint32_t vertex_stride = 12;  // one vec3 world position per vertex
+  const VkSpecializationInfo* vertex_specialization = nullptr;
   const VkSpecializationInfo* fragment_specialization = nullptr;
 };
 

@@ -1,0 +1,384 @@
+#include "switching_report.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <string_view>
+
+#include "vkvol/engine.h"
+#include "vkvol/image.h"
+#include "vkvol/reference.h"
+#include "vkvol/scene.h"
+#include "vkvol/volume_io.h"
+
+namespace vkvol::cli {
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitFailure = 1;
+constexpr int kExitUsage = 2;
+constexpr double kPi = 3.14159265358979323846;
+
+struct ReportOptions {
+  bool help = false;
+  std::string scene_path;
+  std::optional<std::string> volume, tf_path;
+  double from_deg = 40.0, to_deg = 50.0, step_deg = 0.1;
+  int axis = 1;                       // rotation axis: 0 x, 1 y, 2 z
+  int slices = 0;                     // 0: every voxel plane of the stack
+  glm::ivec2 size{64, 64};            // small: the reference renders every frame
+  glm::ivec2 timing_size{512, 512};
+  int timing_repeats = 5;             // 0: no timing
+  double reference_step = 0.0;        // 0: the reference's default (a quarter voxel)
+  std::optional<Precision> precision; // default 32f: the differences measured are small
+  std::string strip_path, csv_path, device;
+};
+
+int fail(const std::string& message, int code) {
+  std::cerr << "vkvol: error: " << message << std::endl;
+  return code;
+}
+
+Result<double> number(std::string_view flag, std::string_view text) {
+  double v = 0.0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (text.empty() || ec != std::errc() || end != text.data() + text.size() || !std::isfinite(v))
+    return make_error(ErrorCode::InvalidArgument, std::string(flag) + ": expected a finite number, got '" +
+                                                      std::string(text) + "'");
+  return v;
+}
+
+Result<int> integer(std::string_view flag, std::string_view text, int lo, int hi) {
+  int v = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (text.empty() || ec != std::errc() || end != text.data() + text.size() || v < lo || v > hi)
+    return make_error(ErrorCode::InvalidArgument, std::string(flag) + ": expected an integer in [" +
+                                                      std::to_string(lo) + ", " + std::to_string(hi) + "], got '" +
+                                                      std::string(text) + "'");
+  return v;
+}
+
+Result<glm::ivec2> size(std::string_view flag, std::string_view text) {
+  const std::size_t x = text.find('x');
+  if (x == std::string_view::npos)
+    return make_error(ErrorCode::InvalidArgument, std::string(flag) + ": expected WxH, got '" + std::string(text) + "'");
+  VKVOL_ASSIGN(const int w, integer(flag, text.substr(0, x), 1, RenderSettings::kMaxImageSize));
+  VKVOL_ASSIGN(const int h, integer(flag, text.substr(x + 1), 1, RenderSettings::kMaxImageSize));
+  return glm::ivec2(w, h);
+}
+
+Result<ReportOptions> parse(const std::vector<std::string>& args) {
+  ReportOptions o;
+  auto bad = [](const std::string& m) { return make_error(ErrorCode::InvalidArgument, m); };
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    std::string_view arg = args[i];
+    if (arg == "-h" || arg == "--help") {
+      o.help = true;
+      continue;
+    }
+    if (arg.empty() || arg[0] != '-') {
+      if (!o.scene_path.empty()) return bad("vkvol switching-report: unexpected argument '" + std::string(arg) + "'");
+      o.scene_path = std::string(arg);
+      continue;
+    }
+    std::string_view name = arg, value;
+    bool inline_value = false;
+    if (const std::size_t eq = name.find('='); eq != std::string_view::npos) {
+      value = name.substr(eq + 1);
+      name = name.substr(0, eq);
+      inline_value = true;
+    }
+    if (!inline_value) {
+      if (i + 1 >= args.size()) return bad(std::string(name) + ": missing value");
+      value = args[++i];
+    }
+    if (name == "--volume") o.volume = std::string(value);
+    else if (name == "--tf") o.tf_path = std::string(value);
+    else if (name == "--from") { VKVOL_ASSIGN(o.from_deg, number(name, value)); }
+    else if (name == "--to") { VKVOL_ASSIGN(o.to_deg, number(name, value)); }
+    else if (name == "--step") { VKVOL_ASSIGN(o.step_deg, number(name, value)); }
+    else if (name == "--axis") {
+      if (value != "x" && value != "y" && value != "z") return bad("--axis: expected x, y or z, got '" + std::string(value) + "'");
+      o.axis = value[0] - 'x';
+    } else if (name == "--slices") { VKVOL_ASSIGN(o.slices, integer(name, value, 0, RenderSettings::kMaxSlices)); }
+    else if (name == "--size") { VKVOL_ASSIGN(o.size, size(name, value)); }
+    else if (name == "--timing-size") { VKVOL_ASSIGN(o.timing_size, size(name, value)); }
+    else if (name == "--timing-repeats") { VKVOL_ASSIGN(o.timing_repeats, integer(name, value, 0, 1000)); }
+    else if (name == "--reference-step") {
+      VKVOL_ASSIGN(o.reference_step, number(name, value));
+      if (o.reference_step < 0.0) return bad("--reference-step: must be >= 0");
+    } else if (name == "--precision") {
+      auto p = parse_precision(value);
+      if (!p.ok()) return bad("--precision: " + p.error().message);
+      o.precision = *p;
+    } else if (name == "--strip") o.strip_path = std::string(value);
+    else if (name == "--csv") o.csv_path = std::string(value);
+    else if (name == "--device") o.device = std::string(value);
+    else return bad("vkvol switching-report: unknown option '" + std::string(name) + "' (see vkvol switching-report --help)");
+  }
+  if (!(o.step_deg > 0.0)) return bad("--step: must be > 0");
+  if (!(o.to_deg > o.from_deg)) return bad("--to must be greater than --from");
+  if ((o.to_deg - o.from_deg) / o.step_deg > 100000.0) return bad("--step: more than 100000 frames");
+  if (!o.strip_path.empty() && std::filesystem::path(o.strip_path).extension() != ".png")
+    return bad("--strip: expected a .png path, got '" + o.strip_path + "'");
+  return o;
+}
+
+// View direction at `deg` about `axis`: about y from −z towards +x, about x from −z towards +y,
+// about z from +x towards +y. Each sweep passes the z→x, z→y or x→y stack switch at 45°.
+glm::dvec3 sweep_direction(int axis, double deg) {
+  const double r = deg * kPi / 180.0, c = std::cos(r), s = std::sin(r);
+  if (axis == 1) return {s, 0.0, -c};
+  if (axis == 0) return {0.0, s, -c};
+  return {c, s, 0.0};
+}
+
+// The stack the engine uses for this view (the same rule as slicing::choose_stack_axis, which the
+// CLI cannot include): largest |component|, ties within 1e-9 preferring x, then y.
+char stack_name(glm::dvec3 d) {
+  const glm::dvec3 a = glm::abs(d);
+  const double tie = std::max({a.x, a.y, a.z}) * (1.0 - 1e-9);
+  return a.x >= tie ? 'x' : a.y >= tie ? 'y' : 'z';
+}
+
+struct Frame {
+  double angle = 0.0;
+  char stack = 'z';
+  Image axis, view, reference;
+  double axis_diff = NAN, view_diff = NAN, axis_err = 0.0, view_err = 0.0;
+  double axis_gpu_ms = 0.0, view_gpu_ms = 0.0;
+  int slices = 0;
+};
+
+// Pastes `image` into `strip` at tile (col, row).
+void paste(Image& strip, const Image& image, int col, int row) {
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) strip.set_pixel(col * image.width + x, row * image.height + y, image.pixel(x, y));
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+std::string switching_report_help_text() {
+  return "vkvol switching-report [SCENE.json] [options]\n"
+         "  Sweeps the camera about an axis across an axis-aligned stack switch (45°) and prints per frame\n"
+         "  the stack, the frame-to-frame difference (relative RMSE to the previous frame) and the error\n"
+         "  against the CPU reference (relative RMSE) of axis-aligned and view-aligned slicing at the same\n"
+         "  slice count; then both techniques' render times. The scene gives volume, transfer function,\n"
+         "  projection and fov; its camera direction is replaced by the sweep.\n"
+         "  --volume FILE|demo:NAME volume [default: the scene's, else demo:cloud]\n"
+         "  --tf FILE               transfer function JSON [default: the scene's, else the warm ramp]\n"
+         "  --from DEG              first angle [default: 40]\n"
+         "  --to DEG                last angle [default: 50]\n"
+         "  --step DEG              angle step [default: 0.1]\n"
+         "  --axis x|y|z            rotation axis: y turns -z to +x, x turns -z to +y, z turns +x to +y\n"
+         "                          [default: y]\n"
+         "  --slices N              axis-aligned slice count (rule in docs/AXIS_ALIGNED.md); view-aligned gets\n"
+         "                          the count axis-aligned drew [default: 0 (every voxel plane)]\n"
+         "  --size WxH              sweep image size [default: 64x64]\n"
+         "  --reference-step D      reference ray-march step [default: 0 (a quarter voxel)]\n"
+         "  --precision 8|16f|32f   eye buffer format [default: 32f]\n"
+         "  --strip OUT.png         frames around the first switch: rows axis-aligned, view-aligned,\n"
+         "                          reference; 3 frames before the switch, 3 from it [default: none]\n"
+         "  --csv OUT.csv           the per-frame table as CSV [default: none]\n"
+         "  --timing-size WxH       image size of the timing runs [default: 512x512]\n"
+         "  --timing-repeats N      timed renders per technique at the middle angle; 0: none [default: 5]\n"
+         "  --device NAME|INDEX     Vulkan device [default: $VKVOL_DEVICE, else discrete > integrated > cpu]\n";
+}
+
+int run_switching_report(const std::vector<std::string>& args) {
+  auto parsed = parse(args);
+  if (!parsed.ok()) return fail(parsed.error().message, kExitUsage);
+  const ReportOptions& o = *parsed;
+  if (o.help) {
+    std::cout << switching_report_help_text();
+    return kExitOk;
+  }
+
+  Scene scene;
+  if (!o.scene_path.empty()) {
+    auto loaded = load_scene_file(o.scene_path);
+    if (!loaded.ok()) return fail(loaded.error().message, kExitFailure);
+    scene = std::move(loaded).value();
+  }
+  if (o.volume) scene.volume = *o.volume;
+  auto loaded = load_volume(scene.volume, scene.load);
+  if (!loaded.ok()) return fail(loaded.error().message, kExitFailure);
+  const Volume volume = std::move(loaded).value();
+  TransferFunction tf;
+  if (o.tf_path) {
+    auto t = TransferFunction::load(*o.tf_path);
+    if (!t.ok()) return fail(t.error().message, kExitFailure);
+    tf = std::move(t).value();
+  } else if (scene.transfer_function) {
+    tf = *scene.transfer_function;
+  } else {
+    const glm::dvec3 sp = volume.spacing();
+    tf = TransferFunction::default_for(volume.value_min(), volume.value_max(), std::min({sp.x, sp.y, sp.z}));
+  }
+  if (auto r = tf.validate(); !r.ok()) return fail(r.error().message, kExitFailure);
+
+  EngineOptions engine_options;
+  engine_options.device = o.device;
+  auto engine = Engine::create(engine_options);
+  if (!engine.ok()) return fail(engine.error().message, kExitFailure);
+  if (auto r = engine->set_volume(volume); !r.ok()) return fail(r.error().message, kExitFailure);
+
+  RenderSettings settings = scene.render;
+  settings.width = o.size.x;
+  settings.height = o.size.y;
+  settings.sample_distance_world = 0.0;
+  settings.slices = o.slices > 0 ? o.slices : RenderSettings::kMaxSlices;  // max: every voxel plane
+  settings.precision = o.precision.value_or(Precision::Float32);
+  ReferenceOptions ref_options;
+  ref_options.step_world = o.reference_step;
+  const Box box = volume.bounds();
+
+  auto camera_at = [&](double deg, glm::ivec2 image) {
+    Camera camera = Camera::fit(box, sweep_direction(o.axis, deg), scene.camera.projection,
+                                double(image.x) / image.y, scene.camera.fov_y_deg);
+    camera.up = glm::dvec3(0.0);
+    camera.up[o.axis] = 1.0;  // the rotation axis is perpendicular to every view of the sweep
+    return camera;
+  };
+  // Renders axis-aligned, then view-aligned with the slice count axis-aligned drew.
+  auto render_pair = [&](const Camera& camera, RenderSettings s, Frame& f) -> Result<void> {
+    RenderStats stats;
+    s.technique = Technique::AxisAligned;
+    VKVOL_ASSIGN(f.axis, engine->render(tf, camera, s, &stats));
+    f.axis_gpu_ms = stats.gpu_ms;
+    f.slices = stats.slices;
+    s.technique = Technique::ViewAligned;
+    s.slices = std::max(1, stats.slices);
+    VKVOL_ASSIGN(f.view, engine->render(tf, camera, s, &stats));
+    f.view_gpu_ms = stats.gpu_ms;
+    return {};
+  };
+
+  const int count = int(std::floor((o.to_deg - o.from_deg) / o.step_deg + 1e-9)) + 1;
+  const glm::ivec3 d = volume.dims();
+  const std::uint64_t texture_bytes = std::uint64_t(volume.voxel_count()) * voxel_size_bytes(volume.type());
+  std::cout << "switching report: " << scene.volume << " " << d.x << "x" << d.y << "x" << d.z << ", " << count
+            << " frames " << o.from_deg << "°.." << o.to_deg << "° step " << o.step_deg << "° about "
+            << char('x' + o.axis) << ", " << o.size.x << "x" << o.size.y << ", "
+            << (scene.camera.projection == Projection::Perspective ? "perspective" : "orthographic") << ", device "
+            << engine->device().name << "\n"
+            << "axis-aligned stacks: " << 3 * texture_bytes << " bytes\n"
+            << "diff: relative RMSE to the previous frame; err: relative RMSE to the reference\n";
+  std::printf("%8s %5s %6s %11s %11s %11s %11s\n", "angle", "stack", "slices", "axis diff", "view diff", "axis err",
+              "view err");
+
+  std::vector<Frame> frames;
+  frames.reserve(std::size_t(count));
+  for (int i = 0; i < count; ++i) {
+    Frame f;
+    f.angle = o.from_deg + i * o.step_deg;
+    const Camera camera = camera_at(f.angle, o.size);
+    f.stack = stack_name(camera.view_dir());
+    if (auto r = render_pair(camera, settings, f); !r.ok()) return fail(r.error().message, kExitFailure);
+    auto ref = render_reference(volume, tf, camera, settings, ref_options);
+    if (!ref.ok()) return fail(ref.error().message, kExitFailure);
+    f.reference = std::move(ref).value();
+    f.axis_err = compare_images(f.axis, f.reference).relative_rmse;
+    f.view_err = compare_images(f.view, f.reference).relative_rmse;
+    if (!frames.empty()) {
+      f.axis_diff = compare_images(f.axis, frames.back().axis).relative_rmse;
+      f.view_diff = compare_images(f.view, frames.back().view).relative_rmse;
+    }
+    std::printf("%8.2f %5c %6d %11.3e %11.3e %11.3e %11.3e%s\n", f.angle, f.stack, f.slices, f.axis_diff, f.view_diff,
+                f.axis_err, f.view_err, !frames.empty() && frames.back().stack != f.stack ? "  <- stack switch" : "");
+    std::fflush(stdout);
+    frames.push_back(std::move(f));
+  }
+
+  // Summary: each switch's step against the median step of the sweep.
+  std::vector<double> axis_steps, view_steps;
+  std::vector<std::size_t> switches;
+  for (std::size_t i = 1; i < frames.size(); ++i) {
+    if (frames[i].stack != frames[i - 1].stack) {
+      switches.push_back(i);
+    } else {
+      axis_steps.push_back(frames[i].axis_diff);
+      view_steps.push_back(frames[i].view_diff);
+    }
+  }
+  const double axis_median = median(axis_steps), view_median = median(view_steps);
+  if (switches.empty()) std::cout << "no stack switch in the sweep\n";
+  for (std::size_t s : switches) {
+    std::printf("switch %c->%c between %.2f° and %.2f°: step / median step: axis-aligned %.1f, view-aligned %.2f\n",
+                frames[s - 1].stack, frames[s].stack, frames[s - 1].angle, frames[s].angle,
+                frames[s].axis_diff / axis_median, frames[s].view_diff / view_median);
+  }
+  auto worst = [&](double Frame::*err) {
+    return std::max_element(frames.begin(), frames.end(), [&](const Frame& a, const Frame& b) { return a.*err < b.*err; });
+  };
+  const auto axis_worst = worst(&Frame::axis_err), view_worst = worst(&Frame::view_err);
+  std::printf("largest error: axis-aligned %.3e at %.2f°, view-aligned %.3e at %.2f°\n", axis_worst->axis_err,
+              axis_worst->angle, view_worst->view_err, view_worst->angle);
+
+  if (!o.csv_path.empty()) {
+    const std::string tmp = o.csv_path + ".tmp";
+    {
+      std::ofstream csv(tmp);
+      csv << "angle_deg,stack,slices,axis_diff,view_diff,axis_err,view_err,axis_gpu_ms,view_gpu_ms\n";
+      for (const Frame& f : frames) {
+        csv << f.angle << "," << f.stack << "," << f.slices << "," << f.axis_diff << "," << f.view_diff << ","
+            << f.axis_err << "," << f.view_err << "," << f.axis_gpu_ms << "," << f.view_gpu_ms << "\n";
+      }
+      if (!csv) return fail("could not write '" + o.csv_path + "'", kExitFailure);
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp, o.csv_path, ec);
+    if (ec) return fail("could not write '" + o.csv_path + "': " + ec.message(), kExitFailure);
+    std::cout << "wrote " << o.csv_path << "\n";
+  }
+  if (!o.strip_path.empty()) {
+    const std::size_t centre = switches.empty() ? frames.size() / 2 : switches.front();
+    const std::size_t first = centre >= 3 ? centre - 3 : 0;
+    const std::size_t last = std::min(frames.size(), first + 6);
+    Image strip(int(last - first) * o.size.x, 3 * o.size.y);
+    for (std::size_t i = first; i < last; ++i) {
+      paste(strip, frames[i].axis, int(i - first), 0);
+      paste(strip, frames[i].view, int(i - first), 1);
+      paste(strip, frames[i].reference, int(i - first), 2);
+    }
+    if (auto r = write_image(o.strip_path, strip); !r.ok()) return fail(r.error().message, kExitFailure);
+    std::printf("wrote %s: frames %.2f°..%.2f°, rows axis-aligned, view-aligned, reference\n", o.strip_path.c_str(),
+                frames[first].angle, frames[last - 1].angle);
+  }
+
+  if (o.timing_repeats > 0) {
+    RenderSettings timing = settings;
+    timing.width = o.timing_size.x;
+    timing.height = o.timing_size.y;
+    const Camera camera = camera_at(0.5 * (o.from_deg + o.to_deg), o.timing_size);
+    Frame warm;
+    if (auto r = render_pair(camera, timing, warm); !r.ok()) return fail(r.error().message, kExitFailure);
+    double axis_ms = 0.0, view_ms = 0.0;
+    for (int i = 0; i < o.timing_repeats; ++i) {
+      Frame f;
+      if (auto r = render_pair(camera, timing, f); !r.ok()) return fail(r.error().message, kExitFailure);
+      axis_ms += f.axis_gpu_ms;
+      view_ms += f.view_gpu_ms;
+    }
+    axis_ms /= o.timing_repeats;
+    view_ms /= o.timing_repeats;
+    std::printf("render time at %dx%d, %d slices each, mean of %d (GPU timestamps): axis-aligned %.2f ms, "
+                "view-aligned %.2f ms (axis/view %.2f)\n",
+                timing.width, timing.height, warm.slices, o.timing_repeats, axis_ms, view_ms,
+                view_ms > 0.0 ? axis_ms / view_ms : NAN);
+  }
+  return kExitOk;
+}
+
+}  // namespace vkvol::cli

@@ -1,0 +1,166 @@
+#include "render/axis_aligned.h"
+
+#include <algorithm>
+#include <cstring>
+
+#include "axis_slice_params.h"
+#include "slicing/axis_slices.h"
+#include "vk/check.h"
+#include "vkvol_shaders.h"
+
+namespace vkvol::render {
+
+Result<AxisAligned> AxisAligned::create(vk::Context& ctx) {
+  AxisAligned t;
+  VKVOL_ASSIGN(t.build_commands_, vk::Commands::create(ctx));
+  VKVOL_ASSIGN(t.sampler_, vk::create_linear_clamp_sampler(ctx));
+  const VkDescriptorSetLayoutBinding bindings[] = {
+      {0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
+      {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
+      {2, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
+  };
+  VKVOL_ASSIGN(t.set_layout_, vk::create_descriptor_set_layout(ctx, bindings));
+  const VkDescriptorSetLayout set_layout = t.set_layout_.get();
+  VKVOL_ASSIGN(t.layout_, vk::create_pipeline_layout(ctx, {&set_layout, 1}, {}));
+  const VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 2},
+                                        {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1}};
+  VKVOL_ASSIGN(t.pool_, vk::create_descriptor_pool(ctx, sizes, 1));
+  VKVOL_ASSIGN(t.set_, vk::allocate_descriptor_set(ctx, t.pool_.get(), set_layout));
+  VKVOL_ASSIGN(t.params_, vk::Buffer::create(ctx, sizeof(gpu::AxisSliceParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                                             vk::BufferKind::Dynamic, "axis slice parameters"));
+  return t;
+}
+
+Result<VkPipeline> AxisAligned::pipeline_for(vk::Context& ctx, VkFormat format) {
+  auto it = pipelines_.find(format);
+  if (it != pipelines_.end()) return it->second.get();
+  vk::SlicePipelineDesc desc;
+  desc.vertex_spirv = shaders::slice_axis_vert();
+  desc.fragment_spirv = shaders::slice_axis_frag();
+  desc.layout = layout_.get();
+  desc.color_format = format;
+  desc.blend = vk::Blend::Over;
+  VKVOL_ASSIGN(auto pipeline, vk::create_slice_pipeline(ctx, desc));
+  const VkPipeline handle = pipeline.get();
+  pipelines_.emplace(format, std::move(pipeline));
+  return handle;
+}
+
+Result<void> AxisAligned::record(Frame& frame) {
+  vk::Context& ctx = frame.ctx;
+  const VkCommandBuffer cmd = frame.cmd;
+  EyeTarget& target = frame.eye;
+  VolumeTexture& volume = frame.volume;
+  TransferTexture& table = frame.table;
+  VKVOL_ASSIGN(VkPipeline pipeline, pipeline_for(ctx, target.image().format()));
+  if (!stacks_) {
+    VKVOL_ASSIGN(auto built, SliceStacks::build(ctx, build_commands_, volume));
+    stacks_.emplace(std::move(built));
+  }
+
+  // Under perspective the stack follows the central view axis; per-fragment rays may lean
+  // further, which the path length below accounts for.
+  const Box box = volume.bounds();
+  const glm::dvec3 view_dir = frame.camera.view_dir();
+  const slicing::AxisSlicePlan plan = slicing::plan_axis_slices(
+      box, stacks_->dims(), view_dir, frame.settings.slices, frame.settings.sample_distance_world);
+  const std::vector<glm::vec3> triangles = slicing::triangulate_axis_slices(box, plan);
+  frame.slices_drawn = static_cast<int>(plan.slices.size());
+  frame.slice_spacing_world = plan.spacing_world;
+
+  const int a = plan.axis, u = (a + 1) % 3, v = (a + 2) % 3;
+  const glm::dvec3 scale = volume.world_to_texel_scale(), offset = volume.world_to_texel_offset();
+  const double voxel_spacing = stacks_->dims()[a] > 1 ? box.size()[a] / (stacks_->dims()[a] - 1) : 1.0;
+  glm::vec3 e_a(0.0f), e_u(0.0f), e_v(0.0f);
+  e_a[a] = 1.0f;
+  e_u[u] = float(scale[u]);
+  e_v[v] = float(scale[v]);
+
+  gpu::AxisSliceParams params{};
+  params.view_proj = glm::mat4(frame.matrices.view_proj);
+  params.eye_perspective =
+      glm::vec4(glm::vec3(frame.camera.position), frame.camera.projection == Projection::Perspective ? 1.0f : 0.0f);
+  params.view_dir = glm::vec4(glm::vec3(view_dir), 0.0f);
+  params.axis_half_slab = glm::vec4(e_a, float(0.5 * plan.spacing_world));
+  params.layer_map = glm::vec4(float(1.0 / voxel_spacing), float(-box.min[a] / voxel_spacing), float(box.min[a]),
+                               float(box.max[a]));
+  params.u_map = glm::vec4(e_u, float(offset[u]));
+  params.v_map = glm::vec4(e_v, float(offset[v]));
+  params.table_map = table_map(frame);
+
+  // Host data for this render: the previous submission has completed, so overwriting is safe.
+  std::memcpy(params_.mapped(), &params, sizeof(params));
+  const VkDeviceSize vertex_bytes = std::max<VkDeviceSize>(triangles.size() * sizeof(glm::vec3), sizeof(glm::vec3) * 3);
+  if (!vertices_.get() || vertices_.size() < vertex_bytes) {
+    VKVOL_ASSIGN(vertices_, vk::Buffer::create(ctx, vertex_bytes + vertex_bytes / 2, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
+                                               vk::BufferKind::Dynamic, "axis slice vertices"));
+  }
+  if (!triangles.empty()) std::memcpy(vertices_.mapped(), triangles.data(), triangles.size() * sizeof(glm::vec3));
+  VKVOL_TRY(params_.flush(ctx));
+  VKVOL_TRY(vertices_.flush(ctx));
+
+  vk::Image& stack = stacks_->stack(a);
+  // A one-layer stack has a 2D (not array) view; it has no depth along its axis and no slices.
+  const bool draw = !triangles.empty() && stack.layers() > 1;
+  if (draw) {
+    const VkDescriptorImageInfo stack_info{sampler_.get(), stack.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    const VkDescriptorImageInfo table_info{sampler_.get(), table.image().view(),
+                                           VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    const VkDescriptorBufferInfo params_info{params_.get(), 0, sizeof(gpu::AxisSliceParams)};
+    VkWriteDescriptorSet writes[3] = {};
+    for (auto& w : writes) {
+      w.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+      w.dstSet = set_;
+      w.descriptorCount = 1;
+    }
+    writes[0].dstBinding = 0;
+    writes[0].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+    writes[0].pImageInfo = &stack_info;
+    writes[1].dstBinding = 1;
+    writes[1].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+    writes[1].pImageInfo = &table_info;
+    writes[2].dstBinding = 2;
+    writes[2].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+    writes[2].pBufferInfo = &params_info;
+    vkUpdateDescriptorSets(ctx.device(), 3, writes, 0, nullptr);
+  }
+
+  vk::BarrierBatch before;
+  target.image().set_use(vk::ImageUse::Undefined);  // cleared on load: old contents are garbage
+  before.transition(target.image(), vk::ImageUse::ColorAttachment);
+  before.transition(stack, vk::ImageUse::SampledFragment);
+  before.transition(table.image(), vk::ImageUse::SampledFragment);
+  before.record(cmd);
+
+  const VkExtent3D extent = target.image().extent();
+  VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+  color.imageView = target.image().view();
+  color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+  color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+  color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+  color.clearValue.color = {{0.0f, 0.0f, 0.0f, 0.0f}};
+  VkRenderingInfo rendering{VK_STRUCTURE_TYPE_RENDERING_INFO};
+  rendering.renderArea = {{0, 0}, {extent.width, extent.height}};
+  rendering.layerCount = 1;
+  rendering.colorAttachmentCount = 1;
+  rendering.pColorAttachments = &color;
+
+  vkCmdBeginRendering(cmd, &rendering);
+  if (draw) {
+    const VkViewport viewport{0.0f, 0.0f, float(extent.width), float(extent.height), 0.0f, 1.0f};
+    const VkRect2D scissor{{0, 0}, {extent.width, extent.height}};
+    vkCmdSetViewport(cmd, 0, 1, &viewport);
+    vkCmdSetScissor(cmd, 0, 1, &scissor);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.get(), 0, 1, &set_, 0, nullptr);
+    const VkBuffer vb = vertices_.get();
+    const VkDeviceSize vb_offset = 0;
+    vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &vb_offset);
+    // One draw for all slices: primitives blend in submission order, so back-to-front holds.
+    vkCmdDraw(cmd, static_cast<std::uint32_t>(triangles.size()), 1, 0, 0);
+  }
+  vkCmdEndRendering(cmd);
+  return {};
+}
+
+}  // namespace vkvol::render

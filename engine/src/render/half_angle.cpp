@@ -1,0 +1,229 @@
+#include "render/half_angle.h"
+
+#include <cstring>
+
+#include "slicing/half_angle.h"
+#include "vk/check.h"
+#include "vkvol_shaders.h"
+
+namespace vkvol::render {
+
+VkFormat light_format(Precision precision) {
+  switch (precision) {
+    case Precision::Unorm8: return VK_FORMAT_R8_UNORM;
+    case Precision::Float16: return VK_FORMAT_R16_SFLOAT;
+    case Precision::Float32: return VK_FORMAT_R32_SFLOAT;
+  }
+  return VK_FORMAT_R16_SFLOAT;
+}
+
+Result<HalfAngle> HalfAngle::create(vk::Context& ctx) {
+  HalfAngle t;
+  VKVOL_ASSIGN(t.sampler_, vk::create_linear_clamp_sampler(ctx));
+  const VkDescriptorSetLayoutBinding bindings[] = {
+      {0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
+      {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
+      {2, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
+      {3, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
+  };
+  VKVOL_ASSIGN(t.set_layout_, vk::create_descriptor_set_layout(ctx, bindings));
+  const VkDescriptorSetLayout set_layout = t.set_layout_.get();
+  VKVOL_ASSIGN(t.layout_, vk::create_pipeline_layout(ctx, {&set_layout, 1}, {}));
+  const VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 3},
+                                        {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1}};
+  VKVOL_ASSIGN(t.pool_, vk::create_descriptor_pool(ctx, sizes, 1));
+  VKVOL_ASSIGN(t.set_, vk::allocate_descriptor_set(ctx, t.pool_.get(), set_layout));
+  VKVOL_ASSIGN(t.params_, vk::Buffer::create(ctx, sizeof(gpu::HalfAngleParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                                             vk::BufferKind::Dynamic, "half-angle parameters"));
+  return t;
+}
+
+Result<void> HalfAngle::ensure_light_buffer(vk::Context& ctx, std::uint32_t width, std::uint32_t height,
+                                            VkFormat format) {
+  if (light_.get() && light_.extent().width == width && light_.extent().height == height && light_.format() == format)
+    return {};
+  vk::ImageDesc desc;
+  desc.type = VK_IMAGE_TYPE_2D;
+  desc.format = format;
+  desc.extent = {width, height, 1};
+  desc.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
+  desc.what = "light buffer";
+  VKVOL_ASSIGN(light_, vk::Image::create(ctx, desc));
+  return {};
+}
+
+Result<VkPipeline> HalfAngle::eye_pipeline(vk::Context& ctx, VkFormat format, vk::Blend blend) {
+  const auto key = std::make_pair(format, blend);
+  if (auto it = eye_pipelines_.find(key); it != eye_pipelines_.end()) return it->second.get();
+  vk::SlicePipelineDesc desc;
+  desc.vertex_spirv = shaders::slice_half_eye_vert();
+  desc.fragment_spirv = shaders::slice_half_eye_frag();
+  desc.layout = layout_.get();
+  desc.color_format = format;
+  desc.blend = blend;
+  VKVOL_ASSIGN(auto pipeline, vk::create_slice_pipeline(ctx, desc));
+  const VkPipeline handle = pipeline.get();
+  eye_pipelines_.emplace(key, std::move(pipeline));
+  return handle;
+}
+
+Result<VkPipeline> HalfAngle::light_pipeline(vk::Context& ctx, VkFormat format) {
+  if (auto it = light_pipelines_.find(format); it != light_pipelines_.end()) return it->second.get();
+  vk::SlicePipelineDesc desc;
+  desc.vertex_spirv = shaders::slice_light_vert();
+  desc.fragment_spirv = shaders::slice_half_light_frag();
+  desc.layout = layout_.get();
+  desc.color_format = format;
+  desc.blend = vk::Blend::AccumulateOpacity;
+  VKVOL_ASSIGN(auto pipeline, vk::create_slice_pipeline(ctx, desc));
+  const VkPipeline handle = pipeline.get();
+  light_pipelines_.emplace(format, std::move(pipeline));
+  return handle;
+}
+
+namespace {
+
+// One rendering scope over `image` drawing `count` vertices from `first` (none: a clear only).
+void draw_scope(VkCommandBuffer cmd, const vk::Image& image, VkAttachmentLoadOp load, VkPipeline pipeline,
+                VkPipelineLayout layout, VkDescriptorSet set, VkBuffer vertices, std::uint32_t first,
+                std::uint32_t count) {
+  const VkExtent3D extent = image.extent();
+  VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+  color.imageView = image.view();
+  color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+  color.loadOp = load;
+  color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+  color.clearValue.color = {{0.0f, 0.0f, 0.0f, 0.0f}};
+  VkRenderingInfo rendering{VK_STRUCTURE_TYPE_RENDERING_INFO};
+  rendering.renderArea = {{0, 0}, {extent.width, extent.height}};
+  rendering.layerCount = 1;
+  rendering.colorAttachmentCount = 1;
+  rendering.pColorAttachments = &color;
+  vkCmdBeginRendering(cmd, &rendering);
+  if (count > 0) {
+    const VkViewport viewport{0.0f, 0.0f, float(extent.width), float(extent.height), 0.0f, 1.0f};
+    const VkRect2D scissor{{0, 0}, {extent.width, extent.height}};
+    vkCmdSetViewport(cmd, 0, 1, &viewport);
+    vkCmdSetScissor(cmd, 0, 1, &scissor);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 0, 1, &set, 0, nullptr);
+    const VkDeviceSize offset = 0;
+    vkCmdBindVertexBuffers(cmd, 0, 1, &vertices, &offset);
+    vkCmdDraw(cmd, count, 1, first, 0);
+  }
+  vkCmdEndRendering(cmd);
+}
+
+}  // namespace
+
+Result<void> HalfAngle::record(Frame& frame) {
+  if (frame.lights.size() != 1)
+    return make_error(ErrorCode::InvalidArgument, "the half-angle technique needs exactly one light (got " +
+                                                      std::to_string(frame.lights.size()) + ")");
+  vk::Context& ctx = frame.ctx;
+  const VkCommandBuffer cmd = frame.cmd;
+  const Light& light = frame.lights[0];
+  const RenderSettings& settings = frame.settings;
+  const Box box = frame.volume.bounds();
+
+  const glm::dvec3 light_dir = slicing::light_travel_direction(light, box);
+  const slicing::HalfAngleSlicing plan = slicing::plan_half_angle_slices(
+      box, frame.camera.view_dir(), light_dir, settings.slices, settings.sample_distance_world);
+  const slicing::SliceTriangles slices = slicing::triangulate_planes(box, plan.axis, plan.offsets);
+  frame.slices_drawn = static_cast<int>(plan.offsets.size());
+  frame.slice_spacing_world = plan.spacing_world;
+
+  const auto light_w = std::uint32_t(settings.light_buffer_width > 0 ? settings.light_buffer_width : settings.width);
+  const auto light_h = std::uint32_t(settings.light_buffer_height > 0 ? settings.light_buffer_height : settings.height);
+  VKVOL_TRY(ensure_light_buffer(ctx, light_w, light_h, light_format(settings.precision)));
+  const vk::Blend eye_blend = plan.eye_front_to_back ? vk::Blend::Under : vk::Blend::Over;
+  VKVOL_ASSIGN(VkPipeline eye, eye_pipeline(ctx, frame.eye.image().format(), eye_blend));
+  VKVOL_ASSIGN(VkPipeline light_pass, light_pipeline(ctx, light_.format()));
+
+  gpu::HalfAngleParams params{};
+  params.view_proj = glm::mat4(frame.matrices.view_proj);
+  params.light_view_proj = glm::mat4(slicing::light_matrices(light, box).view_proj);
+  params.eye_perspective =
+      glm::vec4(glm::vec3(frame.camera.position), frame.camera.projection == Projection::Perspective ? 1.0f : 0.0f);
+  params.view_axis = glm::vec4(glm::vec3(frame.camera.view_dir()), 0.0f);
+  params.half_axis_spacing = glm::vec4(glm::vec3(plan.axis), float(plan.spacing_world));
+  params.light_vector = light.type == LightType::Point ? glm::vec4(glm::vec3(light.position), 1.0f)
+                                                       : glm::vec4(glm::vec3(light_dir), 0.0f);
+  params.light_radiance_phase_g = glm::vec4(glm::vec3(light.color * light.intensity), float(settings.phase_g));
+  params.world_to_texel_scale = glm::vec4(glm::vec3(frame.volume.world_to_texel_scale()), 0.0f);
+  params.world_to_texel_offset = glm::vec4(glm::vec3(frame.volume.world_to_texel_offset()), 0.0f);
+  params.table_map = table_map(frame);
+
+  // Host data for this render: the previous submission has completed, so overwriting is safe.
+  std::memcpy(params_.mapped(), &params, sizeof(params));
+  const VkDeviceSize vertex_bytes = std::max<VkDeviceSize>(slices.vertices.size() * sizeof(glm::vec3), 36);
+  if (!vertices_.get() || vertices_.size() < vertex_bytes) {
+    VKVOL_ASSIGN(vertices_, vk::Buffer::create(ctx, vertex_bytes + vertex_bytes / 2, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
+                                               vk::BufferKind::Dynamic, "slice vertices"));
+  }
+  if (!slices.vertices.empty())
+    std::memcpy(vertices_.mapped(), slices.vertices.data(), slices.vertices.size() * sizeof(glm::vec3));
+  VKVOL_TRY(params_.flush(ctx));
+  VKVOL_TRY(vertices_.flush(ctx));
+
+  const VkDescriptorImageInfo images[3] = {
+      {sampler_.get(), frame.volume.image().view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
+      {sampler_.get(), frame.table.image().view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
+      {sampler_.get(), light_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL}};
+  const VkDescriptorBufferInfo params_info{params_.get(), 0, sizeof(gpu::HalfAngleParams)};
+  const std::uint32_t image_bindings[3] = {0, 1, 3};
+  VkWriteDescriptorSet writes[4] = {};
+  for (int i = 0; i < 4; ++i) {
+    writes[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+    writes[i].dstSet = set_;
+    writes[i].descriptorCount = 1;
+    if (i < 3) {
+      writes[i].dstBinding = image_bindings[i];
+      writes[i].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+      writes[i].pImageInfo = &images[i];
+    } else {
+      writes[i].dstBinding = 2;
+      writes[i].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+      writes[i].pBufferInfo = &params_info;
+    }
+  }
+  vkUpdateDescriptorSets(ctx.device(), 4, writes, 0, nullptr);
+
+  const VkBuffer vb = vertices_.get();
+  const VkPipelineLayout layout = layout_.get();
+
+  // Start: eye buffer cleared by its first pass, light buffer cleared to "no attenuation".
+  vk::BarrierBatch start;
+  frame.eye.image().set_use(vk::ImageUse::Undefined);  // both are overwritten: discard
+  light_.set_use(vk::ImageUse::Undefined);
+  start.transition(frame.eye.image(), vk::ImageUse::ColorAttachment);
+  start.transition(light_, vk::ImageUse::ColorAttachment);
+  start.transition(frame.volume.image(), vk::ImageUse::SampledFragment);
+  start.transition(frame.table.image(), vk::ImageUse::SampledFragment);
+  start.record(cmd);
+  draw_scope(cmd, light_, VK_ATTACHMENT_LOAD_OP_CLEAR, VK_NULL_HANDLE, layout, set_, vb, 0, 0);
+  draw_scope(cmd, frame.eye.image(), VK_ATTACHMENT_LOAD_OP_CLEAR, VK_NULL_HANDLE, layout, set_, vb, 0, 0);
+
+  const std::size_t n = plan.offsets.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    // Eye pass: slice i lit by the light that passed slices 0..i−1.
+    vk::BarrierBatch to_eye;
+    to_eye.transition(light_, vk::ImageUse::SampledFragment);
+    to_eye.transition(frame.eye.image(), vk::ImageUse::ColorAttachment);  // orders blends across scopes
+    to_eye.record(cmd);
+    draw_scope(cmd, frame.eye.image(), VK_ATTACHMENT_LOAD_OP_LOAD, eye, layout, set_, vb, slices.first[i],
+               slices.count[i]);
+
+    if (i + 1 == n) break;  // nothing reads the light buffer after the last slice
+    // Light pass: slice i attenuates the light for the slices behind it.
+    vk::BarrierBatch to_light;
+    to_light.transition(light_, vk::ImageUse::ColorAttachment);
+    to_light.record(cmd);
+    draw_scope(cmd, light_, VK_ATTACHMENT_LOAD_OP_LOAD, light_pass, layout, set_, vb, slices.first[i],
+               slices.count[i]);
+  }
+  // Leave the eye buffer ordered after the last pass for the readback transition.
+  return {};
+}
+
+}  // namespace vkvol::render

@@ -1,0 +1,46 @@
+// Half-angle slicing (Kniss et al., IEEE Vis 2002; Real-Time Volume Graphics ch. 6): volumetric
+// shadows from one light by alternating, slice by slice, an eye pass that reads the light buffer
+// and a light pass that attenuates it.
+#pragma once
+
+#include <map>
+#include <utility>
+
+#include "half_angle_params.h"
+#include "render/frame.h"
+#include "vk/buffer.h"
+#include "vk/pipeline.h"
+
+namespace vkvol::render {
+
+VkFormat light_format(Precision precision);
+
+class HalfAngle {
+ public:
+  static Result<HalfAngle> create(vk::Context& ctx);
+
+  // Needs exactly one light in frame.lights. Touches: the eye buffer (enters any use, leaves
+  // ColorAttachment), the light buffer (owned here; alternates ColorAttachment ↔
+  // SampledFragment per slice), volume and table (SampledFragment).
+  Result<void> record(Frame& frame);
+
+  std::uint64_t light_buffer_bytes() const { return light_.memory_size(); }
+
+ private:
+  Result<void> ensure_light_buffer(vk::Context& ctx, std::uint32_t width, std::uint32_t height, VkFormat format);
+  Result<VkPipeline> eye_pipeline(vk::Context& ctx, VkFormat format, vk::Blend blend);
+  Result<VkPipeline> light_pipeline(vk::Context& ctx, VkFormat format);
+
+  vk::Unique<VkSampler> sampler_;
+  vk::Unique<VkDescriptorSetLayout> set_layout_;
+  vk::Unique<VkPipelineLayout> layout_;
+  vk::Unique<VkDescriptorPool> pool_;
+  VkDescriptorSet set_ = VK_NULL_HANDLE;
+  std::map<std::pair<VkFormat, vk::Blend>, vk::Unique<VkPipeline>> eye_pipelines_;
+  std::map<VkFormat, vk::Unique<VkPipeline>> light_pipelines_;
+  vk::Buffer params_;
+  vk::Buffer vertices_;
+  vk::Image light_;
+};
+
+}  // namespace vkvol::render

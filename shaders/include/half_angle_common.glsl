@@ -1,0 +1,29 @@
+// Bindings and helpers shared by the half-angle eye and light passes.
+#ifndef VKVOL_HALF_ANGLE_COMMON_GLSL
+#define VKVOL_HALF_ANGLE_COMMON_GLSL
+#include "half_angle_params.h"
+#include "optics.glsl"
+
+layout(set = 0, binding = 0) uniform sampler3D volume_tex;
+layout(set = 0, binding = 1) uniform sampler1D table_tex;
+layout(set = 0, binding = 2, std140) uniform Params { HalfAngleParams params; };
+layout(set = 0, binding = 3) uniform sampler2D light_tex;  // eye pass only
+
+// (rgb reflective colour, σ extinction per world unit) at a world position.
+vec4 classify(vec3 world) {
+  vec3 tex = world * params.world_to_texel_scale.xyz + params.world_to_texel_offset.xyz;
+  float s = texture(volume_tex, tex).r;
+  return texture(table_tex, s * params.table_map.x + params.table_map.y);
+}
+
+// Unit direction light travels at `world`.
+vec3 light_direction(vec3 world) {
+  return params.light_vector.w > 0.5 ? normalize(world - params.light_vector.xyz) : params.light_vector.xyz;
+}
+
+// Path length of a ray along `dir` between two slice planes d apart: d / |h·dir|.
+float slab_path(vec3 dir) {
+  return params.half_axis_spacing.w / max(abs(dot(params.half_axis_spacing.xyz, dir)), 1e-4);
+}
+
+#endif

@@ -1,0 +1,15 @@
+#version 460
+// Axis-aligned slice rectangles arrive as world-space triangles; the fragment stage needs the
+// world position.
+#extension GL_GOOGLE_include_directive : require
+#include "axis_slice_params.h"
+
+layout(set = 0, binding = 2, std140) uniform Params { AxisSliceParams params; };
+
+layout(location = 0) in vec3 in_world;
+layout(location = 0) out vec3 out_world;
+
+void main() {
+  out_world = in_world;
+  gl_Position = params.view_proj * vec4(in_world, 1.0);
+}

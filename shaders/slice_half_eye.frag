@@ -1,0 +1,39 @@
+#version 460
+// Eye pass of half-angle slicing: single scattering of the light that reached this slice.
+//   colour = α_eye · c · p(θ) · L · T_light,   α_eye = 1 − exp(−σ·d/|h·v|)
+// T_light is read from the light buffer (the slices before this one) times half of this slice's
+// own attenuation, so each slice is lit at its midpoint (second-order in d).
+#extension GL_GOOGLE_include_directive : require
+#include "half_angle_common.glsl"
+
+layout(location = 0) in vec3 world;
+layout(location = 0) out vec4 out_color;
+
+const float kInvFourPi = 0.07957747154594767;
+
+// Henyey–Greenstein phase function; cos_theta between the light's travel and the scattered ray.
+float phase(float cos_theta, float g) {
+  float denom = 1.0 + g * g - 2.0 * g * cos_theta;
+  return kInvFourPi * (1.0 - g * g) / (denom * sqrt(denom));
+}
+
+void main() {
+  vec4 entry = classify(world);
+  float sigma = entry.a;
+  vec3 eye_dir = params.eye_perspective.w > 0.5 ? normalize(world - params.eye_perspective.xyz) : params.view_axis.xyz;
+  float a = alpha_from_extinction(sigma, slab_path(eye_dir));
+
+  vec3 l = light_direction(world);
+  vec4 light_clip = params.light_view_proj * vec4(world, 1.0);
+  vec2 light_uv = light_clip.xy / light_clip.w * 0.5 + 0.5;
+  float reached = 1.0 - texture(light_tex, light_uv).r;
+  float transmittance = clamp(reached, 0.0, 1.0) * exp(-0.5 * sigma * slab_path(l));
+
+  vec3 radiance = params.light_radiance_phase_g.rgb;
+  if (params.light_vector.w > 0.5) {
+    vec3 to_light = params.light_vector.xyz - world;
+    radiance /= max(dot(to_light, to_light), 1e-12);  // intensity / r²
+  }
+  float p = phase(dot(l, -eye_dir), params.light_radiance_phase_g.w);
+  out_color = vec4(a * entry.rgb * p * radiance * transmittance, a);
+}

@@ -1,0 +1,14 @@
+#version 460
+// Slice polygons seen from the eye, for the eye pass of half-angle slicing.
+#extension GL_GOOGLE_include_directive : require
+#include "half_angle_params.h"
+
+layout(set = 0, binding = 2, std140) uniform Params { HalfAngleParams params; };
+
+layout(location = 0) in vec3 in_world;
+layout(location = 0) out vec3 out_world;
+
+void main() {
+  out_world = in_world;
+  gl_Position = params.view_proj * vec4(in_world, 1.0);
+}

@@ -1,0 +1,13 @@
+#version 460
+// Light pass: the slice's opacity along the light's path, accumulated into the light buffer
+// (blend: dst += (1 − dst)·src per channel, i.e. the light buffer holds 1 − T_light).
+#extension GL_GOOGLE_include_directive : require
+#include "half_angle_common.glsl"
+
+layout(location = 0) in vec3 world;
+layout(location = 0) out vec4 out_opacity;
+
+void main() {
+  float sigma = classify(world).a;
+  out_opacity = vec4(alpha_from_extinction(sigma, slab_path(light_direction(world))));
+}
