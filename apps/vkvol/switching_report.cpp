@@ -66,7 +66,8 @@ Result<int> integer(std::string_view flag, std::string_view text, int lo, int hi
 Result<glm::ivec2> size(std::string_view flag, std::string_view text) {
   const std::size_t x = text.find('x');
   if (x == std::string_view::npos)
-    return make_error(ErrorCode::InvalidArgument, std::string(flag) + ": expected WxH, got '" + std::string(text) + "'");
+    return make_error(ErrorCode::InvalidArgument,
+                      std::string(flag) + ": expected WxH, got '" + std::string(text) + "'");
   VKVOL_ASSIGN(const int w, integer(flag, text.substr(0, x), 1, RenderSettings::kMaxImageSize));
   VKVOL_ASSIGN(const int h, integer(flag, text.substr(x + 1), 1, RenderSettings::kMaxImageSize));
   return glm::ivec2(w, h);
@@ -103,7 +104,8 @@ Result<ReportOptions> parse(const std::vector<std::string>& args) {
     else if (name == "--to") { VKVOL_ASSIGN(o.to_deg, number(name, value)); }
     else if (name == "--step") { VKVOL_ASSIGN(o.step_deg, number(name, value)); }
     else if (name == "--axis") {
-      if (value != "x" && value != "y" && value != "z") return bad("--axis: expected x, y or z, got '" + std::string(value) + "'");
+      if (value != "x" && value != "y" && value != "z")
+        return bad("--axis: expected x, y or z, got '" + std::string(value) + "'");
       o.axis = value[0] - 'x';
     } else if (name == "--slices") { VKVOL_ASSIGN(o.slices, integer(name, value, 0, RenderSettings::kMaxSlices)); }
     else if (name == "--size") { VKVOL_ASSIGN(o.size, size(name, value)); }
@@ -119,7 +121,9 @@ Result<ReportOptions> parse(const std::vector<std::string>& args) {
     } else if (name == "--strip") o.strip_path = std::string(value);
     else if (name == "--csv") o.csv_path = std::string(value);
     else if (name == "--device") o.device = std::string(value);
-    else return bad("vkvol switching-report: unknown option '" + std::string(name) + "' (see vkvol switching-report --help)");
+    else
+      return bad("vkvol switching-report: unknown option '" + std::string(name) +
+                 "' (see vkvol switching-report --help)");
   }
   if (!(o.step_deg > 0.0)) return bad("--step: must be > 0");
   if (!(o.to_deg > o.from_deg)) return bad("--to must be greater than --from");
@@ -158,7 +162,8 @@ struct Frame {
 // Pastes `image` into `strip` at tile (col, row).
 void paste(Image& strip, const Image& image, int col, int row) {
   for (int y = 0; y < image.height; ++y)
-    for (int x = 0; x < image.width; ++x) strip.set_pixel(col * image.width + x, row * image.height + y, image.pixel(x, y));
+    for (int x = 0; x < image.width; ++x)
+      strip.set_pixel(col * image.width + x, row * image.height + y, image.pixel(x, y));
 }
 
 double median(std::vector<double> v) {
@@ -320,7 +325,8 @@ int run_switching_report(const std::vector<std::string>& args) {
                 frames[s].axis_diff / axis_median, frames[s].view_diff / view_median);
   }
   auto worst = [&](double Frame::*err) {
-    return std::max_element(frames.begin(), frames.end(), [&](const Frame& a, const Frame& b) { return a.*err < b.*err; });
+    return std::max_element(frames.begin(), frames.end(),
+                            [&](const Frame& a, const Frame& b) { return a.*err < b.*err; });
   };
   const auto axis_worst = worst(&Frame::axis_err), view_worst = worst(&Frame::view_err);
   std::printf("largest error: axis-aligned %.3e at %.2f°, view-aligned %.3e at %.2f°\n", axis_worst->axis_err,
@@ -376,7 +382,7 @@ int run_switching_report(const std::vector<std::string>& args) {
     std::printf("render time at %dx%d, %d slices each, mean of %d (GPU timestamps): axis-aligned %.2f ms, "
                 "view-aligned %.2f ms (axis/view %.2f)\n",
                 timing.width, timing.height, warm.slices, o.timing_repeats, axis_ms, view_ms,
-                view_ms > 0.0 ? axis_ms / view_ms : NAN);
+                view_ms > 0.0 ? axis_ms / view_ms : 0.0);
   }
   return kExitOk;
 }

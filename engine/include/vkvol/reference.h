@@ -18,10 +18,11 @@ namespace vkvol {
 struct ReferenceOptions {
   double step_world = 0.0;        // 0: a quarter of the smallest voxel spacing
   int threads = 0;                // 0: all hardware threads
-  // Single scattering: transmittance to the light is marched with `light_step_world` (0: the
-  // eye step) at the nodes of a grid with `light_nodes_per_voxel` nodes per voxel spacing.
+  // Single scattering: transmittance to the light is tabulated along a square bundle of
+  // `light_rays` × `light_rays` rays from the light, marched with `light_step_world` (0: the eye
+  // step) — see reference/light_transmittance.h.
   double light_step_world = 0.0;
-  double light_nodes_per_voxel = 2.0;
+  int light_rays = 192;
 };
 
 // The optical model of `settings.technique`:

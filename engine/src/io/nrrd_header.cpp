@@ -192,6 +192,10 @@ Result<NrrdHeader> parse_nrrd_header(std::string_view text, const std::string& p
   if (sizes.empty()) return fail("missing field 'sizes'");
   if (h.type.empty()) return fail("missing field 'type'");
   if (h.encoding.empty()) return fail("missing field 'encoding'");
+  // A 'dimension' repeated after 'sizes' or 'spacings' would leave them too short to index.
+  if (int(sizes.size()) != dimension) return fail("field 'sizes' must list " + std::to_string(dimension) + " sizes");
+  if (!spacings.empty() && int(spacings.size()) != dimension)
+    return fail("field 'spacings' must list " + std::to_string(dimension) + " spacings");
   const int first = dimension - 3;  // index of the first spatial axis
   h.components = dimension == 4 ? int(sizes[0]) : 1;
   for (int a = 0; a < 3; ++a) h.geometry.dims[a] = int(sizes[first + a]);

@@ -3,12 +3,13 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <limits>
 #include <thread>
 
 namespace vkvol::reference {
 namespace {
 
-// Distance along `dir` from `p` (inside the box) to where the ray leaves the box.
+// Distance along `dir` from `p` to where the ray leaves the box (0 if it starts outside going out).
 double exit_distance(const Box& box, glm::dvec3 p, glm::dvec3 dir) {
   double t = std::numeric_limits<double>::infinity();
   for (int a = 0; a < 3; ++a) {
@@ -16,6 +17,22 @@ double exit_distance(const Box& box, glm::dvec3 p, glm::dvec3 dir) {
     if (dir[a] < 0.0) t = std::min(t, (box.min[a] - p[a]) / dir[a]);
   }
   return std::isfinite(t) ? std::max(t, 0.0) : 0.0;
+}
+
+bool inside(const Box& box, glm::dvec3 p) {
+  return p.x >= box.min.x && p.y >= box.min.y && p.z >= box.min.z && p.x <= box.max.x && p.y <= box.max.y &&
+         p.z <= box.max.z;
+}
+
+// σ at a world point; nothing outside the box.
+double extinction(const Volume& volume, const TransferTable& table, const Box& box, glm::dvec3 p) {
+  return inside(box, p) ? table.lookup(volume.sample_voxel(volume.world_to_voxel(p))).a : 0.0;
+}
+
+void perpendicular_basis(glm::dvec3 n, glm::dvec3& e1, glm::dvec3& e2) {
+  const glm::dvec3 helper = std::abs(n.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
+  e1 = glm::normalize(glm::cross(n, helper));
+  e2 = glm::cross(n, e1);
 }
 
 }  // namespace
@@ -38,32 +55,66 @@ double optical_depth_to_light(const Volume& volume, const TransferTable& table, 
   double tau = 0.0;
   for (double s = 0.0; s < length; s += h) {
     const double e = std::min(s + h, length);
-    const glm::dvec3 q = p + towards * (0.5 * (s + e));
-    tau += table.lookup(volume.sample_voxel(volume.world_to_voxel(q))).a * (e - s);
+    tau += extinction(volume, table, box, p + towards * (0.5 * (s + e))) * (e - s);
   }
   return tau;
 }
 
 TransmittanceGrid TransmittanceGrid::build(const Volume& volume, const TransferTable& table, const Light& light,
-                                           double nodes_per_voxel, double step_world, int threads) {
+                                           int rays_per_side, double step_world, int threads) {
   TransmittanceGrid g;
-  const glm::ivec3 dims = volume.dims();
-  for (int a = 0; a < 3; ++a)
-    g.nodes_[a] = dims[a] == 1 ? 1 : int(std::ceil((dims[a] - 1) * std::max(nodes_per_voxel, 1.0))) + 1;
+  g.volume_ = &volume;
+  g.table_ = &table;
+  g.light_ = light;
+  g.step_ = step_world;
   const Box box = volume.bounds();
-  g.origin_ = box.min;
-  for (int a = 0; a < 3; ++a) g.spacing_[a] = g.nodes_[a] > 1 ? box.size()[a] / (g.nodes_[a] - 1) : 1.0;
-  g.values_.assign(std::size_t(g.nodes_.x) * g.nodes_.y * g.nodes_.z, 1.0);
+  const glm::dvec3 c = box.center();
+  const double r = std::max(0.5 * box.diagonal(), 1e-12);
+  g.rays_ = std::max(rays_per_side, 2);
+
+  double length;
+  if (light.type == LightType::Directional) {
+    g.axis_ = glm::normalize(light.direction);
+    perpendicular_basis(g.axis_, g.e1_, g.e2_);
+    g.half_width_ = r;
+    g.origin_ = c - g.axis_ * r;
+    length = 2.0 * r;
+  } else {
+    const glm::dvec3 to_c = c - light.position;
+    const double dist = glm::length(to_c);
+    g.axis_ = dist > 0.0 ? to_c / dist : glm::dvec3(0, -1, 0);
+    perpendicular_basis(g.axis_, g.e1_, g.e2_);
+    // Rays through the sphere's silhouette; from inside the sphere, a 160° bundle (the rest
+    // falls back to direct marching).
+    g.half_width_ = dist > r * 1.0001 ? 1.02 * r / std::sqrt(dist * dist - r * r) : std::tan(glm::radians(80.0));
+    g.origin_ = light.position;
+    length = dist + r;
+  }
+  g.steps_ = int(std::ceil(length / step_world)) + 1;
+  g.values_.assign(std::size_t(g.rays_) * g.rays_ * g.steps_, 1.0f);
 
   std::atomic<int> next{0};
   auto work = [&] {
-    for (int k = next++; k < g.nodes_.z; k = next++)
-      for (int j = 0; j < g.nodes_.y; ++j)
-        for (int i = 0; i < g.nodes_.x; ++i) {
-          const glm::dvec3 p = g.origin_ + glm::dvec3(i, j, k) * g.spacing_;
-          g.values_[(std::size_t(k) * g.nodes_.y + j) * g.nodes_.x + i] =
-              std::exp(-optical_depth_to_light(volume, table, light, p, step_world));
+    for (int j = next++; j < g.rays_; j = next++)
+      for (int i = 0; i < g.rays_; ++i) {
+        const double a = -g.half_width_ + 2.0 * g.half_width_ * i / (g.rays_ - 1);
+        const double b = -g.half_width_ + 2.0 * g.half_width_ * j / (g.rays_ - 1);
+        glm::dvec3 o, d;
+        if (light.type == LightType::Directional) {
+          o = g.origin_ + g.e1_ * a + g.e2_ * b;
+          d = g.axis_;
+        } else {
+          o = g.origin_;
+          d = glm::normalize(g.axis_ + g.e1_ * a + g.e2_ * b);
         }
+        float* out = &g.values_[(std::size_t(j) * g.rays_ + i) * g.steps_];
+        double tau = 0.0;
+        out[0] = 1.0f;
+        for (int k = 1; k < g.steps_; ++k) {
+          tau += extinction(volume, table, box, o + d * ((k - 0.5) * step_world)) * step_world;
+          out[k] = float(std::exp(-tau));
+        }
+      }
   };
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) pool.emplace_back(work);
@@ -72,17 +123,44 @@ TransmittanceGrid TransmittanceGrid::build(const Volume& volume, const TransferT
   return g;
 }
 
-double TransmittanceGrid::at(glm::dvec3 world) const {
-  double c[3];
-  int i0[3], i1[3];
-  for (int a = 0; a < 3; ++a) {
-    const double x = std::clamp((world[a] - origin_[a]) / spacing_[a], 0.0, double(nodes_[a] - 1));
-    const double f = std::floor(x);
-    i0[a] = int(f);
-    i1[a] = std::min(i0[a] + 1, nodes_[a] - 1);
-    c[a] = x - f;
+bool TransmittanceGrid::grid_coordinates(glm::dvec3 p, glm::dvec3& uvt) const {
+  double a, b, t;
+  if (light_.type == LightType::Directional) {
+    const glm::dvec3 q = p - origin_;
+    a = glm::dot(q, e1_);
+    b = glm::dot(q, e2_);
+    t = glm::dot(q, axis_);
+  } else {
+    const glm::dvec3 q = p - origin_;
+    const double z = glm::dot(q, axis_);
+    if (!(z > 0.0)) return false;
+    a = glm::dot(q, e1_) / z;
+    b = glm::dot(q, e2_) / z;
+    t = glm::length(q);
   }
-  auto v = [&](int i, int j, int k) { return values_[(std::size_t(k) * nodes_.y + j) * nodes_.x + i]; };
+  const double scale = (rays_ - 1) / (2.0 * half_width_);
+  uvt = {(a + half_width_) * scale, (b + half_width_) * scale, t / step_};
+  return uvt.x >= 0.0 && uvt.y >= 0.0 && uvt.x <= rays_ - 1 && uvt.y <= rays_ - 1 && uvt.z >= 0.0 &&
+         uvt.z <= steps_ - 1;
+}
+
+double TransmittanceGrid::march(glm::dvec3 p) const {
+  return std::exp(-optical_depth_to_light(*volume_, *table_, light_, p, step_));
+}
+
+double TransmittanceGrid::at(glm::dvec3 p) const {
+  glm::dvec3 uvt;
+  if (!grid_coordinates(p, uvt)) return march(p);
+  int i0[3], i1[3];
+  double c[3];
+  const int hi[3] = {rays_ - 1, rays_ - 1, steps_ - 1};
+  for (int a = 0; a < 3; ++a) {
+    const double f = std::floor(uvt[a]);
+    i0[a] = std::min(int(f), hi[a]);
+    i1[a] = std::min(i0[a] + 1, hi[a]);
+    c[a] = uvt[a] - f;
+  }
+  auto v = [&](int i, int j, int k) { return double(values_[(std::size_t(j) * rays_ + i) * steps_ + k]); };
   const double x00 = v(i0[0], i0[1], i0[2]) + c[0] * (v(i1[0], i0[1], i0[2]) - v(i0[0], i0[1], i0[2]));
   const double x10 = v(i0[0], i1[1], i0[2]) + c[0] * (v(i1[0], i1[1], i0[2]) - v(i0[0], i1[1], i0[2]));
   const double x01 = v(i0[0], i0[1], i1[2]) + c[0] * (v(i1[0], i0[1], i1[2]) - v(i0[0], i0[1], i1[2]));

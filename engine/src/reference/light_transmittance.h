@@ -1,10 +1,12 @@
 // Transmittance from a light to every point of the volume, for the single-scattering reference.
 //
-// T(p) = exp(−∫ σ ds) along the segment from p towards the light (to the box's exit for a
-// directional light, to the light itself for a point light), integrated by the midpoint rule with
-// a fine step at the nodes of a grid finer than the voxels, and trilinearly interpolated between
-// nodes. Both errors are second order (step², node spacing²); the reference tests check that
-// refining either changes the image by less than the bounds the GPU tests assert.
+// T(p) = exp(−∫ σ ds) along the segment from p towards the light. It is tabulated in the light's
+// own frame: a square bundle of rays (parallel for a directional light, diverging from a point
+// light) covers the volume's bounding sphere, and each ray accumulates optical depth by the
+// midpoint rule with a fine step, storing T at every step. A lookup interpolates trilinearly in
+// (ray u, ray v, distance). Marching each ray once costs rays × steps instead of points × steps;
+// the errors are second order in the step and the ray spacing, and the reference tests check that
+// refining both changes the image by far less than the bounds the GPU tests assert.
 #pragma once
 
 #include <glm/glm.hpp>
@@ -19,15 +21,24 @@ namespace vkvol::reference {
 
 class TransmittanceGrid {
  public:
-  // `nodes_per_voxel` ≥ 1 refines the grid; `step_world` is the march step towards the light.
   static TransmittanceGrid build(const Volume& volume, const TransferTable& table, const Light& light,
-                                 double nodes_per_voxel, double step_world, int threads);
-  double at(glm::dvec3 world) const;  // trilinear, clamped to the box
+                                 int rays_per_side, double step_world, int threads);
+  double at(glm::dvec3 world) const;
 
  private:
-  glm::ivec3 nodes_{0};
-  glm::dvec3 origin_{0.0}, spacing_{1.0};
-  std::vector<double> values_;
+  // Continuous (u, v, t) grid coordinates of a world point; false if outside the bundle.
+  bool grid_coordinates(glm::dvec3 world, glm::dvec3& uvt) const;
+  double march(glm::dvec3 world) const;  // fallback outside the bundle (point light behind itself)
+
+  const Volume* volume_ = nullptr;
+  const TransferTable* table_ = nullptr;
+  Light light_;
+  double step_ = 0.0;
+  glm::dvec3 origin_{0.0};       // directional: corner of the ray plane; point: the light
+  glm::dvec3 axis_{0.0}, e1_{0.0}, e2_{0.0};
+  double half_width_ = 1.0;      // directional: world half-width; point: half-width in tan units
+  int rays_ = 0, steps_ = 0;
+  std::vector<float> values_;    // [v][u][k]
 };
 
 // Optical depth from `p` towards the light, by the midpoint rule with step `h`.

@@ -131,8 +131,8 @@ Result<Setup> prepare(const Volume& volume, const TransferFunction& tf, const Ca
       return make_error(ErrorCode::InvalidArgument, "render_reference: the light direction is zero");
     const double light_step = options.light_step_world > 0.0 ? options.light_step_world : step;
     s.lighting = Setup::Lighting{light, light.color * light.intensity, settings.phase_g,
-                                 TransmittanceGrid::build(volume, s.table, light, options.light_nodes_per_voxel,
-                                                          light_step, s.threads)};
+                                 TransmittanceGrid::build(volume, s.table, light, options.light_rays, light_step,
+                                                          s.threads)};
   }
   return s;
 }

@@ -1,5 +1,6 @@
 #include "render/half_angle.h"
 
+#include <algorithm>
 #include <cstring>
 
 #include "slicing/half_angle.h"
@@ -129,12 +130,18 @@ Result<void> HalfAngle::record(Frame& frame) {
   const glm::dvec3 light_dir = slicing::light_travel_direction(light, box);
   const slicing::HalfAngleSlicing plan = slicing::plan_half_angle_slices(
       box, frame.camera.view_dir(), light_dir, settings.slices, settings.sample_distance_world);
-  const slicing::SliceTriangles slices = slicing::triangulate_planes(box, plan.axis, plan.offsets);
-  frame.slices_drawn = static_cast<int>(plan.offsets.size());
-  frame.slice_spacing_world = plan.spacing_world;
-
   const auto light_w = std::uint32_t(settings.light_buffer_width > 0 ? settings.light_buffer_width : settings.width);
   const auto light_h = std::uint32_t(settings.light_buffer_height > 0 ? settings.light_buffer_height : settings.height);
+  const slicing::SliceTriangles slices = slicing::triangulate_planes(box, plan.axis, plan.offsets);
+  // The light pass draws the slices grown by a light texel: otherwise texels on the box's
+  // silhouette (seen from the light) are never written, and eye samples on faces the light grazes
+  // would read unattenuated light through bilinear filtering. The margin samples the clamped
+  // border voxels, i.e. the medium continued for less than a texel.
+  const double light_texel_world = 1.5 * box.diagonal() / double(std::min(light_w, light_h));
+  const Box grown{box.min - glm::dvec3(light_texel_world), box.max + glm::dvec3(light_texel_world)};
+  const slicing::SliceTriangles light_slices = slicing::triangulate_planes(grown, plan.axis, plan.offsets);
+  frame.slices_drawn = static_cast<int>(plan.offsets.size());
+  frame.slice_spacing_world = plan.spacing_world;
   VKVOL_TRY(ensure_light_buffer(ctx, light_w, light_h, light_format(settings.precision)));
   const vk::Blend eye_blend = plan.eye_front_to_back ? vk::Blend::Under : vk::Blend::Over;
   VKVOL_ASSIGN(VkPipeline eye, eye_pipeline(ctx, frame.eye.image().format(), eye_blend));
@@ -156,13 +163,16 @@ Result<void> HalfAngle::record(Frame& frame) {
 
   // Host data for this render: the previous submission has completed, so overwriting is safe.
   std::memcpy(params_.mapped(), &params, sizeof(params));
-  const VkDeviceSize vertex_bytes = std::max<VkDeviceSize>(slices.vertices.size() * sizeof(glm::vec3), 36);
+  const std::size_t eye_vertices = slices.vertices.size();
+  const VkDeviceSize vertex_bytes =
+      std::max<VkDeviceSize>((eye_vertices + light_slices.vertices.size()) * sizeof(glm::vec3), 36);
   if (!vertices_.get() || vertices_.size() < vertex_bytes) {
     VKVOL_ASSIGN(vertices_, vk::Buffer::create(ctx, vertex_bytes + vertex_bytes / 2, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
                                                vk::BufferKind::Dynamic, "slice vertices"));
   }
-  if (!slices.vertices.empty())
-    std::memcpy(vertices_.mapped(), slices.vertices.data(), slices.vertices.size() * sizeof(glm::vec3));
+  auto* mapped = static_cast<glm::vec3*>(vertices_.mapped());
+  std::copy(slices.vertices.begin(), slices.vertices.end(), mapped);
+  std::copy(light_slices.vertices.begin(), light_slices.vertices.end(), mapped + eye_vertices);
   VKVOL_TRY(params_.flush(ctx));
   VKVOL_TRY(vertices_.flush(ctx));
 
@@ -219,8 +229,8 @@ Result<void> HalfAngle::record(Frame& frame) {
     vk::BarrierBatch to_light;
     to_light.transition(light_, vk::ImageUse::ColorAttachment);
     to_light.record(cmd);
-    draw_scope(cmd, light_, VK_ATTACHMENT_LOAD_OP_LOAD, light_pass, layout, set_, vb, slices.first[i],
-               slices.count[i]);
+    draw_scope(cmd, light_, VK_ATTACHMENT_LOAD_OP_LOAD, light_pass, layout, set_, vb,
+               std::uint32_t(eye_vertices) + light_slices.first[i], light_slices.count[i]);
   }
   // Leave the eye buffer ordered after the last pass for the readback transition.
   return {};

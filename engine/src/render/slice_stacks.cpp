@@ -81,7 +81,8 @@ Result<SliceStacks> SliceStacks::build(vk::Context& ctx, vk::Commands& commands,
       case 2: transpose<2>(texels, d, a, transposed.data()); break;
       default: transpose<4>(texels, d, a, transposed.data()); break;
     }
-    VKVOL_TRY(vk::upload_image(ctx, commands, stacks.stacks_[std::size_t(a)], transposed, vk::ImageUse::SampledFragment));
+    VKVOL_TRY(vk::upload_image(ctx, commands, stacks.stacks_[std::size_t(a)], transposed,
+                               vk::ImageUse::SampledFragment));
   }
   stacks.dims_ = d;
   stacks.bytes_ = 3 * std::uint64_t(volume_bytes);

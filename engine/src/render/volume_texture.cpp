@@ -1,7 +1,10 @@
 #include "render/volume_texture.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <vector>
 
 #include "vk/check.h"
@@ -12,7 +15,8 @@ namespace vkvol::render {
 Result<VolumeTexture> VolumeTexture::upload(vk::Context& ctx, vk::Commands& commands, const Volume& volume) {
   VolumeTexture t;
   VkFormat format = VK_FORMAT_R32_SFLOAT;
-  std::vector<std::byte> shifted;  // only for int16
+  std::vector<std::byte> shifted;  // int16 offset, or float32 with non-finite voxels replaced
+  double finite_min = volume.value_min(), finite_max = volume.value_max();
   std::span<const std::byte> texels(volume.data(), volume.size_bytes());
   switch (volume.type()) {
     case VoxelType::UInt8:
@@ -36,7 +40,34 @@ Result<VolumeTexture> VolumeTexture::upload(vk::Context& ctx, vk::Commands& comm
       texels = shifted;
       break;
     }
-    case VoxelType::Float32: format = VK_FORMAT_R32_SFLOAT; break;
+    case VoxelType::Float32: {
+      format = VK_FORMAT_R32_SFLOAT;
+      // The loaders' rule for volumes built in memory: NaN and -Inf become the finite minimum,
+      // +Inf the finite maximum (all 0 when nothing is finite), so no sample or table lookup
+      // can turn an image NaN.
+      const auto* src = reinterpret_cast<const float*>(volume.data());
+      const std::size_t n = volume.voxel_count();
+      float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+      bool any_bad = false;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (std::isfinite(src[i])) {
+          lo = std::min(lo, src[i]);
+          hi = std::max(hi, src[i]);
+        } else {
+          any_bad = true;
+        }
+      }
+      if (!any_bad) break;
+      if (lo > hi) lo = hi = 0.0f;
+      shifted.resize(volume.size_bytes());
+      auto* dst = reinterpret_cast<float*>(shifted.data());
+      for (std::size_t i = 0; i < n; ++i)
+        dst[i] = std::isfinite(src[i]) ? src[i] : src[i] == std::numeric_limits<float>::infinity() ? hi : lo;
+      texels = shifted;
+      finite_min = lo;
+      finite_max = hi;
+      break;
+    }
   }
 
   VkFormatProperties fp;
@@ -59,8 +90,8 @@ Result<VolumeTexture> VolumeTexture::upload(vk::Context& ctx, vk::Commands& comm
   VKVOL_TRY(vk::upload_image(ctx, commands, t.image_, texels, vk::ImageUse::SampledFragment));
 
   t.bounds_ = volume.bounds();
-  t.value_min_ = volume.value_min();
-  t.value_max_ = volume.value_max();
+  t.value_min_ = finite_min;
+  t.value_max_ = finite_max;
   const glm::dvec3 dims(d);
   t.texel_scale_ = 1.0 / (volume.spacing() * dims);
   t.texel_offset_ = (0.5 - volume.origin() / volume.spacing()) / dims;

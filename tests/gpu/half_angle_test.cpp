@@ -1,0 +1,205 @@
+// Half-angle slicing against the single-scattering CPU reference, and its physical invariants.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "test_support.h"
+#include "test_volumes.h"
+#include "vkvol/reference.h"
+
+namespace vkvol {
+namespace {
+
+using test::GpuTest;
+
+constexpr double kPi = 3.14159265358979323846;
+
+// The light travels at `degrees` from the view direction (0: from behind the camera, 180: into
+// the camera), rotating about the y axis.
+Light light_at(glm::dvec3 view, double degrees, double intensity = 4.0 * kPi) {
+  const double a = glm::radians(degrees);
+  const glm::dvec3 v = glm::normalize(view);
+  const glm::dvec3 side = glm::normalize(glm::cross(glm::dvec3(0, 1, 0), v));
+  Light light;
+  light.direction = std::cos(a) * v + std::sin(a) * side;
+  light.intensity = intensity;
+  return light;
+}
+
+class HalfAngle : public GpuTest {
+ protected:
+  void SetUp() override {
+    GpuTest::SetUp();
+    volume_ = test::smooth_blobs(32);
+    ASSERT_TRUE(engine().set_volume(volume_).ok());
+    settings_.technique = Technique::HalfAngle;
+    settings_.width = settings_.height = 48;
+    settings_.precision = Precision::Float32;
+    settings_.background = {0, 0, 0, 0};
+    // A light buffer finer than the image keeps its interpolation error below the slice error.
+    settings_.light_buffer_width = settings_.light_buffer_height = 256;
+    camera_ = Camera::fit(volume_.bounds(), view_, Projection::Orthographic, 1.0);
+  }
+  Image render(const Light& light, const TransferFunction& tf) {
+    auto image = engine().render(tf, camera_, {&light, 1}, settings_);
+    EXPECT_TRUE(image.ok()) << image.error().message;
+    if (!image.ok()) return Image(settings_.width, settings_.height);
+    EXPECT_TRUE(image->all_finite());
+    return std::move(image).value();
+  }
+  Image reference(const Light& light, const TransferFunction& tf, double step = 0.005, int rays = 192) {
+    ReferenceOptions options;
+    options.step_world = step;
+    options.light_rays = rays;
+    auto image = render_reference(volume_, tf, camera_, {&light, 1}, settings_, options);
+    EXPECT_TRUE(image.ok()) << image.error().message;
+    return image.ok() ? std::move(image).value() : Image(settings_.width, settings_.height);
+  }
+
+  glm::dvec3 view_{0.0, -0.3, -1.0};
+  Volume volume_;
+  RenderSettings settings_;
+  Camera camera_;
+  TransferFunction tf_ = test::ramp_tf(0.3, 0.05);
+};
+
+// The reference's own error must be negligible against what it checks: refining its eye step
+// and its light grid changes it far less than the GPU bound below.
+TEST_F(HalfAngle, ReferenceIsConverged) {
+  const Light light = light_at(view_, 60.0);
+  const Image coarse = reference(light, tf_);
+  const Image fine = reference(light, tf_, 0.0025, 384);
+  const double err = compare_images(coarse, fine).relative_rmse;
+  std::printf("reference refinement changes the image by %.2e relative RMSE\n", err);
+  EXPECT_LT(err, 2e-3);
+}
+
+// Relative RMSE falls as slices double, at light angles on both sides of the 90° flip, and is
+// below a stated bound at the highest count.
+TEST_F(HalfAngle, ConvergesToSingleScatteringAtEveryLightAngle) {
+  for (double angle : {0.0, 30.0, 60.0, 89.0, 91.0, 120.0, 150.0, 180.0}) {
+    const Light light = light_at(view_, angle);
+    const Image ref = reference(light, tf_);
+    double previous = 1e9;
+    std::printf("light %5.1f deg:", angle);
+    for (int slices : {64, 128, 256}) {
+      settings_.slices = slices;
+      const double err = compare_images(render(light, tf_), ref).relative_rmse;
+      std::printf("  %d: %.2e", slices, err);
+      EXPECT_LT(err, previous) << "angle " << angle << ", " << slices << " slices";
+      previous = err;
+    }
+    std::printf("\n");
+    EXPECT_LT(previous, 1e-3) << "angle " << angle << " at 256 slices";
+  }
+}
+
+// The slice axis jumps from normalize(l + v) to normalize(l − v) at 90°: both sample the same
+// integral, so crossing the flip must change the image no more than turning the light by 1°
+// just before or after it does.
+TEST_F(HalfAngle, NoPopAtTheNinetyDegreeFlip) {
+  settings_.slices = 256;
+  const Image a = render(light_at(view_, 88.5), tf_);
+  const Image b = render(light_at(view_, 89.5), tf_);
+  const Image c = render(light_at(view_, 90.5), tf_);
+  const Image d = render(light_at(view_, 91.5), tf_);
+  const double before = compare_images(b, a).relative_rmse;
+  const double across = compare_images(c, b).relative_rmse;
+  const double after = compare_images(d, c).relative_rmse;
+  std::printf("88.5->89.5: %.4e, 89.5->90.5 (across the flip): %.4e, 90.5->91.5: %.4e\n", before, across, after);
+  // The images change smoothly faster towards grazing light (before < after), so the flip may
+  // not exceed the larger of its neighbours: a pop would stand out above both.
+  EXPECT_LE(across, std::max(before, after));
+  EXPECT_LE(across, 1.05 * before);
+}
+
+// Zero extinction everywhere: the image is exactly the background.
+TEST_F(HalfAngle, ZeroExtinctionGivesTheBackground) {
+  TransferFunction empty;
+  empty.points = {{0.0, {1, 1, 1}, 0.0}, {1.0, {1, 1, 1}, 0.0}};
+  settings_.background = {0.2, 0.3, 0.4, 1.0};
+  settings_.slices = 64;
+  const Image image = render(light_at(view_, 30.0), empty);
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      const glm::vec4 p = image.pixel(x, y);
+      ASSERT_FLOAT_EQ(p.r, 0.2f);
+      ASSERT_FLOAT_EQ(p.g, 0.3f);
+      ASSERT_FLOAT_EQ(p.b, 0.4f);
+      ASSERT_FLOAT_EQ(p.a, 1.0f);
+    }
+}
+
+// Shadows only remove light: every pixel is at most the unshadowed image, which for an
+// isotropic phase and a directional light is the emission–absorption image scaled by L/4π.
+TEST_F(HalfAngle, NothingExceedsTheUnshadowedImage) {
+  settings_.slices = 128;
+  const Image lit = render(light_at(view_, 45.0), tf_);
+  RenderSettings unlit_settings = settings_;
+  unlit_settings.technique = Technique::ViewAligned;
+  auto unlit = engine().render(tf_, camera_, unlit_settings);
+  ASSERT_TRUE(unlit.ok());
+  // The two techniques slice differently; allow their discretisation difference (measured ~1e-4
+  // of the peak) but nothing like the light of a missing shadow.
+  const float peak = *std::max_element(unlit->rgba.begin(), unlit->rgba.end());
+  double darkest_ratio = 1.0;
+  for (std::size_t i = 0; i < lit.rgba.size(); i += 4)
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_LE(lit.rgba[i + c], unlit->rgba[i + c] + 1e-3f * peak);
+      if (unlit->rgba[i + c] > 0.05f) darkest_ratio = std::min(darkest_ratio, double(lit.rgba[i + c] / unlit->rgba[i + c]));
+    }
+  EXPECT_LT(darkest_ratio, 0.7) << "the blobs must shadow each other somewhere";
+}
+
+// A fully opaque black layer at the top blocks a light from above: nothing below it is lit.
+TEST_F(HalfAngle, BlockedLightContributesNothing) {
+  const int n = 24;
+  Volume v = Volume::create({n, n, n}, VoxelType::Float32, glm::dvec3(2.0 / (n - 1)), glm::dvec3(-1.0)).value();
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) v.set_value(i, j, k, j >= n - 4 ? 1.0 : 0.5);
+  v.update_range();
+  ASSERT_TRUE(engine().set_volume(v).ok());
+  TransferFunction tf;
+  tf.reference_length = 0.05;
+  tf.points = {{0.5, {1, 1, 1}, 0.3}, {0.9, {1, 1, 1}, 0.3}, {0.9, {0, 0, 0}, 1.0}, {1.0, {0, 0, 0}, 1.0}};
+  Light down;
+  down.direction = {0.0, -1.0, 0.0};
+  down.intensity = 100.0;
+  camera_ = Camera::fit(v.bounds(), {0.0, 0.0, -1.0}, Projection::Orthographic, 1.0);
+  settings_.slices = 128;
+  const Image image = render(down, tf);
+  float brightest = 0.0f;
+  for (std::size_t i = 0; i < image.rgba.size(); i += 4)
+    brightest = std::max({brightest, image.rgba[i], image.rgba[i + 1], image.rgba[i + 2]});
+  EXPECT_LT(brightest, 1e-5f);
+  ASSERT_TRUE(engine().set_volume(volume_).ok());
+}
+
+// Light and eye buffer precision at 64 and 1024 slices: 32F and 16F stay within their bounds
+// while 8-bit shows its banding; the ordering is asserted so a precision regression fails.
+// Half floats lose faint per-slice increments once the sums grow (docs/MODEL.md): measured on
+// lavapipe 0.6% at 64 slices and 6% at 1024, so 16F is for fast previews at high slice counts.
+TEST_F(HalfAngle, BufferPrecisionOrdersTheError) {
+  const Light light = light_at(view_, 60.0);
+  const Image ref = reference(light, tf_);
+  const Precision precisions[3] = {Precision::Unorm8, Precision::Float16, Precision::Float32};
+  const struct { int slices; double bound_16f, bound_32f; } cases[] = {{64, 1e-2, 2e-3}, {1024, 0.1, 1e-3}};
+  for (const auto& c : cases) {
+    settings_.slices = c.slices;
+    double err[3];
+    for (int i = 0; i < 3; ++i) {
+      settings_.precision = precisions[i];
+      err[i] = compare_images(render(light, tf_), ref).relative_rmse;
+      std::printf("%4d slices, precision %-3s: relative RMSE %.3e\n", c.slices, to_string(precisions[i]), err[i]);
+    }
+    EXPECT_GT(err[0], err[1]) << c.slices << " slices";
+    EXPECT_GE(err[1], err[2]) << c.slices << " slices";
+    EXPECT_LT(err[1], c.bound_16f) << c.slices << " slices";
+    EXPECT_LT(err[2], c.bound_32f) << c.slices << " slices";
+  }
+}
+
+}  // namespace
+}  // namespace vkvol
