@@ -39,9 +39,12 @@ Result<Volume> load_volume(const std::string& source, const LoadOptions& options
   if (ext == ".vtk") return io::load_vtk_volume(source, io::VtkFormat::LegacyVtk, options.component);
   if (ext == ".mha" || ext == ".mhd") return io::load_vtk_volume(source, io::VtkFormat::MetaImage, options.component);
   if (ext == ".nrrd" || ext == ".nhdr") return io::load_vtk_volume(source, io::VtkFormat::Nrrd, options.component);
+  const bool gz_nifti = source.size() > 7 && ext == ".gz" &&
+                        fs::path(source).stem().extension().string() == ".nii";
+  if (ext == ".nii" || gz_nifti) return io::load_vtk_volume(source, io::VtkFormat::Nifti, options.component);
   return make_error(ErrorCode::InvalidArgument,
                     source + ": unknown volume format '" + ext +
-                        "'; supported: .vti .vtk .mha .mhd .nrrd .nhdr .raw, a DICOM directory, or demo:NAME");
+                        "'; supported: .vti .vtk .mha .mhd .nrrd .nhdr .nii .nii.gz .raw, a DICOM directory, or demo:NAME");
 }
 
 }  // namespace vkvol

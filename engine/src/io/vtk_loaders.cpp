@@ -8,6 +8,7 @@
 #include <vtkLogger.h>
 #include <vtkMatrix3x3.h>
 #include <vtkMetaImageReader.h>
+#include <vtkNIFTIImageReader.h>
 #include <vtkNrrdReader.h>
 #include <vtkObjectFactory.h>
 #include <vtkOutputWindow.h>
@@ -127,6 +128,7 @@ const char* format_label(VtkFormat f) {
     case VtkFormat::LegacyVtk: return "legacy VTK";
     case VtkFormat::MetaImage: return "MetaImage";
     case VtkFormat::Nrrd: return "NRRD";
+    case VtkFormat::Nifti: return "NIfTI";
     case VtkFormat::DicomSeries: return "DICOM series";
   }
   return "unknown";
@@ -291,6 +293,11 @@ vtkSmartPointer<vtkAlgorithm> make_reader(VtkFormat format, const std::string& p
     }
     case VtkFormat::Nrrd: {
       auto r = vtkSmartPointer<vtkNrrdReader>::New();
+      r->SetFileName(path.c_str());
+      return r;
+    }
+    case VtkFormat::Nifti: {
+      auto r = vtkSmartPointer<vtkNIFTIImageReader>::New();
       r->SetFileName(path.c_str());
       return r;
     }

@@ -8,7 +8,9 @@
 
 namespace vkvol::io {
 
-enum class VtkFormat { XmlImageData, LegacyVtk, MetaImage, Nrrd, DicomSeries };
+// Nifti: .nii / .nii.gz; voxel axes are taken as stored with pixdim spacing (the qform/sform
+// orientation is not applied).
+enum class VtkFormat { XmlImageData, LegacyVtk, MetaImage, Nrrd, Nifti, DicomSeries };
 
 // Reads `path` (a directory for DicomSeries). `component` selects one of several components;
 // -1 requires a single one.

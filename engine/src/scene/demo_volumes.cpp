@@ -57,13 +57,15 @@ struct Blob {
   double radius, density;
 };
 
-const std::array<Blob, 16>& cloud_blobs() {
-  static const std::array<Blob, 16> blobs = [] {
-    std::array<Blob, 16> b{};
+// A cumulus-like heap: blobs spread wide and flattened towards the base (y = −0.45).
+const std::array<Blob, 36>& cloud_blobs() {
+  static const std::array<Blob, 36> blobs = [] {
+    std::array<Blob, 36> b{};
     for (std::uint32_t i = 0; i < b.size(); ++i) {
-      b[i].center = glm::dvec3(hash_unit(i, 1), hash_unit(i, 2), hash_unit(i, 3)) * 1.1 - 0.55;
-      b[i].radius = 0.15 + 0.2 * hash_unit(i, 4);
-      b[i].density = 0.4 + 0.6 * hash_unit(i, 5);
+      const double h = hash_unit(i, 2);
+      b[i].center = glm::dvec3(hash_unit(i, 1) * 1.2 - 0.6, -0.4 + 0.75 * h * h, hash_unit(i, 3) * 1.0 - 0.5);
+      b[i].radius = 0.08 + 0.14 * hash_unit(i, 4) * (1.0 - 0.5 * h);
+      b[i].density = 0.5 + 0.5 * hash_unit(i, 5);
     }
     return b;
   }();
@@ -76,9 +78,13 @@ double cloud(glm::dvec3 p) {
     const glm::dvec3 d = p - b.center;
     sum += b.density * std::exp(-glm::dot(d, d) / (2.0 * b.radius * b.radius));
   }
-  sum *= 0.75 + 0.5 * value_noise(p * 3.0 + 17.0);
-  // 1 - exp(-x) clamps to [0,1) smoothly instead of cutting the densest cores flat.
-  const double density = 1.0 - std::exp(-1.5 * sum);
+  // Three octaves of value noise erode the blobs' edges into wisps.
+  const double noise = 0.5 * value_noise(p * 3.0 + 17.0) + 0.3 * value_noise(p * 7.0 + 5.0) +
+                       0.2 * value_noise(p * 15.0 + 11.0);
+  sum *= 0.35 + 1.3 * noise;
+  // 1 - exp(-x) clamps to [0,1) smoothly instead of cutting the densest cores flat; the
+  // smoothstep leaves clear air between the blobs.
+  const double density = smoothstep(0.1, 1.0, 1.0 - std::exp(-1.5 * sum));
   double fade = 1.0;
   for (int a = 0; a < 3; ++a) fade *= smoothstep(0.0, 0.2, 1.0 - std::fabs(p[a]));
   return density * fade;
