@@ -201,5 +201,67 @@ TEST_F(HalfAngle, BufferPrecisionOrdersTheError) {
   }
 }
 
+// An opaque sphere above a thin slab, lit by a slanted directional light, seen from straight
+// above: the shadow on the slab is the sphere's projection along the light, an ellipse whose
+// half-width across the light's plane is the sphere's radius. Its edge (the half-shadow point)
+// must lie where geometry puts it, within one light-buffer texel.
+TEST_F(HalfAngle, ShadowEdgeLiesWhereGeometryPutsIt) {
+  const int n = 96;
+  const double h = 2.0 / (n - 1);
+  Volume v = Volume::create({n, n, n}, VoxelType::Float32, glm::dvec3(h), glm::dvec3(-1.0)).value();
+  const glm::dvec3 centre(-0.3, 0.3, 0.0);
+  const double radius = 0.25, slab_top = -0.4, slab_bottom = -0.5;
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const glm::dvec3 p = glm::dvec3(-1.0) + h * glm::dvec3(i, j, k);
+        // Linear ramps across the surfaces so the 0.5 level sits exactly on them.
+        const double sphere = std::clamp(0.75 + (radius - glm::length(p - centre)) / (2 * h), 0.0, 1.0);
+        const double slab = (p.y <= slab_top && p.y >= slab_bottom) ? 0.5 : 0.0;
+        v.set_value(i, j, k, std::max(sphere, slab));
+      }
+  v.update_range();
+  ASSERT_TRUE(engine().set_volume(v).ok());
+  TransferFunction tf;  // slab: white, moderately dense; sphere (values above 0.75): opaque
+  tf.reference_length = 0.02;
+  tf.points = {{0.0, {1, 1, 1}, 0.0}, {0.25, {1, 1, 1}, 0.0}, {0.26, {1, 1, 1}, 0.3},
+               {0.74, {1, 1, 1}, 0.3}, {0.75, {1, 1, 1}, 1.0}, {1.0, {1, 1, 1}, 1.0}};
+  Light light;
+  light.direction = glm::normalize(glm::dvec3(1.0, -1.0, 0.0));
+  light.intensity = 4.0 * kPi;
+  Camera camera;
+  camera.projection = Projection::Orthographic;
+  camera.position = {0.0, 3.0, 0.0};
+  camera.target = {0.0, 0.0, 0.0};
+  camera.up = {0.0, 0.0, -1.0};  // image x = world x, image rows run along world z
+  camera.ortho_height = 2.0;
+  settings_.width = settings_.height = 200;
+  settings_.light_buffer_width = settings_.light_buffer_height = 128;
+  settings_.slices = 256;
+  auto image = engine().render(tf, camera, {&light, 1}, settings_);
+  ASSERT_TRUE(image.ok()) << image.error().message;
+
+  // The shadow's centre on the slab's mid-plane, and the column of pixels through it.
+  const double mid = 0.5 * (slab_top + slab_bottom);
+  const double shadow_x = centre.x + (centre.y - mid);  // the light drops 1 in y per 1 in x
+  const int column = int(std::lround((shadow_x + 1.0) / 2.0 * settings_.width - 0.5));
+  auto world_z = [&](int row) { return (row + 0.5) / settings_.height * 2.0 - 1.0; };
+  const float lit = image->pixel(column, 5).r, shadowed = image->pixel(column, settings_.height / 2).r;
+  ASSERT_GT(lit, 2.0f * shadowed) << "no shadow where geometry puts one";
+  const float half = 0.5f * (lit + shadowed);
+  double edge = 0.0;  // first crossing of the half level from the centre outwards, interpolated
+  for (int row = settings_.height / 2; row < settings_.height - 1; ++row) {
+    const float a = image->pixel(column, row).r, b = image->pixel(column, row + 1).r;
+    if (a < half && b >= half) {
+      edge = world_z(row) + (half - a) / (b - a) * (world_z(row + 1) - world_z(row));
+      break;
+    }
+  }
+  const double light_texel = 2.0 * 0.5 * v.bounds().diagonal() * 1.01 / settings_.light_buffer_width;
+  std::printf("shadow half-width %.4f, geometric %.4f, light texel %.4f\n", edge, radius, light_texel);
+  EXPECT_NEAR(edge, radius, light_texel);
+  ASSERT_TRUE(engine().set_volume(volume_).ok());
+}
+
 }  // namespace
 }  // namespace vkvol
