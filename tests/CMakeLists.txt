@@ -22,6 +22,12 @@ add_executable(vkvol_gpu_tests ${GPU_SOURCES})
 target_link_libraries(vkvol_gpu_tests PRIVATE vkvol_test_support GTest::gtest_main)
 gtest_discover_tests(vkvol_gpu_tests PROPERTIES LABELS gpu DISCOVERY_TIMEOUT 60)
 
+# Hard cases (degenerate geometry, extreme opacity, hostile data) on the default device, validation on.
+file(GLOB STABILITY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/stability/*.cpp)
+add_executable(vkvol_stability_tests ${STABILITY_SOURCES})
+target_link_libraries(vkvol_stability_tests PRIVATE vkvol_test_support GTest::gtest_main)
+gtest_discover_tests(vkvol_stability_tests PROPERTIES LABELS stability DISCOVERY_TIMEOUT 60)
+
 # The CLI, driven as a user would: exit codes, stderr, files left behind.
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(vkvol_cli_tests ${CLI_SOURCES})
@@ -45,3 +51,8 @@ set_tests_properties(embed.configure PROPERTIES FIXTURES_REQUIRED embed_installe
 set_tests_properties(embed.build PROPERTIES FIXTURES_REQUIRED embed_configured
                      FIXTURES_SETUP embed_built LABELS embed)
 set_tests_properties(embed.run PROPERTIES FIXTURES_REQUIRED embed_built LABELS embed)
+
+# libFuzzer targets for the parsers (Clang only; see docs/TESTING.md).
+if(VKVOL_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -427,8 +427,13 @@ Result<CliOptions> parse_command_line(const std::vector<std::string>& args) {
     options.command_args.assign(args.begin() + 1, args.end());
     return options;
   }
+  if (first == "bench") {
+    options.command = Command::Bench;
+    options.command_args.assign(args.begin() + 1, args.end());
+    return options;
+  }
   if (!first.empty() && first[0] == '-') return usage("unknown option '" + first + "' (see vkvol --help)");
-  return usage("unknown command '" + first + "' (expected render, info or switching-report; see vkvol --help)");
+  return usage("unknown command '" + first + "' (expected render, info, switching-report or bench; see vkvol --help)");
 }
 
 namespace {
@@ -522,7 +527,9 @@ std::string help_text() {
          "Usage:\n" +
          render_section() + "\n" + info_section() + "\n" +
          "vkvol switching-report [SCENE.json] [options]\n"
-         "  Axis- vs view-aligned across a stack switch (see vkvol switching-report --help).\n\n" +
+         "  Axis- vs view-aligned across a stack switch (see vkvol switching-report --help).\n\n"
+         "vkvol bench [SCENE.json ...] [options]\n"
+         "  Speed against error over a sweep of settings (see vkvol bench --help).\n\n" +
          volume_help_text() +
          "\n"
          "  -h, --help              this help [default: off]\n"

@@ -15,7 +15,7 @@
 
 namespace vkvol::cli {
 
-enum class Command { None, Help, Version, Render, Info, SwitchingReport };
+enum class Command { None, Help, Version, Render, Info, SwitchingReport, Bench };
 
 struct CliOptions {
   Command command = Command::None;
@@ -60,7 +60,7 @@ struct CliOptions {
   std::string info_source;  // positional FILE|demo:NAME
   bool list_devices = false;
 
-  // switching-report: the words after the command, parsed by switching_report.cpp
+  // switching-report and bench: the words after the command, parsed by their own files
   std::vector<std::string> command_args;
 };
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <iostream>
 #include <mutex>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "cli_options.h"
+#include "bench.h"
 #include "switching_report.h"
 #include "vkvol/engine.h"
 #include "vkvol/image.h"
@@ -173,7 +175,8 @@ void apply_render_flags(const CliOptions& o, Scene& scene) {
     if (o.light_intensity) light.intensity = *o.light_intensity;
     scene.lights.assign(1, light);
   }
-  if (scene.render.technique == Technique::HalfAngle && scene.lights.empty()) scene.lights.push_back(default_light());
+  const bool lit = scene.render.technique == Technique::HalfAngle || scene.render.technique == Technique::Translucent;
+  if (lit && scene.lights.empty()) scene.lights.push_back(default_light());
 }
 
 int run_render(const CliOptions& o) {
@@ -373,6 +376,7 @@ int run(int argc, char** argv) {
     case Command::Render: return run_render(o);
     case Command::Info: return run_info(o);
     case Command::SwitchingReport: return run_switching_report(o.command_args);
+    case Command::Bench: return run_bench(o.command_args);
   }
   return kExitUsage;
 }
@@ -381,6 +385,9 @@ int run(int argc, char** argv) {
 }  // namespace vkvol::cli
 
 int main(int argc, char** argv) {
+  // Over a file-size limit the kernel's default is to kill the process, leaving a partial
+  // temporary file; ignored, the write fails with EFBIG and the writers clean up and report it.
+  std::signal(SIGXFSZ, SIG_IGN);
   try {
     return vkvol::cli::run(argc, argv);
   } catch (const std::exception& e) {

@@ -46,6 +46,25 @@ struct RenderStats {
   double gpu_ms = 0.0;    // from timestamps, when the device supports them
   double host_ms = 0.0;   // record + submit + wait + readback
   std::uint64_t device_bytes = 0;
+  // With EngineTuning::pass_timing: GPU time summed over the eye passes and over the light
+  // passes; the rest of gpu_ms (clears, barriers, readback) is "other".
+  double gpu_eye_ms = 0.0, gpu_light_ms = 0.0;
+  // Fragments shaded, estimated from the projected slice area (eye and light passes together).
+  double fragments = 0.0;
+  // Tight proxy geometry: the fraction of the volume's box that slices were clipped to (1: none).
+  double drawn_box_fraction = 1.0;
+};
+
+// Switches for measuring the engine's optimisations against their absence (`vkvol bench`).
+struct EngineTuning {
+  bool tight_bounds = true;  // clip slices to the bounds of data the transfer function makes visible
+  bool pass_timing = false;  // timestamps around every pass; costs a device wait per pass
+};
+
+// Reduced fragment shaders over the view-aligned slices, for the device's throughput ceiling.
+enum class ProbeShader {
+  Trivial,      // a constant colour: rasterization and blending only
+  VolumeFetch,  // one trilinear volume fetch, no transfer table or light lookup
 };
 
 class Engine {
@@ -74,6 +93,17 @@ class Engine {
                        RenderStats* stats = nullptr) {
     return render(tf, camera, {}, settings, stats);
   }
+
+  void set_tuning(const EngineTuning& tuning);
+  const EngineTuning& tuning() const;
+
+  // Draws the view-aligned slices `settings` asks for (whole box, no tight bounds) with a reduced
+  // shader into the eye buffer and reports their time and fragments; the image is discarded.
+  // Diagnostics: the translucency light buffer after the last light pass of the last translucent
+  // render, as (indirect transmittance r, g, b, direct transmittance).
+  Result<Image> read_light_buffer();
+
+  Result<RenderStats> render_probe(ProbeShader shader, const Camera& camera, const RenderSettings& settings);
 
   struct Impl;
 

@@ -13,6 +13,7 @@ enum class Technique {
   ViewAligned,  // emission–absorption, slices perpendicular to the view axis
   AxisAligned,  // emission–absorption, three stacks of axis-aligned 2D slices
   HalfAngle,    // single scattering with volumetric shadows from one light
+  Translucent,  // half-angle plus Kniss's chromatic, blurred indirect light and surface shading
 };
 enum class Precision { Unorm8, Float16, Float32 };
 

@@ -8,6 +8,7 @@
 
 #include <glm/glm.hpp>
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -31,6 +32,32 @@ struct ControlPoint {
   double value = 0.0;           // data value (or 0..1 of the data range when normalized)
   glm::dvec3 color{1.0};        // reflective colour, linear RGB in [0,1]
   double alpha = 0.0;           // opacity per reference length, [0,1]
+  // Translucency (Kniss et al. 2002): the transport colour 1 − α_i, the fraction of indirect light
+  // per channel that passes a reference length. Unset: 1 − alpha (indirect attenuated like direct).
+  std::optional<glm::dvec3> transport;
+};
+
+// Surface shading weight S from the gradient magnitude (data units per world unit):
+// S = weight · smoothstep(gradient_low, gradient_high, |∇f|). S mixes volume scattering with
+// Blinn–Phong surface shading: C = g·((1 − S)·phase + S·f_s).
+struct SurfaceShading {
+  double weight = 0.0;           // 0: no surface shading (and no gradient volume is built)
+  double gradient_low = 0.0, gradient_high = 0.0;
+  double specular = 0.3;         // specular coefficient of the normalised Blinn–Phong lobe
+  double shininess = 32.0;
+};
+
+// How indirect light spreads as it travels (the blur of Kniss et al.).
+enum class BlurRule {
+  Distance,  // Gaussian whose variance grows linearly with distance: slice-count independent
+  // Kniss 2002: a fixed disk of radius d·tan(θ/2) every slice, d being the slice distance the
+  // material was tuned at (blur_reference_distance): the total spread grows with the slice count.
+  PerSlice,
+};
+struct IndirectLight {
+  double blur_angle_deg = 0.0;           // θ: the cone's full angle at the reference distance
+  double blur_reference_distance = 1.0;  // world units; Distance rule: σ_blur(D) = D·tan(θ/2)
+  BlurRule rule = BlurRule::Distance;
 };
 
 // The table both the GPU and the CPU reference sample. Entry i holds (r, g, b, σ) at value
@@ -39,9 +66,14 @@ struct ControlPoint {
 struct TransferTable {
   double domain_min = 0.0, domain_max = 1.0;
   std::vector<glm::vec4> entries;
+  // (τ_i r, g, b, 0): indirect extinction per entry, same placement; empty when no point sets
+  // a transport colour.
+  std::vector<glm::vec4> indirect;
 
   // CPU twin of a linearly filtered, clamp-to-edge 1D texture fetch (done in double).
   glm::dvec4 lookup(double value) const;
+  // Indirect extinction at a value; equals the direct σ in every channel when `indirect` is empty.
+  glm::dvec3 lookup_indirect(double value) const;
   // Table coordinate in [0,1] of a data value (unclamped).
   double to_unit(double value) const { return (value - domain_min) / (domain_max - domain_min); }
 };
@@ -51,6 +83,10 @@ class TransferFunction {
   std::vector<ControlPoint> points;  // sorted by value
   double reference_length = 1.0;     // Δ0, world units
   bool normalized = false;           // point values are fractions of the data range
+  SurfaceShading surface;            // translucent technique only
+  IndirectLight indirect;            // translucent technique only
+
+  bool has_transport() const;
 
   // Parses the JSON form (see docs/FORMATS.md). `source` names the file in error messages.
   static Result<TransferFunction> from_json(std::string_view text, std::string_view source);

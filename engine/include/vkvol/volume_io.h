@@ -36,6 +36,7 @@ Result<Volume> load_volume(const std::string& source, const LoadOptions& options
 //   demo:cloud            soft blobs of varying density
 //   demo:marschner-lobb   the Marschner–Lobb test signal (fM = 6, α = 0.25)
 //   demo:shell            a spherical shell with smooth edges
+//   demo:wax              a block with rounded edges (the wax block of Kniss et al. 2002)
 // `spec` is "demo:NAME" with optional "?n=N" (cubic resolution; default 64).
 Result<Volume> make_demo_volume(std::string_view spec);
 bool is_demo_source(std::string_view source);

@@ -3,6 +3,7 @@
 #include <optional>
 
 #include "reference/light_transmittance.h"
+#include "reference/translucent_light_field.h"
 
 #include <algorithm>
 #include <atomic>
@@ -45,12 +46,78 @@ struct Setup {
     Light light;
     glm::dvec3 radiance;  // colour · intensity
     double phase_g;
-    TransmittanceGrid transmittance;
+    std::optional<TransmittanceGrid> transmittance;        // half-angle
+    std::optional<TranslucentLightField> translucent;      // translucency
+    SurfaceShading surface;
   };
   std::optional<Lighting> lighting;
 };
 
 constexpr double kInvFourPi = 0.07957747154594767;
+constexpr double kPi = 3.14159265358979323846;
+
+// Central-difference gradient of the data at voxel (i, j, k) in world units, one-sided at faces.
+glm::dvec3 voxel_gradient(const Volume& volume, int i, int j, int k) {
+  const glm::ivec3 d = volume.dims();
+  const glm::ivec3 p(i, j, k);
+  glm::dvec3 g(0.0);
+  for (int a = 0; a < 3; ++a) {
+    glm::ivec3 lo = p, hi = p;
+    lo[a] = std::max(p[a] - 1, 0);
+    hi[a] = std::min(p[a] + 1, d[a] - 1);
+    if (hi[a] > lo[a])
+      g[a] = (volume.value(hi.x, hi.y, hi.z) - volume.value(lo.x, lo.y, lo.z)) / ((hi[a] - lo[a]) * volume.spacing()[a]);
+  }
+  return g;
+}
+
+// Trilinear interpolation of the voxel gradients: what a filtered fetch of the gradient volume
+// returns. `magnitude` interpolates |∇f| the same way (it is stored per voxel, not recomputed).
+void sample_gradient(const Volume& volume, glm::dvec3 world, glm::dvec3& gradient, double& magnitude) {
+  const glm::dvec3 v = volume.world_to_voxel(world);
+  const glm::ivec3 d = volume.dims();
+  int i0[3], i1[3];
+  double c[3];
+  for (int a = 0; a < 3; ++a) {
+    const double x = std::clamp(v[a], 0.0, double(d[a] - 1));
+    const double f = std::floor(x);
+    i0[a] = int(f);
+    i1[a] = std::min(i0[a] + 1, d[a] - 1);
+    c[a] = x - f;
+  }
+  gradient = glm::dvec3(0.0);
+  magnitude = 0.0;
+  for (int corner = 0; corner < 8; ++corner) {
+    const int i = (corner & 1) ? i1[0] : i0[0], j = (corner & 2) ? i1[1] : i0[1], k = (corner & 4) ? i1[2] : i0[2];
+    const double w = ((corner & 1) ? c[0] : 1 - c[0]) * ((corner & 2) ? c[1] : 1 - c[1]) * ((corner & 4) ? c[2] : 1 - c[2]);
+    const glm::dvec3 g = voxel_gradient(volume, i, j, k);
+    gradient += w * g;
+    magnitude += w * glm::length(g);
+  }
+}
+
+double smoothstep(double e0, double e1, double x) {
+  const double t = std::clamp((x - e0) / (e1 - e0), 0.0, 1.0);
+  return t * t * (3.0 - 2.0 * t);
+}
+
+// Kniss 2002 eq. 4 without g: (1 − S)·phase + S·f_s, with f_s normalised two-sided Blinn–Phong.
+double surface_shading(const Volume& volume, const SurfaceShading& surface, glm::dvec3 p, glm::dvec3 l,
+                       glm::dvec3 view_dir, double phase) {
+  glm::dvec3 gradient;
+  double magnitude;
+  sample_gradient(volume, p, gradient, magnitude);
+  const double ramp = surface.gradient_high > surface.gradient_low
+                          ? smoothstep(surface.gradient_low, surface.gradient_high, magnitude)
+                          : (magnitude >= surface.gradient_low ? 1.0 : 0.0);
+  const double s = surface.weight * ramp;
+  const glm::dvec3 n = magnitude > 0.0 ? gradient / magnitude : glm::dvec3(0.0);
+  const glm::dvec3 to_light = -l, to_eye = -view_dir;
+  const double diffuse = std::abs(glm::dot(n, to_light)) / kPi;
+  const double specular = surface.specular * (surface.shininess + 8.0) / (8.0 * kPi) *
+                          std::pow(std::abs(glm::dot(n, glm::normalize(to_light + to_eye))), surface.shininess);
+  return (1.0 - s) * phase + s * (diffuse + specular);
+}
 
 // Henyey–Greenstein; cos_theta between the light's travel and the scattered (eye-bound) ray.
 double phase_hg(double cos_theta, double g) {
@@ -122,17 +189,23 @@ Result<Setup> prepare(const Volume& volume, const TransferFunction& tf, const Ca
       options.threads > 0 ? unsigned(options.threads) : std::thread::hardware_concurrency();
   s.threads = int(std::clamp(hw, 1u, unsigned(settings.height)));
   s.background = glm::dvec4(glm::dvec3(bg) * bg.a, bg.a);
-  if (settings.technique == Technique::HalfAngle) {
+  if (settings.technique == Technique::HalfAngle || settings.technique == Technique::Translucent) {
     if (lights.size() != 1)
-      return make_error(ErrorCode::InvalidArgument, "render_reference: half-angle needs exactly one light (got " +
-                                                        std::to_string(lights.size()) + ")");
+      return make_error(ErrorCode::InvalidArgument, std::string("render_reference: ") + to_string(settings.technique) +
+                                                        " needs exactly one light (got " + std::to_string(lights.size()) + ")");
     const Light& light = lights[0];
     if (light.type == LightType::Directional && !(glm::length(light.direction) > 0.0))
       return make_error(ErrorCode::InvalidArgument, "render_reference: the light direction is zero");
     const double light_step = options.light_step_world > 0.0 ? options.light_step_world : step;
-    s.lighting = Setup::Lighting{light, light.color * light.intensity, settings.phase_g,
-                                 TransmittanceGrid::build(volume, s.table, light, options.light_rays, light_step,
-                                                          s.threads)};
+    s.lighting = Setup::Lighting{light, light.color * light.intensity, settings.phase_g, {}, {}, tf.surface};
+    if (settings.technique == Technique::HalfAngle) {
+      s.lighting->transmittance = TransmittanceGrid::build(volume, s.table, light, options.light_rays, light_step, s.threads);
+    } else {
+      if (light.type != LightType::Directional)
+        return make_error(ErrorCode::Unsupported, "render_reference: translucency is implemented for directional lights only");
+      s.lighting->translucent =
+          TranslucentLightField::build(volume, s.table, tf.indirect, light, options.light_rays, light_step);
+    }
   }
   return s;
 }
@@ -192,7 +265,16 @@ glm::dvec4 shade_pixel(const Volume& volume, const Setup& s, int x, int y, int w
         l = r2 > 0.0 ? d / std::sqrt(r2) : glm::dvec3(0.0, -1.0, 0.0);
         radiance /= std::max(r2, 1e-12);
       }
-      emitted *= phase_hg(glm::dot(l, -dir), s.lighting->phase_g) * radiance * s.lighting->transmittance.at(p);
+      double shading = phase_hg(glm::dot(l, -dir), s.lighting->phase_g);
+      if (s.lighting->transmittance) {
+        radiance *= s.lighting->transmittance->at(p);
+      } else {
+        const glm::dvec4 field = s.lighting->translucent->at(p);
+        radiance *= glm::max(glm::dvec3(field.a), glm::dvec3(field));  // docs/MODEL.md: L = L0·max(T_d, T_i)
+        const SurfaceShading& surface = s.lighting->surface;
+        if (surface.weight > 0.0) shading = surface_shading(volume, surface, p, l, dir, shading);
+      }
+      emitted *= shading * radiance;
     }
     color += transmittance * alpha * emitted;
     transmittance *= 1.0 - alpha;

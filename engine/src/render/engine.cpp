@@ -6,10 +6,15 @@
 #include "render/axis_aligned.h"
 #include "render/eye_target.h"
 #include "render/frame.h"
+#include "render/gpu_timer.h"
+#include "render/gradient_volume.h"
 #include "render/half_angle.h"
+#include "render/throughput_probe.h"
 #include "render/transfer_texture.h"
+#include "render/translucent.h"
 #include "render/view_aligned.h"
 #include "render/volume_texture.h"
+#include "slicing/data_bounds.h"
 #include "vk/commands.h"
 #include "vk/context.h"
 
@@ -26,8 +31,25 @@ struct Engine::Impl {
   std::optional<render::ViewAligned> view_aligned;
   std::optional<render::AxisAligned> axis_aligned;
   std::optional<render::HalfAngle> half_angle;
+  std::optional<render::Translucent> translucent;
+  // Translucency's inputs, made only when a scene needs them: the indirect extinction table, and
+  // the gradient volume (surface shading), computed once per volume.
+  render::TransferTexture indirect_table;
+  std::optional<render::GradientVolume> gradient;
+  std::optional<render::ThroughputProbe> probe;
+
+  EngineTuning tuning;
+  std::optional<render::PassTimer> timer;  // created when pass timing is first asked for
+  slicing::BrickRanges bricks;             // of the current volume, for tight proxy geometry
+  std::vector<glm::vec4> bounds_table;     // the table `bounds` was computed for
+  slicing::DataBounds bounds;
 
   Result<void> record(render::Frame& frame);
+  // Uploads and computes what the technique reads before the frame's recording starts.
+  Result<void> prepare(const TransferFunction& tf, const TransferTable& table, const RenderSettings& settings);
+  // The box slices are clipped to: the visible data's bounds, recomputed when the table changes.
+  Box draw_box(const TransferTable& baked);
+  Result<render::PassTimer*> pass_timer();
 };
 
 Engine::Engine(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -53,11 +75,55 @@ const DeviceInfo& Engine::device() const { return impl_->ctx->info(); }
 std::uint64_t Engine::validation_message_count() const { return impl_->ctx->validation_message_count(); }
 
 Result<void> Engine::set_volume(const Volume& volume) {
-  impl_->volume.reset();  // free the old texture first: two large volumes may not fit together
+  impl_->volume.reset();  // free the old textures first: two large volumes may not fit together
+  impl_->gradient.reset();
   if (impl_->axis_aligned) impl_->axis_aligned->release_stacks();  // rebuilt from the new volume
   VKVOL_ASSIGN(auto texture, render::VolumeTexture::upload(*impl_->ctx, impl_->commands, volume));
   impl_->volume.emplace(std::move(texture));
+  impl_->bricks = slicing::compute_brick_ranges(volume);
+  impl_->bounds_table.clear();
   return {};
+}
+
+void Engine::set_tuning(const EngineTuning& tuning) { impl_->tuning = tuning; }
+const EngineTuning& Engine::tuning() const { return impl_->tuning; }
+
+Box Engine::Impl::draw_box(const TransferTable& baked) {
+  if (!tuning.tight_bounds || bricks.empty()) return volume->bounds();
+  if (bounds_table.empty() || baked.entries != bounds_table) {
+    bounds = slicing::tight_data_bounds(bricks, baked);
+    bounds_table = baked.entries;
+  }
+  return bounds.box;
+}
+
+Result<void> Engine::Impl::prepare(const TransferFunction& tf, const TransferTable& baked, const RenderSettings& settings) {
+  if (settings.technique != Technique::Translucent) return {};
+  // Without transport colours the indirect light is attenuated like the direct light: τ_i = σ.
+  std::vector<glm::vec4> indirect = baked.indirect;
+  if (indirect.empty())
+    for (const glm::vec4& e : baked.entries) indirect.emplace_back(e.a, e.a, e.a, 0.0f);
+  VKVOL_TRY(indirect_table.update(*ctx, commands, indirect));
+  if (tf.surface.weight > 0.0 && !gradient) {
+    VKVOL_ASSIGN(auto computed, render::GradientVolume::compute(*ctx, commands, *volume));
+    gradient.emplace(std::move(computed));
+  }
+  return {};
+}
+
+Result<Image> Engine::read_light_buffer() {
+  if (!impl_->translucent) return make_error(ErrorCode::InvalidArgument, "read_light_buffer: no translucent render yet");
+  return impl_->translucent->read_light_buffer(*impl_->ctx, impl_->commands);
+}
+
+Result<render::PassTimer*> Engine::Impl::pass_timer() {
+  if (!tuning.pass_timing || !ctx->timestamps_supported()) return nullptr;
+  // Half-angle draws two passes per slice at most, plus the clears.
+  if (!timer) {
+    VKVOL_ASSIGN(auto created, render::PassTimer::create(*ctx, 2 * RenderSettings::kMaxSlices + 8));
+    timer.emplace(std::move(created));
+  }
+  return &*timer;
 }
 
 template <class Technique>
@@ -78,6 +144,10 @@ Result<void> Engine::Impl::record(render::Frame& frame) {
     case Technique::HalfAngle: {
       VKVOL_ASSIGN(auto* technique, lazily(*ctx, half_angle));
       return technique->record(frame);
+    }
+    case Technique::Translucent: {
+      VKVOL_ASSIGN(auto* technique, lazily(*ctx, translucent));
+      return technique->record(frame, indirect_table, gradient ? &*gradient : nullptr);
     }
     case Technique::AxisAligned: {
       VKVOL_ASSIGN(auto* technique, lazily(*ctx, axis_aligned));
@@ -103,14 +173,23 @@ Result<Image> Engine::render(const TransferFunction& tf, const Camera& camera, s
       camera_matrices(camera, volume.bounds(), double(settings.width) / double(settings.height));
   VKVOL_TRY(impl_->eye.ensure(ctx, settings.width, settings.height, render::eye_format(settings.precision)));
 
+  VKVOL_TRY(impl_->prepare(tf, table, settings));
+  VKVOL_ASSIGN(render::PassTimer* timer, impl_->pass_timer());
   VKVOL_ASSIGN(VkCommandBuffer cmd, impl_->commands.begin());
-  render::Frame frame{ctx, cmd, impl_->eye, volume, impl_->table, table, camera, matrices, settings, lights};
+  render::Frame frame{ctx, cmd, impl_->eye, volume, impl_->table, table, &tf, camera, matrices, settings, lights};
+  frame.draw_box = impl_->draw_box(table);
+  frame.timer = timer;
+  if (timer) timer->reset(cmd);
   impl_->commands.write_start_timestamp();
   VKVOL_TRY(impl_->record(frame));
   impl_->eye.record_readback(cmd);
   impl_->commands.write_end_timestamp();
   VKVOL_TRY(impl_->commands.submit_and_wait());
   VKVOL_ASSIGN(Image image, impl_->eye.read(ctx, settings.background));
+  render::PassTimes passes;
+  if (timer) {
+    VKVOL_ASSIGN(passes, timer->resolve(ctx));
+  }
 
   if (stats) {
     stats->slices = frame.slices_drawn;
@@ -118,8 +197,42 @@ Result<Image> Engine::render(const TransferFunction& tf, const Camera& camera, s
     stats->gpu_ms = impl_->commands.gpu_ms();
     stats->host_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - host_start).count();
     stats->device_bytes = ctx.allocated_bytes();
+    stats->gpu_eye_ms = passes.eye_ms;
+    stats->gpu_light_ms = passes.light_ms;
+    stats->fragments = frame.fragments;
+    const glm::dvec3 full = volume.bounds().size(), drawn = glm::max(frame.draw_box.size(), glm::dvec3(0.0));
+    const double full_volume = full.x * full.y * full.z;
+    stats->drawn_box_fraction = full_volume > 0.0 ? drawn.x * drawn.y * drawn.z / full_volume : 1.0;
   }
   return image;
+}
+
+Result<RenderStats> Engine::render_probe(ProbeShader shader, const Camera& camera, const RenderSettings& settings) {
+  VKVOL_TRY(settings.validate());
+  if (!impl_->volume) return make_error(ErrorCode::InvalidArgument, "Engine::render_probe called before set_volume");
+  vk::Context& ctx = *impl_->ctx;
+  render::VolumeTexture& volume = *impl_->volume;
+  VKVOL_ASSIGN(auto* probe, lazily(ctx, impl_->probe));
+  const CameraMatrices matrices =
+      camera_matrices(camera, volume.bounds(), double(settings.width) / double(settings.height));
+  VKVOL_TRY(impl_->eye.ensure(ctx, settings.width, settings.height, render::eye_format(settings.precision)));
+  const TransferTable no_table;  // the probe shaders read no table
+  const auto host_start = std::chrono::steady_clock::now();
+  VKVOL_ASSIGN(VkCommandBuffer cmd, impl_->commands.begin());
+  render::Frame frame{ctx, cmd, impl_->eye, volume, impl_->table, no_table, nullptr, camera, matrices, settings, {}};
+  frame.draw_box = volume.bounds();
+  impl_->commands.write_start_timestamp();
+  VKVOL_TRY(probe->record(frame, shader));
+  impl_->commands.write_end_timestamp();
+  VKVOL_TRY(impl_->commands.submit_and_wait());
+  RenderStats stats;
+  stats.slices = frame.slices_drawn;
+  stats.sample_distance_world = frame.slice_spacing_world;
+  stats.gpu_ms = impl_->commands.gpu_ms();
+  stats.host_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - host_start).count();
+  stats.device_bytes = ctx.allocated_bytes();
+  stats.fragments = frame.fragments;
+  return stats;
 }
 
 }  // namespace vkvol

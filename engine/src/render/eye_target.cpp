@@ -56,23 +56,29 @@ void EyeTarget::record_readback(VkCommandBuffer cmd) {
   to_host.record(cmd);
 }
 
-Result<Image> EyeTarget::read(vk::Context& ctx, glm::dvec4 background) const {
-  VKVOL_TRY(readback_.invalidate(ctx));
-  Image out(width_, height_);
+Image texels_to_image(const void* texels, VkFormat format, int width, int height) {
+  Image out(width, height);
   const std::size_t n = out.rgba.size();
-  switch (image_.format()) {
+  switch (format) {
     case VK_FORMAT_R8G8B8A8_UNORM: {
-      const auto* src = static_cast<const std::uint8_t*>(readback_.mapped());
+      const auto* src = static_cast<const std::uint8_t*>(texels);
       for (std::size_t i = 0; i < n; ++i) out.rgba[i] = float(src[i]) / 255.0f;
       break;
     }
     case VK_FORMAT_R16G16B16A16_SFLOAT: {
-      const auto* src = static_cast<const std::uint16_t*>(readback_.mapped());
+      const auto* src = static_cast<const std::uint16_t*>(texels);
       for (std::size_t i = 0; i < n; ++i) out.rgba[i] = glm::unpackHalf1x16(src[i]);
       break;
     }
-    default: std::memcpy(out.rgba.data(), readback_.mapped(), n * sizeof(float)); break;
+    default: std::memcpy(out.rgba.data(), texels, n * sizeof(float)); break;
   }
+  return out;
+}
+
+Result<Image> EyeTarget::read(vk::Context& ctx, glm::dvec4 background) const {
+  VKVOL_TRY(readback_.invalidate(ctx));
+  Image out = texels_to_image(readback_.mapped(), image_.format(), width_, height_);
+  const std::size_t n = out.rgba.size();
   // The techniques composite onto transparent black; the background goes under, in float, so
   // it costs no precision of the eye buffer and one rule serves front-to-back and back-to-front.
   const glm::vec4 bg(glm::dvec3(background) * background.a, background.a);

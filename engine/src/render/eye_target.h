@@ -10,6 +10,9 @@ namespace vkvol::render {
 
 VkFormat eye_format(Precision precision);
 
+// Converts tightly packed RGBA texels (8-bit unorm, 16F or 32F) to a float Image.
+Image texels_to_image(const void* texels, VkFormat format, int width, int height);
+
 class EyeTarget {
  public:
   // (Re)creates the attachment and readback buffer when size or format change.

@@ -5,6 +5,7 @@
 #include <span>
 
 #include "render/eye_target.h"
+#include "render/gpu_timer.h"
 #include "render/transfer_texture.h"
 #include "render/volume_texture.h"
 #include "vkvol/camera.h"
@@ -21,14 +22,21 @@ struct Frame {
   VolumeTexture& volume;
   TransferTexture& table;
   const TransferTable& table_data;
+  const TransferFunction* tf = nullptr;  // the material's translucency parameters
   const Camera& camera;
   const CameraMatrices& matrices;
   const RenderSettings& settings;
   std::span<const Light> lights;
+  // Set by the engine. Slice planes are placed in volume.bounds() but their polygons are clipped
+  // to `draw_box` (tight proxy geometry: only σ > 0 lies inside it); `timer`, when set, brackets
+  // every eye and light pass with timestamps.
+  Box draw_box{};
+  PassTimer* timer = nullptr;
 
   // Filled in by the technique, for RenderStats.
   int slices_drawn = 0;
   double slice_spacing_world = 0.0;
+  double fragments = 0.0;  // estimated (render/fragment_count.h)
 };
 
 // Texture-coordinate maps shared by the slice shaders: world → volume texel, and sampled

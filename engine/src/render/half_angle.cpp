@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstring>
 
+#include "render/fragment_count.h"
 #include "slicing/half_angle.h"
 #include "vk/check.h"
 #include "vkvol_shaders.h"
@@ -132,13 +133,16 @@ Result<void> HalfAngle::record(Frame& frame) {
       box, frame.camera.view_dir(), light_dir, settings.slices, settings.sample_distance_world);
   const auto light_w = std::uint32_t(settings.light_buffer_width > 0 ? settings.light_buffer_width : settings.width);
   const auto light_h = std::uint32_t(settings.light_buffer_height > 0 ? settings.light_buffer_height : settings.height);
-  const slicing::SliceTriangles slices = slicing::triangulate_planes(box, plan.axis, plan.offsets);
+  // Planes are placed in the whole box (spacing and positions do not depend on the data) and cut
+  // to the tight box: what lies outside it has σ = 0 and changes neither buffer.
+  const Box& draw_box = frame.draw_box;
+  const slicing::SliceTriangles slices = slicing::triangulate_planes(draw_box, plan.axis, plan.offsets);
   // The light pass draws the slices grown by a light texel: otherwise texels on the box's
   // silhouette (seen from the light) are never written, and eye samples on faces the light grazes
   // would read unattenuated light through bilinear filtering. The margin samples the clamped
   // border voxels, i.e. the medium continued for less than a texel.
   const double light_texel_world = 1.5 * box.diagonal() / double(std::min(light_w, light_h));
-  const Box grown{box.min - glm::dvec3(light_texel_world), box.max + glm::dvec3(light_texel_world)};
+  const Box grown{draw_box.min - glm::dvec3(light_texel_world), draw_box.max + glm::dvec3(light_texel_world)};
   const slicing::SliceTriangles light_slices = slicing::triangulate_planes(grown, plan.axis, plan.offsets);
   frame.slices_drawn = static_cast<int>(plan.offsets.size());
   frame.slice_spacing_world = plan.spacing_world;
@@ -149,7 +153,8 @@ Result<void> HalfAngle::record(Frame& frame) {
 
   gpu::HalfAngleParams params{};
   params.view_proj = glm::mat4(frame.matrices.view_proj);
-  params.light_view_proj = glm::mat4(slicing::light_matrices(light, box).view_proj);
+  const glm::dmat4 light_view_proj = slicing::light_matrices(light, box).view_proj;
+  params.light_view_proj = glm::mat4(light_view_proj);
   params.eye_perspective =
       glm::vec4(glm::vec3(frame.camera.position), frame.camera.projection == Projection::Perspective ? 1.0f : 0.0f);
   params.view_axis = glm::vec4(glm::vec3(frame.camera.view_dir()), 0.0f);
@@ -214,23 +219,34 @@ Result<void> HalfAngle::record(Frame& frame) {
   draw_scope(cmd, light_, VK_ATTACHMENT_LOAD_OP_CLEAR, VK_NULL_HANDLE, layout, set_, vb, 0, 0);
   draw_scope(cmd, frame.eye.image(), VK_ATTACHMENT_LOAD_OP_CLEAR, VK_NULL_HANDLE, layout, set_, vb, 0, 0);
 
+  frame.fragments = projected_pixels(slices.vertices, frame.matrices.view_proj, settings.width, settings.height) +
+                    projected_pixels(light_slices.vertices, light_view_proj, int(light_w), int(light_h));
+  PassTimer* timer = frame.timer;
   const std::size_t n = plan.offsets.size();
   for (std::size_t i = 0; i < n; ++i) {
-    // Eye pass: slice i lit by the light that passed slices 0..i−1.
-    vk::BarrierBatch to_eye;
-    to_eye.transition(light_, vk::ImageUse::SampledFragment);
-    to_eye.transition(frame.eye.image(), vk::ImageUse::ColorAttachment);  // orders blends across scopes
-    to_eye.record(cmd);
-    draw_scope(cmd, frame.eye.image(), VK_ATTACHMENT_LOAD_OP_LOAD, eye, layout, set_, vb, slices.first[i],
-               slices.count[i]);
+    // Eye pass: slice i lit by the light that passed slices 0..i−1. A slice that misses the tight
+    // box has nothing to draw: its scope and barriers are skipped.
+    if (slices.count[i] > 0) {
+      vk::BarrierBatch to_eye;
+      to_eye.transition(light_, vk::ImageUse::SampledFragment);
+      to_eye.transition(frame.eye.image(), vk::ImageUse::ColorAttachment);  // orders blends across scopes
+      to_eye.record(cmd);
+      if (timer) timer->begin(cmd, PassKind::Eye);
+      draw_scope(cmd, frame.eye.image(), VK_ATTACHMENT_LOAD_OP_LOAD, eye, layout, set_, vb, slices.first[i],
+                 slices.count[i]);
+      if (timer) timer->end(cmd);
+    }
 
     if (i + 1 == n) break;  // nothing reads the light buffer after the last slice
+    if (light_slices.count[i] == 0) continue;
     // Light pass: slice i attenuates the light for the slices behind it.
     vk::BarrierBatch to_light;
     to_light.transition(light_, vk::ImageUse::ColorAttachment);
     to_light.record(cmd);
+    if (timer) timer->begin(cmd, PassKind::Light);
     draw_scope(cmd, light_, VK_ATTACHMENT_LOAD_OP_LOAD, light_pass, layout, set_, vb,
                std::uint32_t(eye_vertices) + light_slices.first[i], light_slices.count[i]);
+    if (timer) timer->end(cmd);
   }
   // Leave the eye buffer ordered after the last pass for the readback transition.
   return {};

@@ -6,10 +6,10 @@
 
 namespace vkvol::render {
 
-Result<void> TransferTexture::update(vk::Context& ctx, vk::Commands& commands, const TransferTable& table) {
+Result<void> TransferTexture::update(vk::Context& ctx, vk::Commands& commands, const std::vector<glm::vec4>& entries) {
   replaced_ = false;
-  if (valid() && uploaded_ == table.entries) return {};
-  const auto size = static_cast<std::uint32_t>(table.entries.size());
+  if (valid() && uploaded_ == entries) return {};
+  const auto size = static_cast<std::uint32_t>(entries.size());
   if (!valid() || image_.extent().width != size) {
     vk::ImageDesc desc;
     desc.type = VK_IMAGE_TYPE_1D;
@@ -20,10 +20,10 @@ Result<void> TransferTexture::update(vk::Context& ctx, vk::Commands& commands, c
     VKVOL_ASSIGN(image_, vk::Image::create(ctx, desc));
     replaced_ = true;
   }
-  std::span<const std::byte> bytes(reinterpret_cast<const std::byte*>(table.entries.data()),
-                                   table.entries.size() * sizeof(glm::vec4));
+  std::span<const std::byte> bytes(reinterpret_cast<const std::byte*>(entries.data()),
+                                   entries.size() * sizeof(glm::vec4));
   VKVOL_TRY(vk::upload_image(ctx, commands, image_, bytes, vk::ImageUse::SampledFragment));
-  uploaded_ = table.entries;
+  uploaded_ = entries;
   return {};
 }
 

@@ -13,7 +13,11 @@ namespace vkvol::render {
 class TransferTexture {
  public:
   // Leaves the image in SampledFragment use.
-  Result<void> update(vk::Context& ctx, vk::Commands& commands, const TransferTable& table);
+  Result<void> update(vk::Context& ctx, vk::Commands& commands, const TransferTable& table) {
+    return update(ctx, commands, table.entries);
+  }
+  // Any table with the same placement (the indirect extinction table of translucency).
+  Result<void> update(vk::Context& ctx, vk::Commands& commands, const std::vector<glm::vec4>& entries);
   vk::Image& image() { return image_; }
   bool valid() const { return static_cast<bool>(image_.get()); }
   // Set when update() replaced the image (descriptors must be rewritten).

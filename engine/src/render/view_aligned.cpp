@@ -2,6 +2,7 @@
 
 #include <cstring>
 
+#include "render/fragment_count.h"
 #include "slicing/view_slices.h"
 #include "vk/check.h"
 #include "vkvol_shaders.h"
@@ -54,9 +55,11 @@ Result<void> ViewAligned::record(Frame& frame) {
   const Box box = volume.bounds();
   const slicing::SlicePlan plan = slicing::plan_view_slices(box, frame.camera, frame.matrices.clip,
                                                             frame.settings.slices, frame.settings.sample_distance_world);
-  const std::vector<glm::vec3> triangles = slicing::triangulate_slices(box, plan);
+  // Planes placed in the whole box, polygons cut to the tight box (outside it σ = 0).
+  const std::vector<glm::vec3> triangles = slicing::triangulate_slices(frame.draw_box, plan);
   frame.slices_drawn = static_cast<int>(plan.depths.size());
   frame.slice_spacing_world = plan.spacing_world;
+  frame.fragments = projected_pixels(triangles, frame.matrices.view_proj, frame.settings.width, frame.settings.height);
 
   gpu::SliceParams params{};
   params.view_proj = glm::mat4(frame.matrices.view_proj);
@@ -119,6 +122,7 @@ Result<void> ViewAligned::record(Frame& frame) {
   rendering.colorAttachmentCount = 1;
   rendering.pColorAttachments = &color;
 
+  if (frame.timer) frame.timer->begin(cmd, PassKind::Eye);
   vkCmdBeginRendering(cmd, &rendering);
   if (!triangles.empty()) {
     const VkViewport viewport{0.0f, 0.0f, float(extent.width), float(extent.height), 0.0f, 1.0f};
@@ -134,6 +138,7 @@ Result<void> ViewAligned::record(Frame& frame) {
     vkCmdDraw(cmd, static_cast<std::uint32_t>(triangles.size()), 1, 0, 0);
   }
   vkCmdEndRendering(cmd);
+  if (frame.timer) frame.timer->end(cmd);
   return {};
 }
 

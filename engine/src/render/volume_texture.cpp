@@ -95,6 +95,7 @@ Result<VolumeTexture> VolumeTexture::upload(vk::Context& ctx, vk::Commands& comm
   const glm::dvec3 dims(d);
   t.texel_scale_ = 1.0 / (volume.spacing() * dims);
   t.texel_offset_ = (0.5 - volume.origin() / volume.spacing()) / dims;
+  t.inverse_spacing_ = 1.0 / volume.spacing();
   return t;
 }
 

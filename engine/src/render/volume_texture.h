@@ -27,6 +27,7 @@ class VolumeTexture {
   // texture coordinate = world · scale + offset: voxel i sits at texel centre (i + 0.5)/dims.
   glm::dvec3 world_to_texel_scale() const { return texel_scale_; }
   glm::dvec3 world_to_texel_offset() const { return texel_offset_; }
+  glm::dvec3 inverse_spacing() const { return inverse_spacing_; }
 
  private:
   vk::Image image_;
@@ -34,6 +35,7 @@ class VolumeTexture {
   double value_min_ = 0.0, value_max_ = 1.0;
   double sample_scale_ = 1.0, sample_bias_ = 0.0;
   glm::dvec3 texel_scale_{1.0}, texel_offset_{0.0};
+  glm::dvec3 inverse_spacing_{1.0};
 };
 
 }  // namespace vkvol::render

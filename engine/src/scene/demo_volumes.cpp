@@ -15,7 +15,7 @@ namespace vkvol {
 namespace {
 
 constexpr std::string_view kPrefix = "demo:";
-constexpr const char* kNames = "cloud, marschner-lobb, shell";
+constexpr const char* kNames = "cloud, marschner-lobb, shell, wax";
 
 double smoothstep(double e0, double e1, double x) {
   const double t = std::clamp((x - e0) / (e1 - e0), 0.0, 1.0);
@@ -98,6 +98,16 @@ double marschner_lobb(glm::dvec3 p) {
   return (1.0 - std::sin(kPi * p.z / 2.0) + kAlpha * (1.0 + rho_r)) / (2.0 * (1.0 + kAlpha));
 }
 
+// The wax block of Kniss et al. 2002: a slab with rounded edges (a rounded box's signed distance),
+// 1 inside, 0 outside, a smooth 0.04 edge.
+double wax(glm::dvec3 p) {
+  const glm::dvec3 half(0.55, 0.35, 0.45);
+  constexpr double kRound = 0.08;
+  const glm::dvec3 q = glm::abs(p) - (half - kRound);
+  const double distance = glm::length(glm::max(q, 0.0)) + std::min(std::max({q.x, q.y, q.z}), 0.0) - kRound;
+  return 1.0 - smoothstep(-0.02, 0.02, distance);
+}
+
 double shell(glm::dvec3 p) {
   constexpr double kRadius = 0.6, kHalfThickness = 0.075, kEdge = 0.05;
   const double r = glm::length(p);
@@ -138,6 +148,7 @@ Result<Volume> make_demo_volume(std::string_view spec) {
   if (name == "cloud") field = cloud;
   else if (name == "marschner-lobb") field = marschner_lobb;
   else if (name == "shell") field = shell;
+  else if (name == "wax") field = wax;
   else
     return make_error(ErrorCode::InvalidArgument,
                       spec_s + ": unknown demo volume '" + std::string(name) + "'; available: " + kNames);

@@ -22,6 +22,7 @@ const char* to_string(Technique t) {
     case Technique::ViewAligned: return "view-aligned";
     case Technique::AxisAligned: return "axis-aligned";
     case Technique::HalfAngle: return "half-angle";
+    case Technique::Translucent: return "translucent";
   }
   return "unknown";
 }
@@ -39,8 +40,9 @@ Result<Technique> parse_technique(std::string_view name) {
   if (name == "view-aligned") return Technique::ViewAligned;
   if (name == "axis-aligned") return Technique::AxisAligned;
   if (name == "half-angle") return Technique::HalfAngle;
+  if (name == "translucent") return Technique::Translucent;
   return make_error(ErrorCode::InvalidArgument,
-                    "unknown technique '" + std::string(name) + "' (available: view-aligned, axis-aligned, half-angle)");
+                    "unknown technique '" + std::string(name) + "' (available: view-aligned, axis-aligned, half-angle, translucent)");
 }
 
 Result<Precision> parse_precision(std::string_view name) {
@@ -76,7 +78,8 @@ Result<void> RenderSettings::validate() const {
   switch (technique) {
     case Technique::ViewAligned:
     case Technique::AxisAligned:
-    case Technique::HalfAngle: break;
+    case Technique::HalfAngle:
+    case Technique::Translucent: break;
     default: return bad("technique has an unknown value");
   }
   if (light_buffer_width < 0 || light_buffer_width > kMaxImageSize || light_buffer_height < 0 ||

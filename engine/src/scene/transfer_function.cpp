@@ -21,6 +21,21 @@ double optical_depth(double alpha_ref) {
   return std::min(-std::log1p(-clamp_unit(alpha_ref)), kMaxOpticalDepth);
 }
 
+// CPU twin of a linear, clamp-to-edge 1D fetch at table coordinate t whose texel centres are the
+// entries (entry i at t = i/(size−1)).
+glm::dvec4 sample_linear(const std::vector<glm::vec4>& entries, double t) {
+  if (entries.empty()) return glm::dvec4(0.0);
+  const int size = static_cast<int>(entries.size());
+  t = t > 0.0 ? std::min(t, 1.0) : 0.0;  // also maps NaN to the first texel
+  const double u = t * (size - 1);
+  const int i0 = std::min(static_cast<int>(std::floor(u)), size - 1);
+  const int i1 = std::min(i0 + 1, size - 1);
+  const double f = u - i0;
+  const glm::dvec4 a(entries[static_cast<std::size_t>(i0)]);
+  const glm::dvec4 b(entries[static_cast<std::size_t>(i1)]);
+  return a + (b - a) * f;
+}
+
 std::string number_text(double v) {
   std::ostringstream ss;
   ss.precision(17);
@@ -44,25 +59,22 @@ double correct_opacity(double alpha_ref, double reference_length, double distanc
   return -std::expm1(-(std::max(distance, 0.0) / reference_length) * optical_depth(alpha_ref));
 }
 
-glm::dvec4 TransferTable::lookup(double value) const {
-  if (entries.empty()) return glm::dvec4(0.0);
-  const int size = static_cast<int>(entries.size());
-  double t = to_unit(value);
-  t = t > 0.0 ? std::min(t, 1.0) : 0.0;  // also maps NaN to the first texel
-  const double u = t * (size - 1);
-  const int i0 = std::min(static_cast<int>(std::floor(u)), size - 1);
-  const int i1 = std::min(i0 + 1, size - 1);
-  const double f = u - i0;
-  const glm::dvec4 a(entries[static_cast<std::size_t>(i0)]);
-  const glm::dvec4 b(entries[static_cast<std::size_t>(i1)]);
-  return a + (b - a) * f;
+glm::dvec3 TransferTable::lookup_indirect(double value) const {
+  if (indirect.empty()) return glm::dvec3(lookup(value).a);
+  return glm::dvec3(sample_linear(indirect, to_unit(value)));
 }
+
+bool TransferFunction::has_transport() const {
+  return std::any_of(points.begin(), points.end(), [](const ControlPoint& p) { return p.transport.has_value(); });
+}
+
+glm::dvec4 TransferTable::lookup(double value) const { return sample_linear(entries, to_unit(value)); }
 
 Result<TransferFunction> transfer_function_from_json(const json_util::Json& j,
                                                      const json_util::Where& where) {
   using namespace json_util;
   VKVOL_TRY(expect_object(j, where));
-  VKVOL_TRY(check_keys(j, where, {"reference_length", "value_space", "points"}));
+  VKVOL_TRY(check_keys(j, where, {"reference_length", "value_space", "points", "surface", "indirect"}));
   TransferFunction tf;
   if (auto it = j.find("reference_length"); it != j.end()) {
     const Where w = where.key("reference_length");
@@ -88,7 +100,7 @@ Result<TransferFunction> transfer_function_from_json(const json_util::Json& j,
     const Json& pj = (*points_it)[i];
     const Where w = pw.index(i);
     VKVOL_TRY(expect_object(pj, w));
-    VKVOL_TRY(check_keys(pj, w, {"value", "color", "alpha"}));
+    VKVOL_TRY(check_keys(pj, w, {"value", "color", "alpha", "transport"}));
     ControlPoint p;
     const auto value_it = pj.find("value");
     if (value_it == pj.end()) return error_at(ErrorCode::Parse, w.key("value"), "is required");
@@ -109,12 +121,62 @@ Result<TransferFunction> transfer_function_from_json(const json_util::Json& j,
                         "must be in [0, 1] (got " + number_text(p.alpha) + ")");
       }
     }
+    if (auto it = pj.find("transport"); it != pj.end()) {
+      VKVOL_ASSIGN(const glm::dvec3 t, get_vec<3>(*it, w.key("transport")));
+      for (int c = 0; c < 3; ++c)
+        if (t[c] < 0.0 || t[c] > 1.0)
+          return error_at(ErrorCode::InvalidArgument, w.key("transport").index(static_cast<std::size_t>(c)),
+                          "must be in [0, 1] (got " + number_text(t[c]) + ")");
+      p.transport = t;
+    }
     if (!tf.points.empty() && p.value < tf.points.back().value) {
       return error_at(ErrorCode::InvalidArgument, w.key("value"),
                       "must not be less than the previous point's value (" +
                           number_text(tf.points.back().value) + "); points are sorted by value");
     }
     tf.points.push_back(p);
+  }
+  if (auto it = j.find("surface"); it != j.end()) {
+    const Where w = where.key("surface");
+    VKVOL_TRY(expect_object(*it, w));
+    VKVOL_TRY(check_keys(*it, w, {"weight", "gradient_low", "gradient_high", "specular", "shininess"}));
+    SurfaceShading& s = tf.surface;
+    struct Field { const char* key; double* value; double lo, hi; };
+    const Field fields[] = {{"weight", &s.weight, 0.0, 1.0},
+                            {"gradient_low", &s.gradient_low, 0.0, 1e300},
+                            {"gradient_high", &s.gradient_high, 0.0, 1e300},
+                            {"specular", &s.specular, 0.0, 1e300},
+                            {"shininess", &s.shininess, 0.0, 1e4}};
+    for (const Field& f : fields)
+      if (auto v = it->find(f.key); v != it->end()) {
+        VKVOL_ASSIGN(*f.value, get_number(*v, w.key(f.key)));
+        if (*f.value < f.lo || *f.value > f.hi)
+          return error_at(ErrorCode::InvalidArgument, w.key(f.key), "is out of range (got " + number_text(*f.value) + ")");
+      }
+    if (s.gradient_high < s.gradient_low)
+      return error_at(ErrorCode::InvalidArgument, w.key("gradient_high"), "must not be less than gradient_low");
+  }
+  if (auto it = j.find("indirect"); it != j.end()) {
+    const Where w = where.key("indirect");
+    VKVOL_TRY(expect_object(*it, w));
+    VKVOL_TRY(check_keys(*it, w, {"blur_angle_deg", "blur_reference_distance", "blur_rule"}));
+    IndirectLight& ind = tf.indirect;
+    if (auto v = it->find("blur_angle_deg"); v != it->end()) {
+      VKVOL_ASSIGN(ind.blur_angle_deg, get_number(*v, w.key("blur_angle_deg")));
+      if (ind.blur_angle_deg < 0.0 || ind.blur_angle_deg >= 180.0)
+        return error_at(ErrorCode::InvalidArgument, w.key("blur_angle_deg"), "must be in [0, 180)");
+    }
+    if (auto v = it->find("blur_reference_distance"); v != it->end()) {
+      VKVOL_ASSIGN(ind.blur_reference_distance, get_number(*v, w.key("blur_reference_distance")));
+      if (!(ind.blur_reference_distance > 0.0))
+        return error_at(ErrorCode::InvalidArgument, w.key("blur_reference_distance"), "must be > 0");
+    }
+    if (auto v = it->find("blur_rule"); v != it->end()) {
+      VKVOL_ASSIGN(const std::string rule, get_string(*v, w.key("blur_rule")));
+      if (rule == "distance") ind.rule = BlurRule::Distance;
+      else if (rule == "per-slice") ind.rule = BlurRule::PerSlice;
+      else return error_at(ErrorCode::InvalidArgument, w.key("blur_rule"), "must be \"distance\" or \"per-slice\"");
+    }
   }
   return tf;
 }
@@ -213,10 +275,14 @@ TransferTable TransferFunction::bake(double value_min, double value_max, int siz
   };
 
   table.entries.resize(static_cast<std::size_t>(size));
+  const bool transport = has_transport();
+  if (transport) table.indirect.resize(static_cast<std::size_t>(size));
   const double width = table.domain_max - table.domain_min;
   for (int i = 0; i < size; ++i) {
     glm::dvec3 color(0.0);
     double alpha = 0.0;
+    glm::dvec3 carried(1.0);  // transport colour
+    auto transport_of = [](const ControlPoint& p) { return p.transport.value_or(glm::dvec3(1.0 - p.alpha)); };
     if (!points.empty()) {
       // The last entry is exactly domain_max, so the end points fall on texel centres.
       const double v = i == size - 1 ? table.domain_max
@@ -227,9 +293,11 @@ TransferTable TransferFunction::bake(double value_min, double value_max, int siz
       if (upper == points.begin()) {
         color = points.front().color;
         alpha = points.front().alpha;
+        carried = transport_of(points.front());
       } else if (upper == points.end()) {
         color = points.back().color;
         alpha = points.back().alpha;
+        carried = transport_of(points.back());
       } else {
         // p0.value <= x < p1.value, so the segment has positive width even after a step.
         const ControlPoint& p0 = *(upper - 1);
@@ -237,12 +305,19 @@ TransferTable TransferFunction::bake(double value_min, double value_max, int siz
         const double f = (x - p0.value) / (p1.value - p0.value);
         color = glm::mix(p0.color, p1.color, f);
         alpha = p0.alpha + (p1.alpha - p0.alpha) * f;
+        carried = glm::mix(transport_of(p0), transport_of(p1), f);
       }
     }
     const double sigma = extinction_from_alpha(alpha, reference_length);
     table.entries[static_cast<std::size_t>(i)] =
         glm::vec4(static_cast<float>(color.r), static_cast<float>(color.g),
                   static_cast<float>(color.b), static_cast<float>(sigma));
+    if (transport) {
+      // τ_i = −ln(t)/Δ0 per channel, the transport colour being the indirect transmittance of Δ0.
+      glm::vec4 tau(0.0f);
+      for (int c = 0; c < 3; ++c) tau[c] = static_cast<float>(extinction_from_alpha(1.0 - carried[c], reference_length));
+      table.indirect[static_cast<std::size_t>(i)] = tau;
+    }
   }
   return table;
 }

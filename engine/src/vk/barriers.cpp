@@ -39,6 +39,14 @@ bool is_read_only(ImageUse use) {
 }
 }  // namespace
 
+void BarrierBatch::transition_discarding(Image& image, ImageUse to) {
+  transition(image, to);
+  if (!images_.empty() && images_.back().image == image.get()) {
+    images_.back().oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+    images_.back().srcAccessMask = VK_ACCESS_2_NONE;  // nothing written is kept
+  }
+}
+
 void BarrierBatch::transition(Image& image, ImageUse to) {
   assert(to != ImageUse::Undefined && "Undefined is only a starting state");
   const ImageUse from = image.use();

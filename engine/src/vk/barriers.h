@@ -32,6 +32,9 @@ UseInfo use_info(ImageUse use);
 class BarrierBatch {
  public:
   void transition(Image& image, ImageUse to);
+  // As transition(), but the contents may be discarded (old layout UNDEFINED): for images about
+  // to be fully overwritten. The previous use still orders the barrier, so earlier reads finish.
+  void transition_discarding(Image& image, ImageUse to);
   // Makes a transfer write to a host-visible buffer visible to vkMapMemory readers.
   void buffer_to_host(VkBuffer buffer);
   void record(VkCommandBuffer cmd);

@@ -140,9 +140,9 @@ Result<std::vector<Candidate>> candidates(VkInstance instance) {
     if (props.apiVersion < VK_API_VERSION_1_3) {
       c.usable = false;
       c.why_not = "needs Vulkan 1.3, has " + c.info.api_version;
-    } else if (!f13.dynamicRendering || !f13.synchronization2) {
+    } else if (!f13.dynamicRendering || !f13.synchronization2 || !f13.maintenance4) {
       c.usable = false;
-      c.why_not = "lacks dynamicRendering or synchronization2";
+      c.why_not = "lacks dynamicRendering, synchronization2 or maintenance4";
     } else if (family < 0) {
       c.usable = false;
       c.why_not = "has no graphics+compute queue";
@@ -250,6 +250,7 @@ Result<std::unique_ptr<Context>> Context::create(const ContextOptions& options) 
   VkPhysicalDeviceVulkan13Features f13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
   f13.dynamicRendering = VK_TRUE;
   f13.synchronization2 = VK_TRUE;
+  f13.maintenance4 = VK_TRUE;  // glslang's Vulkan 1.3 compute shaders declare LocalSizeId
   VkPhysicalDeviceFeatures2 f2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f13};
 
   VkDeviceCreateInfo device_info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, &f2};

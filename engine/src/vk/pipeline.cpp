@@ -35,7 +35,45 @@ Result<Unique<VkPipelineLayout>> create_pipeline_layout(Context& ctx, std::span<
   return Unique<VkPipelineLayout>(ctx.device(), l, vkDestroyPipelineLayout);
 }
 
+namespace {
+struct GraphicsPipelineDesc {
+  const SlicePipelineDesc& slice;
+  bool vertex_input = true;
+  bool blending = true;
+};
+Result<Unique<VkPipeline>> create_graphics_pipeline(Context& ctx, const GraphicsPipelineDesc& g);
+}  // namespace
+
 Result<Unique<VkPipeline>> create_slice_pipeline(Context& ctx, const SlicePipelineDesc& desc) {
+  return create_graphics_pipeline(ctx, {desc, true, true});
+}
+
+Result<Unique<VkPipeline>> create_fullscreen_pipeline(Context& ctx, std::span<const std::uint32_t> vertex_spirv,
+                                                      std::span<const std::uint32_t> fragment_spirv,
+                                                      VkPipelineLayout layout, VkFormat color_format) {
+  SlicePipelineDesc desc;
+  desc.vertex_spirv = vertex_spirv;
+  desc.fragment_spirv = fragment_spirv;
+  desc.layout = layout;
+  desc.color_format = color_format;
+  return create_graphics_pipeline(ctx, {desc, false, false});
+}
+
+Result<Unique<VkPipeline>> create_compute_pipeline(Context& ctx, std::span<const std::uint32_t> spirv,
+                                                   VkPipelineLayout layout) {
+  VKVOL_ASSIGN(auto module, create_shader_module(ctx, spirv));
+  VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+  info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_COMPUTE_BIT,
+                module.get(), "main", nullptr};
+  info.layout = layout;
+  VkPipeline p = VK_NULL_HANDLE;
+  VKVOL_VK_CHECK(vkCreateComputePipelines(ctx.device(), VK_NULL_HANDLE, 1, &info, nullptr, &p));
+  return Unique<VkPipeline>(ctx.device(), p, vkDestroyPipeline);
+}
+
+namespace {
+Result<Unique<VkPipeline>> create_graphics_pipeline(Context& ctx, const GraphicsPipelineDesc& g) {
+  const SlicePipelineDesc& desc = g.slice;
   VKVOL_ASSIGN(auto vert, create_shader_module(ctx, desc.vertex_spirv));
   VKVOL_ASSIGN(auto frag, create_shader_module(ctx, desc.fragment_spirv));
 
@@ -48,10 +86,12 @@ Result<Unique<VkPipeline>> create_slice_pipeline(Context& ctx, const SlicePipeli
   VkVertexInputBindingDescription binding{0, desc.vertex_stride, VK_VERTEX_INPUT_RATE_VERTEX};
   VkVertexInputAttributeDescription attribute{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0};
   VkPipelineVertexInputStateCreateInfo vertex_input{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
-  vertex_input.vertexBindingDescriptionCount = 1;
-  vertex_input.pVertexBindingDescriptions = &binding;
-  vertex_input.vertexAttributeDescriptionCount = 1;
-  vertex_input.pVertexAttributeDescriptions = &attribute;
+  if (g.vertex_input) {
+    vertex_input.vertexBindingDescriptionCount = 1;
+    vertex_input.pVertexBindingDescriptions = &binding;
+    vertex_input.vertexAttributeDescriptionCount = 1;
+    vertex_input.pVertexAttributeDescriptions = &attribute;
+  }
 
   VkPipelineInputAssemblyStateCreateInfo assembly{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
   assembly.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
@@ -72,7 +112,7 @@ Result<Unique<VkPipeline>> create_slice_pipeline(Context& ctx, const SlicePipeli
   VkPipelineDepthStencilStateCreateInfo depth{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
 
   VkPipelineColorBlendAttachmentState blend{};
-  blend.blendEnable = VK_TRUE;
+  blend.blendEnable = g.blending ? VK_TRUE : VK_FALSE;
   switch (desc.blend) {
     case Blend::Over:
       blend.srcColorBlendFactor = blend.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
@@ -120,6 +160,7 @@ Result<Unique<VkPipeline>> create_slice_pipeline(Context& ctx, const SlicePipeli
   VKVOL_VK_CHECK(vkCreateGraphicsPipelines(ctx.device(), VK_NULL_HANDLE, 1, &info, nullptr, &p));
   return Unique<VkPipeline>(ctx.device(), p, vkDestroyPipeline);
 }
+}  // namespace
 
 Result<Unique<VkDescriptorPool>> create_descriptor_pool(Context& ctx, std::span<const VkDescriptorPoolSize> sizes,
                                                         std::uint32_t max_sets) {

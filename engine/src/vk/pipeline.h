@@ -39,6 +39,15 @@ struct SlicePipelineDesc {
 
 Result<Unique<VkPipeline>> create_slice_pipeline(Context& ctx, const SlicePipelineDesc& desc);
 
+// The light pass of translucency: a full-viewport triangle (no vertex input) written without
+// blending, each fragment computing its texel's new value explicitly.
+Result<Unique<VkPipeline>> create_fullscreen_pipeline(Context& ctx, std::span<const std::uint32_t> vertex_spirv,
+                                                      std::span<const std::uint32_t> fragment_spirv,
+                                                      VkPipelineLayout layout, VkFormat color_format);
+
+Result<Unique<VkPipeline>> create_compute_pipeline(Context& ctx, std::span<const std::uint32_t> spirv,
+                                                   VkPipelineLayout layout);
+
 // A pool sized for exactly the sets it will hold.
 Result<Unique<VkDescriptorPool>> create_descriptor_pool(Context& ctx, std::span<const VkDescriptorPoolSize> sizes,
                                                         std::uint32_t max_sets);

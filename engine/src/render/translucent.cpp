@@ -1,0 +1,285 @@
+#include "render/translucent.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <tuple>
+
+#include "render/rendering_scope.h"
+#include "slicing/half_angle.h"
+#include "vk/check.h"
+#include "vk/upload.h"
+#include "vkvol_shaders.h"
+
+namespace vkvol::render {
+
+VkFormat translucent_light_format(Precision precision) {
+  switch (precision) {
+    case Precision::Unorm8: return VK_FORMAT_R8G8B8A8_UNORM;
+    case Precision::Float16: return VK_FORMAT_R16G16B16A16_SFLOAT;
+    case Precision::Float32: return VK_FORMAT_R32G32B32A32_SFLOAT;
+  }
+  return VK_FORMAT_R16G16B16A16_SFLOAT;
+}
+
+double blur_variance_per_slice(const IndirectLight& indirect, double light_path) {
+  const double t = std::tan(glm::radians(0.5 * indirect.blur_angle_deg));
+  if (!(t > 0.0)) return 0.0;
+  if (indirect.rule == BlurRule::PerSlice) {
+    const double r = indirect.blur_reference_distance * t;
+    return 0.25 * r * r;
+  }
+  return indirect.blur_reference_distance * t * t * light_path;
+}
+
+Result<Translucent> Translucent::create(vk::Context& ctx) {
+  Translucent t;
+  VKVOL_ASSIGN(t.sampler_, vk::create_linear_clamp_sampler(ctx));
+  constexpr VkShaderStageFlags frag = VK_SHADER_STAGE_FRAGMENT_BIT;
+  const VkDescriptorSetLayoutBinding bindings[] = {
+      {0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, frag, nullptr},
+      {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, frag, nullptr},
+      {2, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT | frag, nullptr},
+      {3, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, frag, nullptr},
+      {4, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, frag, nullptr},
+      {5, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, frag, nullptr},
+  };
+  VKVOL_ASSIGN(t.set_layout_, vk::create_descriptor_set_layout(ctx, bindings));
+  const VkDescriptorSetLayout set_layout = t.set_layout_.get();
+  const VkPushConstantRange push{frag, 0, sizeof(gpu::LightSlicePush)};
+  VKVOL_ASSIGN(t.layout_, vk::create_pipeline_layout(ctx, {&set_layout, 1}, {&push, 1}));
+  const VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 10},
+                                        {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 2}};
+  VKVOL_ASSIGN(t.pool_, vk::create_descriptor_pool(ctx, sizes, 2));
+  for (auto& set : t.sets_) {
+    VKVOL_ASSIGN(set, vk::allocate_descriptor_set(ctx, t.pool_.get(), set_layout));
+  }
+  VKVOL_ASSIGN(t.params_, vk::Buffer::create(ctx, sizeof(gpu::TranslucentParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                                             vk::BufferKind::Dynamic, "translucency parameters"));
+  return t;
+}
+
+Result<void> Translucent::ensure_light_buffers(vk::Context& ctx, std::uint32_t width, std::uint32_t height,
+                                               VkFormat format) {
+  if (light_[0].get() && light_[0].extent().width == width && light_[0].extent().height == height &&
+      light_[0].format() == format)
+    return {};
+  for (auto& image : light_) {
+    vk::ImageDesc desc;
+    desc.type = VK_IMAGE_TYPE_2D;
+    desc.format = format;
+    desc.extent = {width, height, 1};
+    desc.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+    desc.what = "translucency light buffer";
+    VKVOL_ASSIGN(image, vk::Image::create(ctx, desc));
+  }
+  return {};
+}
+
+Result<VkPipeline> Translucent::eye_pipeline(vk::Context& ctx, VkFormat format, vk::Blend blend, bool surface) {
+  const auto key = std::make_tuple(format, blend, surface);
+  if (auto it = eye_pipelines_.find(key); it != eye_pipelines_.end()) return it->second.get();
+  const VkBool32 surface_on = surface ? VK_TRUE : VK_FALSE;
+  const VkSpecializationMapEntry entry{0, 0, sizeof(VkBool32)};
+  const VkSpecializationInfo specialization{1, &entry, sizeof(VkBool32), &surface_on};
+  vk::SlicePipelineDesc desc;
+  desc.vertex_spirv = shaders::slice_half_eye_vert();
+  desc.fragment_spirv = shaders::translucent_eye_frag();
+  desc.layout = layout_.get();
+  desc.color_format = format;
+  desc.blend = blend;
+  desc.fragment_specialization = &specialization;
+  VKVOL_ASSIGN(auto pipeline, vk::create_slice_pipeline(ctx, desc));
+  const VkPipeline handle = pipeline.get();
+  eye_pipelines_.emplace(key, std::move(pipeline));
+  return handle;
+}
+
+Result<VkPipeline> Translucent::light_pipeline(vk::Context& ctx, VkFormat format) {
+  if (auto it = light_pipelines_.find(format); it != light_pipelines_.end()) return it->second.get();
+  VKVOL_ASSIGN(auto pipeline, vk::create_fullscreen_pipeline(ctx, shaders::fullscreen_vert(),
+                                                             shaders::translucent_light_frag(), layout_.get(), format));
+  const VkPipeline handle = pipeline.get();
+  light_pipelines_.emplace(format, std::move(pipeline));
+  return handle;
+}
+
+Result<void> Translucent::record(Frame& frame, TransferTexture& indirect_table, GradientVolume* gradient) {
+  if (frame.lights.size() != 1)
+    return make_error(ErrorCode::InvalidArgument, "the translucent technique needs exactly one light (got " +
+                                                      std::to_string(frame.lights.size()) + ")");
+  vk::Context& ctx = frame.ctx;
+  const VkCommandBuffer cmd = frame.cmd;
+  const Light& light = frame.lights[0];
+  const RenderSettings& settings = frame.settings;
+  const TransferFunction& tf = *frame.tf;
+  const Box box = frame.volume.bounds();
+  const Box& draw_box = frame.draw_box;  // polygons are clipped to the visible data (tight proxy geometry)
+
+  const glm::dvec3 light_dir = slicing::light_travel_direction(light, box);
+  const slicing::HalfAngleSlicing plan = slicing::plan_half_angle_slices(
+      box, frame.camera.view_dir(), light_dir, settings.slices, settings.sample_distance_world);
+  const slicing::SliceTriangles slices = slicing::triangulate_planes(draw_box, plan.axis, plan.offsets);
+  frame.slices_drawn = static_cast<int>(plan.offsets.size());
+  frame.slice_spacing_world = plan.spacing_world;
+
+  const auto light_w = std::uint32_t(settings.light_buffer_width > 0 ? settings.light_buffer_width : settings.width);
+  const auto light_h = std::uint32_t(settings.light_buffer_height > 0 ? settings.light_buffer_height : settings.height);
+  VKVOL_TRY(ensure_light_buffers(ctx, light_w, light_h, translucent_light_format(settings.precision)));
+  const bool surface = gradient != nullptr;
+  VKVOL_ASSIGN(VkPipeline eye, eye_pipeline(ctx, frame.eye.image().format(),
+                                            plan.eye_front_to_back ? vk::Blend::Under : vk::Blend::Over, surface));
+  VKVOL_ASSIGN(VkPipeline light_pass, light_pipeline(ctx, light_[0].format()));
+
+  const CameraMatrices light_m = slicing::light_matrices(light, box);
+  const double light_extent = light.type == LightType::Directional ? 2.0 * 0.5 * box.diagonal() * 1.01 : box.diagonal();
+  const double texel_world = light_extent / double(std::min(light_w, light_h));
+  const double light_path = plan.spacing_world / std::max(std::abs(glm::dot(plan.axis, light_dir)), 1e-4);
+  const double variance = blur_variance_per_slice(tf.indirect, light_path);
+
+  gpu::TranslucentParams params{};
+  gpu::HalfAngleParams& base = params.base;
+  base.view_proj = glm::mat4(frame.matrices.view_proj);
+  base.light_view_proj = glm::mat4(light_m.view_proj);
+  base.eye_perspective =
+      glm::vec4(glm::vec3(frame.camera.position), frame.camera.projection == Projection::Perspective ? 1.0f : 0.0f);
+  base.view_axis = glm::vec4(glm::vec3(frame.camera.view_dir()), 0.0f);
+  base.half_axis_spacing = glm::vec4(glm::vec3(plan.axis), float(plan.spacing_world));
+  base.light_vector = light.type == LightType::Point ? glm::vec4(glm::vec3(light.position), 1.0f)
+                                                     : glm::vec4(glm::vec3(light_dir), 0.0f);
+  base.light_radiance_phase_g = glm::vec4(glm::vec3(light.color * light.intensity), float(settings.phase_g));
+  base.world_to_texel_scale = glm::vec4(glm::vec3(frame.volume.world_to_texel_scale()), 0.0f);
+  base.world_to_texel_offset = glm::vec4(glm::vec3(frame.volume.world_to_texel_offset()), 0.0f);
+  base.table_map = table_map(frame);
+  params.inv_light_view_proj = glm::mat4(light_m.inv_view_proj);
+  // Grown by a light texel so silhouette texels are attenuated (see half_angle.cpp).
+  params.grown_box_min = glm::vec4(glm::vec3(draw_box.min - glm::dvec3(1.5 * texel_world)), 0.0f);
+  params.grown_box_max = glm::vec4(glm::vec3(draw_box.max + glm::dvec3(1.5 * texel_world)), 0.0f);
+  params.light_texel = glm::vec4(1.0f / float(light_w), 1.0f / float(light_h), float(variance / (texel_world * texel_world)), 0.0f);
+  params.surface = glm::vec4(float(tf.surface.weight), float(tf.surface.gradient_low), float(tf.surface.gradient_high),
+                             float(tf.surface.shininess));
+  params.surface_specular = glm::vec4(float(tf.surface.specular), 0.0f, 0.0f, 0.0f);
+
+  std::memcpy(params_.mapped(), &params, sizeof(params));
+  const VkDeviceSize vertex_bytes = std::max<VkDeviceSize>(slices.vertices.size() * sizeof(glm::vec3), 36);
+  if (!vertices_.get() || vertices_.size() < vertex_bytes) {
+    VKVOL_ASSIGN(vertices_, vk::Buffer::create(ctx, vertex_bytes + vertex_bytes / 2, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
+                                               vk::BufferKind::Dynamic, "slice vertices"));
+  }
+  std::copy(slices.vertices.begin(), slices.vertices.end(), static_cast<glm::vec3*>(vertices_.mapped()));
+  VKVOL_TRY(params_.flush(ctx));
+  VKVOL_TRY(vertices_.flush(ctx));
+
+  // Two sets that differ only in which light buffer is `cur`: no descriptor updates per slice.
+  for (int k = 0; k < 2; ++k) {
+    const VkImageView gradient_view = gradient ? gradient->image().view() : frame.volume.image().view();
+    const VkDescriptorImageInfo images[5] = {
+        {sampler_.get(), frame.volume.image().view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
+        {sampler_.get(), frame.table.image().view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
+        {sampler_.get(), light_[k].view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
+        {sampler_.get(), indirect_table.image().view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
+        {sampler_.get(), gradient_view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL}};
+    const std::uint32_t image_bindings[5] = {0, 1, 3, 4, 5};
+    const VkDescriptorBufferInfo params_info{params_.get(), 0, sizeof(gpu::TranslucentParams)};
+    VkWriteDescriptorSet writes[6] = {};
+    for (int i = 0; i < 6; ++i) {
+      writes[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+      writes[i].dstSet = sets_[k];
+      writes[i].descriptorCount = 1;
+      if (i < 5) {
+        writes[i].dstBinding = image_bindings[i];
+        writes[i].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+        writes[i].pImageInfo = &images[i];
+      } else {
+        writes[i].dstBinding = 2;
+        writes[i].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+        writes[i].pBufferInfo = &params_info;
+      }
+    }
+    vkUpdateDescriptorSets(ctx.device(), 6, writes, 0, nullptr);
+  }
+
+  const VkPipelineLayout layout = layout_.get();
+  const VkBuffer vb = vertices_.get();
+  const VkDeviceSize zero = 0;
+
+  // Start: the eye buffer clears in its first pass; light buffer 0 starts fully lit (T = 1).
+  vk::BarrierBatch start;
+  frame.eye.image().set_use(vk::ImageUse::Undefined);
+  light_[0].set_use(vk::ImageUse::Undefined);
+  light_[1].set_use(vk::ImageUse::Undefined);
+  start.transition(frame.eye.image(), vk::ImageUse::ColorAttachment);
+  start.transition(light_[0], vk::ImageUse::ColorAttachment);
+  start.transition(frame.volume.image(), vk::ImageUse::SampledFragment);
+  start.transition(frame.table.image(), vk::ImageUse::SampledFragment);
+  start.transition(indirect_table.image(), vk::ImageUse::SampledFragment);
+  if (gradient) start.transition(gradient->image(), vk::ImageUse::SampledFragment);
+  start.record(cmd);
+  begin_scope(cmd, light_[0], VK_ATTACHMENT_LOAD_OP_CLEAR, {{1.0f, 1.0f, 1.0f, 1.0f}});
+  end_scope(cmd);
+  begin_scope(cmd, frame.eye.image(), VK_ATTACHMENT_LOAD_OP_CLEAR);
+  end_scope(cmd);
+
+  int cur = 0;
+  const std::size_t n = plan.offsets.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    // Eye pass: slice i lit by the light in `cur` (what passed slices 0..i−1).
+    vk::BarrierBatch to_eye;
+    to_eye.transition(light_[cur], vk::ImageUse::SampledFragment);
+    to_eye.transition(frame.eye.image(), vk::ImageUse::ColorAttachment);  // orders blends across scopes
+    to_eye.record(cmd);
+    if (frame.timer) frame.timer->begin(cmd, PassKind::Eye);
+    begin_scope(cmd, frame.eye.image(), VK_ATTACHMENT_LOAD_OP_LOAD);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, eye);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 0, 1, &sets_[cur], 0, nullptr);
+    vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
+    vkCmdDraw(cmd, slices.count[i], 1, slices.first[i], 0);
+    end_scope(cmd);
+    if (frame.timer) frame.timer->end(cmd);
+    if (i + 1 == n) break;  // nothing reads the light after the last slice
+
+    // Light pass: cur → next through slice i; then the two swap roles.
+    const int next = 1 - cur;
+    vk::BarrierBatch to_light;
+    to_light.transition_discarding(light_[next], vk::ImageUse::ColorAttachment);  // every texel is rewritten
+    to_light.record(cmd);
+    if (frame.timer) frame.timer->begin(cmd, PassKind::Light);
+    begin_scope(cmd, light_[next], VK_ATTACHMENT_LOAD_OP_DONT_CARE);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, light_pass);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 0, 1, &sets_[cur], 0, nullptr);
+    const gpu::LightSlicePush push{glm::vec4(glm::vec3(plan.axis), float(plan.offsets[i]))};
+    vkCmdPushConstants(cmd, layout, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(push), &push);
+    vkCmdDraw(cmd, 3, 1, 0, 0);
+    end_scope(cmd);
+    if (frame.timer) frame.timer->end(cmd);
+    cur = next;
+  }
+  last_written_ = cur;
+  return {};
+}
+
+Result<Image> Translucent::read_light_buffer(vk::Context& ctx, vk::Commands& commands) {
+  vk::Image& image = light_[last_written_];
+  if (!image.get()) return make_error(ErrorCode::InvalidArgument, "no translucent render has run yet");
+  const VkExtent3D e = image.extent();
+  const std::size_t texel = image.format() == VK_FORMAT_R8G8B8A8_UNORM ? 4 : image.format() == VK_FORMAT_R16G16B16A16_SFLOAT ? 8 : 16;
+  VKVOL_ASSIGN(vk::Buffer readback, vk::Buffer::create(ctx, VkDeviceSize(e.width) * e.height * texel,
+                                                       VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::BufferKind::Readback,
+                                                       "light buffer readback"));
+  VKVOL_ASSIGN(VkCommandBuffer cmd, commands.begin());
+  vk::BarrierBatch to_src;
+  to_src.transition(image, vk::ImageUse::TransferSrc);
+  to_src.record(cmd);
+  VkBufferImageCopy region{};
+  region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+  region.imageExtent = e;
+  vkCmdCopyImageToBuffer(cmd, image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback.get(), 1, &region);
+  vk::BarrierBatch to_host;
+  to_host.buffer_to_host(readback.get());
+  to_host.record(cmd);
+  VKVOL_TRY(commands.submit_and_wait());
+  VKVOL_TRY(readback.invalidate(ctx));
+  return texels_to_image(readback.mapped(), image.format(), int(e.width), int(e.height));
+}
+
+}  // namespace vkvol::render

@@ -1,0 +1,30 @@
+// Bindings shared by the translucency eye and light passes.
+#ifndef VKVOL_TRANSLUCENT_COMMON_GLSL
+#define VKVOL_TRANSLUCENT_COMMON_GLSL
+#include "translucent_params.h"
+#include "optics.glsl"
+
+layout(set = 0, binding = 0) uniform sampler3D volume_tex;
+layout(set = 0, binding = 1) uniform sampler1D table_tex;      // (rgb, σ)
+layout(set = 0, binding = 2, std140) uniform Params { TranslucentParams params; };
+layout(set = 0, binding = 3) uniform sampler2D light_tex;      // current light buffer: (T_i rgb, T_d)
+layout(set = 0, binding = 4) uniform sampler1D indirect_tex;   // (τ_i rgb, 0)
+layout(set = 0, binding = 5) uniform sampler3D gradient_tex;   // (∇f, |∇f|); bound only with surfaces
+
+float table_coordinate(vec3 world) {
+  vec3 tex = world * params.base.world_to_texel_scale.xyz + params.base.world_to_texel_offset.xyz;
+  return texture(volume_tex, tex).r * params.base.table_map.x + params.base.table_map.y;
+}
+
+vec3 light_direction(vec3 world) {
+  return params.base.light_vector.w > 0.5 ? normalize(world - params.base.light_vector.xyz) : params.base.light_vector.xyz;
+}
+
+float slab_path(vec3 dir) {
+  return params.base.half_axis_spacing.w / max(abs(dot(params.base.half_axis_spacing.xyz, dir)), 1e-4);
+}
+
+// exp(−x) for each channel of an optical depth.
+vec3 transmit(vec3 tau) { return exp(-max(tau, vec3(0.0))); }
+
+#endif

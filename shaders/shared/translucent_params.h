@@ -1,0 +1,30 @@
+// Per-frame parameters of the translucency technique, shared by host and shaders (std140).
+// The half-angle block comes first, so the half-angle eye vertex shader serves both techniques.
+#ifndef VKVOL_TRANSLUCENT_PARAMS_H
+#define VKVOL_TRANSLUCENT_PARAMS_H
+#include "half_angle_params.h"
+
+VKVOL_GPU_NAMESPACE_BEGIN
+
+struct TranslucentParams {
+  HalfAngleParams base;
+  mat4 inv_light_view_proj;   // light clip → world, for the light pass's per-texel rays
+  vec4 grown_box_min;         // xyz: the box grown by a light texel (see half_angle.cpp); w: unused
+  vec4 grown_box_max;
+  vec4 light_texel;           // xy: 1/light buffer size; z: per-slice blur variance (light texels², per axis)
+  vec4 surface;               // x: weight, y: gradient low, z: gradient high, w: shininess
+  vec4 surface_specular;      // x: specular coefficient
+};
+
+// The light pass's slice plane, per slice: dot(normal, p) = offset.
+struct LightSlicePush {
+  vec4 plane;  // xyz: unit slice axis h; w: offset
+};
+
+VKVOL_GPU_NAMESPACE_END
+
+#ifdef __cplusplus
+static_assert(sizeof(vkvol::gpu::TranslucentParams) == sizeof(vkvol::gpu::HalfAngleParams) + 64 + 5 * 16);
+static_assert(sizeof(vkvol::gpu::LightSlicePush) == 16);
+#endif
+#endif

@@ -1,0 +1,61 @@
+#version 460
+// Eye pass of translucency: C = g·((1 − S)·p(θ) + S·f_s) (Kniss et al. 2002 eq. 4), lit by
+//   L = L0 · max(T_d, T_i)   per channel
+// where T_d is the direct and T_i the blurred, chromatic indirect transmittance that reached this
+// slice, each times half of this slice's own attenuation (the slab is lit at its midpoint).
+// max() keeps L ≤ L0 (no energy from nowhere) and reduces to the shadow term when τ_i = τ.
+#extension GL_GOOGLE_include_directive : require
+#include "translucent_common.glsl"
+
+layout(constant_id = 0) const bool kSurface = false;  // off: no gradient fetch, S = 0
+
+layout(location = 0) in vec3 world;
+layout(location = 0) out vec4 out_color;
+
+const float kInvPi = 0.3183098861837907;
+const float kInvFourPi = 0.07957747154594767;
+
+float phase(float cos_theta, float g) {
+  float denom = 1.0 + g * g - 2.0 * g * cos_theta;
+  return kInvFourPi * (1.0 - g * g) / (denom * sqrt(denom));
+}
+
+void main() {
+  float u = table_coordinate(world);
+  vec4 entry = texture(table_tex, u);
+  vec3 tau_i = texture(indirect_tex, u).rgb;
+  float sigma = entry.a;
+  vec3 eye_dir = params.base.eye_perspective.w > 0.5 ? normalize(world - params.base.eye_perspective.xyz)
+                                                     : params.base.view_axis.xyz;
+  float a = alpha_from_extinction(sigma, slab_path(eye_dir));
+
+  vec3 l = light_direction(world);
+  vec4 light_clip = params.base.light_view_proj * vec4(world, 1.0);
+  vec4 light = texture(light_tex, light_clip.xy / light_clip.w * 0.5 + 0.5);
+  float half_path = 0.5 * slab_path(l);
+  float direct = clamp(light.a, 0.0, 1.0) * exp(-sigma * half_path);
+  vec3 indirect = clamp(light.rgb, 0.0, 1.0) * transmit(tau_i * half_path);
+  vec3 radiance = params.base.light_radiance_phase_g.rgb * max(vec3(direct), indirect);
+  if (params.base.light_vector.w > 0.5) {
+    vec3 to_light = params.base.light_vector.xyz - world;
+    radiance /= max(dot(to_light, to_light), 1e-12);
+  }
+
+  float shading = phase(dot(l, -eye_dir), params.base.light_radiance_phase_g.w);
+  if (kSurface) {
+    vec3 tex = world * params.base.world_to_texel_scale.xyz + params.base.world_to_texel_offset.xyz;
+    vec4 gradient = texture(gradient_tex, tex);
+    float ramp = params.surface.z > params.surface.y ? smoothstep(params.surface.y, params.surface.z, gradient.w)
+                                                     : step(params.surface.y, gradient.w);
+    float s = params.surface.x * ramp;
+    vec3 n = gradient.w > 0.0 ? gradient.xyz / gradient.w : vec3(0.0);
+    vec3 to_light = -l, to_eye = -eye_dir;
+    // Normalised Blinn–Phong, two-sided (a volume's gradient has no preferred side).
+    float diffuse = kInvPi * abs(dot(n, to_light));
+    float shininess = params.surface.w;
+    float specular = params.surface_specular.x * (shininess + 8.0) / (8.0 * 3.14159265358979) *
+                     pow(abs(dot(n, normalize(to_light + to_eye))), shininess);
+    shading = (1.0 - s) * shading + s * (diffuse + specular);
+  }
+  out_color = vec4(a * entry.rgb * shading * radiance, a);
+}

@@ -1,0 +1,89 @@
+// `vkvol bench`, driven as a user would: outputs, their stable columns, the reference cache.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "test_support.h"
+
+namespace vkvol {
+namespace {
+
+test::CommandResult run_vkvol(std::initializer_list<std::string> args) {
+  std::string line = std::string("'") + VKVOL_CLI_PATH + "'";
+  for (const std::string& a : args) {
+    std::string quoted = "'";
+    for (char c : a) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    line += " " + quoted + "'";
+  }
+  return test::run_command(line);
+}
+
+std::string read(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(Bench, SweepWritesCsvJsonTableAndPlotAndCachesTheReference) {
+  test::TempDir dir;
+  const std::string out = dir.file("bench"), cache = dir.file("cache");
+  auto args = {std::string("bench"), std::string("--volume"), std::string("demo:cloud?n=24"), std::string("--size"),
+               std::string("48x48"), std::string("--error-size"), std::string("24x24"), std::string("--sweep"),
+               std::string("slices=8,24"), std::string("--sweep"), std::string("precision=16f"),
+               std::string("--sweep"), std::string("light-buffer=1,0.5"), std::string("--frames"), std::string("1"),
+               std::string("--reference-step"), std::string("0.05"), std::string("--out"), out,
+               std::string("--cache"), cache};
+  const auto r = run_vkvol(args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("CPU reference"), std::string::npos) << r.err;
+
+  const std::string csv = read(std::filesystem::path(out) / "bench.csv");
+  // The documented, stable header (docs/PERFORMANCE.md).
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "scene,technique,width,height,slices,slices_drawn,precision,light_scale,light_width,light_height,"
+            "tight_bounds,frames,gpu_ms_median,gpu_ms_min,gpu_ms_max,host_ms_median,host_ms_min,host_ms_max,eye_ms,"
+            "light_ms,other_ms,fragments,fragments_per_s,ceiling_fraction,fetch_ceiling_fraction,drawn_box_fraction,"
+            "rel_rmse,psnr_db,max_abs_r,max_abs_g,max_abs_b,max_abs_a,device_bytes,pareto");
+  int rows = 0;
+  for (char c : csv) rows += c == '\n';
+  EXPECT_EQ(rows, 1 + 2 + 2 * 2) << "header, 2 view-aligned and 2×2 half-angle points\n" << csv;
+  EXPECT_NE(csv.find("demo-cloud,half-angle,48,48,24,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",0.5,24,24,"), std::string::npos) << "half-size light buffer\n" << csv;
+
+  const std::string json = read(std::filesystem::path(out) / "bench.json");
+  EXPECT_NE(json.find("\"ceilings\""), std::string::npos);
+  EXPECT_NE(json.find("\"rel_rmse\""), std::string::npos);
+  const std::string md = read(std::filesystem::path(out) / "bench.md");
+  EXPECT_NE(md.find("| half-angle | 24 | 16f |"), std::string::npos) << md;
+  EXPECT_NE(md.find("Throughput ceiling"), std::string::npos) << md;
+  const std::string svg = read(std::filesystem::path(out) / "bench-demo-cloud.svg");
+  EXPECT_EQ(svg.rfind("<svg", 0), 0u);
+  EXPECT_NE(svg.find("Pareto front"), std::string::npos);
+
+  // Second run: both references come from the cache.
+  const auto again = run_vkvol(args);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(again.err.find("CPU reference"), std::string::npos) << again.err;
+}
+
+TEST(Bench, UsageErrorsExitTwo) {
+  EXPECT_EQ(run_vkvol({"bench", "--sweep", "colour=1"}).exit_code, 2);
+  EXPECT_EQ(run_vkvol({"bench", "--sweep", "slices=0"}).exit_code, 2);
+  EXPECT_EQ(run_vkvol({"bench", "--frames"}).exit_code, 2);
+  const auto help = run_vkvol({"bench", "--help"});
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.out.find("--sweep AXIS=LIST"), std::string::npos);
+}
+
+TEST(Bench, MissingReferenceImageIsARuntimeFailure) {
+  test::TempDir dir;
+  const auto r = run_vkvol({"bench", "--reference", dir.file("none.exr"), "--out", dir.file("o")});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+}
+
+}  // namespace
+}  // namespace vkvol

@@ -1,0 +1,23 @@
+# libFuzzer targets for the parsers vkvol owns. They compile the parser sources directly (no
+# Vulkan, no VTK), instrumented with -fsanitize=fuzzer,address,undefined. Clang only.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "VKVOL_FUZZ needs Clang (e.g. -DCMAKE_CXX_COMPILER=clang++-14)")
+endif()
+
+set(ENGINE_SRC ${PROJECT_SOURCE_DIR}/engine/src)
+add_library(vkvol_fuzz_parsers STATIC
+  ${PROJECT_SOURCE_DIR}/engine/src/errors.cpp
+  ${ENGINE_SRC}/scene/scene_file.cpp ${ENGINE_SRC}/scene/transfer_function.cpp
+  ${ENGINE_SRC}/scene/render_settings.cpp ${ENGINE_SRC}/scene/camera.cpp ${ENGINE_SRC}/scene/volume.cpp ${ENGINE_SRC}/scene/demo_volumes.cpp
+  ${ENGINE_SRC}/io/raw_loader.cpp ${ENGINE_SRC}/io/loader_common.cpp ${ENGINE_SRC}/io/nrrd_header.cpp)
+target_include_directories(vkvol_fuzz_parsers PUBLIC ${PROJECT_SOURCE_DIR}/engine/include ${ENGINE_SRC})
+target_link_libraries(vkvol_fuzz_parsers PUBLIC glm::glm nlohmann_json::nlohmann_json)
+set(FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+target_compile_options(vkvol_fuzz_parsers PUBLIC ${FUZZ_FLAGS})
+target_compile_definitions(vkvol_fuzz_parsers PRIVATE VKVOL_VERSION="${PROJECT_VERSION}")
+
+foreach(name scene_json tf_json raw_volume nrrd_header)
+  add_executable(vkvol_fuzz_${name} fuzz_${name}.cpp)
+  target_link_libraries(vkvol_fuzz_${name} PRIVATE vkvol_fuzz_parsers)
+  target_link_options(vkvol_fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+endforeach()

@@ -1,0 +1,161 @@
+// Tight proxy geometry changes no pixel (within float rounding of the clipped polygons), the
+// per-pass timestamps add up, and the throughput probe draws what it says.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "test_support.h"
+#include "test_volumes.h"
+
+namespace vkvol {
+namespace {
+
+using test::GpuTest;
+
+// A blob in one corner of the box, zero elsewhere: most of the box is empty space.
+Volume corner_blob(int n) {
+  Volume v = Volume::create(glm::ivec3(n), VoxelType::Float32, glm::dvec3(2.0 / (n - 1)), glm::dvec3(-1.0)).value();
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const glm::dvec3 p = glm::dvec3(i, j, k) / double(n - 1) * 2.0 - 1.0;
+        const double r = glm::length(p - glm::dvec3(0.45, -0.4, 0.35)) / 0.35;
+        v.set_value(i, j, k, std::max(0.0, 1.0 - r * r));
+      }
+  v.update_range();
+  return v;
+}
+
+// Transparent below 0.1 of the range, so the blob's fringe and the zeros outside it are empty.
+TransferFunction fringe_tf() {
+  TransferFunction tf;
+  tf.normalized = true;
+  tf.reference_length = 0.05;
+  tf.points = {{0.0, {1, 1, 1}, 0.0}, {0.1, {1, 0.8, 0.6}, 0.0}, {0.5, {0.9, 0.9, 1.0}, 0.3}, {1.0, {1, 1, 1}, 0.6}};
+  return tf;
+}
+
+struct Case {
+  Technique technique;
+  Projection projection;
+  glm::dvec3 light_dir;
+};
+
+class TightBounds : public GpuTest, public ::testing::WithParamInterface<Case> {};
+class Performance : public GpuTest {};
+
+TEST_P(TightBounds, ImageUnchangedWithin1e6Relative) {
+  const Case c = GetParam();
+  const Volume volume = corner_blob(48);
+  ASSERT_TRUE(engine().set_volume(volume).ok());
+  RenderSettings s;
+  s.technique = c.technique;
+  s.width = s.height = 64;
+  s.slices = 96;
+  s.precision = Precision::Float32;
+  const Camera camera = Camera::fit(volume.bounds(), {-0.4, -0.3, -1.0}, c.projection, 1.0);
+  Light light;
+  light.direction = c.light_dir;
+  light.intensity = 10.0;
+  const TransferFunction tf = fringe_tf();
+
+  RenderStats tight_stats, full_stats;
+  engine().set_tuning(EngineTuning{true, false});
+  auto tight = engine().render(tf, camera, {&light, 1}, s, &tight_stats);
+  engine().set_tuning(EngineTuning{false, false});
+  auto full = engine().render(tf, camera, {&light, 1}, s, &full_stats);
+  engine().set_tuning(EngineTuning{});
+  ASSERT_TRUE(tight.ok()) << tight.error().message;
+  ASSERT_TRUE(full.ok()) << full.error().message;
+
+  // The test means something only if clipping removed most of the box and the image has content.
+  EXPECT_LT(tight_stats.drawn_box_fraction, 0.4);  // 2 of 3 bricks per axis
+  EXPECT_DOUBLE_EQ(full_stats.drawn_box_fraction, 1.0);
+  EXPECT_LT(tight_stats.fragments, 0.5 * full_stats.fragments);
+  EXPECT_EQ(tight_stats.slices, full_stats.slices) << "the planes do not depend on the data";
+  const ImageError e = compare_images(*tight, *full);
+  EXPECT_LE(e.relative_rmse, 1e-6);
+  double alpha = 0.0;
+  for (std::size_t i = 3; i < full->rgba.size(); i += 4) alpha += double(full->rgba[i]);
+  EXPECT_GT(alpha / (s.width * s.height), 0.02) << "the blob is visible";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Techniques, TightBounds,
+    ::testing::Values(Case{Technique::ViewAligned, Projection::Perspective, {0, -1, 0}},
+                      Case{Technique::ViewAligned, Projection::Orthographic, {0, -1, 0}},
+                      Case{Technique::HalfAngle, Projection::Perspective, {0.6, -0.7, -0.4}},
+                      Case{Technique::HalfAngle, Projection::Orthographic, {-0.3, 0.2, 1.0}}),  // light faces the eye
+    [](const ::testing::TestParamInfo<Case>& param_info) {
+      const Case& c = param_info.param;
+      return std::string(c.technique == Technique::HalfAngle ? "HalfAngle" : "ViewAligned") +
+             (c.projection == Projection::Perspective ? "Perspective" : "Orthographic") +
+             std::to_string(param_info.index);
+    });
+
+TEST_F(Performance, TightBoundsFollowTheTransferFunction) {
+  const Volume volume = corner_blob(32);
+  ASSERT_TRUE(engine().set_volume(volume).ok());
+  RenderSettings s;
+  s.width = s.height = 32;
+  s.slices = 32;
+  const Camera camera = Camera::fit(volume.bounds(), {0, 0, -1}, Projection::Orthographic, 1.0);
+  RenderStats st;
+  ASSERT_TRUE(engine().render(fringe_tf(), camera, s, &st).ok());
+  EXPECT_LT(st.drawn_box_fraction, 0.4);
+  // Visible at zero: the whole box again, recomputed for the new table.
+  TransferFunction everywhere = fringe_tf();
+  everywhere.points[0].alpha = everywhere.points[1].alpha = 0.05;
+  ASSERT_TRUE(engine().render(everywhere, camera, s, &st).ok());
+  EXPECT_DOUBLE_EQ(st.drawn_box_fraction, 1.0);
+  // Invisible everywhere: no fragments, a transparent image.
+  TransferFunction nothing = fringe_tf();
+  for (auto& p : nothing.points) p.alpha = 0.0;
+  auto empty = engine().render(nothing, camera, s, &st);
+  ASSERT_TRUE(empty.ok());
+  EXPECT_EQ(st.fragments, 0.0);
+}
+
+TEST_F(Performance, PassTimesAddUpToTheFrame) {
+  const Volume volume = test::smooth_blobs(24);
+  ASSERT_TRUE(engine().set_volume(volume).ok());
+  RenderSettings s;
+  s.technique = Technique::HalfAngle;
+  s.width = s.height = 48;
+  s.slices = 24;
+  const Camera camera = Camera::fit(volume.bounds(), {0, -0.3, -1}, Projection::Perspective, 1.0);
+  const Light light;
+  engine().set_tuning(EngineTuning{true, true});
+  RenderStats st;
+  auto image = engine().render(test::ramp_tf(), camera, {&light, 1}, s, &st);
+  engine().set_tuning(EngineTuning{});
+  ASSERT_TRUE(image.ok()) << image.error().message;
+  if (st.gpu_ms <= 0.0) GTEST_SKIP() << "no timestamps on this device";
+  EXPECT_GT(st.gpu_eye_ms, 0.0);
+  EXPECT_GT(st.gpu_light_ms, 0.0);
+  EXPECT_LE(st.gpu_eye_ms + st.gpu_light_ms, st.gpu_ms * 1.0001);
+  // Off again: no split reported.
+  ASSERT_TRUE(engine().render(test::ramp_tf(), camera, {&light, 1}, s, &st).ok());
+  EXPECT_EQ(st.gpu_eye_ms, 0.0);
+}
+
+TEST_F(Performance, ThroughputProbeCountsTheSliceArea) {
+  const Volume volume = test::smooth_blobs(16);
+  ASSERT_TRUE(engine().set_volume(volume).ok());
+  RenderSettings s;
+  s.width = s.height = 64;
+  s.slices = 10;
+  // Orthographic, looking down an axis at a box that fills the view's height: every slice is a
+  // square covering the full 64×64 image (fit leaves a margin, so somewhat less).
+  const Camera camera = Camera::fit(volume.bounds(), {0, 0, -1}, Projection::Orthographic, 1.0);
+  for (ProbeShader shader : {ProbeShader::Trivial, ProbeShader::VolumeFetch}) {
+    auto st = engine().render_probe(shader, camera, s);
+    ASSERT_TRUE(st.ok()) << st.error().message;
+    EXPECT_EQ(st->slices, 10);
+    EXPECT_GT(st->fragments, 10 * 0.3 * 64 * 64);
+    EXPECT_LE(st->fragments, 10 * 64 * 64 * 1.0001);
+  }
+}
+
+}  // namespace
+}  // namespace vkvol

@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# Sanitizer and fuzzing pass: builds the unit and stability tests with AddressSanitizer +
+# UndefinedBehaviorSanitizer into build-asan/ and runs them, then builds the libFuzzer targets
+# with Clang into build-fuzz/ and runs each for VKVOL_FUZZ_SECONDS (default 20) on its seed
+# corpus. Called by tools/test.sh; VKVOL_SKIP_SANITIZE=1 skips it.
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+jobs="$(nproc)"
+seconds="${VKVOL_FUZZ_SECONDS:-20}"
+
+# Leak checking is off: lavapipe's LLVM JIT and the validation layers keep allocations for the
+# life of the process, which LeakSanitizer would report on every GPU test.
+export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=0:abort_on_error=1:strict_string_checks=1}"
+export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+
+cmake -S "$root" -B "$root/build-asan" -G Ninja -DVKVOL_SANITIZE=address,undefined >/dev/null
+cmake --build "$root/build-asan" -j "$jobs" --target vkvol_unit_tests vkvol_stability_tests
+ctest --test-dir "$root/build-asan" --output-on-failure -j "$jobs" --timeout 900 -L 'unit|stability'
+
+installed="$(dpkg-query -W -f='${Status}\n' clang-14 libclang-rt-14-dev 2>/dev/null | grep -c "install ok installed" || true)"
+if [ "$installed" -ne 2 ]; then
+  echo "vkvol sanitize: installing clang-14 and its runtimes for libFuzzer" >&2
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  $sudo apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends clang-14 libclang-rt-14-dev
+fi
+CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$root/build-fuzz" -G Ninja -DVKVOL_FUZZ=ON >/dev/null
+targets=(scene_json tf_json raw_volume nrrd_header)
+cmake --build "$root/build-fuzz" -j "$jobs" --target "${targets[@]/#/vkvol_fuzz_}"
+for t in "${targets[@]}"; do
+  work="$root/build-fuzz/corpus/$t"
+  mkdir -p "$work"
+  echo "vkvol sanitize: fuzzing $t for ${seconds}s" >&2
+  # New inputs go to the build tree; the committed seeds (and past crashes) are read only.
+  log="$root/build-fuzz/fuzz_$t.log"
+  rc=0
+  (cd "$root/build-fuzz" && "./tests/fuzz/vkvol_fuzz_$t" -max_total_time="$seconds" -timeout=10 \
+    -rss_limit_mb=2048 -print_final_stats=1 "$work" "$root/tests/fuzz/corpus/$t") >"$log" 2>&1 || rc=$?
+  grep -E '^stat::number_of_executed_units|ERROR|SUMMARY|Test unit written' "$log" >&2 || true
+  if [ "$rc" -ne 0 ]; then
+    echo "vkvol sanitize: fuzz_$t failed (exit $rc); see $log" >&2
+    exit 1
+  fi
+done
