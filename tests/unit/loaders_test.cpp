@@ -6,6 +6,7 @@
 #include <vtkFloatArray.h>
 #include <vtkImageData.h>
 #include <vtkMetaImageWriter.h>
+#include <vtkNIFTIImageWriter.h>
 #include <vtkPointData.h>
 #include <vtkShortArray.h>
 #include <vtkSmartPointer.h>
@@ -153,6 +154,34 @@ TEST(Loaders, VtkWrittenFormatsRoundTripEveryTypeAndValue) {
       expect_matches(*v, dims, type);
       EXPECT_NE(v->description.find(std::filesystem::path(path).filename().string()), std::string::npos);
     }
+}
+
+// NIfTI (.nii and gzipped .nii.gz): dims, spacing (pixdim) and every value; the qform/sform
+// orientation is not applied (docs/FORMATS.md), so the origin is not compared.
+TEST(Loaders, NiftiRoundTripsPlainAndGzipped) {
+  TempDir dir;
+  const glm::ivec3 dims{5, 4, 3};
+  for (const char* ext : {".nii", ".nii.gz"})
+    for (int type : {VTK_UNSIGNED_CHAR, VTK_SHORT, VTK_FLOAT}) {
+      SCOPED_TRACE(std::string(ext) + " type " + std::to_string(type));
+      const std::string path = dir.file("v" + std::to_string(type) + ext);
+      auto w = vtkSmartPointer<vtkNIFTIImageWriter>::New();
+      w->SetFileName(path.c_str());
+      w->SetInputData(make_image(dims, type));
+      w->Write();
+      ASSERT_TRUE(std::filesystem::exists(path));
+      auto v = load_volume(path);
+      ASSERT_TRUE(v.ok()) << v.error().message;
+      EXPECT_EQ(v->type(), expected_type(type));
+      EXPECT_DOUBLE_EQ(v->spacing().x, 0.5);
+      EXPECT_DOUBLE_EQ(v->spacing().y, 1.25);
+      EXPECT_DOUBLE_EQ(v->spacing().z, 2.0);
+      expect_matches(*v, dims, type);
+    }
+  write_bytes(dir.file("broken.nii"), std::string(100, 'x'));
+  auto broken = load_volume(dir.file("broken.nii"));
+  ASSERT_FALSE(broken.ok());
+  EXPECT_NE(broken.error().message.find("broken.nii"), std::string::npos) << broken.error().message;
 }
 
 TEST(Loaders, Int16FullRangeSurvives) {
