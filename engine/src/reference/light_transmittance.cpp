@@ -64,7 +64,7 @@ TransmittanceGrid TransmittanceGrid::build(const Volume& volume, const TransferT
                                            int rays_per_side, double step_world, int threads) {
   TransmittanceGrid g;
   g.volume_ = &volume;
-  g.table_ = &table;
+  g.table_ = table;
   g.light_ = light;
   g.step_ = step_world;
   const Box box = volume.bounds();
@@ -145,7 +145,7 @@ bool TransmittanceGrid::grid_coordinates(glm::dvec3 p, glm::dvec3& uvt) const {
 }
 
 double TransmittanceGrid::march(glm::dvec3 p) const {
-  return std::exp(-optical_depth_to_light(*volume_, *table_, light_, p, step_));
+  return std::exp(-optical_depth_to_light(*volume_, table_, light_, p, step_));
 }
 
 double TransmittanceGrid::at(glm::dvec3 p) const {

@@ -30,8 +30,8 @@ class TransmittanceGrid {
   bool grid_coordinates(glm::dvec3 world, glm::dvec3& uvt) const;
   double march(glm::dvec3 world) const;  // fallback outside the bundle (point light behind itself)
 
-  const Volume* volume_ = nullptr;
-  const TransferTable* table_ = nullptr;
+  const Volume* volume_ = nullptr;  // outlives the grid (the caller's)
+  TransferTable table_;             // a copy: the grid outlives the setup that baked it
   Light light_;
   double step_ = 0.0;
   glm::dvec3 origin_{0.0};       // directional: corner of the ray plane; point: the light
