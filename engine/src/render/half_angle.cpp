@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "render/fragment_count.h"
+#include "render/rendering_scope.h"
 #include "slicing/half_angle.h"
 #include "vk/check.h"
 #include "vkvol_shaders.h"
@@ -28,13 +29,9 @@ Result<HalfAngle> HalfAngle::create(vk::Context& ctx) {
       {2, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
       {3, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
   };
-  VKVOL_ASSIGN(t.set_layout_, vk::create_descriptor_set_layout(ctx, bindings));
-  const VkDescriptorSetLayout set_layout = t.set_layout_.get();
+  VKVOL_ASSIGN(t.descriptors_, vk::create_descriptor_sets(ctx, bindings));
+  const VkDescriptorSetLayout set_layout = t.descriptors_.layout.get();
   VKVOL_ASSIGN(t.layout_, vk::create_pipeline_layout(ctx, {&set_layout, 1}, {}));
-  const VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 3},
-                                        {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1}};
-  VKVOL_ASSIGN(t.pool_, vk::create_descriptor_pool(ctx, sizes, 1));
-  VKVOL_ASSIGN(t.set_, vk::allocate_descriptor_set(ctx, t.pool_.get(), set_layout));
   VKVOL_ASSIGN(t.params_, vk::Buffer::create(ctx, sizeof(gpu::HalfAngleParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                                              vk::BufferKind::Dynamic, "half-angle parameters"));
   return t;
@@ -82,41 +79,6 @@ Result<VkPipeline> HalfAngle::light_pipeline(vk::Context& ctx, VkFormat format) 
   light_pipelines_.emplace(format, std::move(pipeline));
   return handle;
 }
-
-namespace {
-
-// One rendering scope over `image` drawing `count` vertices from `first` (none: a clear only).
-void draw_scope(VkCommandBuffer cmd, const vk::Image& image, VkAttachmentLoadOp load, VkPipeline pipeline,
-                VkPipelineLayout layout, VkDescriptorSet set, VkBuffer vertices, std::uint32_t first,
-                std::uint32_t count) {
-  const VkExtent3D extent = image.extent();
-  VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-  color.imageView = image.view();
-  color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-  color.loadOp = load;
-  color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-  color.clearValue.color = {{0.0f, 0.0f, 0.0f, 0.0f}};
-  VkRenderingInfo rendering{VK_STRUCTURE_TYPE_RENDERING_INFO};
-  rendering.renderArea = {{0, 0}, {extent.width, extent.height}};
-  rendering.layerCount = 1;
-  rendering.colorAttachmentCount = 1;
-  rendering.pColorAttachments = &color;
-  vkCmdBeginRendering(cmd, &rendering);
-  if (count > 0) {
-    const VkViewport viewport{0.0f, 0.0f, float(extent.width), float(extent.height), 0.0f, 1.0f};
-    const VkRect2D scissor{{0, 0}, {extent.width, extent.height}};
-    vkCmdSetViewport(cmd, 0, 1, &viewport);
-    vkCmdSetScissor(cmd, 0, 1, &scissor);
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 0, 1, &set, 0, nullptr);
-    const VkDeviceSize offset = 0;
-    vkCmdBindVertexBuffers(cmd, 0, 1, &vertices, &offset);
-    vkCmdDraw(cmd, count, 1, first, 0);
-  }
-  vkCmdEndRendering(cmd);
-}
-
-}  // namespace
 
 Result<void> HalfAngle::record(Frame& frame) {
   if (frame.lights.size() != 1)
@@ -168,56 +130,35 @@ Result<void> HalfAngle::record(Frame& frame) {
 
   // Host data for this render: the previous submission has completed, so overwriting is safe.
   std::memcpy(params_.mapped(), &params, sizeof(params));
-  const std::size_t eye_vertices = slices.vertices.size();
-  const VkDeviceSize vertex_bytes =
-      std::max<VkDeviceSize>((eye_vertices + light_slices.vertices.size()) * sizeof(glm::vec3), 36);
-  if (!vertices_.get() || vertices_.size() < vertex_bytes) {
-    VKVOL_ASSIGN(vertices_, vk::Buffer::create(ctx, vertex_bytes + vertex_bytes / 2, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
-                                               vk::BufferKind::Dynamic, "slice vertices"));
-  }
-  auto* mapped = static_cast<glm::vec3*>(vertices_.mapped());
-  std::copy(slices.vertices.begin(), slices.vertices.end(), mapped);
-  std::copy(light_slices.vertices.begin(), light_slices.vertices.end(), mapped + eye_vertices);
   VKVOL_TRY(params_.flush(ctx));
-  VKVOL_TRY(vertices_.flush(ctx));
-
-  const VkDescriptorImageInfo images[3] = {
-      {sampler_.get(), frame.volume.image().view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
-      {sampler_.get(), frame.table.image().view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
-      {sampler_.get(), light_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL}};
-  const VkDescriptorBufferInfo params_info{params_.get(), 0, sizeof(gpu::HalfAngleParams)};
-  const std::uint32_t image_bindings[3] = {0, 1, 3};
-  VkWriteDescriptorSet writes[4] = {};
-  for (int i = 0; i < 4; ++i) {
-    writes[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-    writes[i].dstSet = set_;
-    writes[i].descriptorCount = 1;
-    if (i < 3) {
-      writes[i].dstBinding = image_bindings[i];
-      writes[i].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-      writes[i].pImageInfo = &images[i];
-    } else {
-      writes[i].dstBinding = 2;
-      writes[i].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
-      writes[i].pBufferInfo = &params_info;
-    }
-  }
-  vkUpdateDescriptorSets(ctx.device(), 4, writes, 0, nullptr);
+  // Eye polygons first, the grown light polygons after them, in one buffer.
+  const std::size_t eye_vertices = slices.vertices.size();
+  std::vector<glm::vec3> vertices = slices.vertices;
+  vertices.insert(vertices.end(), light_slices.vertices.begin(), light_slices.vertices.end());
+  VKVOL_TRY(vk::Buffer::write_dynamic(ctx, vertices_, vertices.data(), vertices.size() * sizeof(glm::vec3),
+                                      VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, "slice vertices"));
+  const VkDescriptorSet set = descriptors_.sets[0];
+  vk::DescriptorWriter()
+      .sampled_image(0, sampler_.get(), frame.volume.image().view())
+      .sampled_image(1, sampler_.get(), frame.table.image().view())
+      .uniform_buffer(2, params_.get(), sizeof(gpu::HalfAngleParams))
+      .sampled_image(3, sampler_.get(), light_.view())
+      .update(ctx.device(), set);
 
   const VkBuffer vb = vertices_.get();
   const VkPipelineLayout layout = layout_.get();
 
   // Start: eye buffer cleared by its first pass, light buffer cleared to "no attenuation".
   vk::BarrierBatch start;
-  frame.eye.image().set_use(vk::ImageUse::Undefined);  // both are overwritten: discard
-  light_.set_use(vk::ImageUse::Undefined);
-  start.transition(frame.eye.image(), vk::ImageUse::ColorAttachment);
-  start.transition(light_, vk::ImageUse::ColorAttachment);
+  start.transition_discarding(frame.eye.image(), vk::ImageUse::ColorAttachment);  // both are cleared
+  start.transition_discarding(light_, vk::ImageUse::ColorAttachment);
   start.transition(frame.volume.image(), vk::ImageUse::SampledFragment);
   start.transition(frame.table.image(), vk::ImageUse::SampledFragment);
   start.record(cmd);
-  draw_scope(cmd, light_, VK_ATTACHMENT_LOAD_OP_CLEAR, VK_NULL_HANDLE, layout, set_, vb, 0, 0);
-  draw_scope(cmd, frame.eye.image(), VK_ATTACHMENT_LOAD_OP_CLEAR, VK_NULL_HANDLE, layout, set_, vb, 0, 0);
+  begin_scope(cmd, light_, VK_ATTACHMENT_LOAD_OP_CLEAR);
+  end_scope(cmd);
+  begin_scope(cmd, frame.eye.image(), VK_ATTACHMENT_LOAD_OP_CLEAR);
+  end_scope(cmd);
 
   frame.fragments = projected_pixels(slices.vertices, frame.matrices.view_proj, settings.width, settings.height) +
                     projected_pixels(light_slices.vertices, light_view_proj, int(light_w), int(light_h));
@@ -232,8 +173,7 @@ Result<void> HalfAngle::record(Frame& frame) {
       to_eye.transition(frame.eye.image(), vk::ImageUse::ColorAttachment);  // orders blends across scopes
       to_eye.record(cmd);
       if (timer) timer->begin(cmd, PassKind::Eye);
-      draw_scope(cmd, frame.eye.image(), VK_ATTACHMENT_LOAD_OP_LOAD, eye, layout, set_, vb, slices.first[i],
-                 slices.count[i]);
+      draw_in_scope(cmd, frame.eye.image(), {eye, layout, set, vb, slices.first[i], slices.count[i]});
       if (timer) timer->end(cmd);
     }
 
@@ -244,8 +184,8 @@ Result<void> HalfAngle::record(Frame& frame) {
     to_light.transition(light_, vk::ImageUse::ColorAttachment);
     to_light.record(cmd);
     if (timer) timer->begin(cmd, PassKind::Light);
-    draw_scope(cmd, light_, VK_ATTACHMENT_LOAD_OP_LOAD, light_pass, layout, set_, vb,
-               std::uint32_t(eye_vertices) + light_slices.first[i], light_slices.count[i]);
+    draw_in_scope(cmd, light_,
+                  {light_pass, layout, set, vb, std::uint32_t(eye_vertices) + light_slices.first[i], light_slices.count[i]});
     if (timer) timer->end(cmd);
   }
   // Leave the eye buffer ordered after the last pass for the readback transition.

@@ -9,6 +9,7 @@
 #include "half_angle_params.h"
 #include "render/frame.h"
 #include "vk/buffer.h"
+#include "vk/descriptors.h"
 #include "vk/pipeline.h"
 
 namespace vkvol::render {
@@ -32,10 +33,8 @@ class HalfAngle {
   Result<VkPipeline> light_pipeline(vk::Context& ctx, VkFormat format);
 
   vk::Unique<VkSampler> sampler_;
-  vk::Unique<VkDescriptorSetLayout> set_layout_;
+  vk::DescriptorSets descriptors_;
   vk::Unique<VkPipelineLayout> layout_;
-  vk::Unique<VkDescriptorPool> pool_;
-  VkDescriptorSet set_ = VK_NULL_HANDLE;
   std::map<std::pair<VkFormat, vk::Blend>, vk::Unique<VkPipeline>> eye_pipelines_;
   std::map<VkFormat, vk::Unique<VkPipeline>> light_pipelines_;
   vk::Buffer params_;

@@ -22,4 +22,14 @@ void begin_scope(VkCommandBuffer cmd, const vk::Image& image, VkAttachmentLoadOp
   vkCmdSetScissor(cmd, 0, 1, &scissor);
 }
 
+void draw_in_scope(VkCommandBuffer cmd, const vk::Image& image, const SliceDraw& draw) {
+  begin_scope(cmd, image, VK_ATTACHMENT_LOAD_OP_LOAD);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, draw.pipeline);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, draw.layout, 0, 1, &draw.set, 0, nullptr);
+  const VkDeviceSize offset = 0;
+  vkCmdBindVertexBuffers(cmd, 0, 1, &draw.vertices, &offset);
+  vkCmdDraw(cmd, draw.count, 1, draw.first, 0);
+  end_scope(cmd);
+}
+
 }  // namespace vkvol::render

@@ -12,4 +12,15 @@ void begin_scope(VkCommandBuffer cmd, const vk::Image& image, VkAttachmentLoadOp
                  VkClearColorValue clear = {{0.0f, 0.0f, 0.0f, 0.0f}});
 inline void end_scope(VkCommandBuffer cmd) { vkCmdEndRendering(cmd); }
 
+// One slice pass: `count` vertices from `first` with one pipeline and descriptor set.
+struct SliceDraw {
+  VkPipeline pipeline;
+  VkPipelineLayout layout;
+  VkDescriptorSet set;
+  VkBuffer vertices;
+  std::uint32_t first, count;
+};
+// A whole scope around one slice pass (loading what `image` holds).
+void draw_in_scope(VkCommandBuffer cmd, const vk::Image& image, const SliceDraw& draw);
+
 }  // namespace vkvol::render

@@ -44,16 +44,10 @@ Result<Translucent> Translucent::create(vk::Context& ctx) {
       {4, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, frag, nullptr},
       {5, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, frag, nullptr},
   };
-  VKVOL_ASSIGN(t.set_layout_, vk::create_descriptor_set_layout(ctx, bindings));
-  const VkDescriptorSetLayout set_layout = t.set_layout_.get();
+  VKVOL_ASSIGN(t.descriptors_, vk::create_descriptor_sets(ctx, bindings, 2));
+  const VkDescriptorSetLayout set_layout = t.descriptors_.layout.get();
   const VkPushConstantRange push{frag, 0, sizeof(gpu::LightSlicePush)};
   VKVOL_ASSIGN(t.layout_, vk::create_pipeline_layout(ctx, {&set_layout, 1}, {&push, 1}));
-  const VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 10},
-                                        {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 2}};
-  VKVOL_ASSIGN(t.pool_, vk::create_descriptor_pool(ctx, sizes, 2));
-  for (auto& set : t.sets_) {
-    VKVOL_ASSIGN(set, vk::allocate_descriptor_set(ctx, t.pool_.get(), set_layout));
-  }
   VKVOL_ASSIGN(t.params_, vk::Buffer::create(ctx, sizeof(gpu::TranslucentParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                                              vk::BufferKind::Dynamic, "translucency parameters"));
   return t;
@@ -161,55 +155,32 @@ Result<void> Translucent::record(Frame& frame, TransferTexture& indirect_table, 
   params.surface_specular = glm::vec4(float(tf.surface.specular), 0.0f, 0.0f, 0.0f);
 
   std::memcpy(params_.mapped(), &params, sizeof(params));
-  const VkDeviceSize vertex_bytes = std::max<VkDeviceSize>(slices.vertices.size() * sizeof(glm::vec3), 36);
-  if (!vertices_.get() || vertices_.size() < vertex_bytes) {
-    VKVOL_ASSIGN(vertices_, vk::Buffer::create(ctx, vertex_bytes + vertex_bytes / 2, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
-                                               vk::BufferKind::Dynamic, "slice vertices"));
-  }
-  std::copy(slices.vertices.begin(), slices.vertices.end(), static_cast<glm::vec3*>(vertices_.mapped()));
   VKVOL_TRY(params_.flush(ctx));
-  VKVOL_TRY(vertices_.flush(ctx));
+  VKVOL_TRY(vk::Buffer::write_dynamic(ctx, vertices_, slices.vertices.data(),
+                                      slices.vertices.size() * sizeof(glm::vec3), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
+                                      "slice vertices"));
 
   // Two sets that differ only in which light buffer is `cur`: no descriptor updates per slice.
-  for (int k = 0; k < 2; ++k) {
-    const VkImageView gradient_view = gradient ? gradient->image().view() : frame.volume.image().view();
-    const VkDescriptorImageInfo images[5] = {
-        {sampler_.get(), frame.volume.image().view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
-        {sampler_.get(), frame.table.image().view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
-        {sampler_.get(), light_[k].view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
-        {sampler_.get(), indirect_table.image().view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
-        {sampler_.get(), gradient_view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL}};
-    const std::uint32_t image_bindings[5] = {0, 1, 3, 4, 5};
-    const VkDescriptorBufferInfo params_info{params_.get(), 0, sizeof(gpu::TranslucentParams)};
-    VkWriteDescriptorSet writes[6] = {};
-    for (int i = 0; i < 6; ++i) {
-      writes[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-      writes[i].dstSet = sets_[k];
-      writes[i].descriptorCount = 1;
-      if (i < 5) {
-        writes[i].dstBinding = image_bindings[i];
-        writes[i].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-        writes[i].pImageInfo = &images[i];
-      } else {
-        writes[i].dstBinding = 2;
-        writes[i].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
-        writes[i].pBufferInfo = &params_info;
-      }
-    }
-    vkUpdateDescriptorSets(ctx.device(), 6, writes, 0, nullptr);
-  }
+  // Without surfaces the gradient binding is unused; the volume fills it so the set is complete.
+  const VkImageView gradient_view = gradient ? gradient->image().view() : frame.volume.image().view();
+  for (int k = 0; k < 2; ++k)
+    vk::DescriptorWriter()
+        .sampled_image(0, sampler_.get(), frame.volume.image().view())
+        .sampled_image(1, sampler_.get(), frame.table.image().view())
+        .uniform_buffer(2, params_.get(), sizeof(gpu::TranslucentParams))
+        .sampled_image(3, sampler_.get(), light_[k].view())
+        .sampled_image(4, sampler_.get(), indirect_table.image().view())
+        .sampled_image(5, sampler_.get(), gradient_view)
+        .update(ctx.device(), descriptors_.sets[std::size_t(k)]);
 
   const VkPipelineLayout layout = layout_.get();
   const VkBuffer vb = vertices_.get();
-  const VkDeviceSize zero = 0;
+  const std::vector<VkDescriptorSet>& sets = descriptors_.sets;
 
   // Start: the eye buffer clears in its first pass; light buffer 0 starts fully lit (T = 1).
   vk::BarrierBatch start;
-  frame.eye.image().set_use(vk::ImageUse::Undefined);
-  light_[0].set_use(vk::ImageUse::Undefined);
-  light_[1].set_use(vk::ImageUse::Undefined);
-  start.transition(frame.eye.image(), vk::ImageUse::ColorAttachment);
-  start.transition(light_[0], vk::ImageUse::ColorAttachment);
+  start.transition_discarding(frame.eye.image(), vk::ImageUse::ColorAttachment);
+  start.transition_discarding(light_[0], vk::ImageUse::ColorAttachment);
   start.transition(frame.volume.image(), vk::ImageUse::SampledFragment);
   start.transition(frame.table.image(), vk::ImageUse::SampledFragment);
   start.transition(indirect_table.image(), vk::ImageUse::SampledFragment);
@@ -229,12 +200,7 @@ Result<void> Translucent::record(Frame& frame, TransferTexture& indirect_table, 
     to_eye.transition(frame.eye.image(), vk::ImageUse::ColorAttachment);  // orders blends across scopes
     to_eye.record(cmd);
     if (frame.timer) frame.timer->begin(cmd, PassKind::Eye);
-    begin_scope(cmd, frame.eye.image(), VK_ATTACHMENT_LOAD_OP_LOAD);
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, eye);
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 0, 1, &sets_[cur], 0, nullptr);
-    vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
-    vkCmdDraw(cmd, slices.count[i], 1, slices.first[i], 0);
-    end_scope(cmd);
+    draw_in_scope(cmd, frame.eye.image(), {eye, layout, sets[cur], vb, slices.first[i], slices.count[i]});
     if (frame.timer) frame.timer->end(cmd);
     if (i + 1 == n) break;  // nothing reads the light after the last slice
 
@@ -246,7 +212,7 @@ Result<void> Translucent::record(Frame& frame, TransferTexture& indirect_table, 
     if (frame.timer) frame.timer->begin(cmd, PassKind::Light);
     begin_scope(cmd, light_[next], VK_ATTACHMENT_LOAD_OP_DONT_CARE);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, light_pass);
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 0, 1, &sets_[cur], 0, nullptr);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 0, 1, &sets[cur], 0, nullptr);
     const gpu::LightSlicePush push{glm::vec4(glm::vec3(plan.axis), float(plan.offsets[i]))};
     vkCmdPushConstants(cmd, layout, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(push), &push);
     vkCmdDraw(cmd, 3, 1, 0, 0);

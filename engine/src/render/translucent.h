@@ -12,6 +12,7 @@
 #include "render/transfer_texture.h"
 #include "translucent_params.h"
 #include "vk/buffer.h"
+#include "vk/descriptors.h"
 #include "vk/pipeline.h"
 
 namespace vkvol::render {
@@ -40,10 +41,8 @@ class Translucent {
   Result<VkPipeline> light_pipeline(vk::Context& ctx, VkFormat format);
 
   vk::Unique<VkSampler> sampler_;
-  vk::Unique<VkDescriptorSetLayout> set_layout_;
+  vk::DescriptorSets descriptors_;  // sets[k] samples light_[k] as `cur`
   vk::Unique<VkPipelineLayout> layout_;
-  vk::Unique<VkDescriptorPool> pool_;
-  VkDescriptorSet sets_[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};  // sets_[k] samples light_[k]
   std::map<std::tuple<VkFormat, vk::Blend, bool>, vk::Unique<VkPipeline>> eye_pipelines_;
   std::map<VkFormat, vk::Unique<VkPipeline>> light_pipelines_;
   vk::Buffer params_;

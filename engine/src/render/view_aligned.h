@@ -10,6 +10,7 @@
 #include "render/frame.h"
 #include "slice_params.h"
 #include "vk/buffer.h"
+#include "vk/descriptors.h"
 #include "vk/pipeline.h"
 
 namespace vkvol::render {
@@ -27,10 +28,8 @@ class ViewAligned {
   Result<VkPipeline> pipeline_for(vk::Context& ctx, VkFormat format);
 
   vk::Unique<VkSampler> sampler_;
-  vk::Unique<VkDescriptorSetLayout> set_layout_;
+  vk::DescriptorSets descriptors_;
   vk::Unique<VkPipelineLayout> layout_;
-  vk::Unique<VkDescriptorPool> pool_;
-  VkDescriptorSet set_ = VK_NULL_HANDLE;
   std::map<VkFormat, vk::Unique<VkPipeline>> pipelines_;
   vk::Buffer params_;
   vk::Buffer vertices_;

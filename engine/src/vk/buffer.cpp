@@ -1,5 +1,8 @@
 #include "vk/buffer.h"
 
+#include <algorithm>
+#include <cstring>
+
 #include "vk/check.h"
 
 namespace vkvol::vk {
@@ -34,6 +37,16 @@ Result<Buffer> Buffer::create(Context& ctx, VkDeviceSize size, VkBufferUsageFlag
   }
   VKVOL_VK_CHECK(vkBindBufferMemory(ctx.device(), handle, b.memory_.get(), 0));
   return b;
+}
+
+Result<void> Buffer::write_dynamic(Context& ctx, Buffer& buffer, const void* data, VkDeviceSize bytes,
+                                   VkBufferUsageFlags usage, const char* what) {
+  const VkDeviceSize needed = std::max<VkDeviceSize>(bytes, 64);
+  if (!buffer.get() || buffer.size() < needed) {
+    VKVOL_ASSIGN(buffer, create(ctx, needed + needed / 2, usage, BufferKind::Dynamic, what));
+  }
+  if (bytes > 0) std::memcpy(buffer.mapped(), data, bytes);
+  return buffer.flush(ctx);
 }
 
 Result<void> Buffer::flush(Context& ctx) const {

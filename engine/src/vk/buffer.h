@@ -26,6 +26,12 @@ class Buffer {
   Result<void> flush(Context& ctx) const;
   Result<void> invalidate(Context& ctx) const;
 
+  // Host data for a Dynamic buffer that may have to grow: (re)creates `buffer` when it is smaller
+  // than `bytes` (with headroom, so a slowly growing slice count does not reallocate every frame),
+  // then copies and flushes. Only valid while no submitted work reads the buffer.
+  static Result<void> write_dynamic(Context& ctx, Buffer& buffer, const void* data, VkDeviceSize bytes,
+                                    VkBufferUsageFlags usage, const char* what);
+
  private:
   Unique<VkBuffer> buffer_;
   Memory memory_;
