@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "axis_slice_params.h"
+#include "render/rendering_scope.h"
 #include "slicing/axis_slices.h"
 #include "vk/check.h"
 #include "vkvol_shaders.h"
@@ -19,13 +20,9 @@ Result<AxisAligned> AxisAligned::create(vk::Context& ctx) {
       {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
       {2, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
   };
-  VKVOL_ASSIGN(t.set_layout_, vk::create_descriptor_set_layout(ctx, bindings));
-  const VkDescriptorSetLayout set_layout = t.set_layout_.get();
+  VKVOL_ASSIGN(t.descriptors_, vk::create_descriptor_sets(ctx, bindings));
+  const VkDescriptorSetLayout set_layout = t.descriptors_.layout.get();
   VKVOL_ASSIGN(t.layout_, vk::create_pipeline_layout(ctx, {&set_layout, 1}, {}));
-  const VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 2},
-                                        {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1}};
-  VKVOL_ASSIGN(t.pool_, vk::create_descriptor_pool(ctx, sizes, 1));
-  VKVOL_ASSIGN(t.set_, vk::allocate_descriptor_set(ctx, t.pool_.get(), set_layout));
   VKVOL_ASSIGN(t.params_, vk::Buffer::create(ctx, sizeof(gpu::AxisSliceParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                                              vk::BufferKind::Dynamic, "axis slice parameters"));
   return t;
@@ -90,76 +87,39 @@ Result<void> AxisAligned::record(Frame& frame) {
 
   // Host data for this render: the previous submission has completed, so overwriting is safe.
   std::memcpy(params_.mapped(), &params, sizeof(params));
-  const VkDeviceSize vertex_bytes = std::max<VkDeviceSize>(triangles.size() * sizeof(glm::vec3), sizeof(glm::vec3) * 3);
-  if (!vertices_.get() || vertices_.size() < vertex_bytes) {
-    VKVOL_ASSIGN(vertices_, vk::Buffer::create(ctx, vertex_bytes + vertex_bytes / 2, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
-                                               vk::BufferKind::Dynamic, "axis slice vertices"));
-  }
-  if (!triangles.empty()) std::memcpy(vertices_.mapped(), triangles.data(), triangles.size() * sizeof(glm::vec3));
   VKVOL_TRY(params_.flush(ctx));
-  VKVOL_TRY(vertices_.flush(ctx));
+  VKVOL_TRY(vk::Buffer::write_dynamic(ctx, vertices_, triangles.data(), triangles.size() * sizeof(glm::vec3),
+                                      VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, "axis slice vertices"));
 
   vk::Image& stack = stacks_->stack(a);
   // A one-layer stack has a 2D (not array) view; it has no depth along its axis and no slices.
   const bool draw = !triangles.empty() && stack.layers() > 1;
+  const VkDescriptorSet set = descriptors_.sets[0];
   if (draw) {
-    const VkDescriptorImageInfo stack_info{sampler_.get(), stack.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-    const VkDescriptorImageInfo table_info{sampler_.get(), table.image().view(),
-                                           VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-    const VkDescriptorBufferInfo params_info{params_.get(), 0, sizeof(gpu::AxisSliceParams)};
-    VkWriteDescriptorSet writes[3] = {};
-    for (auto& w : writes) {
-      w.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-      w.dstSet = set_;
-      w.descriptorCount = 1;
-    }
-    writes[0].dstBinding = 0;
-    writes[0].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-    writes[0].pImageInfo = &stack_info;
-    writes[1].dstBinding = 1;
-    writes[1].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-    writes[1].pImageInfo = &table_info;
-    writes[2].dstBinding = 2;
-    writes[2].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
-    writes[2].pBufferInfo = &params_info;
-    vkUpdateDescriptorSets(ctx.device(), 3, writes, 0, nullptr);
+    vk::DescriptorWriter()
+        .sampled_image(0, sampler_.get(), stack.view())
+        .sampled_image(1, sampler_.get(), table.image().view())
+        .uniform_buffer(2, params_.get(), sizeof(gpu::AxisSliceParams))
+        .update(ctx.device(), set);
   }
 
   vk::BarrierBatch before;
-  target.image().set_use(vk::ImageUse::Undefined);  // cleared on load: old contents are garbage
-  before.transition(target.image(), vk::ImageUse::ColorAttachment);
+  before.transition_discarding(target.image(), vk::ImageUse::ColorAttachment);  // cleared on load
   before.transition(stack, vk::ImageUse::SampledFragment);
   before.transition(table.image(), vk::ImageUse::SampledFragment);
   before.record(cmd);
 
-  const VkExtent3D extent = target.image().extent();
-  VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-  color.imageView = target.image().view();
-  color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-  color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-  color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-  color.clearValue.color = {{0.0f, 0.0f, 0.0f, 0.0f}};
-  VkRenderingInfo rendering{VK_STRUCTURE_TYPE_RENDERING_INFO};
-  rendering.renderArea = {{0, 0}, {extent.width, extent.height}};
-  rendering.layerCount = 1;
-  rendering.colorAttachmentCount = 1;
-  rendering.pColorAttachments = &color;
-
-  vkCmdBeginRendering(cmd, &rendering);
+  begin_scope(cmd, target.image(), VK_ATTACHMENT_LOAD_OP_CLEAR);
   if (draw) {
-    const VkViewport viewport{0.0f, 0.0f, float(extent.width), float(extent.height), 0.0f, 1.0f};
-    const VkRect2D scissor{{0, 0}, {extent.width, extent.height}};
-    vkCmdSetViewport(cmd, 0, 1, &viewport);
-    vkCmdSetScissor(cmd, 0, 1, &scissor);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.get(), 0, 1, &set_, 0, nullptr);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.get(), 0, 1, &set, 0, nullptr);
     const VkBuffer vb = vertices_.get();
     const VkDeviceSize vb_offset = 0;
     vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &vb_offset);
     // One draw for all slices: primitives blend in submission order, so back-to-front holds.
     vkCmdDraw(cmd, static_cast<std::uint32_t>(triangles.size()), 1, 0, 0);
   }
-  vkCmdEndRendering(cmd);
+  end_scope(cmd);
   return {};
 }
 

@@ -12,6 +12,7 @@
 #include "render/frame.h"
 #include "render/slice_stacks.h"
 #include "vk/buffer.h"
+#include "vk/descriptors.h"
 #include "vk/commands.h"
 #include "vk/pipeline.h"
 
@@ -39,10 +40,8 @@ class AxisAligned {
   vk::Commands build_commands_;  // the frame's command buffer is recording while stacks build
   std::optional<SliceStacks> stacks_;
   vk::Unique<VkSampler> sampler_;
-  vk::Unique<VkDescriptorSetLayout> set_layout_;
+  vk::DescriptorSets descriptors_;
   vk::Unique<VkPipelineLayout> layout_;
-  vk::Unique<VkDescriptorPool> pool_;
-  VkDescriptorSet set_ = VK_NULL_HANDLE;
   std::map<VkFormat, vk::Unique<VkPipeline>> pipelines_;
   vk::Buffer params_;
   vk::Buffer vertices_;

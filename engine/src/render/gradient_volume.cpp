@@ -1,6 +1,7 @@
 #include "render/gradient_volume.h"
 
 #include "vk/check.h"
+#include "vk/descriptors.h"
 #include "vk/pipeline.h"
 #include "vkvol_shaders.h"
 
@@ -22,31 +23,16 @@ Result<GradientVolume> GradientVolume::compute(vk::Context& ctx, vk::Commands& c
   const VkDescriptorSetLayoutBinding bindings[] = {
       {0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr},
       {1, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr}};
-  VKVOL_ASSIGN(auto set_layout, vk::create_descriptor_set_layout(ctx, bindings));
-  const VkDescriptorSetLayout set_layout_handle = set_layout.get();
+  VKVOL_ASSIGN(auto descriptors, vk::create_descriptor_sets(ctx, bindings));
+  const VkDescriptorSetLayout set_layout_handle = descriptors.layout.get();
   const VkPushConstantRange push{VK_SHADER_STAGE_COMPUTE_BIT, 0, 32};
   VKVOL_ASSIGN(auto layout, vk::create_pipeline_layout(ctx, {&set_layout_handle, 1}, {&push, 1}));
   VKVOL_ASSIGN(auto pipeline, vk::create_compute_pipeline(ctx, shaders::gradient_comp(), layout.get()));
-  const VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1},
-                                        {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1}};
-  VKVOL_ASSIGN(auto pool, vk::create_descriptor_pool(ctx, sizes, 1));
-  VKVOL_ASSIGN(VkDescriptorSet set, vk::allocate_descriptor_set(ctx, pool.get(), set_layout_handle));
-
-  const VkDescriptorImageInfo volume_info{sampler.get(), volume.image().view(),
-                                          VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-  const VkDescriptorImageInfo gradient_info{VK_NULL_HANDLE, g.image_.view(), VK_IMAGE_LAYOUT_GENERAL};
-  VkWriteDescriptorSet writes[2] = {};
-  for (int i = 0; i < 2; ++i) {
-    writes[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-    writes[i].dstSet = set;
-    writes[i].dstBinding = std::uint32_t(i);
-    writes[i].descriptorCount = 1;
-  }
-  writes[0].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-  writes[0].pImageInfo = &volume_info;
-  writes[1].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
-  writes[1].pImageInfo = &gradient_info;
-  vkUpdateDescriptorSets(ctx.device(), 2, writes, 0, nullptr);
+  const VkDescriptorSet set = descriptors.sets[0];
+  vk::DescriptorWriter()
+      .sampled_image(0, sampler.get(), volume.image().view())
+      .storage_image(1, g.image_.view())
+      .update(ctx.device(), set);
 
   struct {
     glm::vec4 inv_spacing, value_map;

@@ -3,6 +3,7 @@
 #include <cstring>
 
 #include "render/fragment_count.h"
+#include "render/rendering_scope.h"
 #include "vk/barriers.h"
 #include "slice_params.h"
 #include "slicing/view_slices.h"
@@ -18,13 +19,9 @@ Result<ThroughputProbe> ThroughputProbe::create(vk::Context& ctx) {
       {0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
       {2, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
   };
-  VKVOL_ASSIGN(t.set_layout_, vk::create_descriptor_set_layout(ctx, bindings));
-  const VkDescriptorSetLayout set_layout = t.set_layout_.get();
+  VKVOL_ASSIGN(t.descriptors_, vk::create_descriptor_sets(ctx, bindings));
+  const VkDescriptorSetLayout set_layout = t.descriptors_.layout.get();
   VKVOL_ASSIGN(t.layout_, vk::create_pipeline_layout(ctx, {&set_layout, 1}, {}));
-  const VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1},
-                                        {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1}};
-  VKVOL_ASSIGN(t.pool_, vk::create_descriptor_pool(ctx, sizes, 1));
-  VKVOL_ASSIGN(t.set_, vk::allocate_descriptor_set(ctx, t.pool_.get(), set_layout));
   VKVOL_ASSIGN(t.params_, vk::Buffer::create(ctx, sizeof(gpu::SliceParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                                              vk::BufferKind::Dynamic, "probe parameters"));
   return t;
@@ -64,63 +61,30 @@ Result<void> ThroughputProbe::record(Frame& frame, ProbeShader shader) {
   params.world_to_texel_offset = glm::vec4(glm::vec3(frame.volume.world_to_texel_offset()), 0.0f);
   // Host data for this render: the previous submission has completed, so overwriting is safe.
   std::memcpy(params_.mapped(), &params, sizeof(params));
-  const VkDeviceSize vertex_bytes = std::max<VkDeviceSize>(triangles.size() * sizeof(glm::vec3), sizeof(glm::vec3) * 3);
-  if (!vertices_.get() || vertices_.size() < vertex_bytes) {
-    VKVOL_ASSIGN(vertices_, vk::Buffer::create(ctx, vertex_bytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
-                                               vk::BufferKind::Dynamic, "probe vertices"));
-  }
-  if (!triangles.empty()) std::memcpy(vertices_.mapped(), triangles.data(), triangles.size() * sizeof(glm::vec3));
   VKVOL_TRY(params_.flush(ctx));
-  VKVOL_TRY(vertices_.flush(ctx));
-
-  const VkDescriptorImageInfo volume_info{sampler_.get(), frame.volume.image().view(),
-                                          VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-  const VkDescriptorBufferInfo params_info{params_.get(), 0, sizeof(gpu::SliceParams)};
-  VkWriteDescriptorSet writes[2] = {};
-  for (auto& w : writes) {
-    w.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-    w.dstSet = set_;
-    w.descriptorCount = 1;
-  }
-  writes[0].dstBinding = 0;
-  writes[0].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-  writes[0].pImageInfo = &volume_info;
-  writes[1].dstBinding = 2;
-  writes[1].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
-  writes[1].pBufferInfo = &params_info;
-  vkUpdateDescriptorSets(ctx.device(), 2, writes, 0, nullptr);
+  VKVOL_TRY(vk::Buffer::write_dynamic(ctx, vertices_, triangles.data(), triangles.size() * sizeof(glm::vec3),
+                                      VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, "probe vertices"));
+  const VkDescriptorSet set = descriptors_.sets[0];
+  vk::DescriptorWriter()
+      .sampled_image(0, sampler_.get(), frame.volume.image().view())
+      .uniform_buffer(2, params_.get(), sizeof(gpu::SliceParams))
+      .update(ctx.device(), set);
 
   vk::BarrierBatch before;
-  frame.eye.image().set_use(vk::ImageUse::Undefined);  // cleared on load
-  before.transition(frame.eye.image(), vk::ImageUse::ColorAttachment);
+  before.transition_discarding(frame.eye.image(), vk::ImageUse::ColorAttachment);  // cleared on load
   before.transition(frame.volume.image(), vk::ImageUse::SampledFragment);
   before.record(cmd);
 
-  const VkExtent3D extent = frame.eye.image().extent();
-  VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-  color.imageView = frame.eye.image().view();
-  color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-  color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-  color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-  VkRenderingInfo rendering{VK_STRUCTURE_TYPE_RENDERING_INFO};
-  rendering.renderArea = {{0, 0}, {extent.width, extent.height}};
-  rendering.layerCount = 1;
-  rendering.colorAttachmentCount = 1;
-  rendering.pColorAttachments = &color;
-  vkCmdBeginRendering(cmd, &rendering);
+  begin_scope(cmd, frame.eye.image(), VK_ATTACHMENT_LOAD_OP_CLEAR);
   if (!triangles.empty()) {
-    const VkViewport viewport{0.0f, 0.0f, float(extent.width), float(extent.height), 0.0f, 1.0f};
-    const VkRect2D scissor{{0, 0}, {extent.width, extent.height}};
-    vkCmdSetViewport(cmd, 0, 1, &viewport);
-    vkCmdSetScissor(cmd, 0, 1, &scissor);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.get(), 0, 1, &set_, 0, nullptr);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.get(), 0, 1, &set, 0, nullptr);
     const VkBuffer vb = vertices_.get();
     const VkDeviceSize offset = 0;
     vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &offset);
     vkCmdDraw(cmd, static_cast<std::uint32_t>(triangles.size()), 1, 0, 0);
   }
-  vkCmdEndRendering(cmd);
+  end_scope(cmd);
   return {};
 }
 

@@ -7,6 +7,7 @@
 
 #include "render/frame.h"
 #include "vk/buffer.h"
+#include "vk/descriptors.h"
 #include "vk/pipeline.h"
 #include "vkvol/engine.h"
 
@@ -24,10 +25,8 @@ class ThroughputProbe {
   Result<VkPipeline> pipeline_for(vk::Context& ctx, VkFormat format, ProbeShader shader);
 
   vk::Unique<VkSampler> sampler_;
-  vk::Unique<VkDescriptorSetLayout> set_layout_;
+  vk::DescriptorSets descriptors_;
   vk::Unique<VkPipelineLayout> layout_;
-  vk::Unique<VkDescriptorPool> pool_;
-  VkDescriptorSet set_ = VK_NULL_HANDLE;
   std::map<std::pair<VkFormat, ProbeShader>, vk::Unique<VkPipeline>> pipelines_;
   vk::Buffer params_;
   vk::Buffer vertices_;
