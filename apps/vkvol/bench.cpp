@@ -277,15 +277,17 @@ std::string hex(std::uint64_t v) {
   return buf;
 }
 
-// The reference's optical model depends only on whether the technique is lit.
-bool lit(Technique t) { return t == Technique::HalfAngle; }
+// The reference's optical model: emission–absorption (view- and axis-aligned), single scattering
+// (half-angle) or translucency; techniques sharing a model share reference images.
+int reference_model(Technique t) { return t == Technique::HalfAngle ? 1 : t == Technique::Translucent ? 2 : 0; }
+bool lit(Technique t) { return reference_model(t) != 0; }
 
 // Everything the reference image depends on: the voxels, the baked table, camera, lights, size,
 // background and the reference's own settings.
 std::string reference_key(const SceneCase& c, const Camera& camera, const RenderSettings& s,
                           const ReferenceOptions& ro) {
   Hasher h;
-  h.text("vkvol-reference-v1");
+  h.text("vkvol-reference-v2");
   h.bytes(c.volume.data(), c.volume.size_bytes());
   const glm::ivec3 d = c.volume.dims();
   h.num(d.x), h.num(d.y), h.num(d.z), h.vec(c.volume.spacing()), h.vec(c.volume.origin());
@@ -298,7 +300,14 @@ std::string reference_key(const SceneCase& c, const Camera& camera, const Render
   h.num(camera.near_plane), h.num(camera.far_plane);
   h.num(s.width), h.num(s.height), h.num(s.background.r), h.num(s.background.g), h.num(s.background.b);
   h.num(s.background.a);
-  h.num(lit(s.technique) ? 1.0 : 0.0);
+  h.num(double(reference_model(s.technique)));
+  if (reference_model(s.technique) == 2) {
+    h.bytes(table.indirect.data(), table.indirect.size() * sizeof(glm::vec4));
+    h.num(c.tf.surface.weight), h.num(c.tf.surface.gradient_low), h.num(c.tf.surface.gradient_high);
+    h.num(c.tf.surface.specular), h.num(c.tf.surface.shininess);
+    h.num(c.tf.indirect.blur_angle_deg), h.num(c.tf.indirect.blur_reference_distance);
+    h.num(double(int(c.tf.indirect.rule)));
+  }
   if (lit(s.technique)) {
     h.num(s.phase_g);
     for (const Light& l : c.lights)

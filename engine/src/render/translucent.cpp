@@ -32,6 +32,27 @@ double blur_variance_per_slice(const IndirectLight& indirect, double light_path)
   return indirect.blur_reference_distance * t * t * light_path;
 }
 
+VkRect2D light_region(const glm::dmat4& light_view_proj, const Box& box, std::uint32_t width, std::uint32_t height,
+                      double total_variance_texels) {
+  glm::dvec2 lo(1e30), hi(-1e30);
+  for (int c = 0; c < 8; ++c) {
+    const glm::dvec3 p{(c & 1) ? box.max.x : box.min.x, (c & 2) ? box.max.y : box.min.y,
+                       (c & 4) ? box.max.z : box.min.z};
+    const glm::dvec4 clip = light_view_proj * glm::dvec4(p, 1.0);
+    if (!(clip.w > 0.0)) return {{0, 0}, {width, height}};  // behind a point light: all of it
+    const glm::dvec2 uv = (glm::dvec2(clip) / clip.w * 0.5 + 0.5) * glm::dvec2(width, height);
+    lo = glm::min(lo, uv);
+    hi = glm::max(hi, uv);
+  }
+  const double margin = 2.0 + std::ceil(4.0 * std::sqrt(std::max(total_variance_texels, 0.0)));
+  const auto x0 = std::uint32_t(std::clamp(std::floor(lo.x - margin), 0.0, double(width)));
+  const auto y0 = std::uint32_t(std::clamp(std::floor(lo.y - margin), 0.0, double(height)));
+  const auto x1 = std::uint32_t(std::clamp(std::ceil(hi.x + margin), 0.0, double(width)));
+  const auto y1 = std::uint32_t(std::clamp(std::ceil(hi.y + margin), 0.0, double(height)));
+  if (x1 <= x0 || y1 <= y0) return {{0, 0}, {0, 0}};
+  return {{std::int32_t(x0), std::int32_t(y0)}, {x1 - x0, y1 - y0}};
+}
+
 Result<Translucent> Translucent::create(vk::Context& ctx) {
   Translucent t;
   VKVOL_ASSIGN(t.sampler_, vk::create_linear_clamp_sampler(ctx));
@@ -130,6 +151,7 @@ Result<void> Translucent::record(Frame& frame, TransferTexture& indirect_table, 
   const double texel_world = light_extent / double(std::min(light_w, light_h));
   const double light_path = plan.spacing_world / std::max(std::abs(glm::dot(plan.axis, light_dir)), 1e-4);
   const double variance = blur_variance_per_slice(tf.indirect, light_path);
+  const double variance_per_slice_texels = variance / (texel_world * texel_world);
 
   gpu::TranslucentParams params{};
   gpu::HalfAngleParams& base = params.base;
@@ -149,7 +171,7 @@ Result<void> Translucent::record(Frame& frame, TransferTexture& indirect_table, 
   // Grown by a light texel so silhouette texels are attenuated (see half_angle.cpp).
   params.grown_box_min = glm::vec4(glm::vec3(draw_box.min - glm::dvec3(1.5 * texel_world)), 0.0f);
   params.grown_box_max = glm::vec4(glm::vec3(draw_box.max + glm::dvec3(1.5 * texel_world)), 0.0f);
-  params.light_texel = glm::vec4(1.0f / float(light_w), 1.0f / float(light_h), float(variance / (texel_world * texel_world)), 0.0f);
+  params.light_texel = glm::vec4(1.0f / float(light_w), 1.0f / float(light_h), float(variance_per_slice_texels), 0.0f);
   params.surface = glm::vec4(float(tf.surface.weight), float(tf.surface.gradient_low), float(tf.surface.gradient_high),
                              float(tf.surface.shininess));
   params.surface_specular = glm::vec4(float(tf.surface.specular), 0.0f, 0.0f, 0.0f);
@@ -181,13 +203,20 @@ Result<void> Translucent::record(Frame& frame, TransferTexture& indirect_table, 
   vk::BarrierBatch start;
   start.transition_discarding(frame.eye.image(), vk::ImageUse::ColorAttachment);
   start.transition_discarding(light_[0], vk::ImageUse::ColorAttachment);
+  start.transition_discarding(light_[1], vk::ImageUse::ColorAttachment);
   start.transition(frame.volume.image(), vk::ImageUse::SampledFragment);
   start.transition(frame.table.image(), vk::ImageUse::SampledFragment);
   start.transition(indirect_table.image(), vk::ImageUse::SampledFragment);
   if (gradient) start.transition(gradient->image(), vk::ImageUse::SampledFragment);
   start.record(cmd);
-  begin_scope(cmd, light_[0], VK_ATTACHMENT_LOAD_OP_CLEAR, {{1.0f, 1.0f, 1.0f, 1.0f}});
-  end_scope(cmd);
+  // Both start fully lit: light passes write only the light's view of the data (`region`), and
+  // outside it both buffers keep this value.
+  for (const vk::Image& buffer : light_) {
+    begin_scope(cmd, buffer, VK_ATTACHMENT_LOAD_OP_CLEAR, {{1.0f, 1.0f, 1.0f, 1.0f}});
+    end_scope(cmd);
+  }
+  const VkRect2D region = light_region(light_m.view_proj, draw_box, light_w, light_h,
+                                       variance_per_slice_texels * double(plan.offsets.size()));
   begin_scope(cmd, frame.eye.image(), VK_ATTACHMENT_LOAD_OP_CLEAR);
   end_scope(cmd);
 
@@ -207,16 +236,18 @@ Result<void> Translucent::record(Frame& frame, TransferTexture& indirect_table, 
     // Light pass: cur → next through slice i; then the two swap roles.
     const int next = 1 - cur;
     vk::BarrierBatch to_light;
-    to_light.transition_discarding(light_[next], vk::ImageUse::ColorAttachment);  // every texel is rewritten
+    to_light.transition(light_[next], vk::ImageUse::ColorAttachment);  // kept outside `region`
     to_light.record(cmd);
     if (frame.timer) frame.timer->begin(cmd, PassKind::Light);
-    begin_scope(cmd, light_[next], VK_ATTACHMENT_LOAD_OP_DONT_CARE);
+    begin_scope(cmd, light_[next], VK_ATTACHMENT_LOAD_OP_LOAD);
+    vkCmdSetScissor(cmd, 0, 1, &region);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, light_pass);
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 0, 1, &sets[cur], 0, nullptr);
     const gpu::LightSlicePush push{glm::vec4(glm::vec3(plan.axis), float(plan.offsets[i]))};
     vkCmdPushConstants(cmd, layout, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(push), &push);
     vkCmdDraw(cmd, 3, 1, 0, 0);
     end_scope(cmd);
+    ++frame.light_passes_drawn;
     if (frame.timer) frame.timer->end(cmd);
     cur = next;
   }

@@ -53,4 +53,9 @@ class Translucent {
 
 VkFormat translucent_light_format(Precision precision);
 
+// The light buffer texels that can differ from "fully lit": the light's view of `box` grown by
+// four standard deviations of the total blur (and two texels). Light passes are scissored to it.
+VkRect2D light_region(const glm::dmat4& light_view_proj, const Box& box, std::uint32_t width, std::uint32_t height,
+                      double total_variance_texels);
+
 }  // namespace vkvol::render
