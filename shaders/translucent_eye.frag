@@ -31,10 +31,10 @@ void main() {
 
   vec3 l = light_direction(world);
   vec4 light_clip = params.base.light_view_proj * vec4(world, 1.0);
-  vec4 light = texture(light_tex, light_clip.xy / light_clip.w * 0.5 + 0.5);
+  vec4 attenuation = texture(light_tex, light_clip.xy / light_clip.w * 0.5 + 0.5);  // 1 − T
   float half_path = 0.5 * slab_path(l);
-  float direct = clamp(light.a, 0.0, 1.0) * exp(-sigma * half_path);
-  vec3 indirect = clamp(light.rgb, 0.0, 1.0) * transmit(tau_i * half_path);
+  float direct = clamp(1.0 - attenuation.a, 0.0, 1.0) * exp(-sigma * half_path);
+  vec3 indirect = clamp(1.0 - attenuation.rgb, 0.0, 1.0) * transmit(tau_i * half_path);
   vec3 radiance = params.base.light_radiance_phase_g.rgb * max(vec3(direct), indirect);
   if (params.base.light_vector.w > 0.5) {
     vec3 to_light = params.base.light_vector.xyz - world;

@@ -4,6 +4,8 @@
 // blurred (five taps whose per-axis variance is exactly this slice's share) and attenuated by τ_i,
 // the direct light attenuated by σ and never blurred:
 //   T_i' = Blur(T_i) · exp(−τ_i·Δ),   T_d' = T_d · exp(−σ·Δ),   Δ = d/|h·l|.
+// The buffers hold A = 1 − T: faint attenuation near T = 1 is then a small number, which half
+// floats keep (1 − 0.001 rounds to 1 in 16F, 0.001 does not). A' = A + (1 − A)·(1 − exp(−τΔ)).
 #extension GL_GOOGLE_include_directive : require
 #include "translucent_common.glsl"
 
@@ -14,7 +16,7 @@ layout(location = 0) out vec4 out_light;
 void main() {
   vec2 texel = params.light_texel.xy;
   vec2 uv = gl_FragCoord.xy * texel;
-  vec4 current = texture(light_tex, uv);
+  vec4 current = texture(light_tex, uv);  // (A_i rgb, A_d)
 
   // Five taps at ±a texels: weight w each, centre 1 − 4w, per-axis variance 2·w·a² = v.
   float v = params.light_texel.z;
@@ -43,8 +45,9 @@ void main() {
     float sigma = texture(table_tex, u).a;
     vec3 tau_i = texture(indirect_tex, u).rgb;
     float path = slab_path(dir);
-    direct *= exp(-sigma * path);
-    indirect *= transmit(tau_i * path);
+    direct += (1.0 - direct) * alpha_from_extinction(sigma, path);
+    indirect += (1.0 - indirect) * vec3(alpha_from_extinction(tau_i.r, path), alpha_from_extinction(tau_i.g, path),
+                                        alpha_from_extinction(tau_i.b, path));
   }
   out_light = vec4(clamp(indirect, 0.0, 1.0), clamp(direct, 0.0, 1.0));
 }

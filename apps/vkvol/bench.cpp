@@ -805,11 +805,11 @@ int run_bench(const std::vector<std::string>& args) {
     }
 
     // References, one per optical model, cached on disk.
-    std::map<bool, Image> references;
+    std::map<int, Image> references;
     for (Technique t : techniques) {
-      if (references.count(lit(t))) continue;
+      if (references.count(reference_model(t))) continue;
       if (external_reference) {
-        references[lit(t)] = *external_reference;
+        references[reference_model(t)] = *external_reference;
         continue;
       }
       RenderSettings s = base;
@@ -819,17 +819,17 @@ int run_bench(const std::vector<std::string>& args) {
       if (fs::exists(file)) {
         auto img = read_exr(file.string());
         if (img.ok() && img->width == s.width && img->height == s.height) {
-          references[lit(t)] = std::move(img).value();
+          references[reference_model(t)] = std::move(img).value();
           continue;
         }
       }
-      progress.update(done_work, c.name + ": CPU reference (" + (lit(t) ? "single scattering" : "emission-absorption") +
+      progress.update(done_work, c.name + ": CPU reference (" + (reference_model(t) == 2 ? "translucency" : lit(t) ? "single scattering" : "emission-absorption") +
                                      "), cached afterwards");
       auto img = render_reference(c.volume, c.tf, error_camera, c.lights, s, ref_options);
       if (!img.ok()) return fail(img.error().message, kExitFailure);
       if (auto w = write_image(file.string(), *img, ExrPixelType::Float); !w.ok())
         return fail(w.error().message, kExitFailure);
-      references[lit(t)] = std::move(img).value();
+      references[reference_model(t)] = std::move(img).value();
     }
 
     for (; next < points.size() && points[next].scene == c.name; next += variants.size()) {
@@ -890,7 +890,7 @@ int run_bench(const std::vector<std::string>& args) {
         engine->set_tuning(EngineTuning{p.tight, false});
         auto small = engine->render(c.tf, error_camera, c.lights, settings_for(p, o.error_size));
         if (!small.ok()) return fail(small.error().message, kExitFailure);
-        const ImageError e = compare_images(*small, references[lit(p.technique)]);
+        const ImageError e = compare_images(*small, references[reference_model(p.technique)]);
         p.rel_rmse = e.relative_rmse, p.psnr = e.psnr_db;
         std::copy(std::begin(e.max_abs), std::end(e.max_abs), p.max_abs);
         done_work += double(p.slices) * (lit(p.technique) ? 2.0 : 1.0) * (frames + o.warmup + 2);

@@ -7,7 +7,7 @@
 layout(set = 0, binding = 0) uniform sampler3D volume_tex;
 layout(set = 0, binding = 1) uniform sampler1D table_tex;      // (rgb, σ)
 layout(set = 0, binding = 2, std140) uniform Params { TranslucentParams params; };
-layout(set = 0, binding = 3) uniform sampler2D light_tex;      // current light buffer: (T_i rgb, T_d)
+layout(set = 0, binding = 3) uniform sampler2D light_tex;      // current light buffer: 1 − (T_i rgb, T_d)
 layout(set = 0, binding = 4) uniform sampler1D indirect_tex;   // (τ_i rgb, 0)
 layout(set = 0, binding = 5) uniform sampler3D gradient_tex;   // (∇f, |∇f|); bound only with surfaces
 

@@ -209,10 +209,10 @@ Result<void> Translucent::record(Frame& frame, TransferTexture& indirect_table, 
   start.transition(indirect_table.image(), vk::ImageUse::SampledFragment);
   if (gradient) start.transition(gradient->image(), vk::ImageUse::SampledFragment);
   start.record(cmd);
-  // Both start fully lit: light passes write only the light's view of the data (`region`), and
-  // outside it both buffers keep this value.
+  // Both start fully lit (no attenuation, A = 0): light passes write only the light's view of the
+  // data (`region`), and outside it both buffers keep this value.
   for (const vk::Image& buffer : light_) {
-    begin_scope(cmd, buffer, VK_ATTACHMENT_LOAD_OP_CLEAR, {{1.0f, 1.0f, 1.0f, 1.0f}});
+    begin_scope(cmd, buffer, VK_ATTACHMENT_LOAD_OP_CLEAR);
     end_scope(cmd);
   }
   const VkRect2D region = light_region(light_m.view_proj, draw_box, light_w, light_h,
@@ -276,7 +276,9 @@ Result<Image> Translucent::read_light_buffer(vk::Context& ctx, vk::Commands& com
   to_host.record(cmd);
   VKVOL_TRY(commands.submit_and_wait());
   VKVOL_TRY(readback.invalidate(ctx));
-  return texels_to_image(readback.mapped(), image.format(), int(e.width), int(e.height));
+  Image light = texels_to_image(readback.mapped(), image.format(), int(e.width), int(e.height));
+  for (float& v : light.rgba) v = 1.0f - v;  // stored as attenuation 1 − T
+  return light;
 }
 
 }  // namespace vkvol::render

@@ -1,6 +1,7 @@
 // Translucency (Kniss et al., IEEE Vis 2002): half-angle slicing with a chromatic, blurred
 // indirect light term and surface/volume shading mixed by gradient magnitude. Two light buffers
 // ping-pong: the light pass for slice i reads `cur` (five taps, for the blur) and writes `next`.
+// They hold the attenuation 1 − T, which keeps faint attenuation exact in half floats.
 #pragma once
 
 #include <map>
