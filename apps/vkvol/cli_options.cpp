@@ -283,6 +283,21 @@ std::vector<Flag> render_flags() {
          o.quiet = true;
          return {};
        }},
+      {"--explain", false,
+       [](CliOptions& o, std::string_view) -> Result<void> {
+         o.explain = true;
+         return {};
+       }},
+      {"--explain-only", false,
+       [](CliOptions& o, std::string_view) -> Result<void> {
+         o.explain = o.explain_only = true;
+         return {};
+       }},
+      {"--no-prune", false,
+       [](CliOptions& o, std::string_view) -> Result<void> {
+         o.no_prune = true;
+         return {};
+       }},
       {"-o", true,
        [](CliOptions& o, std::string_view v) -> Result<void> {
          if (v.empty()) return usage("-o: must not be empty");
@@ -484,7 +499,11 @@ std::string render_section() {
        "  --validate              Khronos validation; any message fails the run [default: off]\n"
        "  --reference             render with the CPU reference instead of the GPU [default: off]\n"
        "  --reference-step D      reference ray-march step, world units [default: 0 (a quarter voxel)]\n"
-       "  --quiet                 no progress lines on stderr [default: off]\n";
+       "  --quiet                 no progress lines on stderr [default: off]\n"
+       "  --explain               print the render plan (passes, terms and why, buffers, device memory,\n"
+       "                          slices after skipping) to stdout, then render [default: off]\n"
+       "  --explain-only          print the render plan and render nothing (no -o needed) [default: off]\n"
+       "  --no-prune              keep every term of the technique (the full model) [default: off]\n";
   return h.str();
 }
 

@@ -40,6 +40,9 @@ struct CliOptions {
   bool reference = false;                      // --reference: CPU renderer instead of the GPU
   double reference_step = 0.0;                 // --reference-step; 0: the reference's default
   bool quiet = false;                          // --quiet
+  bool explain = false;                        // --explain: print the render plan to stdout
+  bool explain_only = false;                   // --explain-only: print it and render nothing
+  bool no_prune = false;                       // --no-prune: render the full model
   std::vector<std::string> outputs;            // -o, repeatable; empty: the scene's "output"
 
   // the light (half-angle); any of these replaces the scene's first light or the default one

@@ -79,6 +79,27 @@ std::string vec_text(glm::dvec3 v) {
   return ss.str();
 }
 
+// `--explain`: the render plan, one fact a line.
+void print_plan(std::ostream& out, const RenderPlan& plan) {
+  out << "plan: " << to_string(plan.requested);
+  if (plan.technique != plan.requested) out << " (runs as " << to_string(plan.technique) << ")";
+  out << ", pruning " << (plan.pruned ? "on" : "off") << "\n";
+  out << "  passes per slice: " << plan.eye_passes_per_slice << " eye, " << plan.light_passes_per_slice << " light\n";
+  out << "  slices: " << plan.slices << " planned, " << plan.slices_drawn << " drawn after skipping (tight box "
+      << static_cast<long>(plan.drawn_box_fraction * 1000.0 + 0.5) / 10.0 << "% of the volume)\n";
+  out << "  draws: " << plan.eye_draws << " eye, " << plan.light_draws << " light\n";
+  for (const PlanTerm& t : plan.terms)
+    out << "  term " << t.name << ": " << (t.on ? "on" : "off") << " (" << t.reason << ")\n";
+  for (const PlanBuffer& b : plan.buffers) {
+    out << "  buffer " << b.name << ": " << (b.count > 1 ? std::to_string(b.count) + " x " : "") << b.format << " "
+        << b.width;
+    if (b.height > 1 || b.depth > 1) out << "x" << b.height;
+    if (b.depth > 1) out << "x" << b.depth;
+    out << ", " << bytes_text(b.bytes) << " (" << b.bytes << " B)\n";
+  }
+  out << "  device memory: " << bytes_text(plan.device_bytes) << " (" << plan.device_bytes << " B)\n";
+}
+
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return s;
@@ -202,7 +223,8 @@ int run_render(const CliOptions& o) {
   const std::vector<std::string> outputs =
       o.outputs.empty() ? (scene.output.empty() ? std::vector<std::string>{} : std::vector<std::string>{scene.output})
                         : o.outputs;
-  if (outputs.empty()) {
+  if (o.explain && o.reference) return report(Failure{kExitUsage, "--explain needs the GPU renderer, not --reference"});
+  if (outputs.empty() && !o.explain_only) {
     return report(Failure{kExitUsage, "no output file: pass -o OUT.png|OUT.exr (or \"output\" in the scene)"});
   }
   if (auto r = scene.render.validate(); !r.ok()) return report(r.error());
@@ -264,11 +286,23 @@ int run_render(const CliOptions& o) {
     auto engine = Engine::create(engine_options);
     if (!engine.ok()) return report(engine.error());
     if (auto r = engine->set_volume(volume); !r.ok()) return report(r.error());
+    EngineTuning tuning;
+    tuning.prune = !o.no_prune;
+    engine->set_tuning(tuning);
+    if (o.explain) {
+      auto plan = engine->plan(tf, camera, scene.lights, settings);
+      if (!plan.ok()) return report(plan.error());
+      print_plan(std::cout, *plan);
+      if (o.explain_only) return kExitOk;
+    }
     RenderStats stats;
     auto rendered = engine->render(tf, camera, scene.lights, settings, &stats);
     if (!rendered.ok()) return report(rendered.error());
     image = std::move(rendered).value();
     where = engine->device().name;
+    if (o.explain)
+      std::cout << "  measured: gpu " << stats.gpu_ms << " ms, host " << stats.host_ms << " ms, device memory "
+                << bytes_text(stats.device_bytes) << " (" << stats.device_bytes << " B) allocated\n";
     const std::uint64_t count = std::max<std::uint64_t>(messages.load(), engine->validation_message_count());
     if (o.validate && count > 0) {
       return report(Failure{kExitFailure, std::to_string(count) + " validation message(s); no image written"});

@@ -126,7 +126,17 @@ TEST_F(Translucent, BlurDoesNotDependOnTheSliceCount) {
 TEST_F(Translucent, ReducesToHalfAngleShadows) {
   TransferFunction tf = wax_tf(glm::dvec3(1.0 - 0.3), 0.0);  // transport = 1 − α: τ_i = τ
   settings_.slices = 128;
-  const Image translucent = render(tf);
+  // The render plan would run this scene as half-angle outright; the full model is under test.
+  EngineTuning full = engine().tuning();
+  full.prune = false;
+  engine().set_tuning(full);
+  RenderStats stats;
+  auto rendered = engine().render(tf, camera_, {&light_, 1}, settings_, &stats);
+  full.prune = true;
+  engine().set_tuning(full);
+  ASSERT_TRUE(rendered.ok()) << rendered.error().message;
+  EXPECT_EQ(stats.technique, Technique::Translucent);
+  const Image translucent = std::move(rendered).value();
   const Image shadows = render(tf, Technique::HalfAngle);
   const double err = compare_images(translucent, shadows).relative_rmse;
   std::printf("translucent (tau_i = tau, no blur) vs half-angle: %.3e\n", err);

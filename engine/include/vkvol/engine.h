@@ -53,12 +53,49 @@ struct RenderStats {
   double fragments = 0.0;
   // Tight proxy geometry: the fraction of the volume's box that slices were clipped to (1: none).
   double drawn_box_fraction = 1.0;
+  // The render plan as applied: the technique that recorded (translucency may run as
+  // half-angle) and the light passes it recorded.
+  Technique technique = Technique::ViewAligned;
+  int light_passes = 0;
 };
 
 // Switches for measuring the engine's optimisations against their absence (`vkvol bench`).
 struct EngineTuning {
   bool tight_bounds = true;  // clip slices to the bounds of data the transfer function makes visible
   bool pass_timing = false;  // timestamps around every pass; costs a device wait per pass
+  bool prune = true;         // drop the terms, passes and buffers the scene cannot use (RenderPlan)
+};
+
+// What a render will do, derived from the scene before recording (`Engine::plan`, `--explain`).
+// With EngineTuning::prune the engine drops every term that is exactly zero for the scene: the
+// image is the full model's to within float rounding.
+struct PlanTerm {
+  std::string name;    // "surface shading", "indirect light", "light passes", …
+  bool on = false;
+  std::string reason;  // why it is on or off
+};
+struct PlanBuffer {
+  std::string name;    // "eye buffer", "light buffer", "volume", …
+  std::string format;  // Vulkan format without the VK_FORMAT_ prefix
+  int width = 0, height = 1, depth = 1;
+  int count = 1;       // images of this kind (the translucent light buffers ping-pong: 2)
+  std::uint64_t bytes = 0;  // texel bytes of all `count` images
+};
+struct RenderPlan {
+  Technique requested = Technique::ViewAligned;  // RenderSettings::technique
+  Technique technique = Technique::ViewAligned;  // the path that records (translucent may run as half-angle)
+  bool pruned = true;                            // EngineTuning::prune
+  bool surface_shading = false;  // translucent: the gradient volume and the S term
+  bool indirect_light = false;   // translucent: chromatic/blurred indirect light, two light buffers
+  bool light_passes = false;     // lit techniques: a light pass after every eye pass but the last
+  int eye_passes_per_slice = 1, light_passes_per_slice = 0;
+  int slices = 0;                // planned across the volume's box
+  int slices_drawn = 0;          // of those, the ones that meet the tight box (drawn)
+  double drawn_box_fraction = 1.0;
+  int eye_draws = 0, light_draws = 0;  // passes recorded over the frame
+  std::vector<PlanTerm> terms;
+  std::vector<PlanBuffer> buffers;
+  std::uint64_t device_bytes = 0;  // sum of `buffers`
 };
 
 // Reduced fragment shaders over the view-aligned slices, for the device's throughput ceiling.
@@ -93,6 +130,10 @@ class Engine {
                        RenderStats* stats = nullptr) {
     return render(tf, camera, {}, settings, stats);
   }
+
+  // The plan `render` with the same arguments follows (the current volume and tuning).
+  Result<RenderPlan> plan(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
+                          const RenderSettings& settings);
 
   void set_tuning(const EngineTuning& tuning);
   const EngineTuning& tuning() const;

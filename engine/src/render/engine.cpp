@@ -9,6 +9,7 @@
 #include "render/gpu_timer.h"
 #include "render/gradient_volume.h"
 #include "render/half_angle.h"
+#include "render/render_plan.h"
 #include "render/throughput_probe.h"
 #include "render/transfer_texture.h"
 #include "render/translucent.h"
@@ -44,9 +45,12 @@ struct Engine::Impl {
   std::vector<glm::vec4> bounds_table;     // the table `bounds` was computed for
   slicing::DataBounds bounds;
 
-  Result<void> record(render::Frame& frame);
+  Result<void> record(render::Frame& frame, const RenderPlan& plan);
   // Uploads and computes what the technique reads before the frame's recording starts.
-  Result<void> prepare(const TransferFunction& tf, const TransferTable& table, const RenderSettings& settings);
+  Result<void> prepare(const TransferTable& table, const RenderPlan& plan);
+  Result<RenderPlan> make_plan(const TransferFunction& tf, const TransferTable& table, const Camera& camera,
+                               const CameraMatrices& matrices, std::span<const Light> lights,
+                               const RenderSettings& settings);
   // The box slices are clipped to: the visible data's bounds, recomputed when the table changes.
   Box draw_box(const TransferTable& baked);
   Result<render::PassTimer*> pass_timer();
@@ -85,6 +89,17 @@ Result<void> Engine::set_volume(const Volume& volume) {
   return {};
 }
 
+Result<RenderPlan> Engine::plan(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
+                               const RenderSettings& settings) {
+  VKVOL_TRY(settings.validate());
+  VKVOL_TRY(tf.validate());
+  if (!impl_->volume) return make_error(ErrorCode::InvalidArgument, "Engine::plan called before set_volume");
+  const TransferTable table = tf.bake(impl_->volume->value_min(), impl_->volume->value_max());
+  const CameraMatrices matrices =
+      camera_matrices(camera, impl_->volume->bounds(), double(settings.width) / double(settings.height));
+  return impl_->make_plan(tf, table, camera, matrices, lights, settings);
+}
+
 void Engine::set_tuning(const EngineTuning& tuning) { impl_->tuning = tuning; }
 const EngineTuning& Engine::tuning() const { return impl_->tuning; }
 
@@ -97,14 +112,20 @@ Box Engine::Impl::draw_box(const TransferTable& baked) {
   return bounds.box;
 }
 
-Result<void> Engine::Impl::prepare(const TransferFunction& tf, const TransferTable& baked, const RenderSettings& settings) {
-  if (settings.technique != Technique::Translucent) return {};
+Result<RenderPlan> Engine::Impl::make_plan(const TransferFunction& tf, const TransferTable& baked, const Camera& camera,
+                                           const CameraMatrices& matrices, std::span<const Light> lights,
+                                           const RenderSettings& settings) {
+  return render::derive_plan({tf, baked, lights, settings, camera, matrices, *volume, draw_box(baked), tuning.prune});
+}
+
+Result<void> Engine::Impl::prepare(const TransferTable& baked, const RenderPlan& plan) {
+  if (plan.technique != Technique::Translucent) return {};
   // Without transport colours the indirect light is attenuated like the direct light: τ_i = σ.
   std::vector<glm::vec4> indirect = baked.indirect;
   if (indirect.empty())
     for (const glm::vec4& e : baked.entries) indirect.emplace_back(e.a, e.a, e.a, 0.0f);
   VKVOL_TRY(indirect_table.update(*ctx, commands, indirect));
-  if (tf.surface.weight > 0.0 && !gradient) {
+  if (plan.surface_shading && !gradient) {
     VKVOL_ASSIGN(auto computed, render::GradientVolume::compute(*ctx, commands, *volume));
     gradient.emplace(std::move(computed));
   }
@@ -135,7 +156,7 @@ Result<Technique*> lazily(vk::Context& ctx, std::optional<Technique>& slot) {
   return &*slot;
 }
 
-Result<void> Engine::Impl::record(render::Frame& frame) {
+Result<void> Engine::Impl::record(render::Frame& frame, const RenderPlan& plan) {
   switch (frame.settings.technique) {
     case Technique::ViewAligned: {
       VKVOL_ASSIGN(auto* technique, lazily(*ctx, view_aligned));
@@ -147,7 +168,7 @@ Result<void> Engine::Impl::record(render::Frame& frame) {
     }
     case Technique::Translucent: {
       VKVOL_ASSIGN(auto* technique, lazily(*ctx, translucent));
-      return technique->record(frame, indirect_table, gradient ? &*gradient : nullptr);
+      return technique->record(frame, indirect_table, plan.surface_shading && gradient ? &*gradient : nullptr);
     }
     case Technique::AxisAligned: {
       VKVOL_ASSIGN(auto* technique, lazily(*ctx, axis_aligned));
@@ -173,15 +194,20 @@ Result<Image> Engine::render(const TransferFunction& tf, const Camera& camera, s
       camera_matrices(camera, volume.bounds(), double(settings.width) / double(settings.height));
   VKVOL_TRY(impl_->eye.ensure(ctx, settings.width, settings.height, render::eye_format(settings.precision)));
 
-  VKVOL_TRY(impl_->prepare(tf, table, settings));
+  VKVOL_ASSIGN(const RenderPlan plan, impl_->make_plan(tf, table, camera, matrices, lights, settings));
+  VKVOL_TRY(impl_->prepare(table, plan));
+  // The plan's technique records: translucency without its extra terms runs as half-angle.
+  RenderSettings planned = settings;
+  planned.technique = plan.technique;
   VKVOL_ASSIGN(render::PassTimer* timer, impl_->pass_timer());
   VKVOL_ASSIGN(VkCommandBuffer cmd, impl_->commands.begin());
-  render::Frame frame{ctx, cmd, impl_->eye, volume, impl_->table, table, &tf, camera, matrices, settings, lights};
+  render::Frame frame{ctx, cmd, impl_->eye, volume, impl_->table, table, &tf, camera, matrices, planned, lights};
   frame.draw_box = impl_->draw_box(table);
+  frame.light_passes = plan.light_passes;
   frame.timer = timer;
   if (timer) timer->reset(cmd);
   impl_->commands.write_start_timestamp();
-  VKVOL_TRY(impl_->record(frame));
+  VKVOL_TRY(impl_->record(frame, plan));
   impl_->eye.record_readback(cmd);
   impl_->commands.write_end_timestamp();
   VKVOL_TRY(impl_->commands.submit_and_wait());
@@ -200,6 +226,8 @@ Result<Image> Engine::render(const TransferFunction& tf, const Camera& camera, s
     stats->gpu_eye_ms = passes.eye_ms;
     stats->gpu_light_ms = passes.light_ms;
     stats->fragments = frame.fragments;
+    stats->technique = plan.technique;
+    stats->light_passes = frame.light_passes_drawn;
     const glm::dvec3 full = volume.bounds().size(), drawn = glm::max(frame.draw_box.size(), glm::dvec3(0.0));
     const double full_volume = full.x * full.y * full.z;
     stats->drawn_box_fraction = full_volume > 0.0 ? drawn.x * drawn.y * drawn.z / full_volume : 1.0;

@@ -32,11 +32,14 @@ struct Frame {
   // every eye and light pass with timestamps.
   Box draw_box{};
   PassTimer* timer = nullptr;
+  // Lit techniques: false when the light delivers nothing (render plan); only the eye passes run.
+  bool light_passes = true;
 
   // Filled in by the technique, for RenderStats.
   int slices_drawn = 0;
   double slice_spacing_world = 0.0;
   double fragments = 0.0;  // estimated (render/fragment_count.h)
+  int light_passes_drawn = 0;
 };
 
 // Texture-coordinate maps shared by the slice shaders: world → volume texel, and sampled

@@ -105,7 +105,9 @@ Result<void> HalfAngle::record(Frame& frame) {
   // border voxels, i.e. the medium continued for less than a texel.
   const double light_texel_world = 1.5 * box.diagonal() / double(std::min(light_w, light_h));
   const Box grown{draw_box.min - glm::dvec3(light_texel_world), draw_box.max + glm::dvec3(light_texel_world)};
-  const slicing::SliceTriangles light_slices = slicing::triangulate_planes(grown, plan.axis, plan.offsets);
+  // Without light passes (a dark light: render plan) the buffer stays cleared and no polygon is drawn into it.
+  const slicing::SliceTriangles light_slices =
+      frame.light_passes ? slicing::triangulate_planes(grown, plan.axis, plan.offsets) : slicing::SliceTriangles{};
   frame.slices_drawn = static_cast<int>(plan.offsets.size());
   frame.slice_spacing_world = plan.spacing_world;
   VKVOL_TRY(ensure_light_buffer(ctx, light_w, light_h, light_format(settings.precision)));
@@ -178,7 +180,7 @@ Result<void> HalfAngle::record(Frame& frame) {
     }
 
     if (i + 1 == n) break;  // nothing reads the light buffer after the last slice
-    if (light_slices.count[i] == 0) continue;
+    if (!frame.light_passes || light_slices.count[i] == 0) continue;
     // Light pass: slice i attenuates the light for the slices behind it.
     vk::BarrierBatch to_light;
     to_light.transition(light_, vk::ImageUse::ColorAttachment);
@@ -186,6 +188,7 @@ Result<void> HalfAngle::record(Frame& frame) {
     if (timer) timer->begin(cmd, PassKind::Light);
     draw_in_scope(cmd, light_,
                   {light_pass, layout, set, vb, std::uint32_t(eye_vertices) + light_slices.first[i], light_slices.count[i]});
+    ++frame.light_passes_drawn;
     if (timer) timer->end(cmd);
   }
   // Leave the eye buffer ordered after the last pass for the readback transition.
