@@ -20,6 +20,24 @@ VkFormat light_format(Precision precision) {
   return VK_FORMAT_R16_SFLOAT;
 }
 
+gpu::HalfAngleParams half_angle_params(const Frame& frame, const Light& light, glm::dvec3 light_dir,
+                                       const slicing::HalfAngleSlicing& plan, const glm::dmat4& light_view_proj) {
+  gpu::HalfAngleParams params{};
+  params.view_proj = glm::mat4(frame.matrices.view_proj);
+  params.light_view_proj = glm::mat4(light_view_proj);
+  params.eye_perspective =
+      glm::vec4(glm::vec3(frame.camera.position), frame.camera.projection == Projection::Perspective ? 1.0f : 0.0f);
+  params.view_axis = glm::vec4(glm::vec3(frame.camera.view_dir()), 0.0f);
+  params.half_axis_spacing = glm::vec4(glm::vec3(plan.axis), float(plan.spacing_world));
+  params.light_vector = light.type == LightType::Point ? glm::vec4(glm::vec3(light.position), 1.0f)
+                                                       : glm::vec4(glm::vec3(light_dir), 0.0f);
+  params.light_radiance_phase_g = glm::vec4(glm::vec3(light.color * light.intensity), float(frame.settings.phase_g));
+  params.world_to_texel_scale = glm::vec4(glm::vec3(frame.volume.world_to_texel_scale()), 0.0f);
+  params.world_to_texel_offset = glm::vec4(glm::vec3(frame.volume.world_to_texel_offset()), 0.0f);
+  params.table_map = table_map(frame);
+  return params;
+}
+
 Result<HalfAngle> HalfAngle::create(vk::Context& ctx) {
   HalfAngle t;
   VKVOL_ASSIGN(t.sampler_, vk::create_linear_clamp_sampler(ctx));
@@ -115,20 +133,8 @@ Result<void> HalfAngle::record(Frame& frame) {
   VKVOL_ASSIGN(VkPipeline eye, eye_pipeline(ctx, frame.eye.image().format(), eye_blend));
   VKVOL_ASSIGN(VkPipeline light_pass, light_pipeline(ctx, light_.format()));
 
-  gpu::HalfAngleParams params{};
-  params.view_proj = glm::mat4(frame.matrices.view_proj);
   const glm::dmat4 light_view_proj = slicing::light_matrices(light, box).view_proj;
-  params.light_view_proj = glm::mat4(light_view_proj);
-  params.eye_perspective =
-      glm::vec4(glm::vec3(frame.camera.position), frame.camera.projection == Projection::Perspective ? 1.0f : 0.0f);
-  params.view_axis = glm::vec4(glm::vec3(frame.camera.view_dir()), 0.0f);
-  params.half_axis_spacing = glm::vec4(glm::vec3(plan.axis), float(plan.spacing_world));
-  params.light_vector = light.type == LightType::Point ? glm::vec4(glm::vec3(light.position), 1.0f)
-                                                       : glm::vec4(glm::vec3(light_dir), 0.0f);
-  params.light_radiance_phase_g = glm::vec4(glm::vec3(light.color * light.intensity), float(settings.phase_g));
-  params.world_to_texel_scale = glm::vec4(glm::vec3(frame.volume.world_to_texel_scale()), 0.0f);
-  params.world_to_texel_offset = glm::vec4(glm::vec3(frame.volume.world_to_texel_offset()), 0.0f);
-  params.table_map = table_map(frame);
+  const gpu::HalfAngleParams params = half_angle_params(frame, light, light_dir, plan, light_view_proj);
 
   // Host data for this render: the previous submission has completed, so overwriting is safe.
   std::memcpy(params_.mapped(), &params, sizeof(params));

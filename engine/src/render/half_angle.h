@@ -8,6 +8,7 @@
 
 #include "half_angle_params.h"
 #include "render/frame.h"
+#include "slicing/half_angle.h"
 #include "vk/buffer.h"
 #include "vk/descriptors.h"
 #include "vk/pipeline.h"
@@ -15,6 +16,11 @@
 namespace vkvol::render {
 
 VkFormat light_format(Precision precision);
+
+// The per-frame parameters half-angle slicing and translucency share (the eye and light views,
+// the slice axis, the light, the texture maps).
+gpu::HalfAngleParams half_angle_params(const Frame& frame, const Light& light, glm::dvec3 light_dir,
+                                       const slicing::HalfAngleSlicing& plan, const glm::dmat4& light_view_proj);
 
 class HalfAngle {
  public:

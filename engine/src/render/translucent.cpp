@@ -5,6 +5,7 @@
 #include <cstring>
 #include <tuple>
 
+#include "render/half_angle.h"
 #include "render/rendering_scope.h"
 #include "slicing/half_angle.h"
 #include "vk/check.h"
@@ -154,19 +155,7 @@ Result<void> Translucent::record(Frame& frame, TransferTexture& indirect_table, 
   const double variance_per_slice_texels = variance / (texel_world * texel_world);
 
   gpu::TranslucentParams params{};
-  gpu::HalfAngleParams& base = params.base;
-  base.view_proj = glm::mat4(frame.matrices.view_proj);
-  base.light_view_proj = glm::mat4(light_m.view_proj);
-  base.eye_perspective =
-      glm::vec4(glm::vec3(frame.camera.position), frame.camera.projection == Projection::Perspective ? 1.0f : 0.0f);
-  base.view_axis = glm::vec4(glm::vec3(frame.camera.view_dir()), 0.0f);
-  base.half_axis_spacing = glm::vec4(glm::vec3(plan.axis), float(plan.spacing_world));
-  base.light_vector = light.type == LightType::Point ? glm::vec4(glm::vec3(light.position), 1.0f)
-                                                     : glm::vec4(glm::vec3(light_dir), 0.0f);
-  base.light_radiance_phase_g = glm::vec4(glm::vec3(light.color * light.intensity), float(settings.phase_g));
-  base.world_to_texel_scale = glm::vec4(glm::vec3(frame.volume.world_to_texel_scale()), 0.0f);
-  base.world_to_texel_offset = glm::vec4(glm::vec3(frame.volume.world_to_texel_offset()), 0.0f);
-  base.table_map = table_map(frame);
+  params.base = half_angle_params(frame, light, light_dir, plan, light_m.view_proj);
   params.inv_light_view_proj = glm::mat4(light_m.inv_view_proj);
   // Grown by a light texel so silhouette texels are attenuated (see half_angle.cpp).
   params.grown_box_min = glm::vec4(glm::vec3(draw_box.min - glm::dvec3(1.5 * texel_world)), 0.0f);
