@@ -16,16 +16,6 @@ VkFormat eye_format(Precision precision) {
   return VK_FORMAT_R16G16B16A16_SFLOAT;
 }
 
-namespace {
-std::size_t texel_bytes(VkFormat f) {
-  switch (f) {
-    case VK_FORMAT_R8G8B8A8_UNORM: return 4;
-    case VK_FORMAT_R16G16B16A16_SFLOAT: return 8;
-    default: return 16;
-  }
-}
-}  // namespace
-
 Result<void> EyeTarget::ensure(vk::Context& ctx, int width, int height, VkFormat format) {
   if (image_.get() && width == width_ && height == height_ && format == image_.format()) return {};
   vk::ImageDesc desc;
@@ -35,7 +25,7 @@ Result<void> EyeTarget::ensure(vk::Context& ctx, int width, int height, VkFormat
   desc.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
   desc.what = "eye buffer";
   VKVOL_ASSIGN(image_, vk::Image::create(ctx, desc));
-  const VkDeviceSize bytes = VkDeviceSize(width) * VkDeviceSize(height) * texel_bytes(format);
+  const VkDeviceSize bytes = VkDeviceSize(width) * VkDeviceSize(height) * vk::texel_bytes(format);
   VKVOL_ASSIGN(readback_, vk::Buffer::create(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::BufferKind::Readback,
                                              "eye readback buffer"));
   width_ = width;

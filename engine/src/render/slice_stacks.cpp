@@ -11,14 +11,6 @@ namespace vkvol::render {
 
 namespace {
 
-std::size_t texel_bytes(VkFormat format) {
-  switch (format) {
-    case VK_FORMAT_R8_UNORM: return 1;
-    case VK_FORMAT_R16_UNORM: return 2;
-    default: return 4;  // R32_SFLOAT
-  }
-}
-
 // stack layer l, texel (s, t) ← voxel with coordinate l along a, s along a+1, t along a+2.
 template <std::size_t Bytes>
 void transpose(const std::byte* volume, glm::ivec3 d, int a, std::byte* out) {
@@ -41,26 +33,11 @@ Result<SliceStacks> SliceStacks::build(vk::Context& ctx, vk::Commands& commands,
   vk::Image& source = volume.image();
   const VkExtent3D e = source.extent();
   const glm::ivec3 d(int(e.width), int(e.height), int(e.depth));
-  const std::size_t bytes_per_texel = texel_bytes(source.format());
+  const std::size_t bytes_per_texel = vk::texel_bytes(source.format());
   const std::size_t volume_bytes = std::size_t(d.x) * std::size_t(d.y) * std::size_t(d.z) * bytes_per_texel;
 
   // The texture, not the host volume, is the source: the engine keeps no host copy of it.
-  VKVOL_ASSIGN(vk::Buffer readback, vk::Buffer::create(ctx, volume_bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                                                       vk::BufferKind::Readback, "volume readback for slice stacks"));
-  VKVOL_ASSIGN(VkCommandBuffer cmd, commands.begin());
-  vk::BarrierBatch to_src;
-  to_src.transition(source, vk::ImageUse::TransferSrc);
-  to_src.record(cmd);
-  VkBufferImageCopy region{};
-  region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-  region.imageExtent = e;
-  vkCmdCopyImageToBuffer(cmd, source.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback.get(), 1, &region);
-  vk::BarrierBatch after;
-  after.transition(source, vk::ImageUse::SampledFragment);
-  after.buffer_to_host(readback.get());
-  after.record(cmd);
-  VKVOL_TRY(commands.submit_and_wait());
-  VKVOL_TRY(readback.invalidate(ctx));
+  VKVOL_ASSIGN(vk::Buffer readback, vk::download_image(ctx, commands, source, vk::ImageUse::SampledFragment));
   const auto* texels = static_cast<const std::byte*>(readback.mapped());
 
   std::vector<std::byte> transposed(volume_bytes);

@@ -248,23 +248,7 @@ Result<Image> Translucent::read_light_buffer(vk::Context& ctx, vk::Commands& com
   vk::Image& image = light_[last_written_];
   if (!image.get()) return make_error(ErrorCode::InvalidArgument, "no translucent render has run yet");
   const VkExtent3D e = image.extent();
-  const std::size_t texel = image.format() == VK_FORMAT_R8G8B8A8_UNORM ? 4 : image.format() == VK_FORMAT_R16G16B16A16_SFLOAT ? 8 : 16;
-  VKVOL_ASSIGN(vk::Buffer readback, vk::Buffer::create(ctx, VkDeviceSize(e.width) * e.height * texel,
-                                                       VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::BufferKind::Readback,
-                                                       "light buffer readback"));
-  VKVOL_ASSIGN(VkCommandBuffer cmd, commands.begin());
-  vk::BarrierBatch to_src;
-  to_src.transition(image, vk::ImageUse::TransferSrc);
-  to_src.record(cmd);
-  VkBufferImageCopy region{};
-  region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-  region.imageExtent = e;
-  vkCmdCopyImageToBuffer(cmd, image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback.get(), 1, &region);
-  vk::BarrierBatch to_host;
-  to_host.buffer_to_host(readback.get());
-  to_host.record(cmd);
-  VKVOL_TRY(commands.submit_and_wait());
-  VKVOL_TRY(readback.invalidate(ctx));
+  VKVOL_ASSIGN(vk::Buffer readback, vk::download_image(ctx, commands, image, vk::ImageUse::SampledFragment));
   Image light = texels_to_image(readback.mapped(), image.format(), int(e.width), int(e.height));
   for (float& v : light.rgba) v = 1.0f - v;  // stored as attenuation 1 − T
   return light;

@@ -3,6 +3,7 @@
 
 #include <vulkan/vulkan.h>
 
+#include <cstddef>
 #include <cstdint>
 
 #include "vk/barriers.h"
@@ -45,6 +46,9 @@ class Image {
   std::uint32_t layers_ = 1;
   ImageUse use_ = ImageUse::Undefined;
 };
+
+// Bytes per texel of the formats vkvol creates (volume, table, eye and light buffers).
+std::size_t texel_bytes(VkFormat format);
 
 // Linear-filtering, clamp-to-edge sampler: the GPU side of Volume::sample_voxel and
 // TransferTable::lookup.

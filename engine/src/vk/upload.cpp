@@ -30,4 +30,26 @@ Result<void> upload_image(Context& ctx, Commands& commands, Image& image, std::s
   return commands.submit_and_wait();
 }
 
+Result<Buffer> download_image(Context& ctx, Commands& commands, Image& image, ImageUse final_use) {
+  const VkExtent3D e = image.extent();
+  const VkDeviceSize bytes = VkDeviceSize(e.width) * e.height * e.depth * texel_bytes(image.format());
+  VKVOL_ASSIGN(Buffer readback, Buffer::create(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, BufferKind::Readback,
+                                               "image readback"));
+  VKVOL_ASSIGN(VkCommandBuffer cmd, commands.begin());
+  BarrierBatch to_src;
+  to_src.transition(image, ImageUse::TransferSrc);
+  to_src.record(cmd);
+  VkBufferImageCopy region{};
+  region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+  region.imageExtent = e;
+  vkCmdCopyImageToBuffer(cmd, image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback.get(), 1, &region);
+  BarrierBatch after;
+  after.transition(image, final_use);
+  after.buffer_to_host(readback.get());
+  after.record(cmd);
+  VKVOL_TRY(commands.submit_and_wait());
+  VKVOL_TRY(readback.invalidate(ctx));
+  return readback;
+}
+
 }  // namespace vkvol::vk

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <span>
 
+#include "vk/buffer.h"
 #include "vk/commands.h"
 #include "vk/image.h"
 
@@ -13,5 +14,9 @@ namespace vkvol::vk {
 // `final_use`. Enters: any use; leaves: final_use. Waits for completion.
 Result<void> upload_image(Context& ctx, Commands& commands, Image& image, std::span<const std::byte> texels,
                           ImageUse final_use);
+
+// Copies the whole of `image` (one layer, tightly packed) to a new host-visible buffer and leaves
+// the image in `final_use`. Enters: any use. Waits for completion; the buffer is ready to read.
+Result<Buffer> download_image(Context& ctx, Commands& commands, Image& image, ImageUse final_use);
 
 }  // namespace vkvol::vk
