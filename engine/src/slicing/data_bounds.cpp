@@ -59,12 +59,16 @@ DataBounds tight_data_bounds(const BrickRanges& ranges, const TransferTable& tab
   };
 
   constexpr int B = BrickRanges::kBrick;
+  const glm::ivec3 dims = ranges.dims;
+  auto index = [&](int bx, int by, int bz) { return (std::size_t(bz) * dims.y + by) * dims.x + bx; };
+  std::vector<bool> visible(ranges.min.size(), false);
   glm::ivec3 lo(std::numeric_limits<int>::max()), hi(std::numeric_limits<int>::min());
-  for (int bz = 0; bz < ranges.dims.z; ++bz)
-    for (int by = 0; by < ranges.dims.y; ++by)
-      for (int bx = 0; bx < ranges.dims.x; ++bx) {
-        const std::size_t b = (std::size_t(bz) * ranges.dims.y + by) * ranges.dims.x + bx;
+  for (int bz = 0; bz < dims.z; ++bz)
+    for (int by = 0; by < dims.y; ++by)
+      for (int bx = 0; bx < dims.x; ++bx) {
+        const std::size_t b = index(bx, by, bz);
         if (!reaches_visible(ranges.min[b], ranges.max[b])) continue;
+        visible[b] = true;
         ++out.visible_bricks;
         lo = glm::min(lo, glm::ivec3(bx, by, bz));
         hi = glm::max(hi, glm::ivec3(bx, by, bz));
@@ -74,19 +78,39 @@ DataBounds tight_data_bounds(const BrickRanges& ranges, const TransferTable& tab
     return out;
   }
   out.has_data = true;
-  // Brick b covers voxel coordinates [b·B, (b+1)·B]; half a voxel more each side.
+  // Brick b covers voxel coordinates [b·B, (b+1)·B]; half a voxel more each side covers the
+  // GPU's coordinate rounding. Axes of one voxel keep the original (degenerate) extent.
   const glm::dvec3 last = glm::dvec3(glm::max(ranges.voxels - 1, glm::ivec3(1)));
-  const glm::dvec3 v0 = glm::clamp(glm::dvec3(lo * B) - 0.5, glm::dvec3(0.0), last);
-  const glm::dvec3 v1 = glm::clamp(glm::dvec3((hi + 1) * B) + 0.5, glm::dvec3(0.0), last);
   const glm::dvec3 world_per_voxel = ranges.bounds.size() / last;
-  out.box.min = ranges.bounds.min + v0 * world_per_voxel;
-  out.box.max = ranges.bounds.min + v1 * world_per_voxel;
-  // Axes of one voxel: keep the original (degenerate) extent.
-  for (int a = 0; a < 3; ++a)
-    if (ranges.voxels[a] <= 1) {
-      out.box.min[a] = ranges.bounds.min[a];
-      out.box.max[a] = ranges.bounds.max[a];
-    }
+  auto world_box = [&](glm::ivec3 first, glm::ivec3 end) {
+    const glm::dvec3 v0 = glm::clamp(glm::dvec3(first * B) - 0.5, glm::dvec3(0.0), last);
+    const glm::dvec3 v1 = glm::clamp(glm::dvec3(end * B) + 0.5, glm::dvec3(0.0), last);
+    Box w{ranges.bounds.min + v0 * world_per_voxel, ranges.bounds.min + v1 * world_per_voxel};
+    for (int a = 0; a < 3; ++a)
+      if (ranges.voxels[a] <= 1) {
+        w.min[a] = ranges.bounds.min[a];
+        w.max[a] = ranges.bounds.max[a];
+      }
+    return w;
+  };
+  out.box = world_box(lo, hi + 1);
+  const glm::dvec3 brick_world = double(B) * world_per_voxel;
+  out.brick_size_world = std::min({brick_world.x, brick_world.y, brick_world.z});
+
+  auto visible_at = [&](int bx, int by, int bz) {
+    if (bx < 0 || by < 0 || bz < 0 || bx >= dims.x || by >= dims.y || bz >= dims.z) return false;
+    return bool(visible[index(bx, by, bz)]);
+  };
+  for (int bz = 0; bz < dims.z; ++bz)
+    for (int by = 0; by < dims.y; ++by)
+      for (int bx = 0; bx < dims.x; ++bx) {
+        if (!visible[index(bx, by, bz)]) continue;
+        bool interior = true;
+        for (int dz = -1; dz <= 1 && interior; ++dz)
+          for (int dy = -1; dy <= 1 && interior; ++dy)
+            for (int dx = -1; dx <= 1 && interior; ++dx) interior = visible_at(bx + dx, by + dy, bz + dz);
+        if (!interior) out.hull_bricks.push_back(world_box({bx, by, bz}, glm::ivec3(bx, by, bz) + 1));
+      }
   return out;
 }
 

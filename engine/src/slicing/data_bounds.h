@@ -33,10 +33,17 @@ BrickRanges compute_brick_ranges(const Volume& volume);
 // The box (inside `ranges.bounds`) around every brick whose value range meets a table entry with
 // σ > 0, grown by half a voxel to cover the GPU's coordinate rounding. `has_data` is false (and
 // the box degenerate) when nothing is visible.
+//
+// `hull_bricks` are the world boxes (grown and clamped like `box`) of the visible bricks with an
+// invisible or missing neighbour among their 26: the convex hull of a plane's cut through them
+// contains the plane's cut through every visible brick (slicing/slice_region.h), because an
+// extreme point of that cut lies on the visible set's surface, and interior bricks touch none of it.
 struct DataBounds {
   Box box;
   bool has_data = false;
   std::uint64_t visible_bricks = 0, total_bricks = 0;
+  std::vector<Box> hull_bricks;
+  double brick_size_world = 0.0;  // the smallest extent of a brick's box before clamping
 };
 DataBounds tight_data_bounds(const BrickRanges& ranges, const TransferTable& table);
 

@@ -93,12 +93,13 @@ CameraMatrices light_matrices(const Light& light, const Box& box) {
   return camera_matrices(cam, box, 1.0);
 }
 
-SliceTriangles triangulate_planes(const Box& box, glm::dvec3 axis, const std::vector<double>& offsets) {
+SliceTriangles triangulate_planes(const SliceRegion& region, glm::dvec3 axis, const std::vector<double>& offsets) {
   SliceTriangles out;
+  const PlaneSweep sweep(region, axis);
   out.first.reserve(offsets.size());
   out.count.reserve(offsets.size());
   for (double o : offsets) {
-    const std::vector<glm::dvec3> poly = intersect_plane_box(box, axis, o);
+    const std::vector<glm::dvec3> poly = sweep.polygon(o);
     out.first.push_back(static_cast<std::uint32_t>(out.vertices.size()));
     for (std::size_t i = 1; i + 1 < poly.size(); ++i) {
       out.vertices.emplace_back(poly[0]);

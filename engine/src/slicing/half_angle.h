@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "slicing/slice_region.h"
 #include "vkvol/camera.h"
 #include "vkvol/light.h"
 #include "vkvol/volume.h"
@@ -47,6 +48,6 @@ struct SliceTriangles {
   std::vector<glm::vec3> vertices;
   std::vector<std::uint32_t> first, count;  // per slice, in plan order
 };
-SliceTriangles triangulate_planes(const Box& box, glm::dvec3 axis, const std::vector<double>& offsets);
+SliceTriangles triangulate_planes(const SliceRegion& region, glm::dvec3 axis, const std::vector<double>& offsets);
 
 }  // namespace vkvol::slicing

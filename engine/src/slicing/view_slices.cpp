@@ -62,11 +62,12 @@ SlicePlan plan_view_slices(const Box& box, const Camera& camera, const ClipRange
   return plan;
 }
 
-std::vector<glm::vec3> triangulate_slices(const Box& box, const SlicePlan& plan) {
+std::vector<glm::vec3> triangulate_slices(const SliceRegion& region, const SlicePlan& plan) {
   std::vector<glm::vec3> triangles;
   const double eye_offset = glm::dot(plan.axis, plan.eye);
+  const PlaneSweep sweep(region, plan.axis);
   for (double depth : plan.depths) {
-    const std::vector<glm::dvec3> poly = intersect_plane_box(box, plan.axis, eye_offset + depth);
+    const std::vector<glm::dvec3> poly = sweep.polygon(eye_offset + depth);
     // Fan from vertex 0; the polygon is convex and CCW about the view axis.
     for (std::size_t i = 1; i + 1 < poly.size(); ++i) {
       triangles.emplace_back(poly[0]);

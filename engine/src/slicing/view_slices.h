@@ -6,6 +6,7 @@
 
 #include <vector>
 
+#include "slicing/slice_region.h"
 #include "vkvol/camera.h"
 #include "vkvol/volume.h"
 
@@ -27,8 +28,8 @@ struct SlicePlan {
 SlicePlan plan_view_slices(const Box& box, const Camera& camera, const ClipRange& clip, int slices,
                            double sample_distance_world);
 
-// Triangle list (world positions) of every slice's polygon, in the plan's back-to-front order;
-// each polygon is a fan, wound counter-clockwise about the view axis.
-std::vector<glm::vec3> triangulate_slices(const Box& box, const SlicePlan& plan);
+// Triangle list (world positions) of every slice's polygon in `region`, in the plan's
+// back-to-front order; each polygon is a fan, wound counter-clockwise about the view axis.
+std::vector<glm::vec3> triangulate_slices(const SliceRegion& region, const SlicePlan& plan);
 
 }  // namespace vkvol::slicing

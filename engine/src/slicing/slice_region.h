@@ -1,0 +1,49 @@
+// Where slice polygons are drawn: empty-space skipping at brick level. A plane's polygon is its
+// cut through the region's box, narrowed, when bricks are given, to the convex hull of its cuts
+// through them. Outside that hull the plane crosses only bricks whose samples have σ = 0
+// (slicing/data_bounds.h), so fewer fragments are drawn and the image does not change.
+#pragma once
+
+#include <glm/glm.hpp>
+
+#include <span>
+#include <vector>
+
+#include "vkvol/volume.h"
+
+namespace vkvol::slicing {
+
+struct SliceRegion {
+  Box box;
+  std::span<const Box> bricks;  // the visible set's hull bricks; empty: the whole box
+  double brick_size = 0.0;      // the smallest extent of a brick (DataBounds::brick_size_world)
+  double grow = 0.0;            // world margin added around the box and every brick
+
+  SliceRegion(const Box& b) : box(b) {}  // NOLINT: a plain box is a region
+  SliceRegion(const Box& b, std::span<const Box> hull_bricks, double brick_size_world)
+      : box(b), bricks(hull_bricks), brick_size(brick_size_world) {}
+  SliceRegion grown(double margin) const;
+};
+
+// The polygons of many parallel planes through one region: bricks are sorted along the normal
+// once, so each plane visits only the bricks it can cut.
+class PlaneSweep {
+ public:
+  PlaneSweep(const SliceRegion& region, glm::dvec3 normal);
+  // The polygon on {p : dot(normal, p) = offset}, convex and counter-clockwise about the normal;
+  // fewer than 3 vertices when nothing is drawn there.
+  std::vector<glm::dvec3> polygon(double offset) const;
+
+ private:
+  struct Brick {
+    double center, radius;  // along the normal
+    Box box;
+  };
+  Box box_;
+  glm::dvec3 normal_;
+  std::vector<Brick> bricks_;  // by increasing center
+  double max_radius_ = 0.0;
+  bool narrow_ = false;
+};
+
+}  // namespace vkvol::slicing
