@@ -8,6 +8,8 @@
 #include <functional>
 #include <numbers>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "vkvol/volume_io.h"
 
@@ -76,7 +78,9 @@ double cloud(glm::dvec3 p) {
   double sum = 0.0;
   for (const Blob& b : cloud_blobs()) {
     const glm::dvec3 d = p - b.center;
-    sum += b.density * std::exp(-glm::dot(d, d) / (2.0 * b.radius * b.radius));
+    // Past 7.5 radii a blob adds < 1e-12 of its density, far below a float voxel's precision.
+    const double x = glm::dot(d, d) / (2.0 * b.radius * b.radius);
+    if (x < 28.0) sum += b.density * std::exp(-x);
   }
   // Three octaves of value noise erode the blobs' edges into wisps.
   const double noise = 0.5 * value_noise(p * 3.0 + 17.0) + 0.3 * value_noise(p * 7.0 + 5.0) +
@@ -158,11 +162,20 @@ Result<Volume> make_demo_volume(std::string_view spec) {
   float* out = reinterpret_cast<float*>(volume.data());
   // -1 + 2i/(n-1) rather than -1 + i*step: grids whose sizes share points hit them exactly.
   auto coord = [n](int i) { return -1.0 + 2.0 * double(i) / double(n - 1); };
-  for (int k = 0; k < n; ++k)
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i)
-        out[(std::size_t(k) * std::size_t(n) + std::size_t(j)) * std::size_t(n) + std::size_t(i)] =
-            static_cast<float>(std::clamp(field({coord(i), coord(j), coord(k)}), 0.0, 1.0));
+  // Slabs of z on every core: each voxel is a pure function of its position, so the result does
+  // not depend on the split.
+  auto fill = [&](int k0, int k1) {
+    for (int k = k0; k < k1; ++k)
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i)
+          out[(std::size_t(k) * std::size_t(n) + std::size_t(j)) * std::size_t(n) + std::size_t(i)] =
+              static_cast<float>(std::clamp(field({coord(i), coord(j), coord(k)}), 0.0, 1.0));
+  };
+  const int threads = std::clamp(int(std::thread::hardware_concurrency()), 1, std::max(1, n / 8));
+  std::vector<std::thread> workers;
+  for (int t = 1; t < threads; ++t) workers.emplace_back(fill, n * t / threads, n * (t + 1) / threads);
+  fill(0, n / threads);
+  for (std::thread& w : workers) w.join();
   volume.update_range();
   volume.description = "demo:" + std::string(name) + " (n=" + std::to_string(n) + ")";
   return volume;
