@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "test_support.h"
+#include "test_volumes.h"
 #include "vkvol/engine.h"
 
 namespace vkvol {
@@ -59,6 +60,81 @@ TEST_F(EngineTest, InvalidSettingsAreRejectedBeforeAnyWork) {
   auto image = engine().render(TransferFunction::default_for(0, 1, 1), Camera{}, settings);
   ASSERT_FALSE(image.ok());
   EXPECT_EQ(image.error().code, ErrorCode::InvalidArgument);
+}
+
+// Command-buffer replay: the third identical frame on submits the recorded commands again; the
+// images match bit for bit and any change of input records afresh.
+TEST_F(EngineTest, IdenticalFramesReplayTheRecordedCommands) {
+  const Volume volume = test::smooth_blobs(24);
+  ASSERT_TRUE(engine().set_volume(volume).ok());
+  for (Technique technique : {Technique::ViewAligned, Technique::HalfAngle, Technique::Translucent}) {
+    SCOPED_TRACE(to_string(technique));
+    RenderSettings s;
+    s.technique = technique;
+    s.width = s.height = 40;
+    s.slices = 48;
+    Camera camera = Camera::fit(volume.bounds(), {0.2, -0.3, -1.0}, Projection::Perspective, 1.0);
+    Light light;
+    light.direction = {0.5, -0.8, -0.3};
+    TransferFunction tf = test::ramp_tf();
+    tf.indirect.blur_angle_deg = technique == Technique::Translucent ? 10.0 : 0.0;  // keeps the translucent path
+    std::vector<bool> replayed;
+    std::vector<Image> images;
+    for (int i = 0; i < 4; ++i) {
+      RenderStats st;
+      auto image = engine().render(tf, camera, {&light, 1}, s, &st);
+      ASSERT_TRUE(image.ok()) << image.error().message;
+      replayed.push_back(st.replayed);
+      images.push_back(*image);
+      EXPECT_GT(st.slices, 0);
+    }
+    EXPECT_EQ(replayed, (std::vector<bool>{false, false, true, true}));
+    for (const Image& image : images) EXPECT_EQ(image.rgba, images[0].rgba);
+
+    // Any input change records again.
+    camera.position.x += 1e-3;
+    RenderStats st;
+    ASSERT_TRUE(engine().render(tf, camera, {&light, 1}, s, &st).ok());
+    EXPECT_FALSE(st.replayed);
+    light.intensity *= 2.0;
+    ASSERT_TRUE(engine().render(tf, camera, {&light, 1}, s, &st).ok());
+    EXPECT_FALSE(st.replayed);
+
+    // Off: never replays.
+    EngineTuning tuning;
+    tuning.replay = false;
+    engine().set_tuning(tuning);
+    for (int i = 0; i < 3; ++i) {
+      ASSERT_TRUE(engine().render(tf, camera, {&light, 1}, s, &st).ok());
+      EXPECT_FALSE(st.replayed);
+    }
+    engine().set_tuning(EngineTuning{});
+  }
+}
+
+TEST_F(EngineTest, ReplayStopsAfterWorkThatMovesTheFramesImages) {
+  const Volume volume = test::smooth_blobs(20);
+  ASSERT_TRUE(engine().set_volume(volume).ok());
+  RenderSettings s;
+  s.technique = Technique::Translucent;
+  s.width = s.height = 32;
+  s.slices = 32;
+  const Camera camera = Camera::fit(volume.bounds(), {0.2, -0.3, -1.0}, Projection::Perspective, 1.0);
+  const Light light;
+  TransferFunction tf = test::ramp_tf();
+  tf.indirect.blur_angle_deg = 10.0;
+  RenderStats st;
+  for (int i = 0; i < 3; ++i) ASSERT_TRUE(engine().render(tf, camera, {&light, 1}, s, &st).ok());
+  EXPECT_TRUE(st.replayed);
+  ASSERT_TRUE(engine().read_light_buffer().ok());
+  ASSERT_TRUE(engine().render(tf, camera, {&light, 1}, s, &st).ok());
+  EXPECT_FALSE(st.replayed);
+  ASSERT_TRUE(engine().render_probe(ProbeShader::Trivial, camera, s).ok());
+  ASSERT_TRUE(engine().render(tf, camera, {&light, 1}, s, &st).ok());
+  EXPECT_FALSE(st.replayed);
+  ASSERT_TRUE(engine().set_volume(volume).ok());
+  ASSERT_TRUE(engine().render(tf, camera, {&light, 1}, s, &st).ok());
+  EXPECT_FALSE(st.replayed);
 }
 
 }  // namespace

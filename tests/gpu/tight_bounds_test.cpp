@@ -60,9 +60,9 @@ TEST_P(TightBounds, ImageUnchangedWithin1e6Relative) {
   const TransferFunction tf = fringe_tf();
 
   RenderStats tight_stats, full_stats;
-  engine().set_tuning(EngineTuning{true, false});
+  engine().set_tuning(EngineTuning{.tight_bounds = true, .pass_timing = false});
   auto tight = engine().render(tf, camera, {&light, 1}, s, &tight_stats);
-  engine().set_tuning(EngineTuning{false, false});
+  engine().set_tuning(EngineTuning{.tight_bounds = false, .pass_timing = false});
   auto full = engine().render(tf, camera, {&light, 1}, s, &full_stats);
   engine().set_tuning(EngineTuning{});
   ASSERT_TRUE(tight.ok()) << tight.error().message;
@@ -90,6 +90,80 @@ INSTANTIATE_TEST_SUITE_P(
       const Case& c = param_info.param;
       return std::string(c.technique == Technique::HalfAngle ? "HalfAngle" : "ViewAligned") +
              (c.projection == Projection::Perspective ? "Perspective" : "Orthographic") +
+             std::to_string(param_info.index);
+    });
+
+// Two blobs in opposite corners: their bounding box is the whole volume, so only brick-level
+// skipping can shrink the slices (to the hull of the bricks each plane cuts).
+Volume opposite_blobs(int n) {
+  Volume v = Volume::create(glm::ivec3(n), VoxelType::Float32, glm::dvec3(2.0 / (n - 1)), glm::dvec3(-1.0)).value();
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const glm::dvec3 p = glm::dvec3(i, j, k) / double(n - 1) * 2.0 - 1.0;
+        const double r = std::min(glm::length(p - glm::dvec3(0.7)), glm::length(p + glm::dvec3(0.7))) / 0.3;
+        v.set_value(i, j, k, std::max(0.0, 1.0 - r * r));
+      }
+  v.update_range();
+  return v;
+}
+
+class BrickSkipping : public GpuTest, public ::testing::WithParamInterface<Case> {};
+
+TEST_P(BrickSkipping, ImageUnchangedWithin1e6RelativeAndFewerFragments) {
+  const Case c = GetParam();
+  const Volume volume = opposite_blobs(97);  // 6 bricks per axis
+  ASSERT_TRUE(engine().set_volume(volume).ok());
+  RenderSettings s;
+  s.technique = c.technique;
+  s.width = s.height = 64;
+  s.slices = 96;
+  s.precision = Precision::Float32;
+  const Camera camera = Camera::fit(volume.bounds(), {-0.4, 0.3, -1.0}, c.projection, 1.0);
+  Light light;
+  light.direction = c.light_dir;
+  light.intensity = 10.0;
+  TransferFunction tf = fringe_tf();
+  if (c.technique == Technique::Translucent) {  // terms that keep the translucent path recording
+    tf.indirect.blur_angle_deg = 8.0;
+    tf.surface.weight = 0.5;
+    tf.surface.gradient_high = 1.0;
+  }
+
+  RenderStats bricks_stats, box_stats, full_stats;
+  engine().set_tuning(EngineTuning{.tight_bounds = true, .brick_skipping = true});
+  auto bricks = engine().render(tf, camera, {&light, 1}, s, &bricks_stats);
+  engine().set_tuning(EngineTuning{.tight_bounds = true, .brick_skipping = false});
+  auto box = engine().render(tf, camera, {&light, 1}, s, &box_stats);
+  engine().set_tuning(EngineTuning{.tight_bounds = false, .brick_skipping = false});
+  auto full = engine().render(tf, camera, {&light, 1}, s, &full_stats);
+  engine().set_tuning(EngineTuning{});
+  ASSERT_TRUE(bricks.ok()) << bricks.error().message;
+  ASSERT_TRUE(box.ok()) << box.error().message;
+  ASSERT_TRUE(full.ok()) << full.error().message;
+
+  EXPECT_GT(box_stats.fragments, 0.9 * full_stats.fragments) << "the blobs' box is the whole volume";
+  // Translucency's full-screen light passes (scissored to the data's box) are not narrowed.
+  EXPECT_LT(bricks_stats.fragments, (c.technique == Technique::Translucent ? 0.95 : 0.6) * box_stats.fragments);
+  std::printf("[measured] %s fragments: bricks %.0f, tight box %.0f, whole box %.0f\n", to_string(c.technique),
+              bricks_stats.fragments, box_stats.fragments, full_stats.fragments);
+  EXPECT_LE(compare_images(*bricks, *full).relative_rmse, 1e-6);
+  EXPECT_LE(compare_images(*box, *full).relative_rmse, 1e-6);
+  double alpha = 0.0;
+  for (std::size_t i = 3; i < full->rgba.size(); i += 4) alpha += double(full->rgba[i]);
+  EXPECT_GT(alpha / (s.width * s.height), 0.02) << "the blobs are visible";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Techniques, BrickSkipping,
+    ::testing::Values(Case{Technique::ViewAligned, Projection::Perspective, {0, -1, 0}},
+                      Case{Technique::HalfAngle, Projection::Orthographic, {0.6, -0.7, -0.4}},
+                      Case{Technique::HalfAngle, Projection::Perspective, {-0.3, 0.2, 1.0}},  // light faces the eye
+                      Case{Technique::Translucent, Projection::Perspective, {0.6, -0.7, -0.4}}),
+    [](const ::testing::TestParamInfo<Case>& param_info) {
+      return std::string(param_info.param.technique == Technique::ViewAligned ? "ViewAligned"
+                         : param_info.param.technique == Technique::HalfAngle ? "HalfAngle"
+                                                                              : "Translucent") +
              std::to_string(param_info.index);
     });
 
@@ -125,7 +199,7 @@ TEST_F(Performance, PassTimesAddUpToTheFrame) {
   s.slices = 24;
   const Camera camera = Camera::fit(volume.bounds(), {0, -0.3, -1}, Projection::Perspective, 1.0);
   const Light light;
-  engine().set_tuning(EngineTuning{true, true});
+  engine().set_tuning(EngineTuning{.tight_bounds = true, .pass_timing = true});
   RenderStats st;
   auto image = engine().render(test::ramp_tf(), camera, {&light, 1}, s, &st);
   engine().set_tuning(EngineTuning{});

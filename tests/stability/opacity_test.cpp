@@ -58,6 +58,8 @@ TEST_F(StabilityTest, AlphaNearOne4096Slices) {
       const TransferFunction tf = uniform_tf(alpha, 0.01, {1, 1, 1});
       const Camera camera = Camera::fit(cube.bounds(), {0.3, 0.2, -1}, Projection::Perspective, 1.0);
       RenderSettings settings = small_settings(16, 4096, p);
+      // The blend's own saturation: early termination would stop the pixel at alpha 0.999.
+      settings.termination_opacity = 1.0;
       const Image image = gpu(cube, tf, camera, settings);
       const std::string what = std::string(alpha < 1.0 ? "alpha 1-1e-7 " : "alpha 1 ") + to_string(p);
       // No overshoot in any format. Saturation reaches 1 up to the buffer's rounding: blending
@@ -69,6 +71,11 @@ TEST_F(StabilityTest, AlphaNearOne4096Slices) {
       VKVOL_MEASURED("%s: centre alpha %.9f, max alpha %.9f (bound: <= 1, >= 1 - %.2e)\n", what.c_str(), centre,
                      max_alpha(image), bound);
       EXPECT_NEAR(centre, 1.0, bound) << what;
+      // Terminated, the pixel stops at or above the threshold and still never overshoots.
+      settings.termination_opacity = 0.999;
+      const Image stopped = gpu(cube, tf, camera, settings);
+      expect_sane(stopped, what + " terminated", 1e-7);
+      EXPECT_GE(stopped.pixel(8, 8).a, 0.999 - bound) << what;
     }
   }
 }

@@ -22,6 +22,8 @@ struct Camera {
   double near_plane = 0.0;     // 0: chosen from the volume (see clip_range)
   double far_plane = 0.0;      // 0: chosen from the volume
 
+  bool operator==(const Camera&) const = default;
+
   // A camera looking along `view_dir` at the box centre, framing the whole box.
   static Camera fit(const Box& box, glm::dvec3 view_dir, Projection projection, double aspect,
                     double fov_y_deg = 30.0);

@@ -57,13 +57,23 @@ struct RenderStats {
   // half-angle) and the light passes it recorded.
   Technique technique = Technique::ViewAligned;
   int light_passes = 0;
+  // The frame submitted the previous frame's command buffer again (EngineTuning::replay).
+  bool replayed = false;
 };
 
 // Switches for measuring the engine's optimisations against their absence (`vkvol bench`).
 struct EngineTuning {
   bool tight_bounds = true;  // clip slices to the bounds of data the transfer function makes visible
+  // ... and each slice further to the convex hull of the visible 16³ bricks it cuts (needs tight_bounds)
+  bool brick_skipping = true;
   bool pass_timing = false;  // timestamps around every pass; costs a device wait per pass
   bool prune = true;         // drop the terms, passes and buffers the scene cannot use (RenderPlan)
+  // Submit the previous frame's command buffer again when nothing it was recorded from changed.
+  bool replay = true;
+  // Stop pixels whose alpha reached RenderSettings::termination_opacity (front-to-back eye passes)
+  bool early_termination = true;
+
+  bool operator==(const EngineTuning&) const = default;
 };
 
 // What a render will do, derived from the scene before recording (`Engine::plan`, `--explain`).
@@ -88,6 +98,7 @@ struct RenderPlan {
   bool surface_shading = false;  // translucent: the gradient volume and the S term
   bool indirect_light = false;   // translucent: chromatic/blurred indirect light, two light buffers
   bool light_passes = false;     // lit techniques: a light pass after every eye pass but the last
+  bool early_termination = false;  // eye passes front to back, saturated pixels stencilled out
   int eye_passes_per_slice = 1, light_passes_per_slice = 0;
   int slices = 0;                // planned across the volume's box
   int slices_drawn = 0;          // of those, the ones that meet the tight box (drawn)

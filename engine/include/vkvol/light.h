@@ -19,6 +19,8 @@ struct Light {
   glm::dvec3 position{0.0};              // point: world position
   glm::dvec3 color{1.0};                 // linear RGB, >= 0
   double intensity = 1.0;                // >= 0, scales color
+
+  bool operator==(const Light&) const = default;
 };
 
 }  // namespace vkvol

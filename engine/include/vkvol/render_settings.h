@@ -34,9 +34,16 @@ struct RenderSettings {
   int light_buffer_width = 0, light_buffer_height = 0;  // 0: the image size
   double phase_g = 0.0;  // Henyey–Greenstein asymmetry in (−1, 1); 0 is isotropic (1/4π)
 
+  // Early ray termination (front-to-back eye passes): a pixel whose accumulated alpha reaches
+  // this stops receiving slices. It loses at most (1 − A)·max(c, b) per colour channel, c the
+  // largest radiance per unit opacity behind it, b the premultiplied background (docs/MODEL.md);
+  // 0.999 drops at most 1e-3 of the ray's weight. In (0, 1]; 1 turns termination off.
+  double termination_opacity = 0.999;
+
   static constexpr int kMaxSlices = 16384;
   static constexpr int kMaxImageSize = 16384;
   Result<void> validate() const;
+  bool operator==(const RenderSettings&) const = default;
 };
 
 }  // namespace vkvol

@@ -35,6 +35,8 @@ struct ControlPoint {
   // Translucency (Kniss et al. 2002): the transport colour 1 − α_i, the fraction of indirect light
   // per channel that passes a reference length. Unset: 1 − alpha (indirect attenuated like direct).
   std::optional<glm::dvec3> transport;
+
+  bool operator==(const ControlPoint&) const = default;
 };
 
 // Surface shading weight S from the gradient magnitude (data units per world unit):
@@ -45,6 +47,8 @@ struct SurfaceShading {
   double gradient_low = 0.0, gradient_high = 0.0;
   double specular = 0.3;         // specular coefficient of the normalised Blinn–Phong lobe
   double shininess = 32.0;
+
+  bool operator==(const SurfaceShading&) const = default;
 };
 
 // How indirect light spreads as it travels (the blur of Kniss et al.).
@@ -58,6 +62,8 @@ struct IndirectLight {
   double blur_angle_deg = 0.0;           // θ: the cone's full angle at the reference distance
   double blur_reference_distance = 1.0;  // world units; Distance rule: σ_blur(D) = D·tan(θ/2)
   BlurRule rule = BlurRule::Distance;
+
+  bool operator==(const IndirectLight&) const = default;
 };
 
 // The table both the GPU and the CPU reference sample. Entry i holds (r, g, b, σ) at value
@@ -87,6 +93,7 @@ class TransferFunction {
   IndirectLight indirect;            // translucent technique only
 
   bool has_transport() const;
+  bool operator==(const TransferFunction&) const = default;
 
   // Parses the JSON form (see docs/FORMATS.md). `source` names the file in error messages.
   static Result<TransferFunction> from_json(std::string_view text, std::string_view source);

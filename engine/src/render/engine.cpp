@@ -51,9 +51,40 @@ struct Engine::Impl {
   Result<RenderPlan> make_plan(const TransferFunction& tf, const TransferTable& table, const Camera& camera,
                                const CameraMatrices& matrices, std::span<const Light> lights,
                                const RenderSettings& settings);
-  // The box slices are clipped to: the visible data's bounds, recomputed when the table changes.
-  Box draw_box(const TransferTable& baked);
+  // Where slices are drawn: the visible data's bounds and hull bricks, recomputed when the table
+  // changes (the bricks point into `bounds`).
+  slicing::SliceRegion draw_region(const TransferTable& baked);
   Result<render::PassTimer*> pass_timer();
+
+  // Command-buffer replay (EngineTuning::replay): what the last frame was recorded from, and what
+  // its technique reported. Anything else that records into the images a frame uses (a new
+  // volume, the probe, a light-buffer readback) forgets it.
+  struct FrameInputs {
+    TransferFunction tf;
+    Camera camera;
+    std::vector<Light> lights;
+    RenderSettings settings;
+    EngineTuning tuning;
+    bool operator==(const FrameInputs&) const = default;
+  };
+  struct FrameResults {
+    int slices_drawn = 0;
+    double slice_spacing_world = 0.0;
+    double fragments = 0.0;
+    int light_passes_drawn = 0;
+    Box draw_box;
+    Technique technique = Technique::ViewAligned;
+  };
+  struct Recording {
+    std::optional<FrameInputs> inputs;
+    int times = 0;    // consecutive recordings from equal inputs
+    int replays = 0;  // submissions since the last recording
+    FrameResults results;
+  };
+  vk::Commands frame_commands;  // the frame's own buffer: uploads use `commands`
+  Recording recording;
+  Result<void> record_frame(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
+                            const RenderSettings& settings, render::PassTimer* timer);
 };
 
 Engine::Engine(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -69,6 +100,7 @@ Result<Engine> Engine::create(const EngineOptions& options) {
   co.on_validation_message = options.on_validation_message;
   VKVOL_ASSIGN(impl->ctx, vk::Context::create(co));
   VKVOL_ASSIGN(impl->commands, vk::Commands::create(*impl->ctx));
+  VKVOL_ASSIGN(impl->frame_commands, vk::Commands::create(*impl->ctx));
   return Engine(std::move(impl));
 }
 
@@ -79,6 +111,7 @@ const DeviceInfo& Engine::device() const { return impl_->ctx->info(); }
 std::uint64_t Engine::validation_message_count() const { return impl_->ctx->validation_message_count(); }
 
 Result<void> Engine::set_volume(const Volume& volume) {
+  impl_->recording = {};
   impl_->volume.reset();  // free the old textures first: two large volumes may not fit together
   impl_->gradient.reset();
   if (impl_->axis_aligned) impl_->axis_aligned->release_stacks();  // rebuilt from the new volume
@@ -103,19 +136,37 @@ Result<RenderPlan> Engine::plan(const TransferFunction& tf, const Camera& camera
 void Engine::set_tuning(const EngineTuning& tuning) { impl_->tuning = tuning; }
 const EngineTuning& Engine::tuning() const { return impl_->tuning; }
 
-Box Engine::Impl::draw_box(const TransferTable& baked) {
+slicing::SliceRegion Engine::Impl::draw_region(const TransferTable& baked) {
   if (!tuning.tight_bounds || bricks.empty()) return volume->bounds();
   if (bounds_table.empty() || baked.entries != bounds_table) {
     bounds = slicing::tight_data_bounds(bricks, baked);
     bounds_table = baked.entries;
   }
-  return bounds.box;
+  if (!tuning.brick_skipping || !bounds.has_data) return bounds.box;
+  return {bounds.box, bounds.hull_bricks, bounds.brick_size_world};
 }
 
 Result<RenderPlan> Engine::Impl::make_plan(const TransferFunction& tf, const TransferTable& baked, const Camera& camera,
                                            const CameraMatrices& matrices, std::span<const Light> lights,
                                            const RenderSettings& settings) {
-  return render::derive_plan({tf, baked, lights, settings, camera, matrices, *volume, draw_box(baked), tuning.prune});
+  const slicing::SliceRegion region = draw_region(baked);
+  VKVOL_ASSIGN(RenderPlan plan, render::derive_plan({tf, baked, lights, settings, camera, matrices, *volume, region,
+                                                     tuning.prune, tuning.early_termination,
+                                                     render::termination_mask_format(*ctx)}));
+  // Empty-space skipping happens in the geometry, so it is reported here rather than as a term of
+  // the technique.
+  const std::string bricks_seen = std::to_string(bounds.visible_bricks) + " of " + std::to_string(bounds.total_bricks) +
+                                  " bricks of 16³ visible";
+  plan.terms.push_back({"tight box", tuning.tight_bounds && !bricks.empty(),
+                        !tuning.tight_bounds ? "tight bounds off" : "slices clipped to the visible bricks' box: " + bricks_seen});
+  plan.terms.push_back({"brick skipping", !region.bricks.empty(),
+                        !tuning.tight_bounds || !tuning.brick_skipping
+                            ? "brick skipping off"
+                            : region.bricks.empty() ? "nothing visible to narrow to"
+                                                    : "each slice cut to the hull of the " +
+                                                          std::to_string(region.bricks.size()) +
+                                                          " surface bricks it crosses"});
+  return plan;
 }
 
 Result<void> Engine::Impl::prepare(const TransferTable& baked, const RenderPlan& plan) {
@@ -134,6 +185,7 @@ Result<void> Engine::Impl::prepare(const TransferTable& baked, const RenderPlan&
 
 Result<Image> Engine::read_light_buffer() {
   if (!impl_->translucent) return make_error(ErrorCode::InvalidArgument, "read_light_buffer: no translucent render yet");
+  impl_->recording = {};  // the readback moves the light buffer out of the state frames leave it in
   return impl_->translucent->read_light_buffer(*impl_->ctx, impl_->commands);
 }
 
@@ -188,29 +240,24 @@ Result<Image> Engine::render(const TransferFunction& tf, const Camera& camera, s
   vk::Context& ctx = *impl_->ctx;
   render::VolumeTexture& volume = *impl_->volume;
 
-  const TransferTable table = tf.bake(volume.value_min(), volume.value_max());
-  VKVOL_TRY(impl_->table.update(ctx, impl_->commands, table));
-  const CameraMatrices matrices =
-      camera_matrices(camera, volume.bounds(), double(settings.width) / double(settings.height));
-  VKVOL_TRY(impl_->eye.ensure(ctx, settings.width, settings.height, render::eye_format(settings.precision)));
-
-  VKVOL_ASSIGN(const RenderPlan plan, impl_->make_plan(tf, table, camera, matrices, lights, settings));
-  VKVOL_TRY(impl_->prepare(table, plan));
-  // The plan's technique records: translucency without its extra terms runs as half-angle.
-  RenderSettings planned = settings;
-  planned.technique = plan.technique;
+  Impl::FrameInputs inputs{tf, camera, {lights.begin(), lights.end()}, settings, impl_->tuning};
+  Impl::Recording& last = impl_->recording;
   VKVOL_ASSIGN(render::PassTimer* timer, impl_->pass_timer());
-  VKVOL_ASSIGN(VkCommandBuffer cmd, impl_->commands.begin());
-  render::Frame frame{ctx, cmd, impl_->eye, volume, impl_->table, table, &tf, camera, matrices, planned, lights};
-  frame.draw_box = impl_->draw_box(table);
-  frame.light_passes = plan.light_passes;
-  frame.timer = timer;
-  if (timer) timer->reset(cmd);
-  impl_->commands.write_start_timestamp();
-  VKVOL_TRY(impl_->record(frame, plan));
-  impl_->eye.record_readback(cmd);
-  impl_->commands.write_end_timestamp();
-  VKVOL_TRY(impl_->commands.submit_and_wait());
+  if (impl_->tuning.replay && last.inputs && *last.inputs == inputs && last.times >= 2) {
+    // Nothing the recording depends on changed, and the images start where the last frame left
+    // them: submit the same commands again.
+    VKVOL_TRY(impl_->frame_commands.submit_again_and_wait());
+    ++last.replays;
+  } else {
+    // The first repeat records once more: its images start from the state the frame leaves them
+    // in, so its commands (and not the first frame's) are the ones safe to replay.
+    const int times = last.inputs && *last.inputs == inputs ? last.times + 1 : 1;
+    VKVOL_TRY(impl_->record_frame(tf, camera, lights, settings, timer));
+    last.times = times;
+    last.inputs = std::move(inputs);
+    last.replays = 0;
+  }
+  const Impl::FrameResults& frame = last.results;
   VKVOL_ASSIGN(Image image, impl_->eye.read(ctx, settings.background));
   render::PassTimes passes;
   if (timer) {
@@ -220,19 +267,55 @@ Result<Image> Engine::render(const TransferFunction& tf, const Camera& camera, s
   if (stats) {
     stats->slices = frame.slices_drawn;
     stats->sample_distance_world = frame.slice_spacing_world;
-    stats->gpu_ms = impl_->commands.gpu_ms();
+    stats->gpu_ms = impl_->frame_commands.gpu_ms();
     stats->host_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - host_start).count();
     stats->device_bytes = ctx.allocated_bytes();
     stats->gpu_eye_ms = passes.eye_ms;
     stats->gpu_light_ms = passes.light_ms;
     stats->fragments = frame.fragments;
-    stats->technique = plan.technique;
+    stats->technique = frame.technique;
     stats->light_passes = frame.light_passes_drawn;
+    stats->replayed = last.replays > 0;
     const glm::dvec3 full = volume.bounds().size(), drawn = glm::max(frame.draw_box.size(), glm::dvec3(0.0));
     const double full_volume = full.x * full.y * full.z;
     stats->drawn_box_fraction = full_volume > 0.0 ? drawn.x * drawn.y * drawn.z / full_volume : 1.0;
   }
   return image;
+}
+
+Result<void> Engine::Impl::record_frame(const TransferFunction& tf, const Camera& camera,
+                                        std::span<const Light> lights, const RenderSettings& settings,
+                                        render::PassTimer* timer) {
+  recording.inputs.reset();  // a failure below leaves nothing to replay
+  const TransferTable table = tf.bake(volume->value_min(), volume->value_max());
+  VKVOL_TRY(this->table.update(*ctx, commands, table));
+  const CameraMatrices matrices =
+      camera_matrices(camera, volume->bounds(), double(settings.width) / double(settings.height));
+  VKVOL_TRY(eye.ensure(*ctx, settings.width, settings.height, render::eye_format(settings.precision)));
+
+  VKVOL_ASSIGN(const RenderPlan plan, make_plan(tf, table, camera, matrices, lights, settings));
+  VKVOL_TRY(prepare(table, plan));
+  // The plan's technique records: translucency without its extra terms runs as half-angle.
+  RenderSettings planned = settings;
+  planned.technique = plan.technique;
+  VKVOL_ASSIGN(VkCommandBuffer cmd, frame_commands.begin(vk::Commands::Use::Reusable));
+  render::Frame frame{*ctx, cmd, eye, *volume, this->table, table, &tf, camera, matrices, planned, lights};
+  const slicing::SliceRegion region = draw_region(table);
+  frame.draw_box = region.box;
+  frame.draw_bricks = region.bricks;
+  frame.brick_size_world = region.brick_size;
+  frame.light_passes = plan.light_passes;
+  frame.early_termination = plan.early_termination;
+  frame.timer = timer;
+  if (timer) timer->reset(cmd);
+  frame_commands.write_start_timestamp();
+  VKVOL_TRY(record(frame, plan));
+  eye.record_readback(cmd);
+  frame_commands.write_end_timestamp();
+  VKVOL_TRY(frame_commands.submit_and_wait());
+  recording.results = {frame.slices_drawn, frame.slice_spacing_world, frame.fragments, frame.light_passes_drawn,
+                       frame.draw_box, plan.technique};
+  return {};
 }
 
 Result<RenderStats> Engine::render_probe(ProbeShader shader, const Camera& camera, const RenderSettings& settings) {
@@ -241,6 +324,7 @@ Result<RenderStats> Engine::render_probe(ProbeShader shader, const Camera& camer
   vk::Context& ctx = *impl_->ctx;
   render::VolumeTexture& volume = *impl_->volume;
   VKVOL_ASSIGN(auto* probe, lazily(ctx, impl_->probe));
+  impl_->recording = {};  // the probe draws into the eye buffer
   const CameraMatrices matrices =
       camera_matrices(camera, volume.bounds(), double(settings.width) / double(settings.height));
   VKVOL_TRY(impl_->eye.ensure(ctx, settings.width, settings.height, render::eye_format(settings.precision)));

@@ -5,6 +5,11 @@
 #include <cmath>
 #include <cstring>
 
+#include "render/rendering_scope.h"
+#include "vk/check.h"
+#include "vk/pipeline.h"
+#include "vkvol_shaders.h"
+
 namespace vkvol::render {
 
 VkFormat eye_format(Precision precision) {
@@ -22,8 +27,10 @@ Result<void> EyeTarget::ensure(vk::Context& ctx, int width, int height, VkFormat
   desc.type = VK_IMAGE_TYPE_2D;
   desc.format = format;
   desc.extent = {std::uint32_t(width), std::uint32_t(height), 1};
-  desc.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+  // Sampled: the saturation pass reads its alpha.
+  desc.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
   desc.what = "eye buffer";
+  mask_ = vk::Image();  // remade at the new size, its descriptor pointed at the new image
   VKVOL_ASSIGN(image_, vk::Image::create(ctx, desc));
   const VkDeviceSize bytes = VkDeviceSize(width) * VkDeviceSize(height) * vk::texel_bytes(format);
   VKVOL_ASSIGN(readback_, vk::Buffer::create(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::BufferKind::Readback,
@@ -81,6 +88,64 @@ Result<Image> EyeTarget::read(vk::Context& ctx, glm::dvec4 background) const {
     if (!std::isfinite(v))
       return make_error(ErrorCode::Internal, "the rendered image contains NaN or Inf; refusing to return it");
   return out;
+}
+
+}  // namespace vkvol::render
+
+namespace vkvol::render {
+
+VkFormat termination_mask_format(vk::Context& ctx) {
+  for (VkFormat f : {VK_FORMAT_S8_UINT, VK_FORMAT_D24_UNORM_S8_UINT, VK_FORMAT_D32_SFLOAT_S8_UINT}) {
+    VkFormatProperties props{};
+    vkGetPhysicalDeviceFormatProperties(ctx.physical_device(), f, &props);
+    if (props.optimalTilingFeatures & VK_FORMAT_FEATURE_DEPTH_STENCIL_ATTACHMENT_BIT) return f;
+  }
+  return VK_FORMAT_UNDEFINED;
+}
+
+Result<void> EyeTarget::ensure_termination_mask(vk::Context& ctx) {
+  if (mask_.get()) return {};
+  const VkFormat format = termination_mask_format(ctx);
+  if (format == VK_FORMAT_UNDEFINED)
+    return make_error(ErrorCode::Unsupported,
+                      "early ray termination: the device supports no stencil attachment format (S8_UINT, "
+                      "D24_UNORM_S8_UINT, D32_SFLOAT_S8_UINT); set termination_opacity to 1");
+  vk::ImageDesc desc;
+  desc.format = format;
+  desc.extent = {std::uint32_t(width_), std::uint32_t(height_), 1};
+  desc.usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT;
+  desc.what = "termination mask";
+  VKVOL_ASSIGN(mask_, vk::Image::create(ctx, desc));
+  if (!saturation_pipeline_.get() || saturation_format_ != format) {
+    VKVOL_ASSIGN(sampler_, vk::create_linear_clamp_sampler(ctx));
+    const VkDescriptorSetLayoutBinding binding{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
+                                               VK_SHADER_STAGE_FRAGMENT_BIT, nullptr};
+    VKVOL_ASSIGN(saturation_set_, vk::create_descriptor_sets(ctx, {&binding, 1}));
+    const VkDescriptorSetLayout set_layout = saturation_set_.layout.get();
+    const VkPushConstantRange push{VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(float)};
+    VKVOL_ASSIGN(saturation_layout_, vk::create_pipeline_layout(ctx, {&set_layout, 1}, {&push, 1}));
+    VKVOL_ASSIGN(saturation_pipeline_,
+                 vk::create_saturation_pipeline(ctx, shaders::fullscreen_vert(), shaders::saturation_frag(),
+                                                saturation_layout_.get(), format));
+    saturation_format_ = format;
+  }
+  vk::DescriptorWriter().sampled_image(0, sampler_.get(), image_.view()).update(ctx.device(), saturation_set_.sets[0]);
+  return {};
+}
+
+void EyeTarget::record_saturation(VkCommandBuffer cmd, float threshold, VkRect2D rect) {
+  vk::BarrierBatch to_saturation;
+  to_saturation.transition(image_, vk::ImageUse::SampledFragment);
+  to_saturation.transition(mask_, vk::ImageUse::StencilAttachment);
+  to_saturation.record(cmd);
+  begin_stencil_scope(cmd, mask_);
+  vkCmdSetScissor(cmd, 0, 1, &rect);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, saturation_pipeline_.get());
+  const VkDescriptorSet set = saturation_set_.sets[0];
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, saturation_layout_.get(), 0, 1, &set, 0, nullptr);
+  vkCmdPushConstants(cmd, saturation_layout_.get(), VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(float), &threshold);
+  vkCmdDraw(cmd, 3, 1, 0, 0);
+  end_scope(cmd);
 }
 
 }  // namespace vkvol::render

@@ -8,6 +8,7 @@
 #include "render/gpu_timer.h"
 #include "render/transfer_texture.h"
 #include "render/volume_texture.h"
+#include "slicing/slice_region.h"
 #include "vkvol/camera.h"
 #include "vkvol/light.h"
 #include "vkvol/render_settings.h"
@@ -31,9 +32,16 @@ struct Frame {
   // to `draw_box` (tight proxy geometry: only σ > 0 lies inside it); `timer`, when set, brackets
   // every eye and light pass with timestamps.
   Box draw_box{};
+  // Brick-level empty-space skipping: the visible set's hull bricks, each slice narrowed to the
+  // hull of its cuts through them (slicing/slice_region.h); empty: slices fill draw_box.
+  std::span<const Box> draw_bricks;
+  double brick_size_world = 0.0;
+  slicing::SliceRegion draw_region() const { return {draw_box, draw_bricks, brick_size_world}; }
   PassTimer* timer = nullptr;
   // Lit techniques: false when the light delivers nothing (render plan); only the eye passes run.
   bool light_passes = true;
+  // Render plan: eye passes composite front to back and stop saturated pixels (early_termination.h).
+  bool early_termination = false;
 
   // Filled in by the technique, for RenderStats.
   int slices_drawn = 0;

@@ -1,8 +1,10 @@
 #include "render/half_angle.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cstring>
 
+#include "render/early_termination.h"
 #include "render/fragment_count.h"
 #include "render/rendering_scope.h"
 #include "slicing/half_angle.h"
@@ -69,8 +71,8 @@ Result<void> HalfAngle::ensure_light_buffer(vk::Context& ctx, std::uint32_t widt
   return {};
 }
 
-Result<VkPipeline> HalfAngle::eye_pipeline(vk::Context& ctx, VkFormat format, vk::Blend blend) {
-  const auto key = std::make_pair(format, blend);
+Result<VkPipeline> HalfAngle::eye_pipeline(vk::Context& ctx, VkFormat format, vk::Blend blend, VkFormat mask_format) {
+  const auto key = std::make_tuple(format, blend, mask_format);
   if (auto it = eye_pipelines_.find(key); it != eye_pipelines_.end()) return it->second.get();
   vk::SlicePipelineDesc desc;
   desc.vertex_spirv = shaders::slice_half_eye_vert();
@@ -78,6 +80,7 @@ Result<VkPipeline> HalfAngle::eye_pipeline(vk::Context& ctx, VkFormat format, vk
   desc.layout = layout_.get();
   desc.color_format = format;
   desc.blend = blend;
+  desc.stencil_format = mask_format;
   VKVOL_ASSIGN(auto pipeline, vk::create_slice_pipeline(ctx, desc));
   const VkPipeline handle = pipeline.get();
   eye_pipelines_.emplace(key, std::move(pipeline));
@@ -114,23 +117,24 @@ Result<void> HalfAngle::record(Frame& frame) {
   const auto light_w = std::uint32_t(settings.light_buffer_width > 0 ? settings.light_buffer_width : settings.width);
   const auto light_h = std::uint32_t(settings.light_buffer_height > 0 ? settings.light_buffer_height : settings.height);
   // Planes are placed in the whole box (spacing and positions do not depend on the data) and cut
-  // to the tight box: what lies outside it has σ = 0 and changes neither buffer.
-  const Box& draw_box = frame.draw_box;
-  const slicing::SliceTriangles slices = slicing::triangulate_planes(draw_box, plan.axis, plan.offsets);
+  // to the visible data's region: what lies outside it has σ = 0 and changes neither buffer.
+  const slicing::SliceTriangles slices = slicing::triangulate_planes(frame.draw_region(), plan.axis, plan.offsets);
   // The light pass draws the slices grown by a light texel: otherwise texels on the box's
   // silhouette (seen from the light) are never written, and eye samples on faces the light grazes
   // would read unattenuated light through bilinear filtering. The margin samples the clamped
   // border voxels, i.e. the medium continued for less than a texel.
   const double light_texel_world = 1.5 * box.diagonal() / double(std::min(light_w, light_h));
-  const Box grown{draw_box.min - glm::dvec3(light_texel_world), draw_box.max + glm::dvec3(light_texel_world)};
   // Without light passes (a dark light: render plan) the buffer stays cleared and no polygon is drawn into it.
   const slicing::SliceTriangles light_slices =
-      frame.light_passes ? slicing::triangulate_planes(grown, plan.axis, plan.offsets) : slicing::SliceTriangles{};
+      frame.light_passes ? slicing::triangulate_planes(frame.draw_region().grown(light_texel_world), plan.axis, plan.offsets)
+                         : slicing::SliceTriangles{};
   frame.slices_drawn = static_cast<int>(plan.offsets.size());
   frame.slice_spacing_world = plan.spacing_world;
   VKVOL_TRY(ensure_light_buffer(ctx, light_w, light_h, light_format(settings.precision)));
   const vk::Blend eye_blend = plan.eye_front_to_back ? vk::Blend::Under : vk::Blend::Over;
-  VKVOL_ASSIGN(VkPipeline eye, eye_pipeline(ctx, frame.eye.image().format(), eye_blend));
+  assert((plan.eye_front_to_back || !frame.early_termination) && "the plan terminates front-to-back eye passes only");
+  VKVOL_ASSIGN(EarlyTermination termination, EarlyTermination::start(frame, frame.draw_box));
+  VKVOL_ASSIGN(VkPipeline eye, eye_pipeline(ctx, frame.eye.image().format(), eye_blend, termination.mask_format()));
   VKVOL_ASSIGN(VkPipeline light_pass, light_pipeline(ctx, light_.format()));
 
   const glm::dmat4 light_view_proj = slicing::light_matrices(light, box).view_proj;
@@ -160,12 +164,13 @@ Result<void> HalfAngle::record(Frame& frame) {
   vk::BarrierBatch start;
   start.transition_discarding(frame.eye.image(), vk::ImageUse::ColorAttachment);  // both are cleared
   start.transition_discarding(light_, vk::ImageUse::ColorAttachment);
+  if (termination.active()) start.transition_discarding(frame.eye.termination_mask(), vk::ImageUse::StencilAttachment);
   start.transition(frame.volume.image(), vk::ImageUse::SampledFragment);
   start.transition(frame.table.image(), vk::ImageUse::SampledFragment);
   start.record(cmd);
   begin_scope(cmd, light_, VK_ATTACHMENT_LOAD_OP_CLEAR);
   end_scope(cmd);
-  begin_scope(cmd, frame.eye.image(), VK_ATTACHMENT_LOAD_OP_CLEAR);
+  begin_scope(cmd, frame.eye.image(), VK_ATTACHMENT_LOAD_OP_CLEAR, {{0.0f, 0.0f, 0.0f, 0.0f}}, termination.mask());
   end_scope(cmd);
 
   frame.fragments = projected_pixels(slices.vertices, frame.matrices.view_proj, settings.width, settings.height) +
@@ -179,10 +184,12 @@ Result<void> HalfAngle::record(Frame& frame) {
       vk::BarrierBatch to_eye;
       to_eye.transition(light_, vk::ImageUse::SampledFragment);
       to_eye.transition(frame.eye.image(), vk::ImageUse::ColorAttachment);  // orders blends across scopes
+      termination.to_eye_pass(to_eye);
       to_eye.record(cmd);
       if (timer) timer->begin(cmd, PassKind::Eye);
-      draw_in_scope(cmd, frame.eye.image(), {eye, layout, set, vb, slices.first[i], slices.count[i]});
+      draw_in_scope(cmd, frame.eye.image(), {eye, layout, set, vb, slices.first[i], slices.count[i]}, termination.mask());
       if (timer) timer->end(cmd);
+      termination.after_eye_pass(cmd, i + 1 < n);  // every few slices: stop the saturated pixels
     }
 
     if (i + 1 == n) break;  // nothing reads the light buffer after the last slice
@@ -197,7 +204,13 @@ Result<void> HalfAngle::record(Frame& frame) {
     ++frame.light_passes_drawn;
     if (timer) timer->end(cmd);
   }
-  // Leave the eye buffer ordered after the last pass for the readback transition.
+  // Leave the eye buffer ordered after the last pass for the readback transition (a saturation
+  // pass may have followed the last drawn eye pass).
+  if (frame.eye.image().use() != vk::ImageUse::ColorAttachment) {
+    vk::BarrierBatch end;
+    end.transition(frame.eye.image(), vk::ImageUse::ColorAttachment);
+    end.record(cmd);
+  }
   return {};
 }
 

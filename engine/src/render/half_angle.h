@@ -4,7 +4,7 @@
 #pragma once
 
 #include <map>
-#include <utility>
+#include <tuple>
 
 #include "half_angle_params.h"
 #include "render/frame.h"
@@ -28,20 +28,22 @@ class HalfAngle {
 
   // Needs exactly one light in frame.lights. Touches: the eye buffer (enters any use, leaves
   // ColorAttachment), the light buffer (owned here; alternates ColorAttachment ↔
-  // SampledFragment per slice), volume and table (SampledFragment).
+  // SampledFragment per slice), volume and table (SampledFragment); with early termination the
+  // eye target's mask (cleared; StencilAttachment) and the eye buffer SampledFragment in between.
   Result<void> record(Frame& frame);
 
   std::uint64_t light_buffer_bytes() const { return light_.memory_size(); }
 
  private:
   Result<void> ensure_light_buffer(vk::Context& ctx, std::uint32_t width, std::uint32_t height, VkFormat format);
-  Result<VkPipeline> eye_pipeline(vk::Context& ctx, VkFormat format, vk::Blend blend);
+  // mask_format: early termination's stencil (UNDEFINED: none).
+  Result<VkPipeline> eye_pipeline(vk::Context& ctx, VkFormat format, vk::Blend blend, VkFormat mask_format);
   Result<VkPipeline> light_pipeline(vk::Context& ctx, VkFormat format);
 
   vk::Unique<VkSampler> sampler_;
   vk::DescriptorSets descriptors_;
   vk::Unique<VkPipelineLayout> layout_;
-  std::map<std::pair<VkFormat, vk::Blend>, vk::Unique<VkPipeline>> eye_pipelines_;
+  std::map<std::tuple<VkFormat, vk::Blend, VkFormat>, vk::Unique<VkPipeline>> eye_pipelines_;
   std::map<VkFormat, vk::Unique<VkPipeline>> light_pipelines_;
   vk::Buffer params_;
   vk::Buffer vertices_;

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
+#include "render/early_termination.h"
 #include "render/eye_target.h"
 #include "render/half_angle.h"
 #include "render/translucent.h"
@@ -27,6 +29,9 @@ FormatInfo format_info(VkFormat format) {
     case VK_FORMAT_R8G8B8A8_UNORM: return {"R8G8B8A8_UNORM", 4};
     case VK_FORMAT_R16G16B16A16_SFLOAT: return {"R16G16B16A16_SFLOAT", 8};
     case VK_FORMAT_R32G32B32A32_SFLOAT: return {"R32G32B32A32_SFLOAT", 16};
+    case VK_FORMAT_S8_UINT: return {"S8_UINT", 1};
+    case VK_FORMAT_D24_UNORM_S8_UINT: return {"D24_UNORM_S8_UINT", 4};
+    case VK_FORMAT_D32_SFLOAT_S8_UINT: return {"D32_SFLOAT_S8_UINT", 8};
     default: return {"other", 4};
   }
 }
@@ -48,6 +53,13 @@ int nonzero(const std::vector<std::uint32_t>& counts, std::size_t limit) {
 }
 
 bool is_lit(Technique t) { return t == Technique::HalfAngle || t == Technique::Translucent; }
+
+std::string short_number(double v) {
+  std::ostringstream out;
+  out.precision(4);
+  out << v;
+  return out.str();
+}
 
 }  // namespace
 
@@ -78,7 +90,7 @@ Result<RenderPlan> derive_plan(const PlanInputs& in) {
                                                       " technique needs exactly one light (got " +
                                                       std::to_string(in.lights.size()) + ")");
   const Box box = in.volume.bounds();
-  const glm::dvec3 full = box.size(), drawn = glm::max(in.draw_box.size(), glm::dvec3(0.0));
+  const glm::dvec3 full = box.size(), drawn = glm::max(in.draw_region.box.size(), glm::dvec3(0.0));
   const double full_volume = full.x * full.y * full.z;
   plan.drawn_box_fraction = full_volume > 0.0 ? drawn.x * drawn.y * drawn.z / full_volume : 1.0;
 
@@ -127,17 +139,21 @@ Result<RenderPlan> derive_plan(const PlanInputs& in) {
   const auto light_w = s.light_buffer_width > 0 ? s.light_buffer_width : s.width;
   const auto light_h = s.light_buffer_height > 0 ? s.light_buffer_height : s.height;
   std::uint64_t vertex_count = 0;
+  bool eye_front_to_back = false;  // the eye passes can composite front to back
+  double eye_spacing = 0.0;        // slice spacing (world), for the optical-depth bound below
   switch (plan.technique) {
     case Technique::ViewAligned: {
       const slicing::SlicePlan sp =
           slicing::plan_view_slices(box, in.camera, in.matrices.clip, s.slices, s.sample_distance_world);
       std::vector<double> offsets;
       for (double d : sp.depths) offsets.push_back(d + glm::dot(sp.eye, sp.axis));
-      const slicing::SliceTriangles t = slicing::triangulate_planes(in.draw_box, sp.axis, offsets);
+      const slicing::SliceTriangles t = slicing::triangulate_planes(in.draw_region, sp.axis, offsets);
       plan.slices = int(sp.depths.size());
       plan.slices_drawn = nonzero(t.count, t.count.size());
-      plan.eye_draws = plan.slices_drawn > 0 ? 1 : 0;  // one draw for every slice
+      plan.eye_draws = plan.slices_drawn > 0 ? 1 : 0;  // one draw for every slice (back to front)
       vertex_count = t.vertices.size();
+      eye_front_to_back = true;  // in chunks, when terminating
+      eye_spacing = sp.spacing_world;
       break;
     }
     case Technique::AxisAligned: {
@@ -156,18 +172,19 @@ Result<RenderPlan> derive_plan(const PlanInputs& in) {
       const glm::dvec3 light_dir = slicing::light_travel_direction(light, box);
       const slicing::HalfAngleSlicing hp =
           slicing::plan_half_angle_slices(box, in.camera.view_dir(), light_dir, s.slices, s.sample_distance_world);
-      const slicing::SliceTriangles t = slicing::triangulate_planes(in.draw_box, hp.axis, hp.offsets);
+      const slicing::SliceTriangles t = slicing::triangulate_planes(in.draw_region, hp.axis, hp.offsets);
       plan.slices = int(hp.offsets.size());
       plan.slices_drawn = nonzero(t.count, t.count.size());
       vertex_count = t.vertices.size();
+      eye_front_to_back = hp.eye_front_to_back;
+      eye_spacing = hp.spacing_world;
       const std::size_t before_last = hp.offsets.empty() ? 0 : hp.offsets.size() - 1;
       if (plan.technique == Technique::HalfAngle) {
         plan.eye_draws = plan.slices_drawn;
         if (plan.light_passes) {
           // Grown by a light texel, as half_angle.cpp draws them.
           const double texel = 1.5 * box.diagonal() / double(std::min(light_w, light_h));
-          const Box grown{in.draw_box.min - glm::dvec3(texel), in.draw_box.max + glm::dvec3(texel)};
-          const slicing::SliceTriangles lt = slicing::triangulate_planes(grown, hp.axis, hp.offsets);
+          const slicing::SliceTriangles lt = slicing::triangulate_planes(in.draw_region.grown(texel), hp.axis, hp.offsets);
           plan.light_draws = nonzero(lt.count, before_last);
           vertex_count += lt.vertices.size();
         }
@@ -180,6 +197,34 @@ Result<RenderPlan> derive_plan(const PlanInputs& in) {
   }
   plan.light_passes_per_slice = plan.light_draws > 0 ? 1 : 0;
 
+  // Early ray termination. Whether any ray can saturate is a cost question only (a stopped pixel
+  // is within the stated bound either way): the densest material along the longest path through
+  // the drawn box, plus a few slices' paths for perspective and half-angle obliquity.
+  float max_sigma = 0.0f;
+  for (const glm::vec4& e : in.table.entries) max_sigma = std::max(max_sigma, e.a);
+  const double max_depth = double(max_sigma) * (in.draw_region.box.diagonal() + 4.0 * eye_spacing);
+  const double needed_depth = -std::log1p(-std::min(s.termination_opacity, 1.0));  // alpha A ⇔ depth −ln(1 − A)
+  const std::string threshold = short_number(s.termination_opacity);
+  std::string why;
+  if (plan.technique == Technique::AxisAligned) why = "axis-aligned slicing composites back to front";
+  else if (!in.early_termination) why = "EngineTuning::early_termination off";
+  else if (!(s.termination_opacity < 1.0)) why = "termination opacity 1";
+  else if (!eye_front_to_back) why = "the eye composites back to front: the light faces the camera";
+  else if (in.termination_mask == VK_FORMAT_UNDEFINED) why = "the device has no stencil attachment format";
+  else if (plan.slices_drawn == 0) why = "no slice is drawn";
+  else if (max_depth < needed_depth)
+    why = "no ray reaches alpha " + threshold + ": optical depth at most " + short_number(max_depth);
+  plan.early_termination = why.empty();
+  if (plan.early_termination) {
+    const int interval = saturation_interval(plan.technique);
+    why = "pixels stop at alpha " + threshold + "; a saturation pass every " + std::to_string(interval) +
+          " drawn slices";
+    // View-aligned slices then composite front to back, one draw per chunk.
+    if (plan.technique == Technique::ViewAligned)
+      plan.eye_draws = (plan.slices_drawn + interval - 1) / interval;
+  }
+  plan.terms.push_back({"early termination", plan.early_termination, why});
+
   // Buffers.
   const VkExtent3D ve = in.volume.image().extent();
   const VkFormat vf = in.volume.image().format();
@@ -191,6 +236,8 @@ Result<RenderPlan> derive_plan(const PlanInputs& in) {
   const VkFormat eye = eye_format(s.precision);
   plan.buffers.push_back(image_buffer("eye buffer", eye, s.width, s.height));
   plan.buffers.push_back(image_buffer("eye readback", eye, s.width, s.height));
+  if (plan.early_termination)
+    plan.buffers.push_back(image_buffer("termination mask", in.termination_mask, s.width, s.height));
   if (plan.technique == Technique::HalfAngle)
     plan.buffers.push_back(image_buffer("light buffer", light_format(s.precision), light_w, light_h));
   if (plan.technique == Technique::Translucent) {

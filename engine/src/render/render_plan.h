@@ -13,6 +13,7 @@
 #include <span>
 
 #include "render/volume_texture.h"
+#include "slicing/slice_region.h"
 #include "vkvol/camera.h"
 #include "vkvol/engine.h"
 #include "vkvol/light.h"
@@ -29,8 +30,10 @@ struct PlanInputs {
   const Camera& camera;
   const CameraMatrices& matrices;
   VolumeTexture& volume;
-  Box draw_box;  // tight proxy geometry (the volume's box when off)
+  slicing::SliceRegion draw_region;  // tight proxy geometry and visible bricks (the volume's box when off)
   bool prune = true;
+  bool early_termination = true;                       // EngineTuning::early_termination
+  VkFormat termination_mask = VK_FORMAT_UNDEFINED;     // the device's stencil format (none: off)
 };
 
 // A light that delivers nothing: zero intensity or a black colour.

@@ -2,7 +2,38 @@
 
 namespace vkvol::render {
 
-void begin_scope(VkCommandBuffer cmd, const vk::Image& image, VkAttachmentLoadOp load, VkClearColorValue clear) {
+namespace {
+VkRenderingAttachmentInfo stencil_attachment(const vk::Image& stencil, VkAttachmentLoadOp load) {
+  VkRenderingAttachmentInfo info{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+  info.imageView = stencil.view();
+  info.imageLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
+  info.loadOp = load;
+  info.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+  info.clearValue.depthStencil = {1.0f, 0};
+  return info;
+}
+
+void set_viewport_and_scissor(VkCommandBuffer cmd, VkExtent3D extent) {
+  const VkViewport viewport{0.0f, 0.0f, float(extent.width), float(extent.height), 0.0f, 1.0f};
+  const VkRect2D scissor{{0, 0}, {extent.width, extent.height}};
+  vkCmdSetViewport(cmd, 0, 1, &viewport);
+  vkCmdSetScissor(cmd, 0, 1, &scissor);
+}
+}  // namespace
+
+void begin_stencil_scope(VkCommandBuffer cmd, const vk::Image& stencil) {
+  const VkExtent3D extent = stencil.extent();
+  const VkRenderingAttachmentInfo attachment = stencil_attachment(stencil, VK_ATTACHMENT_LOAD_OP_LOAD);
+  VkRenderingInfo rendering{VK_STRUCTURE_TYPE_RENDERING_INFO};
+  rendering.renderArea = {{0, 0}, {extent.width, extent.height}};
+  rendering.layerCount = 1;
+  rendering.pStencilAttachment = &attachment;
+  vkCmdBeginRendering(cmd, &rendering);
+  set_viewport_and_scissor(cmd, extent);
+}
+
+void begin_scope(VkCommandBuffer cmd, const vk::Image& image, VkAttachmentLoadOp load, VkClearColorValue clear,
+                 const vk::Image* stencil) {
   const VkExtent3D extent = image.extent();
   VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
   color.imageView = image.view();
@@ -15,15 +46,17 @@ void begin_scope(VkCommandBuffer cmd, const vk::Image& image, VkAttachmentLoadOp
   rendering.layerCount = 1;
   rendering.colorAttachmentCount = 1;
   rendering.pColorAttachments = &color;
+  VkRenderingAttachmentInfo mask{};
+  if (stencil) {
+    mask = stencil_attachment(*stencil, load);
+    rendering.pStencilAttachment = &mask;
+  }
   vkCmdBeginRendering(cmd, &rendering);
-  const VkViewport viewport{0.0f, 0.0f, float(extent.width), float(extent.height), 0.0f, 1.0f};
-  const VkRect2D scissor{{0, 0}, {extent.width, extent.height}};
-  vkCmdSetViewport(cmd, 0, 1, &viewport);
-  vkCmdSetScissor(cmd, 0, 1, &scissor);
+  set_viewport_and_scissor(cmd, extent);
 }
 
-void draw_in_scope(VkCommandBuffer cmd, const vk::Image& image, const SliceDraw& draw) {
-  begin_scope(cmd, image, VK_ATTACHMENT_LOAD_OP_LOAD);
+void draw_in_scope(VkCommandBuffer cmd, const vk::Image& image, const SliceDraw& draw, const vk::Image* stencil) {
+  begin_scope(cmd, image, VK_ATTACHMENT_LOAD_OP_LOAD, {{0.0f, 0.0f, 0.0f, 0.0f}}, stencil);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, draw.pipeline);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, draw.layout, 0, 1, &draw.set, 0, nullptr);
   const VkDeviceSize offset = 0;

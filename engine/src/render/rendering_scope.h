@@ -7,9 +7,12 @@
 namespace vkvol::render {
 
 // Begins rendering into `image` (which must be in ColorAttachment use) with viewport and
-// scissor covering it; `load` CLEAR clears to `clear`.
+// scissor covering it; `load` CLEAR clears to `clear`. A `stencil` (in StencilAttachment use,
+// early ray termination's mask) is attached too, loaded or cleared to 0 alike.
 void begin_scope(VkCommandBuffer cmd, const vk::Image& image, VkAttachmentLoadOp load,
-                 VkClearColorValue clear = {{0.0f, 0.0f, 0.0f, 0.0f}});
+                 VkClearColorValue clear = {{0.0f, 0.0f, 0.0f, 0.0f}}, const vk::Image* stencil = nullptr);
+// A scope with only a stencil attachment (loaded), for the saturation pass.
+void begin_stencil_scope(VkCommandBuffer cmd, const vk::Image& stencil);
 inline void end_scope(VkCommandBuffer cmd) { vkCmdEndRendering(cmd); }
 
 // One slice pass: `count` vertices from `first` with one pipeline and descriptor set.
@@ -20,7 +23,8 @@ struct SliceDraw {
   VkBuffer vertices;
   std::uint32_t first, count;
 };
-// A whole scope around one slice pass (loading what `image` holds).
-void draw_in_scope(VkCommandBuffer cmd, const vk::Image& image, const SliceDraw& draw);
+// A whole scope around one slice pass (loading what `image` and `stencil` hold).
+void draw_in_scope(VkCommandBuffer cmd, const vk::Image& image, const SliceDraw& draw,
+                   const vk::Image* stencil = nullptr);
 
 }  // namespace vkvol::render

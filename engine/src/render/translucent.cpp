@@ -1,10 +1,13 @@
 #include "render/translucent.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <cstring>
 #include <tuple>
 
+#include "render/early_termination.h"
+#include "render/fragment_count.h"
 #include "render/half_angle.h"
 #include "render/rendering_scope.h"
 #include "slicing/half_angle.h"
@@ -92,8 +95,9 @@ Result<void> Translucent::ensure_light_buffers(vk::Context& ctx, std::uint32_t w
   return {};
 }
 
-Result<VkPipeline> Translucent::eye_pipeline(vk::Context& ctx, VkFormat format, vk::Blend blend, bool surface) {
-  const auto key = std::make_tuple(format, blend, surface);
+Result<VkPipeline> Translucent::eye_pipeline(vk::Context& ctx, VkFormat format, vk::Blend blend, bool surface,
+                                             VkFormat mask_format) {
+  const auto key = std::make_tuple(format, blend, surface, mask_format);
   if (auto it = eye_pipelines_.find(key); it != eye_pipelines_.end()) return it->second.get();
   const VkBool32 surface_on = surface ? VK_TRUE : VK_FALSE;
   const VkSpecializationMapEntry entry{0, 0, sizeof(VkBool32)};
@@ -105,6 +109,7 @@ Result<VkPipeline> Translucent::eye_pipeline(vk::Context& ctx, VkFormat format, 
   desc.color_format = format;
   desc.blend = blend;
   desc.fragment_specialization = &specialization;
+  desc.stencil_format = mask_format;
   VKVOL_ASSIGN(auto pipeline, vk::create_slice_pipeline(ctx, desc));
   const VkPipeline handle = pipeline.get();
   eye_pipelines_.emplace(key, std::move(pipeline));
@@ -135,7 +140,7 @@ Result<void> Translucent::record(Frame& frame, TransferTexture& indirect_table, 
   const glm::dvec3 light_dir = slicing::light_travel_direction(light, box);
   const slicing::HalfAngleSlicing plan = slicing::plan_half_angle_slices(
       box, frame.camera.view_dir(), light_dir, settings.slices, settings.sample_distance_world);
-  const slicing::SliceTriangles slices = slicing::triangulate_planes(draw_box, plan.axis, plan.offsets);
+  const slicing::SliceTriangles slices = slicing::triangulate_planes(frame.draw_region(), plan.axis, plan.offsets);
   frame.slices_drawn = static_cast<int>(plan.offsets.size());
   frame.slice_spacing_world = plan.spacing_world;
 
@@ -143,8 +148,11 @@ Result<void> Translucent::record(Frame& frame, TransferTexture& indirect_table, 
   const auto light_h = std::uint32_t(settings.light_buffer_height > 0 ? settings.light_buffer_height : settings.height);
   VKVOL_TRY(ensure_light_buffers(ctx, light_w, light_h, translucent_light_format(settings.precision)));
   const bool surface = gradient != nullptr;
+  assert((plan.eye_front_to_back || !frame.early_termination) && "the plan terminates front-to-back eye passes only");
+  VKVOL_ASSIGN(EarlyTermination termination, EarlyTermination::start(frame, draw_box));
   VKVOL_ASSIGN(VkPipeline eye, eye_pipeline(ctx, frame.eye.image().format(),
-                                            plan.eye_front_to_back ? vk::Blend::Under : vk::Blend::Over, surface));
+                                            plan.eye_front_to_back ? vk::Blend::Under : vk::Blend::Over, surface,
+                                            termination.mask_format()));
   VKVOL_ASSIGN(VkPipeline light_pass, light_pipeline(ctx, light_[0].format()));
 
   const CameraMatrices light_m = slicing::light_matrices(light, box);
@@ -193,6 +201,7 @@ Result<void> Translucent::record(Frame& frame, TransferTexture& indirect_table, 
   start.transition_discarding(frame.eye.image(), vk::ImageUse::ColorAttachment);
   start.transition_discarding(light_[0], vk::ImageUse::ColorAttachment);
   start.transition_discarding(light_[1], vk::ImageUse::ColorAttachment);
+  if (termination.active()) start.transition_discarding(frame.eye.termination_mask(), vk::ImageUse::StencilAttachment);
   start.transition(frame.volume.image(), vk::ImageUse::SampledFragment);
   start.transition(frame.table.image(), vk::ImageUse::SampledFragment);
   start.transition(indirect_table.image(), vk::ImageUse::SampledFragment);
@@ -206,9 +215,13 @@ Result<void> Translucent::record(Frame& frame, TransferTexture& indirect_table, 
   }
   const VkRect2D region = light_region(light_m.view_proj, draw_box, light_w, light_h,
                                        variance_per_slice_texels * double(plan.offsets.size()));
-  begin_scope(cmd, frame.eye.image(), VK_ATTACHMENT_LOAD_OP_CLEAR);
+  begin_scope(cmd, frame.eye.image(), VK_ATTACHMENT_LOAD_OP_CLEAR, {{0.0f, 0.0f, 0.0f, 0.0f}}, termination.mask());
   end_scope(cmd);
 
+  // Eye fragments from the slice polygons; every light pass shades the whole scissor region.
+  frame.fragments = projected_pixels(slices.vertices, frame.matrices.view_proj, settings.width, settings.height) +
+                    double(region.extent.width) * double(region.extent.height) *
+                        double(plan.offsets.empty() ? 0 : plan.offsets.size() - 1);
   int cur = 0;
   const std::size_t n = plan.offsets.size();
   for (std::size_t i = 0; i < n; ++i) {
@@ -216,10 +229,13 @@ Result<void> Translucent::record(Frame& frame, TransferTexture& indirect_table, 
     vk::BarrierBatch to_eye;
     to_eye.transition(light_[cur], vk::ImageUse::SampledFragment);
     to_eye.transition(frame.eye.image(), vk::ImageUse::ColorAttachment);  // orders blends across scopes
+    termination.to_eye_pass(to_eye);
     to_eye.record(cmd);
     if (frame.timer) frame.timer->begin(cmd, PassKind::Eye);
-    draw_in_scope(cmd, frame.eye.image(), {eye, layout, sets[cur], vb, slices.first[i], slices.count[i]});
+    draw_in_scope(cmd, frame.eye.image(), {eye, layout, sets[cur], vb, slices.first[i], slices.count[i]},
+                  termination.mask());
     if (frame.timer) frame.timer->end(cmd);
+    termination.after_eye_pass(cmd, i + 1 < n);  // every few slices: stop the saturated pixels
     if (i + 1 == n) break;  // nothing reads the light after the last slice
 
     // Light pass: cur → next through slice i; then the two swap roles.

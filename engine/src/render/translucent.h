@@ -30,7 +30,8 @@ class Translucent {
 
   // Needs exactly one light. Touches: the eye buffer (enters any use, leaves ColorAttachment),
   // the two light buffers (owned; cur: SampledFragment for both passes, next: ColorAttachment,
-  // swapped each slice), volume, tables and gradient (SampledFragment).
+  // swapped each slice), volume, tables and gradient (SampledFragment); with early termination the
+  // eye target's mask (cleared; StencilAttachment) and the eye buffer SampledFragment in between.
   Result<void> record(Frame& frame, TransferTexture& indirect_table, GradientVolume* gradient);
 
   // The light buffer after the last light pass (diagnostics and tests): (T_i rgb, T_d).
@@ -38,13 +39,14 @@ class Translucent {
 
  private:
   Result<void> ensure_light_buffers(vk::Context& ctx, std::uint32_t width, std::uint32_t height, VkFormat format);
-  Result<VkPipeline> eye_pipeline(vk::Context& ctx, VkFormat format, vk::Blend blend, bool surface);
+  // mask_format: early termination's stencil (UNDEFINED: none).
+  Result<VkPipeline> eye_pipeline(vk::Context& ctx, VkFormat format, vk::Blend blend, bool surface, VkFormat mask_format);
   Result<VkPipeline> light_pipeline(vk::Context& ctx, VkFormat format);
 
   vk::Unique<VkSampler> sampler_;
   vk::DescriptorSets descriptors_;  // sets[k] samples light_[k] as `cur`
   vk::Unique<VkPipelineLayout> layout_;
-  std::map<std::tuple<VkFormat, vk::Blend, bool>, vk::Unique<VkPipeline>> eye_pipelines_;
+  std::map<std::tuple<VkFormat, vk::Blend, bool, VkFormat>, vk::Unique<VkPipeline>> eye_pipelines_;
   std::map<VkFormat, vk::Unique<VkPipeline>> light_pipelines_;
   vk::Buffer params_;
   vk::Buffer vertices_;

@@ -87,6 +87,8 @@ Result<void> RenderSettings::validate() const {
     return bad("light buffer size must be in [1, " + std::to_string(kMaxImageSize) + "] (or 0 for the image size)");
   if (!std::isfinite(phase_g) || phase_g <= -1.0 || phase_g >= 1.0)
     return bad("phase_g must be in (-1, 1) (got " + number_text(phase_g) + ")");
+  if (!std::isfinite(termination_opacity) || termination_opacity <= 0.0 || termination_opacity > 1.0)
+    return bad("termination_opacity must be in (0, 1] (got " + number_text(termination_opacity) + ")");
   switch (precision) {
     case Precision::Unorm8:
     case Precision::Float16:

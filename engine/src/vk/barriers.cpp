@@ -20,6 +20,11 @@ UseInfo use_info(ImageUse use) {
       return {VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
               VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
               VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
+    case ImageUse::StencilAttachment:
+      // Tested before shading (early fragment tests), written by the stencil op.
+      return {VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+              VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+              VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL};
     case ImageUse::SampledFragment:
       return {VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
               VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
@@ -60,7 +65,7 @@ void BarrierBatch::transition(Image& image, ImageUse to) {
   b.srcStageMask = src.stage;
   // Only writes need making available; a read before a write needs an execution dependency only.
   b.srcAccessMask = src.access & (VK_ACCESS_2_TRANSFER_WRITE_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT |
-                                  VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+                                  VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
   b.dstStageMask = dst.stage;
   b.dstAccessMask = dst.access;
   b.oldLayout = src.layout;
@@ -68,7 +73,7 @@ void BarrierBatch::transition(Image& image, ImageUse to) {
   b.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
   b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
   b.image = image.get();
-  b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, image.layers()};
+  b.subresourceRange = {aspect_of(image.format()), 0, 1, 0, image.layers()};
   images_.push_back(b);
   image.set_use(to);
 }

@@ -15,6 +15,7 @@ enum class ImageUse {
   TransferDst,       // written by a copy or clear
   TransferSrc,       // read by a copy
   ColorAttachment,   // rendered to (and blended) in a rendering scope
+  StencilAttachment, // stencil tested (and written) in a rendering scope
   SampledFragment,   // read through a sampler in fragment shaders
   SampledCompute,    // read through a sampler in compute shaders
   StorageCompute,    // written as a storage image in compute shaders

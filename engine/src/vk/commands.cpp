@@ -39,11 +39,13 @@ Result<Commands> Commands::create(Context& ctx) {
   return c;
 }
 
-Result<VkCommandBuffer> Commands::begin() {
+Result<VkCommandBuffer> Commands::begin(Use use) {
   VKVOL_VK_CHECK(vkResetCommandBuffer(cmd_, 0));
   VkCommandBufferBeginInfo info{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-  info.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+  info.flags = use == Use::OneTime ? VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT : 0;
   VKVOL_VK_CHECK(vkBeginCommandBuffer(cmd_, &info));
+  reusable_ = use == Use::Reusable;
+  ended_ = false;
   timed_ = false;
   gpu_ms_ = 0.0;
   if (queries_) vkCmdResetQueryPool(cmd_, queries_.get(), 0, 2);
@@ -62,6 +64,17 @@ void Commands::write_end_timestamp() {
 
 Result<void> Commands::submit_and_wait() {
   VKVOL_VK_CHECK(vkEndCommandBuffer(cmd_));
+  ended_ = true;
+  return submit();
+}
+
+Result<void> Commands::submit_again_and_wait() {
+  if (!ended_ || !reusable_)
+    return make_error(ErrorCode::Internal, "command buffer submitted again without being recorded as reusable");
+  return submit();
+}
+
+Result<void> Commands::submit() {
   VkCommandBufferSubmitInfo cmd_info{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
   cmd_info.commandBuffer = cmd_;
   VkSubmitInfo2 submit{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};

@@ -67,7 +67,7 @@ Result<Image> Image::create(Context& ctx, const ImageDesc& desc) {
                   : desc.layers > 1               ? VK_IMAGE_VIEW_TYPE_2D_ARRAY
                                                   : VK_IMAGE_VIEW_TYPE_2D;
   view.format = desc.format;
-  view.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, desc.layers};
+  view.subresourceRange = {aspect_of(desc.format), 0, 1, 0, desc.layers};
   VkImageView view_handle = VK_NULL_HANDLE;
   VKVOL_VK_CHECK(vkCreateImageView(ctx.device(), &view, nullptr, &view_handle));
   img.view_ = Unique<VkImageView>(ctx.device(), view_handle, vkDestroyImageView);
@@ -76,7 +76,8 @@ Result<Image> Image::create(Context& ctx, const ImageDesc& desc) {
 
 std::size_t texel_bytes(VkFormat format) {
   switch (format) {
-    case VK_FORMAT_R8_UNORM: return 1;
+    case VK_FORMAT_R8_UNORM:
+    case VK_FORMAT_S8_UINT: return 1;
     case VK_FORMAT_R16_UNORM:
     case VK_FORMAT_R16_SFLOAT: return 2;
     case VK_FORMAT_R32_SFLOAT:
@@ -85,6 +86,19 @@ std::size_t texel_bytes(VkFormat format) {
     case VK_FORMAT_R32G32B32_SFLOAT: return 12;
     case VK_FORMAT_R32G32B32A32_SFLOAT: return 16;
     default: return 0;
+  }
+}
+
+VkImageAspectFlags aspect_of(VkFormat format) {
+  switch (format) {
+    case VK_FORMAT_S8_UINT: return VK_IMAGE_ASPECT_STENCIL_BIT;
+    case VK_FORMAT_D16_UNORM_S8_UINT:
+    case VK_FORMAT_D24_UNORM_S8_UINT:
+    case VK_FORMAT_D32_SFLOAT_S8_UINT: return VK_IMAGE_ASPECT_DEPTH_BIT | VK_IMAGE_ASPECT_STENCIL_BIT;
+    case VK_FORMAT_D16_UNORM:
+    case VK_FORMAT_X8_D24_UNORM_PACK32:
+    case VK_FORMAT_D32_SFLOAT: return VK_IMAGE_ASPECT_DEPTH_BIT;
+    default: return VK_IMAGE_ASPECT_COLOR_BIT;
   }
 }
 

@@ -49,6 +49,8 @@ class Image {
 
 // Bytes per texel of the formats vkvol creates (volume, table, eye and light buffers).
 std::size_t texel_bytes(VkFormat format);
+// The aspects of a format: colour, or the depth and/or stencil it has (views and barriers).
+VkImageAspectFlags aspect_of(VkFormat format);
 
 // Linear-filtering, clamp-to-edge sampler: the GPU side of Volume::sample_voxel and
 // TransferTable::lookup.

@@ -36,16 +36,31 @@ Result<Unique<VkPipelineLayout>> create_pipeline_layout(Context& ctx, std::span<
 }
 
 namespace {
+enum class StencilMode { None, DrawWhereZero, MarkOne };
 struct GraphicsPipelineDesc {
   const SlicePipelineDesc& slice;
   bool vertex_input = true;
   bool blending = true;
+  StencilMode stencil = StencilMode::None;
+  bool color = true;  // one colour attachment of slice.color_format
 };
 Result<Unique<VkPipeline>> create_graphics_pipeline(Context& ctx, const GraphicsPipelineDesc& g);
 }  // namespace
 
 Result<Unique<VkPipeline>> create_slice_pipeline(Context& ctx, const SlicePipelineDesc& desc) {
-  return create_graphics_pipeline(ctx, {desc, true, true});
+  return create_graphics_pipeline(
+      ctx, {desc, true, true, desc.stencil_format != VK_FORMAT_UNDEFINED ? StencilMode::DrawWhereZero : StencilMode::None});
+}
+
+Result<Unique<VkPipeline>> create_saturation_pipeline(Context& ctx, std::span<const std::uint32_t> vertex_spirv,
+                                                      std::span<const std::uint32_t> fragment_spirv,
+                                                      VkPipelineLayout layout, VkFormat stencil_format) {
+  SlicePipelineDesc desc;
+  desc.vertex_spirv = vertex_spirv;
+  desc.fragment_spirv = fragment_spirv;
+  desc.layout = layout;
+  desc.stencil_format = stencil_format;
+  return create_graphics_pipeline(ctx, {desc, false, false, StencilMode::MarkOne, false});
 }
 
 Result<Unique<VkPipeline>> create_fullscreen_pipeline(Context& ctx, std::span<const std::uint32_t> vertex_spirv,
@@ -110,6 +125,25 @@ Result<Unique<VkPipeline>> create_graphics_pipeline(Context& ctx, const Graphics
   multisample.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
 
   VkPipelineDepthStencilStateCreateInfo depth{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
+  if (g.stencil != StencilMode::None) {
+    // Both faces: slices are drawn without culling, either winding. Bit 0 = "saturated".
+    VkStencilOpState op{};
+    op.failOp = op.depthFailOp = VK_STENCIL_OP_KEEP;
+    op.compareMask = 1;
+    if (g.stencil == StencilMode::DrawWhereZero) {
+      op.passOp = VK_STENCIL_OP_KEEP;
+      op.compareOp = VK_COMPARE_OP_EQUAL;
+      op.writeMask = 0;
+      op.reference = 0;
+    } else {
+      op.passOp = VK_STENCIL_OP_REPLACE;
+      op.compareOp = VK_COMPARE_OP_ALWAYS;
+      op.writeMask = 1;
+      op.reference = 1;
+    }
+    depth.stencilTestEnable = VK_TRUE;
+    depth.front = depth.back = op;
+  }
 
   VkPipelineColorBlendAttachmentState blend{};
   blend.blendEnable = g.blending ? VK_TRUE : VK_FALSE;
@@ -132,8 +166,8 @@ Result<Unique<VkPipeline>> create_graphics_pipeline(Context& ctx, const Graphics
   blend.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT |
                          VK_COLOR_COMPONENT_A_BIT;
   VkPipelineColorBlendStateCreateInfo blend_state{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
-  blend_state.attachmentCount = 1;
-  blend_state.pAttachments = &blend;
+  blend_state.attachmentCount = g.color ? 1 : 0;
+  blend_state.pAttachments = g.color ? &blend : nullptr;
 
   const VkDynamicState dynamic_states[] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
   VkPipelineDynamicStateCreateInfo dynamic{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
@@ -141,8 +175,9 @@ Result<Unique<VkPipeline>> create_graphics_pipeline(Context& ctx, const Graphics
   dynamic.pDynamicStates = dynamic_states;
 
   VkPipelineRenderingCreateInfo rendering{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
-  rendering.colorAttachmentCount = 1;
-  rendering.pColorAttachmentFormats = &desc.color_format;
+  rendering.colorAttachmentCount = g.color ? 1 : 0;
+  rendering.pColorAttachmentFormats = g.color ? &desc.color_format : nullptr;
+  rendering.stencilAttachmentFormat = g.stencil != StencilMode::None ? desc.stencil_format : VK_FORMAT_UNDEFINED;
 
   VkGraphicsPipelineCreateInfo info{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO, &rendering};
   info.stageCount = 2;

@@ -35,9 +35,20 @@ struct SlicePipelineDesc {
   std::uint32_t vertex_stride = 12;  // one vec3 world position per vertex
   const VkSpecializationInfo* vertex_specialization = nullptr;
   const VkSpecializationInfo* fragment_specialization = nullptr;
+  // Early ray termination: with a stencil format, fragments draw only where the stencil is 0 (not
+  // yet saturated). The test reads the stencil and never writes it; slice shaders neither discard
+  // nor write depth, so it runs as an early fragment test and rejected fragments are not shaded.
+  VkFormat stencil_format = VK_FORMAT_UNDEFINED;
 };
 
 Result<Unique<VkPipeline>> create_slice_pipeline(Context& ctx, const SlicePipelineDesc& desc);
+
+// The saturation pass of early ray termination: a full-viewport triangle with no colour
+// attachment whose fragments that survive the shader (it discards unsaturated pixels) write 1 to
+// the stencil.
+Result<Unique<VkPipeline>> create_saturation_pipeline(Context& ctx, std::span<const std::uint32_t> vertex_spirv,
+                                                      std::span<const std::uint32_t> fragment_spirv,
+                                                      VkPipelineLayout layout, VkFormat stencil_format);
 
 // The light pass of translucency: a full-viewport triangle (no vertex input) written without
 // blending, each fragment computing its texel's new value explicitly.

@@ -1,0 +1,266 @@
+// Early ray termination: front-to-back eye passes stop pixels whose alpha reached
+// RenderSettings::termination_opacity A. The bound (docs/MODEL.md): per colour channel a stopped
+// pixel differs from the unterminated one by at most (1 − A)·max(c, b), c the channel's largest
+// radiance per unit opacity behind it and b the premultiplied background; alpha by at most 1 − A.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "test_support.h"
+#include "test_volumes.h"
+#include "vkvol/reference.h"
+
+namespace vkvol {
+namespace {
+
+using test::GpuTest;
+
+constexpr double kPi = 3.14159265358979323846;
+// Float32 rounding between the two compositing orders (view-aligned turns from "over" back to
+// front into "under" front to back when terminating): measured ≤ 2e-6 here.
+constexpr double kFloatNoise = 2e-5;
+
+// A dense ball of radius 0.7 in [-1, 1]³ with a soft edge: central rays reach alpha 0.999
+// halfway through it, grazing ones never do.
+Volume dense_ball(int n) {
+  const double h = 2.0 / (n - 1);
+  Volume v = Volume::create({n, n, n}, VoxelType::Float32, glm::dvec3(h), glm::dvec3(-1.0)).value();
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const double r = glm::length(glm::dvec3(-1.0) + h * glm::dvec3(i, j, k));
+        v.set_value(i, j, k, std::clamp((0.7 - r) / 0.15, 0.0, 1.0));
+      }
+  v.update_range();
+  return v;
+}
+
+// Colour varies with depth into the ball, so what a stopped pixel misses is not its front colour.
+TransferFunction dense_tf() {
+  TransferFunction tf;
+  tf.normalized = true;
+  tf.reference_length = 0.05;
+  tf.points = {{0.0, {0.0, 0.0, 0.0}, 0.0}, {0.3, {0.9, 0.4, 0.1}, 0.3}, {1.0, {0.2, 0.6, 1.0}, 0.5}};
+  return tf;
+}
+
+Light light_at(glm::dvec3 view, double degrees) {
+  const double a = glm::radians(degrees);
+  const glm::dvec3 v = glm::normalize(view);
+  const glm::dvec3 side = glm::normalize(glm::cross(glm::dvec3(0, 1, 0), v));
+  Light light;
+  light.direction = std::cos(a) * v + std::sin(a) * side;
+  light.intensity = 4.0 * kPi;  // isotropic phase 1/4π: radiance per unit opacity ≤ the colour
+  return light;
+}
+
+const PlanTerm* term(const RenderPlan& plan, const std::string& name) {
+  for (const PlanTerm& t : plan.terms)
+    if (t.name == name) return &t;
+  return nullptr;
+}
+
+bool has_buffer(const RenderPlan& plan, const std::string& name) {
+  return std::any_of(plan.buffers.begin(), plan.buffers.end(), [&](const PlanBuffer& b) { return b.name == name; });
+}
+
+struct Case {
+  const char* name;
+  Technique technique;
+};
+const Case kCases[] = {{"view-aligned", Technique::ViewAligned},
+                       {"half-angle", Technique::HalfAngle},
+                       {"translucent", Technique::Translucent}};
+
+class EarlyTermination : public GpuTest {
+ protected:
+  void SetUp() override {
+    GpuTest::SetUp();
+    volume_ = dense_ball(40);
+    ASSERT_TRUE(engine().set_volume(volume_).ok());
+    settings_.width = settings_.height = 48;
+    settings_.slices = 256;
+    settings_.precision = Precision::Float32;
+    settings_.background = {0.2, 0.3, 0.4, 1.0};
+    settings_.light_buffer_width = settings_.light_buffer_height = 96;
+    camera_ = Camera::fit(volume_.bounds(), view_, Projection::Perspective, 1.0);
+    light_ = light_at(view_, 30.0);  // from behind the camera: the eye composites front to back
+  }
+  void TearDown() override {
+    engine().set_tuning(EngineTuning{});
+    GpuTest::TearDown();
+  }
+  // Translucency with a chromatic transport colour, so it records its own path (not half-angle).
+  TransferFunction tf_for(Technique technique) const {
+    TransferFunction tf = dense_tf();
+    if (technique == Technique::Translucent)
+      for (auto& p : tf.points) p.transport = glm::dvec3(0.9, 0.8, 0.7);
+    return tf;
+  }
+  RenderSettings settings_for(Technique technique, double opacity) const {
+    RenderSettings s = settings_;
+    s.technique = technique;
+    s.termination_opacity = opacity;
+    return s;
+  }
+  Image render(Technique technique, double opacity, bool terminate) {
+    EngineTuning tuning;
+    tuning.early_termination = terminate;
+    engine().set_tuning(tuning);
+    auto image = engine().render(tf_for(technique), camera_, {&light_, 1}, settings_for(technique, opacity));
+    engine().set_tuning(EngineTuning{});
+    EXPECT_TRUE(image.ok()) << image.error().message;
+    if (!image.ok()) return Image(settings_.width, settings_.height);
+    EXPECT_TRUE(image->all_finite());
+    return std::move(image).value();
+  }
+  RenderPlan plan(Technique technique, double opacity = 0.999, bool terminate = true) {
+    EngineTuning tuning;
+    tuning.early_termination = terminate;
+    engine().set_tuning(tuning);
+    auto p = engine().plan(tf_for(technique), camera_, {&light_, 1}, settings_for(technique, opacity));
+    engine().set_tuning(EngineTuning{});
+    EXPECT_TRUE(p.ok()) << p.error().message;
+    return p.ok() ? std::move(p).value() : RenderPlan{};
+  }
+  // (1 − A)·max(c, b) per colour channel, 1 − A for alpha: c the largest colour of the table
+  // (times p·L ≤ 1 for the lit techniques), b the premultiplied background.
+  std::array<double, 4> bound(double opacity) const {
+    std::array<double, 4> b{};
+    for (int c = 0; c < 3; ++c) {
+      double colour = 0.0;
+      for (const auto& p : dense_tf().points) colour = std::max(colour, p.color[c]);
+      b[std::size_t(c)] = (1.0 - opacity) * std::max(colour, settings_.background[c] * settings_.background.a);
+    }
+    b[3] = 1.0 - opacity;
+    return b;
+  }
+
+  glm::dvec3 view_{-0.3, -0.4, -1.0};
+  Volume volume_;
+  RenderSettings settings_;
+  Camera camera_;
+  Light light_;
+};
+
+// Terminated against unterminated, per pixel and channel: within the bound at the default 0.999,
+// and at 0.5 visibly different (termination happened) yet within that threshold's bound.
+TEST_F(EarlyTermination, StaysWithinTheBoundAndDoesTerminate) {
+  for (const Case& c : kCases) {
+    const RenderPlan p = plan(c.technique);
+    ASSERT_TRUE(p.early_termination) << c.name;
+    EXPECT_EQ(p.technique, c.technique) << "translucency must record its own path here";
+    const Image off = render(c.technique, 0.999, false);
+    for (double opacity : {0.999, 0.5}) {
+      const Image on = render(c.technique, opacity, true);
+      const ImageError e = compare_images(on, off);
+      const std::array<double, 4> b = bound(opacity);
+      std::printf("%-12s A = %.3f: max |on - off| (r g b a) %.2e %.2e %.2e %.2e, bound %.2e %.2e %.2e %.2e\n", c.name,
+                  opacity, e.max_abs[0], e.max_abs[1], e.max_abs[2], e.max_abs[3], b[0], b[1], b[2], b[3]);
+      for (int ch = 0; ch < 4; ++ch)
+        EXPECT_LE(e.max_abs[ch], b[std::size_t(ch)] + kFloatNoise) << c.name << " A = " << opacity << " channel " << ch;
+      if (opacity == 0.5) {
+        const double largest = *std::max_element(e.max_abs, e.max_abs + 4);
+        EXPECT_GT(largest, 1e-3) << c.name << ": at A = 0.5 pixels must have stopped (else nothing terminated)";
+      }
+    }
+  }
+}
+
+// Against the double-precision reference the terminated image is no worse than the unterminated
+// one plus the bound, per channel (max abs error).
+TEST_F(EarlyTermination, ReferenceErrorGrowsByAtMostTheBound) {
+  settings_.width = settings_.height = 32;
+  for (const Case& c : {kCases[0], kCases[1]}) {
+    ReferenceOptions options;
+    options.step_world = 0.005;
+    options.light_rays = 128;
+    auto ref = render_reference(volume_, tf_for(c.technique), camera_, {&light_, 1}, settings_for(c.technique, 1.0),
+                                options);
+    ASSERT_TRUE(ref.ok()) << ref.error().message;
+    const ImageError off = compare_images(render(c.technique, 0.999, false), *ref);
+    for (double opacity : {0.999, 0.5}) {
+      const ImageError on = compare_images(render(c.technique, opacity, true), *ref);
+      const std::array<double, 4> b = bound(opacity);
+      std::printf("%-12s A = %.3f: max error vs reference, off %.2e %.2e %.2e, on %.2e %.2e %.2e (rel. RMSE %.2e / %.2e)\n",
+                  c.name, opacity, off.max_abs[0], off.max_abs[1], off.max_abs[2], on.max_abs[0], on.max_abs[1],
+                  on.max_abs[2], off.relative_rmse, on.relative_rmse);
+      for (int ch = 0; ch < 4; ++ch)
+        EXPECT_LE(on.max_abs[ch], off.max_abs[ch] + b[std::size_t(ch)] + kFloatNoise)
+            << c.name << " A = " << opacity << " channel " << ch;
+    }
+  }
+}
+
+// A light facing the camera turns the half-angle eye order back to front: nothing to terminate.
+TEST_F(EarlyTermination, BackToFrontHalfAngleKeepsItOff) {
+  for (Technique technique : {Technique::HalfAngle, Technique::Translucent}) {
+    light_ = light_at(view_, 150.0);
+    const RenderPlan back = plan(technique);
+    const PlanTerm* t = term(back, "early termination");
+    ASSERT_NE(t, nullptr);
+    EXPECT_FALSE(t->on);
+    EXPECT_NE(t->reason.find("back to front"), std::string::npos) << t->reason;
+    EXPECT_FALSE(back.early_termination);
+    EXPECT_FALSE(has_buffer(back, "termination mask"));
+    const Image image = render(technique, 0.5, true);  // renders, unterminated
+    EXPECT_LT(compare_images(image, render(technique, 0.5, false)).max_abs[0], 1e-7);
+    light_ = light_at(view_, 30.0);
+    EXPECT_TRUE(plan(technique).early_termination);
+  }
+}
+
+// The plan's term per case, and the mask buffer exactly when it is on.
+TEST_F(EarlyTermination, PlanTermPerCase) {
+  for (const Case& c : kCases) {
+    const RenderPlan on = plan(c.technique);
+    const PlanTerm* t = term(on, "early termination");
+    ASSERT_NE(t, nullptr) << c.name;
+    EXPECT_TRUE(t->on) << c.name << ": " << t->reason;
+    EXPECT_TRUE(has_buffer(on, "termination mask")) << c.name;
+
+    const RenderPlan threshold_one = plan(c.technique, 1.0);
+    EXPECT_FALSE(threshold_one.early_termination);
+    EXPECT_NE(term(threshold_one, "early termination")->reason.find("opacity 1"), std::string::npos);
+    EXPECT_FALSE(has_buffer(threshold_one, "termination mask"));
+
+    const RenderPlan tuning_off = plan(c.technique, 0.999, false);
+    EXPECT_FALSE(tuning_off.early_termination);
+    EXPECT_NE(term(tuning_off, "early termination")->reason.find("EngineTuning"), std::string::npos);
+    EXPECT_LT(tuning_off.device_bytes, on.device_bytes);
+  }
+  // View-aligned: one back-to-front draw off, one draw per chunk of slices on.
+  const RenderPlan view_on = plan(Technique::ViewAligned);
+  EXPECT_EQ(view_on.eye_draws, (view_on.slices_drawn + 15) / 16);
+  EXPECT_EQ(plan(Technique::ViewAligned, 1.0).eye_draws, 1);
+
+  // Axis-aligned composites back to front.
+  const RenderPlan axis = plan(Technique::AxisAligned);
+  EXPECT_FALSE(axis.early_termination);
+  EXPECT_NE(term(axis, "early termination")->reason.find("axis-aligned"), std::string::npos);
+
+  // Material too faint for any ray to reach the threshold: off, it could only cost.
+  TransferFunction faint = dense_tf();
+  for (auto& p : faint.points) p.alpha *= 0.002;
+  auto p = engine().plan(faint, camera_, {}, settings_for(Technique::ViewAligned, 0.999));
+  ASSERT_TRUE(p.ok());
+  EXPECT_FALSE(p->early_termination);
+  EXPECT_NE(term(*p, "early termination")->reason.find("no ray reaches"), std::string::npos)
+      << term(*p, "early termination")->reason;
+}
+
+// The threshold is validated.
+TEST_F(EarlyTermination, OpacityOutsideTheRangeIsRejected) {
+  for (double bad : {0.0, -0.5, 1.5, std::nan("")}) {
+    auto image = engine().render(dense_tf(), camera_, settings_for(Technique::ViewAligned, bad));
+    ASSERT_FALSE(image.ok()) << bad;
+    EXPECT_NE(image.error().message.find("termination_opacity"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace vkvol
