@@ -7,7 +7,8 @@ file(GLOB VKVOL_ENGINE_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/src/render/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/src/scene/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/src/io/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/src/reference/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/reference/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/planning/*.cpp)
 
 add_library(vkvol_engine SHARED ${VKVOL_ENGINE_SOURCES})
 add_library(vkvol::engine ALIAS vkvol_engine)

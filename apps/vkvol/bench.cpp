@@ -17,6 +17,7 @@
 #include <string_view>
 
 #include "vkvol/engine.h"
+#include "vkvol/error_target.h"
 #include "vkvol/image.h"
 #include "vkvol/reference.h"
 #include "vkvol/scene.h"
@@ -66,7 +67,11 @@ struct BenchOptions {
   double reference_step = 0.0;      // 0: the reference's default
   std::string out_dir = "out/bench", cache_dir = "out/bench-cache";
   bool ablate_tight = false;
+  bool ablate_termination = false;  // --ablate termination
   std::string device;
+  // --error-targets: per target, the settings choose_for_error picks replace the slices,
+  // precision and light-buffer axes.
+  std::vector<double> error_targets;
 };
 
 int fail(const std::string& message, int code) {
@@ -206,14 +211,24 @@ Result<BenchOptions> parse(const std::vector<std::string>& args) {
     } else if (name == "--cache") {
       o.cache_dir = std::string(value);
     } else if (name == "--ablate") {
-      if (value != "tight") return bad("--ablate: expected 'tight', got '" + std::string(value) + "'");
-      o.ablate_tight = true;
+      if (value != "tight" && value != "termination")
+        return bad("--ablate: expected 'tight' or 'termination', got '" + std::string(value) + "'");
+      (value == "tight" ? o.ablate_tight : o.ablate_termination) = true;
     } else if (name == "--device") {
       o.device = std::string(value);
+    } else if (name == "--error-targets") {
+      o.error_targets.clear();
+      for (auto w : split(value)) {
+        VKVOL_ASSIGN(const double t, number(name, w));
+        if (!(t > 0.0 && t < 1.0)) return bad("--error-targets: each a relative RMSE in (0, 1), got '" + std::string(w) + "'");
+        o.error_targets.push_back(t);
+      }
     } else {
       return bad("vkvol bench: unknown option '" + std::string(name) + "' (see vkvol bench --help)");
     }
   }
+  if (!o.error_targets.empty() && (o.slices || o.precisions || o.light_scales))
+    return bad("--error-targets chooses slices, precision and light buffer: it excludes those --sweep axes");
   return o;
 }
 
@@ -236,6 +251,7 @@ struct Point {
   double light_scale = 0.0;  // 0: no light buffer
   int light_w = 0, light_h = 0;
   bool tight = true;
+  bool termination = true;  // EngineTuning::early_termination
   // measured
   int slices_drawn = 0, frames = 0;
   double gpu_med = 0, gpu_min = 0, gpu_max = 0, host_med = 0, host_min = 0, host_max = 0;
@@ -244,6 +260,8 @@ struct Point {
   double rel_rmse = 0, psnr = 0, max_abs[4] = {0, 0, 0, 0};
   std::uint64_t device_bytes = 0;
   bool pareto = false;
+  // --error-targets: the target (0: a sweep point), what the choice predicted and its cost.
+  double error_target = 0, predicted_error = 0, calibration_ms = 0;
 };
 
 struct Stat {
@@ -371,9 +389,12 @@ class Progress {
 // both time and error.
 void mark_pareto(std::vector<Point>& points) {
   for (Point& p : points) {
-    p.pareto = true;
+    p.pareto = p.error_target == 0;  // error-target points are reported on their own
+    if (!p.pareto) continue;
     for (const Point& q : points) {
-      if (&q == &p || q.scene != p.scene || q.technique != p.technique || q.tight != p.tight) continue;
+      if (&q == &p || q.scene != p.scene || q.technique != p.technique || q.tight != p.tight || q.error_target != 0 ||
+          q.termination != p.termination)
+        continue;
       const bool no_worse = q.gpu_med <= p.gpu_med && q.rel_rmse <= p.rel_rmse;
       const bool better = q.gpu_med < p.gpu_med || q.rel_rmse < p.rel_rmse;
       if (no_worse && better) {
@@ -390,7 +411,8 @@ const char* kCsvHeader =
     "scene,technique,width,height,slices,slices_drawn,precision,light_scale,light_width,light_height,"
     "tight_bounds,frames,gpu_ms_median,gpu_ms_min,gpu_ms_max,host_ms_median,host_ms_min,host_ms_max,eye_ms,"
     "light_ms,other_ms,fragments,fragments_per_s,ceiling_fraction,fetch_ceiling_fraction,drawn_box_fraction,"
-    "rel_rmse,psnr_db,max_abs_r,max_abs_g,max_abs_b,max_abs_a,device_bytes,pareto";
+    "rel_rmse,psnr_db,max_abs_r,max_abs_g,max_abs_b,max_abs_a,device_bytes,pareto,error_target,predicted_error,"
+    "target_met,calibration_ms";
 
 std::vector<std::string> row(const Point& p) {
   return {p.scene,
@@ -426,7 +448,12 @@ std::vector<std::string> row(const Point& p) {
           fmt(p.max_abs[2], 5),
           fmt(p.max_abs[3], 5),
           std::to_string(p.device_bytes),
-          p.pareto ? "1" : "0"};
+          p.pareto ? "1" : "0",
+          // Empty (JSON null) on sweep points.
+          p.error_target > 0 ? fmt(p.error_target) : "",
+          p.error_target > 0 ? fmt(p.predicted_error, 6) : "",
+          p.error_target > 0 ? (p.rel_rmse <= p.error_target ? "1" : "0") : "",
+          p.error_target > 0 ? fmt(p.calibration_ms, 6) : ""};
 }
 
 // Writes through a temporary file and a rename, so a failure leaves no half-written output.
@@ -481,7 +508,7 @@ std::string json_text(const std::vector<Point>& points, const std::vector<SceneC
     out << "    {";
     for (std::size_t k = 0; k < r.size(); ++k) {
       const bool text = k == 0 || k == 1 || k == 6;
-      const bool finite_number = r[k] != "inf" && r[k] != "nan";
+      const bool finite_number = r[k] != "inf" && r[k] != "nan" && !r[k].empty();
       out << (k ? ", " : "") << json_string(header[k]) << ": "
           << (text ? json_string(r[k]) : finite_number ? r[k] : "null");
     }
@@ -507,20 +534,41 @@ std::string markdown_text(const std::vector<Point>& points, const std::vector<Sc
     if (c.ceiling_trivial > 0)
       out << "Throughput ceiling: trivial shader " << fmt(c.ceiling_trivial / 1e6, 4) << " Mfragments/s, volume fetch "
           << fmt(c.ceiling_fetch / 1e6, 4) << " Mfragments/s.\n\n";
-    out << "| technique | slices | prec. | light | tight | GPU ms | host ms | eye / light / other ms | rel. RMSE | "
-           "PSNR dB | max abs (rgb) | MiB | ceiling | |\n"
-           "|---|---:|---|---|---|---|---:|---|---:|---:|---|---:|---:|---|\n";
+    bool sweep = false;  // --error-targets alone has no sweep points
+    for (const Point& p : points) sweep = sweep || (p.scene == c.name && p.error_target == 0);
+    if (sweep)
+      out << "| technique | slices | prec. | light | tight | GPU ms | host ms | eye / light / other ms | rel. RMSE | "
+             "PSNR dB | max abs (rgb) | MiB | ceiling | |\n"
+             "|---|---:|---|---|---|---|---:|---|---:|---:|---|---:|---:|---|\n";
     for (const Point& p : points) {
-      if (p.scene != c.name) continue;
+      if (p.scene != c.name || p.error_target > 0) continue;
       char buf[512];
       std::snprintf(buf, sizeof buf,
                     "| %s | %d | %s | %s | %s | %.0f (%.0f–%.0f) | %.0f | %.0f / %.0f / %.0f | %.2f%% | %.1f | "
                     "%.3f %.3f %.3f | %.0f | %.0f%% | %s |\n",
                     technique_name(p.technique).c_str(), p.slices, precision_name(p.precision).c_str(),
-                    light_text(p).c_str(), p.tight ? "on" : "off", p.gpu_med, p.gpu_min, p.gpu_max, p.host_med,
+                    light_text(p).c_str(), p.tight ? (p.termination ? "on" : "on, no ET") : (p.termination ? "off" : "off, no ET"), p.gpu_med, p.gpu_min, p.gpu_max, p.host_med,
                     p.eye_ms, p.light_ms, p.other_ms, 100.0 * p.rel_rmse, p.psnr, p.max_abs[0], p.max_abs[1],
                     p.max_abs[2], double(p.device_bytes) / (1024.0 * 1024.0), 100.0 * p.ceiling_fraction,
                     p.pareto ? "★" : "");
+      out << buf;
+    }
+    if (sweep) out << "\n";
+    bool targets = false;
+    for (const Point& p : points) targets = targets || (p.scene == c.name && p.error_target > 0);
+    if (!targets) continue;
+    out << "Error targets (`--error-targets`): the settings `choose_for_error` picked, its predicted error and the "
+           "measured one.\n\n"
+           "| technique | target | slices | prec. | light | tight | predicted | measured | met | GPU ms | calibration ms |\n"
+           "|---|---:|---:|---|---|---|---:|---:|---|---:|---:|\n";
+    for (const Point& p : points) {
+      if (p.scene != c.name || p.error_target == 0) continue;
+      char buf[512];
+      std::snprintf(buf, sizeof buf, "| %s | %.3g%% | %d | %s | %s | %s | %.3g%% | %.3g%% | %s | %.0f | %.0f |\n",
+                    technique_name(p.technique).c_str(), 100.0 * p.error_target, p.slices,
+                    precision_name(p.precision).c_str(), light_text(p).c_str(), p.tight ? "on" : "off",
+                    100.0 * p.predicted_error, 100.0 * p.rel_rmse, p.rel_rmse <= p.error_target ? "yes" : "no",
+                    p.gpu_med, p.calibration_ms);
       out << buf;
     }
     out << "\n";
@@ -700,6 +748,11 @@ std::string bench_help_text() {
          "  --out DIR               outputs [default: out/bench]\n"
          "  --ablate tight          measure every point also without tight proxy geometry, frames interleaved\n"
          "                          [default: off]\n"
+         "  --ablate termination    measure every point also without early ray termination (\"no ET\" in\n"
+         "                          bench.md); both --ablate flags may be given [default: off]\n"
+         "  --error-targets LIST    per target (relative RMSE, e.g. 0.05,0.02,0.01) and technique, the settings\n"
+         "                          vkvol render --error would choose, timed and measured like a sweep point;\n"
+         "                          replaces the slices, precision and light-buffer axes [default: none]\n"
          "  --no-ceiling            skip the throughput-ceiling probe [default: off]\n"
          "  --device NAME|INDEX     Vulkan device [default: $VKVOL_DEVICE, else discrete > integrated > cpu]\n";
 }
@@ -745,18 +798,35 @@ int run_bench(const std::vector<std::string>& args) {
   // The points, and the work each costs (∝ slices, two passes for half-angle), for the estimate.
   std::vector<Point> points;
   double total_work = 0.0;
-  const std::vector<bool> variants = o.ablate_tight ? std::vector<bool>{true, false} : std::vector<bool>{true};
+  std::vector<std::pair<bool, bool>> variants;  // (tight, termination)
+  for (bool tight : o.ablate_tight ? std::vector<bool>{true, false} : std::vector<bool>{true})
+    for (bool termination : o.ablate_termination ? std::vector<bool>{true, false} : std::vector<bool>{true})
+      variants.emplace_back(tight, termination);
   for (const SceneCase& c : cases) {
     const glm::ivec2 sz = o.size.value_or(glm::ivec2(c.scene.render.width, c.scene.render.height));
+    if (!o.error_targets.empty()) {
+      for (Technique t : techniques)
+        for (double target : o.error_targets)
+          for (auto [tight, termination] : variants) {
+            Point p;
+            p.scene = c.name;
+            p.technique = t;
+            p.width = sz.x, p.height = sz.y, p.tight = tight, p.termination = termination, p.error_target = target;
+            points.push_back(p);
+            total_work += 256.0 * (lit(t) ? 2.0 : 1.0) * (frames + o.warmup + 2);  // slices unknown until chosen
+          }
+      continue;
+    }
     for (Technique t : techniques)
       for (int n : slice_counts)
         for (Precision pr : precisions)
           for (double ls : lit(t) ? light_scales : std::vector<double>{0.0})
-            for (bool tight : variants) {
+            for (auto [tight, termination] : variants) {
               Point p;
               p.scene = c.name;
               p.technique = t;
               p.width = sz.x, p.height = sz.y, p.slices = n, p.precision = pr, p.light_scale = ls, p.tight = tight;
+              p.termination = termination;
               if (ls > 0) p.light_w = std::max(1, int(std::lround(sz.x * ls))), p.light_h = std::max(1, int(std::lround(sz.y * ls)));
               points.push_back(p);
               total_work += double(n) * (lit(t) ? 2.0 : 1.0) * (frames + o.warmup + 2);
@@ -835,6 +905,22 @@ int run_bench(const std::vector<std::string>& args) {
     for (; next < points.size() && points[next].scene == c.name; next += variants.size()) {
       Point* group = &points[next];
       const std::size_t nv = variants.size();
+      if (group->error_target > 0) {
+        RenderSettings s = base;
+        s.technique = group->technique;
+        s.width = sz.x, s.height = sz.y;
+        progress.update(done_work, c.name + ": " + technique_name(group->technique) + " calibrating for --error " +
+                                       fmt(group->error_target));
+        auto choice = choose_for_error(*engine, c.volume, c.tf, camera, c.lights, s, group->error_target);
+        if (!choice.ok()) return fail(choice.error().message, kExitFailure);
+        for (std::size_t v = 0; v < nv; ++v) {
+          Point& p = group[v];
+          p.slices = choice->settings.slices, p.precision = choice->settings.precision;
+          p.light_w = choice->settings.light_buffer_width, p.light_h = choice->settings.light_buffer_height;
+          p.light_scale = p.light_w > 0 ? double(p.light_w) / sz.x : 0.0;
+          p.predicted_error = choice->predicted_error, p.calibration_ms = choice->calibration_ms;
+        }
+      }
       auto settings_for = [&](const Point& p, glm::ivec2 image) {
         RenderSettings s = base;
         s.technique = p.technique;
@@ -843,6 +929,8 @@ int run_bench(const std::vector<std::string>& args) {
         s.width = image.x, s.height = image.y;
         s.light_buffer_width = p.light_scale > 0 ? std::max(1, int(std::lround(image.x * p.light_scale))) : 0;
         s.light_buffer_height = p.light_scale > 0 ? std::max(1, int(std::lround(image.y * p.light_scale))) : 0;
+        // A chosen light buffer keeps its size at the error size too: its floor is what it was chosen for.
+        if (p.error_target > 0) s.light_buffer_width = p.light_w, s.light_buffer_height = p.light_h;
         return s;
       };
       const std::string what = c.name + ": " + technique_name(group->technique) + " " + std::to_string(group->slices) +
@@ -855,7 +943,8 @@ int run_bench(const std::vector<std::string>& args) {
       for (int f = 0; f < o.warmup + frames; ++f) {
         for (std::size_t v = 0; v < nv; ++v) {
           Point& p = group[v];
-          engine->set_tuning(EngineTuning{p.tight, false});
+          engine->set_tuning(EngineTuning{.tight_bounds = p.tight, .brick_skipping = p.tight, .pass_timing = false,
+                                          .early_termination = p.termination});
           RenderStats st;
           auto img = engine->render(c.tf, camera, c.lights, settings_for(p, sz), &st);
           if (!img.ok()) return fail(img.error().message, kExitFailure);
@@ -879,7 +968,8 @@ int run_bench(const std::vector<std::string>& args) {
         if (c.ceiling_fetch > 0) p.fetch_fraction = p.fragments_per_s / c.ceiling_fetch;
 
         // Per-pass split: one frame with timestamps around every pass.
-        engine->set_tuning(EngineTuning{p.tight, true});
+        engine->set_tuning(EngineTuning{.tight_bounds = p.tight, .brick_skipping = p.tight, .pass_timing = true,
+                                        .early_termination = p.termination});
         RenderStats st;
         auto timed = engine->render(c.tf, camera, c.lights, settings_for(p, sz), &st);
         if (!timed.ok()) return fail(timed.error().message, kExitFailure);
@@ -887,7 +977,8 @@ int run_bench(const std::vector<std::string>& args) {
         p.other_ms = std::max(0.0, st.gpu_ms - st.gpu_eye_ms - st.gpu_light_ms);
 
         // Error at the error size, same settings.
-        engine->set_tuning(EngineTuning{p.tight, false});
+        engine->set_tuning(EngineTuning{.tight_bounds = p.tight, .brick_skipping = p.tight, .pass_timing = false,
+                                          .early_termination = p.termination});
         auto small = engine->render(c.tf, error_camera, c.lights, settings_for(p, o.error_size));
         if (!small.ok()) return fail(small.error().message, kExitFailure);
         const ImageError e = compare_images(*small, references[reference_model(p.technique)]);

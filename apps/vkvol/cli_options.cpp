@@ -203,6 +203,14 @@ std::vector<Flag> render_flags() {
          o.sample_distance = d;
          return {};
        }},
+      {"--error", true,
+       [](CliOptions& o, std::string_view v) -> Result<void> {
+         VKVOL_ASSIGN(const double e, parse_double("--error", v));
+         if (!(e > 0.0 && e < 1.0))
+           return usage("--error: a relative RMSE in (0, 1) such as 0.01, got '" + std::string(v) + "'");
+         o.error_target = e;
+         return {};
+       }},
       {"--size", true,
        [](CliOptions& o, std::string_view v) -> Result<void> {
          VKVOL_ASSIGN(o.size, parse_size("--size", v));
@@ -340,6 +348,13 @@ std::vector<Flag> render_flags() {
          o.phase_g = g;
          return {};
        }},
+      {"--termination-opacity", true,
+       [](CliOptions& o, std::string_view v) -> Result<void> {
+         VKVOL_ASSIGN(const double a, parse_double("--termination-opacity", v));
+         if (!(a > 0.0 && a <= 1.0)) return usage("--termination-opacity: must be in (0, 1], got '" + std::string(v) + "'");
+         o.termination_opacity = a;
+         return {};
+       }},
   };
   for (Flag& f : volume_flags()) flags.push_back(std::move(f));
   return flags;
@@ -427,6 +442,10 @@ Result<CliOptions> parse_command_line(const std::vector<std::string>& args) {
   if (first == "render") {
     options.command = Command::Render;
     VKVOL_TRY(parse_flags(args, 1, render_flags(), "render", options.scene_path, options));
+    // --error chooses the slice count and the precision itself.
+    if (options.error_target && (options.slices || options.sample_distance || options.precision))
+      return usage("--error chooses slices and precision: it excludes --slices, --sample-distance and --precision");
+    if (options.error_target && options.reference) return usage("--error needs the GPU renderer, not --reference");
     return options;
   }
   if (first == "info") {
@@ -472,6 +491,9 @@ std::string render_section() {
     << r.slices
     << "]\n"
        "  --sample-distance D     world distance between slices; > 0 overrides --slices [default: 0]\n"
+       "  --error E               choose slices, precision and light buffer so the relative RMSE against\n"
+       "                          the converged reference stays under E (e.g. 0.01), from calibration\n"
+       "                          renders; excludes --slices, --sample-distance, --precision [default: off]\n"
        "  --size WxH              image size [default: "
     << r.width << "x" << r.height
     << "]\n"
@@ -503,7 +525,10 @@ std::string render_section() {
        "  --explain               print the render plan (passes, terms and why, buffers, device memory,\n"
        "                          slices after skipping) to stdout, then render [default: off]\n"
        "  --explain-only          print the render plan and render nothing (no -o needed) [default: off]\n"
-       "  --no-prune              keep every term of the technique (the full model) [default: off]\n";
+       "  --no-prune              keep every term of the technique (the full model) [default: off]\n"
+       "  --termination-opacity A front-to-back eye passes stop a pixel once its alpha reaches A, in (0, 1];\n"
+       "                          1 turns early ray termination off [default: "
+    << r.termination_opacity << "]\n";
   return h.str();
 }
 

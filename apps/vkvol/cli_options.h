@@ -28,6 +28,7 @@ struct CliOptions {
   std::optional<Technique> technique;          // --technique
   std::optional<int> slices;                   // --slices
   std::optional<double> sample_distance;       // --sample-distance
+  std::optional<double> error_target;          // --error: relative RMSE; chooses slices and precision
   std::optional<glm::ivec2> size;              // --size WxH
   std::optional<glm::dvec3> camera_dir, camera_pos, camera_target, camera_up;
   std::optional<double> fov_deg;               // --fov
@@ -50,6 +51,7 @@ struct CliOptions {
   std::optional<double> light_intensity;
   std::optional<glm::ivec2> light_buffer;      // --light-buffer WxH
   std::optional<double> phase_g;               // --phase-g
+  std::optional<double> termination_opacity;   // --termination-opacity
 
   // volume loading (render and info)
   std::optional<glm::ivec3> raw_dims;

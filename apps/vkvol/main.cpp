@@ -17,6 +17,7 @@
 #include "bench.h"
 #include "switching_report.h"
 #include "vkvol/engine.h"
+#include "vkvol/error_target.h"
 #include "vkvol/image.h"
 #include "vkvol/reference.h"
 #include "vkvol/scene.h"
@@ -182,6 +183,7 @@ void apply_render_flags(const CliOptions& o, Scene& scene) {
     scene.render.light_buffer_height = o.light_buffer->y;
   }
   if (o.phase_g) scene.render.phase_g = *o.phase_g;
+  if (o.termination_opacity) scene.render.termination_opacity = *o.termination_opacity;
   if (o.light_dir || o.light_pos || o.light_color || o.light_intensity) {
     Light light = scene.lights.empty() ? default_light() : scene.lights.front();
     if (o.light_dir) {
@@ -258,7 +260,7 @@ int run_render(const CliOptions& o) {
   }
   if (auto r = tf.validate(); !r.ok()) return report(r.error());
 
-  const RenderSettings& settings = scene.render;
+  RenderSettings& settings = scene.render;  // --error replaces slices, precision and light buffer
   const double aspect = static_cast<double>(settings.width) / settings.height;
   const Camera camera = scene.camera.resolve(volume.bounds(), aspect);
 
@@ -289,6 +291,22 @@ int run_render(const CliOptions& o) {
     EngineTuning tuning;
     tuning.prune = !o.no_prune;
     engine->set_tuning(tuning);
+    if (o.error_target) {
+      // Calibration progress only once it has taken long enough to be worth a line.
+      const Stopwatch calibration;
+      ErrorTargetOptions eto;
+      if (verbose)
+        eto.on_progress = [&](const std::string& what) {
+          if (calibration.ms() > 1000.0) std::cerr << "vkvol: " << what << "\n";
+        };
+      auto choice = choose_for_error(*engine, volume, tf, camera, scene.lights, settings, *o.error_target, eto);
+      if (!choice.ok()) return report(choice.error());
+      settings = choice->settings;
+      // Not reachable is not a failure: the best settings found still render, with a warning.
+      if (!choice->reachable) std::cerr << "vkvol: warning: --error: " << choice->warning << "\n";
+      if (verbose) std::cerr << "vkvol: --error " << *o.error_target << ": " << describe(*choice) << "\n";
+      if (o.explain) std::cout << "error target: " << describe(*choice) << "\n";
+    }
     if (o.explain) {
       auto plan = engine->plan(tf, camera, scene.lights, settings);
       if (!plan.ok()) return report(plan.error());

@@ -47,7 +47,8 @@ TEST(Bench, SweepWritesCsvJsonTableAndPlotAndCachesTheReference) {
             "scene,technique,width,height,slices,slices_drawn,precision,light_scale,light_width,light_height,"
             "tight_bounds,frames,gpu_ms_median,gpu_ms_min,gpu_ms_max,host_ms_median,host_ms_min,host_ms_max,eye_ms,"
             "light_ms,other_ms,fragments,fragments_per_s,ceiling_fraction,fetch_ceiling_fraction,drawn_box_fraction,"
-            "rel_rmse,psnr_db,max_abs_r,max_abs_g,max_abs_b,max_abs_a,device_bytes,pareto");
+            "rel_rmse,psnr_db,max_abs_r,max_abs_g,max_abs_b,max_abs_a,device_bytes,pareto,error_target,predicted_error,"
+            "target_met,calibration_ms");
   int rows = 0;
   for (char c : csv) rows += c == '\n';
   EXPECT_EQ(rows, 1 + 2 + 2 * 2) << "header, 2 view-aligned and 2×2 half-angle points\n" << csv;

@@ -77,6 +77,12 @@ std::vector<ErrorCase> cases() {
       {"OutputDirectoryMissing", [](const fs::path& d) { return Args{"render", "--volume", kDemo, "-o", (d / "no/such/x.png").string()}; }, 1, "does not exist"},
       {"OutputParentIsAFile", [](const fs::path& d) { write_file(d / "file", "x"); return Args{"render", "--volume", kDemo, "-o", (d / "file/x.exr").string()}; }, 1, "not a directory"},
       {"OutputIsADirectory", [](const fs::path& d) { fs::create_directory(d / "o.png"); return Args{"render", "--volume", kDemo, "-o", (d / "o.png").string()}; }, 1, "is a directory"},
+      {"ErrorTargetZero", [](const fs::path&) { return Args{"render", "--volume", kDemo, "--error", "0", "-o", "{out}"}; }, 2, "--error"},
+      {"ErrorTargetNegative", [](const fs::path&) { return Args{"render", "--volume", kDemo, "--error", "-1", "-o", "{out}"}; }, 2, "--error"},
+      {"ErrorTargetNotANumber", [](const fs::path&) { return Args{"render", "--volume", kDemo, "--error", "x", "-o", "{out}"}; }, 2, "--error"},
+      {"ErrorTargetWithSlices", [](const fs::path&) { return Args{"render", "--volume", kDemo, "--error", "0.01", "--slices", "10", "-o", "{out}"}; }, 2, "--slices"},
+      {"ErrorTargetWithSampleDistance", [](const fs::path&) { return Args{"render", "--volume", kDemo, "--sample-distance", "0.1", "--error", "0.01", "-o", "{out}"}; }, 2, "--sample-distance"},
+      {"BenchErrorTargetsWithSlicesAxis", [](const fs::path&) { return Args{"bench", "--error-targets", "0.05", "--sweep", "slices=8", "--out", "{dir}/b"}; }, 2, "--error-targets"},
       {"OutputBadExtension", [](const fs::path&) { return Args{"render", "--volume", kDemo, "-o", "{dir}/x.tiff"}; }, 2, "extension"},
       // Disk full: a 16 KiB file-size limit (ulimit -f counts 512-byte blocks in dash, 1 KiB in
       // bash; either is far below a 256x256 image).

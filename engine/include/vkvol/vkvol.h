@@ -3,6 +3,7 @@
 
 #include "vkvol/camera.h"
 #include "vkvol/engine.h"
+#include "vkvol/error_target.h"
 #include "vkvol/image.h"
 #include "vkvol/reference.h"
 #include "vkvol/render_settings.h"

@@ -1,0 +1,88 @@
+// `vkvol render --error` and `vkvol bench --error-targets`, driven as a user would: the choice
+// line, --quiet and --explain, and the bench's error-target columns.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "test_support.h"
+
+namespace vkvol {
+namespace {
+
+test::CommandResult run_vkvol(const std::vector<std::string>& args) {
+  std::string line = std::string("'") + VKVOL_CLI_PATH + "'";
+  for (const std::string& a : args) {
+    std::string quoted = "'";
+    for (char c : a) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    line += " " + quoted + "'";
+  }
+  return test::run_command(line);
+}
+
+std::string read(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(ErrorTargetCli, RenderPrintsTheChoiceAndWritesTheImage) {
+  test::TempDir dir;
+  const std::vector<std::string> args = {"render", "--volume", "demo:cloud?n=24", "--size", "48x48", "--technique",
+                                         "half-angle", "--error", "0.05", "-o", dir.file("a.png")};
+  const auto r = run_vkvol(args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("vkvol: --error 0.05: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("predicted error"), std::string::npos) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir.file("a.png")));
+
+  std::vector<std::string> quiet = args;
+  quiet.insert(quiet.begin() + 1, "--quiet");
+  const auto q = run_vkvol(quiet);
+  ASSERT_EQ(q.exit_code, 0) << q.err;
+  EXPECT_EQ(q.err, "");
+
+  const auto e = run_vkvol({"render", "--volume", "demo:cloud?n=24", "--size", "48x48", "--error", "0.05",
+                            "--explain-only", "--quiet"});
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  EXPECT_EQ(e.out.rfind("error target: ", 0), 0u) << e.out;
+  EXPECT_NE(e.out.find("plan: view-aligned"), std::string::npos) << e.out;
+}
+
+TEST(ErrorTargetCli, BenchReportsEachTargetAndWhetherItWasMet) {
+  test::TempDir dir;
+  const std::string out = dir.file("bench");
+  const auto r = run_vkvol({"bench", "--volume", "demo:cloud?n=24", "--size", "48x48", "--error-size", "48x48",
+                            "--sweep", "technique=view-aligned", "--error-targets", "0.05,0.02", "--frames", "1",
+                            "--no-ceiling", "--out", out, "--cache", dir.file("cache")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string csv = read(std::filesystem::path(out) / "bench.csv");
+  std::vector<std::string> lines;
+  std::istringstream ss(csv);
+  for (std::string l; std::getline(ss, l);) lines.push_back(l);
+  ASSERT_EQ(lines.size(), 3u) << csv;
+  // The last four columns: error_target, predicted_error, target_met, calibration_ms.
+  auto last_four = [](const std::string& row) {
+    std::vector<std::string> cells;
+    std::istringstream cs(row);
+    for (std::string c; std::getline(cs, c, ',');) cells.push_back(c);
+    return std::vector<std::string>(cells.end() - 4, cells.end());
+  };
+  EXPECT_EQ(last_four(lines[1])[0], "0.05") << lines[1];
+  EXPECT_EQ(last_four(lines[2])[0], "0.02") << lines[2];
+  for (int i : {1, 2}) {
+    const auto cells = last_four(lines[i]);
+    EXPECT_GT(std::stod(cells[1]), 0.0) << lines[i];
+    EXPECT_EQ(cells[2], "1") << "target not met: " << lines[i];
+  }
+  const std::string md = read(std::filesystem::path(out) / "bench.md");
+  EXPECT_NE(md.find("| view-aligned | 5% |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| view-aligned | 2% |"), std::string::npos) << md;
+}
+
+}  // namespace
+}  // namespace vkvol
