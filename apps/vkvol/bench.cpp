@@ -62,12 +62,13 @@ struct BenchOptions {
   std::optional<glm::ivec2> size;
   glm::ivec2 error_size{128, 128};
   std::optional<int> frames;
-  int warmup = 1;
+  int warmup = 2;  // the third identical frame is the first that replays recorded commands
   std::string reference_path;       // --reference FILE.exr
   double reference_step = 0.0;      // 0: the reference's default
   std::string out_dir = "out/bench", cache_dir = "out/bench-cache";
-  bool ablate_tight = false;
-  bool ablate_termination = false;  // --ablate termination
+  // --ablate: each names an optimisation measured also without it (variant "no …"); "plan"
+  // measures the engine with every one off ("unplanned").
+  std::vector<std::string> ablations;
   std::string device;
   // --error-targets: per target, the settings choose_for_error picks replace the slices,
   // precision and light-buffer axes.
@@ -211,9 +212,11 @@ Result<BenchOptions> parse(const std::vector<std::string>& args) {
     } else if (name == "--cache") {
       o.cache_dir = std::string(value);
     } else if (name == "--ablate") {
-      if (value != "tight" && value != "termination")
-        return bad("--ablate: expected 'tight' or 'termination', got '" + std::string(value) + "'");
-      (value == "tight" ? o.ablate_tight : o.ablate_termination) = true;
+      for (auto w : split(value)) {
+        if (w != "tight" && w != "bricks" && w != "termination" && w != "replay" && w != "prune" && w != "plan")
+          return bad("--ablate: expected tight, bricks, termination, replay, prune or plan, got '" + std::string(w) + "'");
+        if (std::find(o.ablations.begin(), o.ablations.end(), w) == o.ablations.end()) o.ablations.emplace_back(w);
+      }
     } else if (name == "--device") {
       o.device = std::string(value);
     } else if (name == "--error-targets") {
@@ -250,8 +253,9 @@ struct Point {
   Precision precision = Precision::Float16;
   double light_scale = 0.0;  // 0: no light buffer
   int light_w = 0, light_h = 0;
-  bool tight = true;
-  bool termination = true;  // EngineTuning::early_termination
+  // The engine's optimisations for this point: "planned" (all on) or one `--ablate` variant.
+  std::string variant = "planned";
+  EngineTuning tuning;
   // measured
   int slices_drawn = 0, frames = 0;
   double gpu_med = 0, gpu_min = 0, gpu_max = 0, host_med = 0, host_min = 0, host_max = 0;
@@ -260,6 +264,7 @@ struct Point {
   double rel_rmse = 0, psnr = 0, max_abs[4] = {0, 0, 0, 0};
   std::uint64_t device_bytes = 0;
   bool pareto = false;
+  bool replayed = false;  // the timed frames resubmitted recorded commands
   // --error-targets: the target (0: a sweep point), what the choice predicted and its cost.
   double error_target = 0, predicted_error = 0, calibration_ms = 0;
 };
@@ -385,15 +390,14 @@ class Progress {
   bool tty_;
 };
 
-// Marks, per scene and technique (and tight-bounds variant), the points no other point beats in
+// Marks, per scene, technique and variant, the points no other point beats in
 // both time and error.
 void mark_pareto(std::vector<Point>& points) {
   for (Point& p : points) {
     p.pareto = p.error_target == 0;  // error-target points are reported on their own
     if (!p.pareto) continue;
     for (const Point& q : points) {
-      if (&q == &p || q.scene != p.scene || q.technique != p.technique || q.tight != p.tight || q.error_target != 0 ||
-          q.termination != p.termination)
+      if (&q == &p || q.scene != p.scene || q.technique != p.technique || q.variant != p.variant || q.error_target != 0)
         continue;
       const bool no_worse = q.gpu_med <= p.gpu_med && q.rel_rmse <= p.rel_rmse;
       const bool better = q.gpu_med < p.gpu_med || q.rel_rmse < p.rel_rmse;
@@ -412,7 +416,7 @@ const char* kCsvHeader =
     "tight_bounds,frames,gpu_ms_median,gpu_ms_min,gpu_ms_max,host_ms_median,host_ms_min,host_ms_max,eye_ms,"
     "light_ms,other_ms,fragments,fragments_per_s,ceiling_fraction,fetch_ceiling_fraction,drawn_box_fraction,"
     "rel_rmse,psnr_db,max_abs_r,max_abs_g,max_abs_b,max_abs_a,device_bytes,pareto,error_target,predicted_error,"
-    "target_met,calibration_ms";
+    "target_met,calibration_ms,variant,replayed";
 
 std::vector<std::string> row(const Point& p) {
   return {p.scene,
@@ -425,7 +429,7 @@ std::vector<std::string> row(const Point& p) {
           fmt(p.light_scale),
           std::to_string(p.light_w),
           std::to_string(p.light_h),
-          p.tight ? "1" : "0",
+          p.tuning.tight_bounds ? "1" : "0",
           std::to_string(p.frames),
           fmt(p.gpu_med, 6),
           fmt(p.gpu_min, 6),
@@ -453,7 +457,9 @@ std::vector<std::string> row(const Point& p) {
           p.error_target > 0 ? fmt(p.error_target) : "",
           p.error_target > 0 ? fmt(p.predicted_error, 6) : "",
           p.error_target > 0 ? (p.rel_rmse <= p.error_target ? "1" : "0") : "",
-          p.error_target > 0 ? fmt(p.calibration_ms, 6) : ""};
+          p.error_target > 0 ? fmt(p.calibration_ms, 6) : "",
+          p.variant,
+          p.replayed ? "1" : "0"};
 }
 
 // Writes through a temporary file and a rename, so a failure leaves no half-written output.
@@ -537,7 +543,7 @@ std::string markdown_text(const std::vector<Point>& points, const std::vector<Sc
     bool sweep = false;  // --error-targets alone has no sweep points
     for (const Point& p : points) sweep = sweep || (p.scene == c.name && p.error_target == 0);
     if (sweep)
-      out << "| technique | slices | prec. | light | tight | GPU ms | host ms | eye / light / other ms | rel. RMSE | "
+      out << "| technique | slices | prec. | light | variant | GPU ms | host ms | eye / light / other ms | rel. RMSE | "
              "PSNR dB | max abs (rgb) | MiB | ceiling | |\n"
              "|---|---:|---|---|---|---|---:|---|---:|---:|---|---:|---:|---|\n";
     for (const Point& p : points) {
@@ -547,7 +553,7 @@ std::string markdown_text(const std::vector<Point>& points, const std::vector<Sc
                     "| %s | %d | %s | %s | %s | %.0f (%.0f–%.0f) | %.0f | %.0f / %.0f / %.0f | %.2f%% | %.1f | "
                     "%.3f %.3f %.3f | %.0f | %.0f%% | %s |\n",
                     technique_name(p.technique).c_str(), p.slices, precision_name(p.precision).c_str(),
-                    light_text(p).c_str(), p.tight ? (p.termination ? "on" : "on, no ET") : (p.termination ? "off" : "off, no ET"), p.gpu_med, p.gpu_min, p.gpu_max, p.host_med,
+                    light_text(p).c_str(), p.variant.c_str(), p.gpu_med, p.gpu_min, p.gpu_max, p.host_med,
                     p.eye_ms, p.light_ms, p.other_ms, 100.0 * p.rel_rmse, p.psnr, p.max_abs[0], p.max_abs[1],
                     p.max_abs[2], double(p.device_bytes) / (1024.0 * 1024.0), 100.0 * p.ceiling_fraction,
                     p.pareto ? "★" : "");
@@ -559,14 +565,14 @@ std::string markdown_text(const std::vector<Point>& points, const std::vector<Sc
     if (!targets) continue;
     out << "Error targets (`--error-targets`): the settings `choose_for_error` picked, its predicted error and the "
            "measured one.\n\n"
-           "| technique | target | slices | prec. | light | tight | predicted | measured | met | GPU ms | calibration ms |\n"
+           "| technique | target | slices | prec. | light | variant | predicted | measured | met | GPU ms | calibration ms |\n"
            "|---|---:|---:|---|---|---|---:|---:|---|---:|---:|\n";
     for (const Point& p : points) {
       if (p.scene != c.name || p.error_target == 0) continue;
       char buf[512];
       std::snprintf(buf, sizeof buf, "| %s | %.3g%% | %d | %s | %s | %s | %.3g%% | %.3g%% | %s | %.0f | %.0f |\n",
                     technique_name(p.technique).c_str(), 100.0 * p.error_target, p.slices,
-                    precision_name(p.precision).c_str(), light_text(p).c_str(), p.tight ? "on" : "off",
+                    precision_name(p.precision).c_str(), light_text(p).c_str(), p.variant.c_str(),
                     100.0 * p.predicted_error, 100.0 * p.rel_rmse, p.rel_rmse <= p.error_target ? "yes" : "no",
                     p.gpu_med, p.calibration_ms);
       out << buf;
@@ -630,7 +636,7 @@ std::string svg_text(const std::vector<Point>& all, const std::string& scene, co
   for (Technique t : {Technique::ViewAligned, Technique::AxisAligned, Technique::HalfAngle}) {
     std::vector<const Point*> front;
     for (const Point* p : pts)
-      if (p->technique == t && p->pareto && p->tight) front.push_back(p);
+      if (p->technique == t && p->pareto && p->variant == "planned") front.push_back(p);
     std::sort(front.begin(), front.end(), [](const Point* a, const Point* b) { return a->gpu_med < b->gpu_med; });
     if (front.size() > 1) {
       s << "<polyline fill=\"none\" stroke=\"" << colour(t) << "\" stroke-width=\"2\" stroke-opacity=\"0.6\" points=\"";
@@ -739,17 +745,18 @@ std::string bench_help_text() {
          "  --error-size WxH        image size of the error measurement; the GPU renders the same settings at\n"
          "                          this size, light buffer scaled alike [default: 128x128]\n"
          "  --frames N              timed frames per point [default: 3, --quick: 2]\n"
-         "  --warmup N              untimed frames first [default: 1]\n"
+         "  --warmup N              untimed frames first [default: 2]\n"
          "  --reference FILE.exr    compare with this image instead of the CPU reference (its size is the error\n"
          "                          size) [default: none]\n"
          "  --reference-step D      CPU reference step (world) [default: 0 (a quarter of the smallest voxel)]\n"
          "  --cache DIR             reference images, by a hash of scene and reference settings\n"
          "                          [default: out/bench-cache]\n"
          "  --out DIR               outputs [default: out/bench]\n"
-         "  --ablate tight          measure every point also without tight proxy geometry, frames interleaved\n"
-         "                          [default: off]\n"
-         "  --ablate termination    measure every point also without early ray termination (\"no ET\" in\n"
-         "                          bench.md); both --ablate flags may be given [default: off]\n"
+         "  --ablate LIST           measure every point also without each named optimisation, frames\n"
+         "                          interleaved: tight (tight box and bricks), bricks (brick skipping),\n"
+         "                          termination (early ray termination), replay (command-buffer replay),\n"
+         "                          prune (render-plan pruning), plan (all of them off: \"unplanned\")\n"
+         "                          [default: none]\n"
          "  --error-targets LIST    per target (relative RMSE, e.g. 0.05,0.02,0.01) and technique, the settings\n"
          "                          vkvol render --error would choose, timed and measured like a sweep point;\n"
          "                          replaces the slices, precision and light-buffer axes [default: none]\n"
@@ -798,20 +805,26 @@ int run_bench(const std::vector<std::string>& args) {
   // The points, and the work each costs (∝ slices, two passes for half-angle), for the estimate.
   std::vector<Point> points;
   double total_work = 0.0;
-  std::vector<std::pair<bool, bool>> variants;  // (tight, termination)
-  for (bool tight : o.ablate_tight ? std::vector<bool>{true, false} : std::vector<bool>{true})
-    for (bool termination : o.ablate_termination ? std::vector<bool>{true, false} : std::vector<bool>{true})
-      variants.emplace_back(tight, termination);
+  std::vector<std::pair<std::string, EngineTuning>> variants = {{"planned", EngineTuning{}}};
+  for (const std::string& a : o.ablations) {
+    EngineTuning t;
+    if (a == "tight" || a == "plan") t.tight_bounds = t.brick_skipping = false;
+    if (a == "bricks" || a == "plan") t.brick_skipping = false;
+    if (a == "termination" || a == "plan") t.early_termination = false;
+    if (a == "replay" || a == "plan") t.replay = false;
+    if (a == "prune" || a == "plan") t.prune = false;
+    variants.emplace_back(a == "plan" ? "unplanned" : a == "termination" ? "no ET" : "no " + a, t);
+  }
   for (const SceneCase& c : cases) {
     const glm::ivec2 sz = o.size.value_or(glm::ivec2(c.scene.render.width, c.scene.render.height));
     if (!o.error_targets.empty()) {
       for (Technique t : techniques)
         for (double target : o.error_targets)
-          for (auto [tight, termination] : variants) {
+          for (const auto& [variant, tuning] : variants) {
             Point p;
             p.scene = c.name;
             p.technique = t;
-            p.width = sz.x, p.height = sz.y, p.tight = tight, p.termination = termination, p.error_target = target;
+            p.width = sz.x, p.height = sz.y, p.variant = variant, p.tuning = tuning, p.error_target = target;
             points.push_back(p);
             total_work += 256.0 * (lit(t) ? 2.0 : 1.0) * (frames + o.warmup + 2);  // slices unknown until chosen
           }
@@ -821,12 +834,12 @@ int run_bench(const std::vector<std::string>& args) {
       for (int n : slice_counts)
         for (Precision pr : precisions)
           for (double ls : lit(t) ? light_scales : std::vector<double>{0.0})
-            for (auto [tight, termination] : variants) {
+            for (const auto& [variant, tuning] : variants) {
               Point p;
               p.scene = c.name;
               p.technique = t;
-              p.width = sz.x, p.height = sz.y, p.slices = n, p.precision = pr, p.light_scale = ls, p.tight = tight;
-              p.termination = termination;
+              p.width = sz.x, p.height = sz.y, p.slices = n, p.precision = pr, p.light_scale = ls;
+              p.variant = variant, p.tuning = tuning;
               if (ls > 0) p.light_w = std::max(1, int(std::lround(sz.x * ls))), p.light_h = std::max(1, int(std::lround(sz.y * ls)));
               points.push_back(p);
               total_work += double(n) * (lit(t) ? 2.0 : 1.0) * (frames + o.warmup + 2);
@@ -911,6 +924,7 @@ int run_bench(const std::vector<std::string>& args) {
         s.width = sz.x, s.height = sz.y;
         progress.update(done_work, c.name + ": " + technique_name(group->technique) + " calibrating for --error " +
                                        fmt(group->error_target));
+        engine->set_tuning(EngineTuning{});  // one choice for every variant, made with the engine as shipped
         auto choice = choose_for_error(*engine, c.volume, c.tf, camera, c.lights, s, group->error_target);
         if (!choice.ok()) return fail(choice.error().message, kExitFailure);
         for (std::size_t v = 0; v < nv; ++v) {
@@ -938,17 +952,22 @@ int run_bench(const std::vector<std::string>& args) {
                                (group->light_scale > 0 ? " light " + fmt(group->light_scale) : "");
       progress.update(done_work, what);
 
-      // Timed frames, variants interleaved frame by frame so drift hits them alike.
+      // Timed frames, variants interleaved frame by frame so drift hits them alike. Interleaving
+      // changes the inputs every frame, so a variant that replays renders three frames in a row
+      // and times the third (the first that replays), as a steady camera would.
       std::vector<std::vector<double>> gpu(nv), host(nv);
       for (int f = 0; f < o.warmup + frames; ++f) {
         for (std::size_t v = 0; v < nv; ++v) {
           Point& p = group[v];
-          engine->set_tuning(EngineTuning{.tight_bounds = p.tight, .brick_skipping = p.tight, .pass_timing = false,
-                                          .early_termination = p.termination});
+          engine->set_tuning(p.tuning);
           RenderStats st;
-          auto img = engine->render(c.tf, camera, c.lights, settings_for(p, sz), &st);
-          if (!img.ok()) return fail(img.error().message, kExitFailure);
+          const int repeats = nv > 1 && p.tuning.replay ? 3 : 1;
+          for (int r = 0; r < repeats; ++r) {
+            auto img = engine->render(c.tf, camera, c.lights, settings_for(p, sz), &st);
+            if (!img.ok()) return fail(img.error().message, kExitFailure);
+          }
           if (f < o.warmup) continue;
+          p.replayed = st.replayed;
           gpu[v].push_back(st.gpu_ms);
           host[v].push_back(st.host_ms);
           p.slices_drawn = st.slices;
@@ -968,8 +987,9 @@ int run_bench(const std::vector<std::string>& args) {
         if (c.ceiling_fetch > 0) p.fetch_fraction = p.fragments_per_s / c.ceiling_fetch;
 
         // Per-pass split: one frame with timestamps around every pass.
-        engine->set_tuning(EngineTuning{.tight_bounds = p.tight, .brick_skipping = p.tight, .pass_timing = true,
-                                        .early_termination = p.termination});
+        EngineTuning timed_tuning = p.tuning;
+        timed_tuning.pass_timing = true;
+        engine->set_tuning(timed_tuning);
         RenderStats st;
         auto timed = engine->render(c.tf, camera, c.lights, settings_for(p, sz), &st);
         if (!timed.ok()) return fail(timed.error().message, kExitFailure);
@@ -977,8 +997,7 @@ int run_bench(const std::vector<std::string>& args) {
         p.other_ms = std::max(0.0, st.gpu_ms - st.gpu_eye_ms - st.gpu_light_ms);
 
         // Error at the error size, same settings.
-        engine->set_tuning(EngineTuning{.tight_bounds = p.tight, .brick_skipping = p.tight, .pass_timing = false,
-                                          .early_termination = p.termination});
+        engine->set_tuning(p.tuning);
         auto small = engine->render(c.tf, error_camera, c.lights, settings_for(p, o.error_size));
         if (!small.ok()) return fail(small.error().message, kExitFailure);
         const ImageError e = compare_images(*small, references[reference_model(p.technique)]);

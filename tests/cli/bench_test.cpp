@@ -48,7 +48,7 @@ TEST(Bench, SweepWritesCsvJsonTableAndPlotAndCachesTheReference) {
             "tight_bounds,frames,gpu_ms_median,gpu_ms_min,gpu_ms_max,host_ms_median,host_ms_min,host_ms_max,eye_ms,"
             "light_ms,other_ms,fragments,fragments_per_s,ceiling_fraction,fetch_ceiling_fraction,drawn_box_fraction,"
             "rel_rmse,psnr_db,max_abs_r,max_abs_g,max_abs_b,max_abs_a,device_bytes,pareto,error_target,predicted_error,"
-            "target_met,calibration_ms");
+            "target_met,calibration_ms,variant,replayed");
   int rows = 0;
   for (char c : csv) rows += c == '\n';
   EXPECT_EQ(rows, 1 + 2 + 2 * 2) << "header, 2 view-aligned and 2×2 half-angle points\n" << csv;
@@ -69,6 +69,27 @@ TEST(Bench, SweepWritesCsvJsonTableAndPlotAndCachesTheReference) {
   const auto again = run_vkvol(args);
   ASSERT_EQ(again.exit_code, 0) << again.err;
   EXPECT_EQ(again.err.find("CPU reference"), std::string::npos) << again.err;
+}
+
+// Each --ablate variant is a row of its own, timed interleaved; replaying variants time a frame
+// that replayed, "no replay" one that recorded.
+TEST(Bench, AblationsAddOneVariantEach) {
+  test::TempDir dir;
+  const auto r = run_vkvol({"bench", "--volume", "demo:cloud?n=24", "--size", "32x32", "--error-size", "16x16",
+                            "--sweep", "technique=half-angle", "--sweep", "slices=16", "--sweep", "precision=16f",
+                            "--sweep", "light-buffer=1", "--frames", "1", "--no-ceiling", "--reference-step", "0.1",
+                            "--ablate", "replay,plan", "--ablate", "bricks", "--out", dir.file("bench"), "--cache",
+                            dir.file("cache")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string csv = read(std::filesystem::path(dir.file("bench")) / "bench.csv");
+  int rows = 0;
+  for (char c : csv) rows += c == '\n';
+  EXPECT_EQ(rows, 1 + 4) << csv;
+  EXPECT_NE(csv.find(",planned,1\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",no replay,0\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",unplanned,0\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",no bricks,1\n"), std::string::npos) << csv;
+  EXPECT_EQ(run_vkvol({"bench", "--ablate", "everything"}).exit_code, 2);
 }
 
 TEST(Bench, UsageErrorsExitTwo) {
