@@ -83,6 +83,10 @@ std::vector<ErrorCase> cases() {
       {"ErrorTargetWithSlices", [](const fs::path&) { return Args{"render", "--volume", kDemo, "--error", "0.01", "--slices", "10", "-o", "{out}"}; }, 2, "--slices"},
       {"ErrorTargetWithSampleDistance", [](const fs::path&) { return Args{"render", "--volume", kDemo, "--sample-distance", "0.1", "--error", "0.01", "-o", "{out}"}; }, 2, "--sample-distance"},
       {"BenchErrorTargetsWithSlicesAxis", [](const fs::path&) { return Args{"bench", "--error-targets", "0.05", "--sweep", "slices=8", "--out", "{dir}/b"}; }, 2, "--error-targets"},
+      {"TerminationOpacityZero", [](const fs::path&) { return Args{"render", "--volume", kDemo, "--termination-opacity", "0", "-o", "{out}"}; }, 2, "--termination-opacity"},
+      {"TerminationOpacityAboveOne", [](const fs::path&) { return Args{"render", "--volume", kDemo, "--termination-opacity", "1.5", "-o", "{out}"}; }, 2, "--termination-opacity"},
+      {"TerminationOpacityNotANumber", [](const fs::path&) { return Args{"render", "--volume", kDemo, "--termination-opacity", "x", "-o", "{out}"}; }, 2, "--termination-opacity"},
+      {"SceneTerminationOpacityAboveOne", [](const fs::path& d) { write_file(d / "s.json", R"({"volume": "demo:shell?n=16", "termination_opacity": 1.5})"); return Args{"render", (d / "s.json").string(), "-o", "{out}"}; }, 1, "termination_opacity"},
       {"OutputBadExtension", [](const fs::path&) { return Args{"render", "--volume", kDemo, "-o", "{dir}/x.tiff"}; }, 2, "extension"},
       // Disk full: a 16 KiB file-size limit (ulimit -f counts 512-byte blocks in dash, 1 KiB in
       // bash; either is far below a 256x256 image).

@@ -2,6 +2,8 @@
 // line, --quiet and --explain, and the bench's error-target columns.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -65,19 +67,26 @@ TEST(ErrorTargetCli, BenchReportsEachTargetAndWhetherItWasMet) {
   std::istringstream ss(csv);
   for (std::string l; std::getline(ss, l);) lines.push_back(l);
   ASSERT_EQ(lines.size(), 3u) << csv;
-  // The last four columns: error_target, predicted_error, target_met, calibration_ms.
-  auto last_four = [](const std::string& row) {
+  // Columns by name: later columns may be appended.
+  auto cells_of = [](const std::string& row) {
     std::vector<std::string> cells;
     std::istringstream cs(row);
     for (std::string c; std::getline(cs, c, ',');) cells.push_back(c);
-    return std::vector<std::string>(cells.end() - 4, cells.end());
+    return cells;
   };
-  EXPECT_EQ(last_four(lines[1])[0], "0.05") << lines[1];
-  EXPECT_EQ(last_four(lines[2])[0], "0.02") << lines[2];
+  const std::vector<std::string> header = cells_of(lines[0]);
+  auto cell = [&](int line, const std::string& column) {
+    const auto at = std::find(header.begin(), header.end(), column);
+    EXPECT_NE(at, header.end()) << column;
+    const std::vector<std::string> cells = cells_of(lines[line]);
+    const auto i = std::size_t(at - header.begin());
+    return i < cells.size() ? cells[i] : std::string();
+  };
+  EXPECT_EQ(cell(1, "error_target"), "0.05") << lines[1];
+  EXPECT_EQ(cell(2, "error_target"), "0.02") << lines[2];
   for (int i : {1, 2}) {
-    const auto cells = last_four(lines[i]);
-    EXPECT_GT(std::stod(cells[1]), 0.0) << lines[i];
-    EXPECT_EQ(cells[2], "1") << "target not met: " << lines[i];
+    EXPECT_GT(std::stod(cell(i, "predicted_error")), 0.0) << lines[i];
+    EXPECT_EQ(cell(i, "target_met"), "1") << "target not met: " << lines[i];
   }
   const std::string md = read(std::filesystem::path(out) / "bench.md");
   EXPECT_NE(md.find("| view-aligned | 5% |"), std::string::npos) << md;

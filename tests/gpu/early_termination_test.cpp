@@ -2,17 +2,22 @@
 // RenderSettings::termination_opacity A. The bound (docs/MODEL.md): per colour channel a stopped
 // pixel differs from the unterminated one by at most (1 − A)·max(c, b), c the channel's largest
 // radiance per unit opacity behind it and b the premultiplied background; alpha by at most 1 − A.
+// Whether it runs is predicted from the scene (termination_estimate.h); the image tests force it on.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <string>
 
+#include "render/termination_estimate.h"
 #include "test_support.h"
 #include "test_volumes.h"
 #include "vkvol/reference.h"
+#include "vkvol/scene.h"
+#include "vkvol/volume_io.h"
 
 namespace vkvol {
 namespace {
@@ -26,14 +31,14 @@ constexpr double kFloatNoise = 2e-5;
 
 // A dense ball of radius 0.7 in [-1, 1]³ with a soft edge: central rays reach alpha 0.999
 // halfway through it, grazing ones never do.
-Volume dense_ball(int n) {
+Volume dense_ball(int n, double radius = 0.7) {
   const double h = 2.0 / (n - 1);
   Volume v = Volume::create({n, n, n}, VoxelType::Float32, glm::dvec3(h), glm::dvec3(-1.0)).value();
   for (int k = 0; k < n; ++k)
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
         const double r = glm::length(glm::dvec3(-1.0) + h * glm::dvec3(i, j, k));
-        v.set_value(i, j, k, std::clamp((0.7 - r) / 0.15, 0.0, 1.0));
+        v.set_value(i, j, k, std::clamp((radius - r) / 0.15, 0.0, 1.0));
       }
   v.update_range();
   return v;
@@ -107,9 +112,11 @@ class EarlyTermination : public GpuTest {
     s.termination_opacity = opacity;
     return s;
   }
+  // `terminate`: forced on wherever it can run (the ball is near the estimate's break-even point).
   Image render(Technique technique, double opacity, bool terminate) {
     EngineTuning tuning;
     tuning.early_termination = terminate;
+    tuning.force_early_termination = terminate;
     engine().set_tuning(tuning);
     auto image = engine().render(tf_for(technique), camera_, {&light_, 1}, settings_for(technique, opacity));
     engine().set_tuning(EngineTuning{});
@@ -121,6 +128,7 @@ class EarlyTermination : public GpuTest {
   RenderPlan plan(Technique technique, double opacity = 0.999, bool terminate = true) {
     EngineTuning tuning;
     tuning.early_termination = terminate;
+    tuning.force_early_termination = terminate;
     engine().set_tuning(tuning);
     auto p = engine().plan(tf_for(technique), camera_, {&light_, 1}, settings_for(technique, opacity));
     engine().set_tuning(EngineTuning{});
@@ -251,6 +259,103 @@ TEST_F(EarlyTermination, PlanTermPerCase) {
   EXPECT_FALSE(p->early_termination);
   EXPECT_NE(term(*p, "early termination")->reason.find("no ray reaches"), std::string::npos)
       << term(*p, "early termination")->reason;
+
+  // No more drawn slices than one interval: no saturation pass would run, even when forced.
+  settings_.slices = 12;
+  const RenderPlan few = plan(Technique::ViewAligned);
+  EXPECT_FALSE(few.early_termination);
+  EXPECT_NE(term(few, "early termination")->reason.find("no saturation pass"), std::string::npos)
+      << term(few, "early termination")->reason;
+}
+
+// The plan's own choice (no forcing): an opaque ball filling the box, where most eye fragments
+// lie behind the saturation point, turns it on for every technique and says what it predicted.
+// (The fixture's ball covers too little of its box at 48² for the passes to pay.)
+TEST_F(EarlyTermination, PredictionTurnsItOnForAnOpaqueBall) {
+  ASSERT_TRUE(engine().set_volume(dense_ball(40, 0.95)).ok());
+  TransferFunction opaque = dense_tf();
+  for (auto& p : opaque.points) p.alpha = std::min(1.0, 3.0 * p.alpha);  // 0.9 per 0.05 at the core
+  for (const Case& c : kCases) {
+    if (c.technique == Technique::Translucent)
+      for (auto& p : opaque.points) p.transport = glm::dvec3(0.9, 0.8, 0.7);
+    auto p = engine().plan(opaque, camera_, {&light_, 1}, settings_for(c.technique, 0.999));
+    ASSERT_TRUE(p.ok()) << p.error().message;
+    const PlanTerm* t = term(*p, "early termination");
+    std::printf("%-12s opaque ball: %s\n", c.name, t->reason.c_str());
+    EXPECT_TRUE(p->early_termination) << c.name << ": " << t->reason;
+    EXPECT_NE(t->reason.find("predicted"), std::string::npos) << t->reason;
+  }
+}
+
+// The demo cloud (scenes/demo.json at n = 48): a quarter of its eye fragments lie behind a
+// saturation point, too few to pay for the passes. Forcing still turns it on.
+TEST_F(EarlyTermination, PredictionTurnsItOffForTheDemoCloud) {
+  auto scene = load_scene_file(std::string(VKVOL_SOURCE_DIR) + "/scenes/demo.json");
+  ASSERT_TRUE(scene.ok()) << scene.error().message;
+  auto cloud = load_volume("demo:cloud?n=48");
+  ASSERT_TRUE(cloud.ok()) << cloud.error().message;
+  ASSERT_TRUE(engine().set_volume(*cloud).ok());
+  const Camera camera = scene->camera.resolve(cloud->bounds(), 1.0);
+  RenderSettings s = scene->render;
+  s.width = s.height = 128;
+  for (Technique technique : {Technique::ViewAligned, Technique::HalfAngle}) {
+    s.technique = technique;
+    auto p = engine().plan(*scene->transfer_function, camera, scene->lights, s);
+    ASSERT_TRUE(p.ok()) << p.error().message;
+    const PlanTerm* t = term(*p, "early termination");
+    std::printf("%-12s demo cloud: %s\n", to_string(technique), t->reason.c_str());
+    EXPECT_FALSE(p->early_termination) << t->reason;
+    EXPECT_NE(t->reason.find("predicted"), std::string::npos) << t->reason;
+    EXPECT_NE(t->reason.find("would cost more"), std::string::npos) << t->reason;
+    EXPECT_FALSE(has_buffer(*p, "termination mask"));
+
+    EngineTuning forced;
+    forced.force_early_termination = true;
+    engine().set_tuning(forced);
+    auto f = engine().plan(*scene->transfer_function, camera, scene->lights, s);
+    engine().set_tuning(EngineTuning{});
+    ASSERT_TRUE(f.ok());
+    EXPECT_TRUE(f->early_termination) << term(*f, "early termination")->reason;
+    EXPECT_NE(term(*f, "early termination")->reason.find("forced"), std::string::npos);
+  }
+}
+
+// The coarse copy predicts what the full-resolution volume would (the estimate's accuracy), and
+// the estimate costs about half a millisecond per frame at 512², 256 slices.
+TEST(TerminationEstimate, CoarseMatchesFullResolutionAndIsCheap) {
+  auto scene = load_scene_file(std::string(VKVOL_SOURCE_DIR) + "/scenes/demo.json");
+  ASSERT_TRUE(scene.ok()) << scene.error().message;
+  const int n = 96;
+  auto cloud = load_volume("demo:cloud?n=" + std::to_string(n));
+  ASSERT_TRUE(cloud.ok()) << cloud.error().message;
+  const Box box = cloud->bounds();
+  const TransferTable table = scene->transfer_function->bake(cloud->value_min(), cloud->value_max());
+  const Camera camera = scene->camera.resolve(box, 1.0);
+  const CameraMatrices matrices = camera_matrices(camera, box, 1.0);
+  const render::EyeSlicing slicing{matrices, camera.view_dir(), camera.view_dir(), box.diagonal() / 256, box,
+                                   512, 512, 256, 16};
+  const double needed_depth = -std::log1p(-0.999);
+
+  const auto start = std::chrono::steady_clock::now();
+  const render::CoarseVolume coarse = render::CoarseVolume::average(*cloud);
+  const double average_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  const render::CoarseVolume full = render::CoarseVolume::average(*cloud, n);
+  double estimate_ms = 1e30;
+  render::TerminationEstimate e;
+  for (int i = 0; i < 5; ++i) {  // the fastest of five: others share this machine
+    const auto t0 = std::chrono::steady_clock::now();
+    e = render::estimate_termination(coarse, table, slicing, needed_depth, false);
+    estimate_ms = std::min(estimate_ms, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  const render::TerminationEstimate f = render::estimate_termination(full, table, slicing, needed_depth, false);
+  std::printf("demo cloud n=%d: saved %.3f (full resolution %.3f), saturated rays %.3f (%.3f), first slice %d (%d); "
+              "estimate %.2f ms, coarse copy %.1f ms\n",
+              n, e.saved_fraction(), f.saved_fraction(), e.saturated_rays, f.saturated_rays, e.first_saturated_slice,
+              f.first_saturated_slice, estimate_ms, average_ms);
+  EXPECT_NEAR(e.saved_fraction(), f.saved_fraction(), 0.03);
+  EXPECT_NEAR(e.saturated_rays, f.saturated_rays, 0.05);
+  EXPECT_GT(e.saved_fraction(), 0.0);
+  EXPECT_LT(estimate_ms, 20.0);  // ~0.5 ms measured; generous for debug builds and shared cores
 }
 
 // The threshold is validated.

@@ -71,7 +71,10 @@ struct EngineTuning {
   // Submit the previous frame's command buffer again when nothing it was recorded from changed.
   bool replay = true;
   // Stop pixels whose alpha reached RenderSettings::termination_opacity (front-to-back eye passes)
+  // where the plan predicts the saving outweighs the saturation passes (RenderPlan's term says).
   bool early_termination = true;
+  // ... wherever it can run, skipping the prediction (tests of the terminated image)
+  bool force_early_termination = false;
 
   bool operator==(const EngineTuning&) const = default;
 };

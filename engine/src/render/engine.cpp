@@ -42,6 +42,7 @@ struct Engine::Impl {
   EngineTuning tuning;
   std::optional<render::PassTimer> timer;  // created when pass timing is first asked for
   slicing::BrickRanges bricks;             // of the current volume, for tight proxy geometry
+  render::CoarseVolume coarse;             // of the current volume, for the termination estimate
   std::vector<glm::vec4> bounds_table;     // the table `bounds` was computed for
   slicing::DataBounds bounds;
 
@@ -118,6 +119,7 @@ Result<void> Engine::set_volume(const Volume& volume) {
   VKVOL_ASSIGN(auto texture, render::VolumeTexture::upload(*impl_->ctx, impl_->commands, volume));
   impl_->volume.emplace(std::move(texture));
   impl_->bricks = slicing::compute_brick_ranges(volume);
+  impl_->coarse = render::CoarseVolume::average(volume);
   impl_->bounds_table.clear();
   return {};
 }
@@ -152,7 +154,8 @@ Result<RenderPlan> Engine::Impl::make_plan(const TransferFunction& tf, const Tra
   const slicing::SliceRegion region = draw_region(baked);
   VKVOL_ASSIGN(RenderPlan plan, render::derive_plan({tf, baked, lights, settings, camera, matrices, *volume, region,
                                                      tuning.prune, tuning.early_termination,
-                                                     render::termination_mask_format(*ctx)}));
+                                                     render::termination_mask_format(*ctx), &coarse,
+                                                     tuning.force_early_termination}));
   // Empty-space skipping happens in the geometry, so it is reported here rather than as a term of
   // the technique.
   const std::string bricks_seen = std::to_string(bounds.visible_bricks) + " of " + std::to_string(bounds.total_bricks) +

@@ -61,6 +61,13 @@ std::string short_number(double v) {
   return out.str();
 }
 
+std::string percent(double fraction) {
+  std::ostringstream out;
+  out.precision(2);
+  out << 100.0 * fraction << "%";
+  return out.str();
+}
+
 }  // namespace
 
 bool light_is_dark(const Light& light) {
@@ -141,6 +148,7 @@ Result<RenderPlan> derive_plan(const PlanInputs& in) {
   std::uint64_t vertex_count = 0;
   bool eye_front_to_back = false;  // the eye passes can composite front to back
   double eye_spacing = 0.0;        // slice spacing (world), for the optical-depth bound below
+  glm::dvec3 eye_axis{0.0};        // slice normal, eye passes in increasing dot(axis, p)
   switch (plan.technique) {
     case Technique::ViewAligned: {
       const slicing::SlicePlan sp =
@@ -154,6 +162,7 @@ Result<RenderPlan> derive_plan(const PlanInputs& in) {
       vertex_count = t.vertices.size();
       eye_front_to_back = true;  // in chunks, when terminating
       eye_spacing = sp.spacing_world;
+      eye_axis = sp.axis;
       break;
     }
     case Technique::AxisAligned: {
@@ -178,6 +187,7 @@ Result<RenderPlan> derive_plan(const PlanInputs& in) {
       vertex_count = t.vertices.size();
       eye_front_to_back = hp.eye_front_to_back;
       eye_spacing = hp.spacing_world;
+      eye_axis = hp.axis;  // offsets increase along it, the eye's order when front to back
       const std::size_t before_last = hp.offsets.empty() ? 0 : hp.offsets.size() - 1;
       if (plan.technique == Technique::HalfAngle) {
         plan.eye_draws = plan.slices_drawn;
@@ -197,9 +207,11 @@ Result<RenderPlan> derive_plan(const PlanInputs& in) {
   }
   plan.light_passes_per_slice = plan.light_draws > 0 ? 1 : 0;
 
-  // Early ray termination. Whether any ray can saturate is a cost question only (a stopped pixel
-  // is within the stated bound either way): the densest material along the longest path through
-  // the drawn box, plus a few slices' paths for perspective and half-angle obliquity.
+  // Early ray termination. Whether it runs is a cost question only (a stopped pixel is within the
+  // stated bound either way). First whether any ray can saturate at all: the densest material
+  // along the longest path through the drawn box, plus a few slices' paths for perspective and
+  // half-angle obliquity. Then whether enough of the eye work lies behind the saturation points to
+  // pay for the saturation passes (termination_estimate.h).
   float max_sigma = 0.0f;
   for (const glm::vec4& e : in.table.entries) max_sigma = std::max(max_sigma, e.a);
   const double max_depth = double(max_sigma) * (in.draw_region.box.diagonal() + 4.0 * eye_spacing);
@@ -214,11 +226,25 @@ Result<RenderPlan> derive_plan(const PlanInputs& in) {
   else if (plan.slices_drawn == 0) why = "no slice is drawn";
   else if (max_depth < needed_depth)
     why = "no ray reaches alpha " + threshold + ": optical depth at most " + short_number(max_depth);
+  const int interval = saturation_interval(plan.technique);
+  if (why.empty() && plan.slices_drawn <= interval)
+    why = "at most " + std::to_string(interval) + " drawn slices: no saturation pass would run";
+  std::string predicted;  // what the estimate says, when it decided
+  if (why.empty() && in.force_early_termination) {
+    predicted = "forced on (EngineTuning::force_early_termination)";
+  } else if (why.empty() && in.coarse) {
+    const EyeSlicing slicing{in.matrices, in.camera.view_dir(), eye_axis, eye_spacing, in.draw_region.box,
+                             s.width, s.height, plan.slices_drawn, interval};
+    const TerminationEstimate e = estimate_termination(*in.coarse, in.table, slicing, needed_depth, lit);
+    predicted = "predicted " + percent(e.saved_fraction()) + " of eye fragments past alpha " + threshold + " (" +
+                percent(e.saturated_rays) + " of covered rays saturate)";
+    if (!e.pays())
+      why = predicted + ": " + std::to_string(e.saturation_passes) + " saturation passes would cost more";
+  }
   plan.early_termination = why.empty();
   if (plan.early_termination) {
-    const int interval = saturation_interval(plan.technique);
-    why = "pixels stop at alpha " + threshold + "; a saturation pass every " + std::to_string(interval) +
-          " drawn slices";
+    why = (predicted.empty() ? "pixels stop at alpha " + threshold : predicted) + "; a saturation pass every " +
+          std::to_string(interval) + " drawn slices";
     // View-aligned slices then composite front to back, one draw per chunk.
     if (plan.technique == Technique::ViewAligned)
       plan.eye_draws = (plan.slices_drawn + interval - 1) / interval;

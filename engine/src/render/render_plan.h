@@ -12,6 +12,7 @@
 
 #include <span>
 
+#include "render/termination_estimate.h"
 #include "render/volume_texture.h"
 #include "slicing/slice_region.h"
 #include "vkvol/camera.h"
@@ -34,6 +35,10 @@ struct PlanInputs {
   bool prune = true;
   bool early_termination = true;                       // EngineTuning::early_termination
   VkFormat termination_mask = VK_FORMAT_UNDEFINED;     // the device's stencil format (none: off)
+  // For the estimate of whether termination pays; none (or force_early_termination): on wherever
+  // it can run.
+  const CoarseVolume* coarse = nullptr;
+  bool force_early_termination = false;  // EngineTuning::force_early_termination
 };
 
 // A light that delivers nothing: zero intensity or a black colour.

@@ -275,7 +275,7 @@ Result<Scene> parse_scene_json(std::string_view text, std::string_view source,
   const Where root{source, ""};
   VKVOL_TRY(check_keys(j, root, {"volume", "transfer_function", "camera", "lights", "technique", "slices",
                                  "sample_distance", "image", "background", "precision", "output",
-                                 "exr_pixel_type"}));
+                                 "exr_pixel_type", "termination_opacity"}));
   Scene scene;
   if (auto it = j.find("volume"); it != j.end()) VKVOL_TRY(parse_volume(*it, root.key("volume"), base_dir, scene));
   if (auto it = j.find("transfer_function"); it != j.end()) {
@@ -326,6 +326,12 @@ Result<Scene> parse_scene_json(std::string_view text, std::string_view source,
     auto p = parse_precision(name);
     if (!p.ok()) return error_at(ErrorCode::InvalidArgument, w, p.error().message);
     scene.render.precision = *p;
+  }
+  if (auto it = j.find("termination_opacity"); it != j.end()) {
+    const Where w = root.key("termination_opacity");
+    VKVOL_ASSIGN(const double a, get_number(*it, w));
+    if (!(a > 0.0 && a <= 1.0)) return error_at(ErrorCode::InvalidArgument, w, "must be in (0, 1] (got " + number_text(a) + ")");
+    scene.render.termination_opacity = a;
   }
   if (auto it = j.find("output"); it != j.end()) {
     VKVOL_ASSIGN(const std::string out, get_string(*it, root.key("output")));
