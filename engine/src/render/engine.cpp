@@ -85,7 +85,7 @@ struct Engine::Impl {
   vk::Commands frame_commands;  // the frame's own buffer: uploads use `commands`
   Recording recording;
   Result<void> record_frame(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
-                            const RenderSettings& settings, render::PassTimer* timer);
+                            const RenderSettings& settings, render::PassTimer* pass_timer);
 };
 
 Engine::Engine(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -156,6 +156,14 @@ Result<RenderPlan> Engine::Impl::make_plan(const TransferFunction& tf, const Tra
                                                      tuning.prune, tuning.early_termination,
                                                      render::termination_mask_format(*ctx), &coarse,
                                                      tuning.force_early_termination}));
+  // The volume keeps the precision it was stored in: 8/16-bit integers as 8/16-bit unorm, floats
+  // as 32-bit float. Narrowing floats is not exact in general, and on lavapipe unorm fetches are
+  // slower than float ones (docs/PERFORMANCE.md), so no conversion would pay there.
+  const VkFormat vf = volume->image().format();
+  plan.terms.push_back({"volume texture", true,
+                        vf == VK_FORMAT_R8_UNORM    ? "8-bit voxels as stored: R8_UNORM"
+                        : vf == VK_FORMAT_R16_UNORM ? "16-bit voxels as stored: R16_UNORM (int16 offset by 32768)"
+                                                    : "float voxels as stored: R32_SFLOAT"});
   // Empty-space skipping happens in the geometry, so it is reported here rather than as a term of
   // the technique.
   const std::string bricks_seen = std::to_string(bounds.visible_bricks) + " of " + std::to_string(bounds.total_bricks) +
@@ -288,29 +296,29 @@ Result<Image> Engine::render(const TransferFunction& tf, const Camera& camera, s
 
 Result<void> Engine::Impl::record_frame(const TransferFunction& tf, const Camera& camera,
                                         std::span<const Light> lights, const RenderSettings& settings,
-                                        render::PassTimer* timer) {
+                                        render::PassTimer* pass_timer) {
   recording.inputs.reset();  // a failure below leaves nothing to replay
-  const TransferTable table = tf.bake(volume->value_min(), volume->value_max());
-  VKVOL_TRY(this->table.update(*ctx, commands, table));
+  const TransferTable baked = tf.bake(volume->value_min(), volume->value_max());
+  VKVOL_TRY(table.update(*ctx, commands, baked));
   const CameraMatrices matrices =
       camera_matrices(camera, volume->bounds(), double(settings.width) / double(settings.height));
   VKVOL_TRY(eye.ensure(*ctx, settings.width, settings.height, render::eye_format(settings.precision)));
 
-  VKVOL_ASSIGN(const RenderPlan plan, make_plan(tf, table, camera, matrices, lights, settings));
-  VKVOL_TRY(prepare(table, plan));
+  VKVOL_ASSIGN(const RenderPlan plan, make_plan(tf, baked, camera, matrices, lights, settings));
+  VKVOL_TRY(prepare(baked, plan));
   // The plan's technique records: translucency without its extra terms runs as half-angle.
   RenderSettings planned = settings;
   planned.technique = plan.technique;
   VKVOL_ASSIGN(VkCommandBuffer cmd, frame_commands.begin(vk::Commands::Use::Reusable));
-  render::Frame frame{*ctx, cmd, eye, *volume, this->table, table, &tf, camera, matrices, planned, lights};
-  const slicing::SliceRegion region = draw_region(table);
+  render::Frame frame{*ctx, cmd, eye, *volume, table, baked, &tf, camera, matrices, planned, lights};
+  const slicing::SliceRegion region = draw_region(baked);
   frame.draw_box = region.box;
   frame.draw_bricks = region.bricks;
   frame.brick_size_world = region.brick_size;
   frame.light_passes = plan.light_passes;
   frame.early_termination = plan.early_termination;
-  frame.timer = timer;
-  if (timer) timer->reset(cmd);
+  frame.timer = pass_timer;
+  if (pass_timer) pass_timer->reset(cmd);
   frame_commands.write_start_timestamp();
   VKVOL_TRY(record(frame, plan));
   eye.record_readback(cmd);
