@@ -57,8 +57,8 @@ Result<void> ViewAligned::record(Frame& frame) {
   const Box box = volume.bounds();
   const slicing::SlicePlan plan = slicing::plan_view_slices(box, frame.camera, frame.matrices.clip,
                                                             frame.settings.slices, frame.settings.sample_distance_world);
-  // Planes placed in the whole box, polygons cut to the tight box (outside it σ = 0). Terminating,
-  // the same polygons front to back, each slice's vertex range kept for the chunks.
+  // Planes placed in the whole box, polygons cut to the visible data's region (outside it σ = 0).
+  // Terminating, the same polygons front to back, each slice's vertex range kept for the chunks.
   std::vector<glm::vec3> triangles;
   slicing::SliceTriangles front_to_back;
   if (termination.active()) {
