@@ -2,8 +2,6 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include "test_support.h"
@@ -11,22 +9,7 @@
 namespace vkvol {
 namespace {
 
-test::CommandResult run_vkvol(std::initializer_list<std::string> args) {
-  std::string line = std::string("'") + VKVOL_CLI_PATH + "'";
-  for (const std::string& a : args) {
-    std::string quoted = "'";
-    for (char c : a) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    line += " " + quoted + "'";
-  }
-  return test::run_command(line);
-}
-
-std::string read(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::run_vkvol;
 
 TEST(Bench, SweepWritesCsvJsonTableAndPlotAndCachesTheReference) {
   test::TempDir dir;
@@ -41,7 +24,7 @@ TEST(Bench, SweepWritesCsvJsonTableAndPlotAndCachesTheReference) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("CPU reference"), std::string::npos) << r.err;
 
-  const std::string csv = read(std::filesystem::path(out) / "bench.csv");
+  const std::string csv = test::read_text(std::filesystem::path(out) / "bench.csv");
   // The documented, stable header (docs/PERFORMANCE.md).
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "scene,technique,width,height,slices,slices_drawn,precision,light_scale,light_width,light_height,"
@@ -55,13 +38,13 @@ TEST(Bench, SweepWritesCsvJsonTableAndPlotAndCachesTheReference) {
   EXPECT_NE(csv.find("demo-cloud,half-angle,48,48,24,"), std::string::npos) << csv;
   EXPECT_NE(csv.find(",0.5,24,24,"), std::string::npos) << "half-size light buffer\n" << csv;
 
-  const std::string json = read(std::filesystem::path(out) / "bench.json");
+  const std::string json = test::read_text(std::filesystem::path(out) / "bench.json");
   EXPECT_NE(json.find("\"ceilings\""), std::string::npos);
   EXPECT_NE(json.find("\"rel_rmse\""), std::string::npos);
-  const std::string md = read(std::filesystem::path(out) / "bench.md");
+  const std::string md = test::read_text(std::filesystem::path(out) / "bench.md");
   EXPECT_NE(md.find("| half-angle | 24 | 16f |"), std::string::npos) << md;
   EXPECT_NE(md.find("Throughput ceiling"), std::string::npos) << md;
-  const std::string svg = read(std::filesystem::path(out) / "bench-demo-cloud.svg");
+  const std::string svg = test::read_text(std::filesystem::path(out) / "bench-demo-cloud.svg");
   EXPECT_EQ(svg.rfind("<svg", 0), 0u);
   EXPECT_NE(svg.find("Pareto front"), std::string::npos);
 
@@ -81,7 +64,7 @@ TEST(Bench, AblationsAddOneVariantEach) {
                             "--ablate", "replay,plan", "--ablate", "bricks", "--out", dir.file("bench"), "--cache",
                             dir.file("cache")});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const std::string csv = read(std::filesystem::path(dir.file("bench")) / "bench.csv");
+  const std::string csv = test::read_text(std::filesystem::path(dir.file("bench")) / "bench.csv");
   int rows = 0;
   for (char c : csv) rows += c == '\n';
   EXPECT_EQ(rows, 1 + 4) << csv;

@@ -14,18 +14,9 @@
 namespace vkvol {
 namespace {
 
-namespace fs = std::filesystem;
+using test::run_vkvol;
 
-// Single-quotes each argument for /bin/sh ('?' in demo specs would otherwise glob).
-test::CommandResult vkvol(std::initializer_list<std::string> args) {
-  std::string line = std::string("'") + VKVOL_CLI_PATH + "'";
-  for (const std::string& a : args) {
-    std::string quoted = "'";
-    for (char c : a) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    line += " " + quoted + "'";
-  }
-  return test::run_command(line);
-}
+namespace fs = std::filesystem;
 
 std::vector<std::string> lines(const std::string& text) {
   std::vector<std::string> out;
@@ -56,7 +47,7 @@ std::size_t entries_in(const fs::path& dir) {
 void write_file(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
 TEST(Cli, HelpAndVersionExitZero) {
-  const auto help = vkvol({"--help"});
+  const auto help = run_vkvol({"--help"});
   EXPECT_EQ(help.exit_code, 0);
   EXPECT_NE(help.out.find("vkvol render"), std::string::npos);
   // Every flag states its default: one "[default:" per flag line (wrapped lines carry it below).
@@ -68,46 +59,46 @@ TEST(Cli, HelpAndVersionExitZero) {
   EXPECT_GT(flag_lines, 25u);
   EXPECT_EQ(defaults, flag_lines);
 
-  EXPECT_EQ(vkvol({"-h"}).exit_code, 0);
-  const auto render_help = vkvol({"render", "--help"});
+  EXPECT_EQ(run_vkvol({"-h"}).exit_code, 0);
+  const auto render_help = run_vkvol({"render", "--help"});
   EXPECT_EQ(render_help.exit_code, 0);
   EXPECT_NE(render_help.out.find("--slices"), std::string::npos);
-  const auto version = vkvol({"--version"});
+  const auto version = run_vkvol({"--version"});
   EXPECT_EQ(version.exit_code, 0);
   EXPECT_EQ(version.out.rfind("vkvol ", 0), 0u);
 }
 
 TEST(Cli, MissingSubcommandPrintsHelpAndExitsTwo) {
-  const auto r = vkvol({});
+  const auto r = run_vkvol({});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("vkvol render"), std::string::npos);
   EXPECT_TRUE(r.out.empty());
-  expect_failure(vkvol({"paint"}), 2, "unknown command");
+  expect_failure(run_vkvol({"paint"}), 2, "unknown command");
 }
 
 TEST(Cli, UsageErrorsExitTwo) {
   test::TempDir dir;
   const std::string out = dir.file("x.png");
-  expect_failure(vkvol({"render", "--frobnicate", "-o", out}), 2, "--frobnicate");
-  expect_failure(vkvol({"render", "-o", out, "--slices"}), 2, "missing value");
-  expect_failure(vkvol({"render", "--slices", "12x", "-o", out}), 2, "--slices");
-  expect_failure(vkvol({"render", "--slices", "0", "-o", out}), 2, "--slices");
-  expect_failure(vkvol({"render", "--slices", "100000", "-o", out}), 2, "--slices");
-  expect_failure(vkvol({"render", "--technique", "splatting", "-o", out}), 2, "splatting");
-  expect_failure(vkvol({"render", "--precision", "64f", "-o", out}), 2, "--precision");
-  expect_failure(vkvol({"render", "--camera-dir", "0,0", "-o", out}), 2, "--camera-dir");
-  expect_failure(vkvol({"render", "--background", "0,0,0,2", "-o", out}), 2, "--background");
-  expect_failure(vkvol({"render", "--volume", "demo:shell?n=16", "-o", dir.file("x.jpg")}), 2, "extension");
-  expect_failure(vkvol({"render", "--volume", "demo:shell?n=16"}), 2, "-o");
-  expect_failure(vkvol({"info"}), 2);
-  expect_failure(vkvol({"info", "--devices", "--frob"}), 2, "--frob");
+  expect_failure(run_vkvol({"render", "--frobnicate", "-o", out}), 2, "--frobnicate");
+  expect_failure(run_vkvol({"render", "-o", out, "--slices"}), 2, "missing value");
+  expect_failure(run_vkvol({"render", "--slices", "12x", "-o", out}), 2, "--slices");
+  expect_failure(run_vkvol({"render", "--slices", "0", "-o", out}), 2, "--slices");
+  expect_failure(run_vkvol({"render", "--slices", "100000", "-o", out}), 2, "--slices");
+  expect_failure(run_vkvol({"render", "--technique", "splatting", "-o", out}), 2, "splatting");
+  expect_failure(run_vkvol({"render", "--precision", "64f", "-o", out}), 2, "--precision");
+  expect_failure(run_vkvol({"render", "--camera-dir", "0,0", "-o", out}), 2, "--camera-dir");
+  expect_failure(run_vkvol({"render", "--background", "0,0,0,2", "-o", out}), 2, "--background");
+  expect_failure(run_vkvol({"render", "--volume", "demo:shell?n=16", "-o", dir.file("x.jpg")}), 2, "extension");
+  expect_failure(run_vkvol({"render", "--volume", "demo:shell?n=16"}), 2, "-o");
+  expect_failure(run_vkvol({"info"}), 2);
+  expect_failure(run_vkvol({"info", "--devices", "--frob"}), 2, "--frob");
   EXPECT_EQ(entries_in(dir.path()), 0u);
 }
 
 TEST(Cli, BadSizeExitsTwo) {
   test::TempDir dir;
   for (const char* size : {"64", "0x64", "64x", "x64", "64x-1", "64x64x2", "99999x64", "axb"}) {
-    expect_failure(vkvol({"render", "--size", size, "-o", dir.file("x.png")}), 2, "--size");
+    expect_failure(run_vkvol({"render", "--size", size, "-o", dir.file("x.png")}), 2, "--size");
   }
   EXPECT_EQ(entries_in(dir.path()), 0u);
 }
@@ -117,13 +108,13 @@ TEST(Cli, BadRawDims) {
   const std::string raw = dir.file("v.raw");
   write_file(raw, std::string(10, '\0'));
   const std::string out = dir.file("x.png");
-  expect_failure(vkvol({"render", "--volume", raw, "--raw-dims", "4,0,4", "--raw-type", "uint8", "-o", out}), 2,
+  expect_failure(run_vkvol({"render", "--volume", raw, "--raw-dims", "4,0,4", "--raw-type", "uint8", "-o", out}), 2,
                  "--raw-dims");
-  expect_failure(vkvol({"render", "--volume", raw, "--raw-dims", "4,4", "--raw-type", "uint8", "-o", out}), 2,
+  expect_failure(run_vkvol({"render", "--volume", raw, "--raw-dims", "4,4", "--raw-type", "uint8", "-o", out}), 2,
                  "--raw-dims");
-  expect_failure(vkvol({"info", raw, "--raw-dims", "4,4,2.5", "--raw-type", "uint8"}), 2, "--raw-dims");
+  expect_failure(run_vkvol({"info", raw, "--raw-dims", "4,4,2.5", "--raw-type", "uint8"}), 2, "--raw-dims");
   // Well-formed dims that do not match the file: a runtime failure of the loader.
-  expect_failure(vkvol({"render", "--volume", raw, "--raw-dims", "4,4,4", "--raw-type", "uint8", "-o", out}), 1);
+  expect_failure(run_vkvol({"render", "--volume", raw, "--raw-dims", "4,4,4", "--raw-type", "uint8", "-o", out}), 1);
   EXPECT_FALSE(fs::exists(out));
   EXPECT_EQ(entries_in(dir.path()), 1u);
 }
@@ -131,8 +122,8 @@ TEST(Cli, BadRawDims) {
 TEST(Cli, MissingVolumeFileExitsOne) {
   test::TempDir dir;
   const std::string out = dir.file("x.png");
-  expect_failure(vkvol({"render", "--volume", dir.file("missing.vti"), "-o", out}), 1, "missing.vti");
-  expect_failure(vkvol({"info", dir.file("missing.vti")}), 1, "missing.vti");
+  expect_failure(run_vkvol({"render", "--volume", dir.file("missing.vti"), "-o", out}), 1, "missing.vti");
+  expect_failure(run_vkvol({"info", dir.file("missing.vti")}), 1, "missing.vti");
   EXPECT_EQ(entries_in(dir.path()), 0u);
 }
 
@@ -142,18 +133,18 @@ TEST(Cli, SceneErrorsExitOneAndNameTheKey) {
   const std::string out = dir.file("x.png");
 
   write_file(scene, R"({"volume": "demo:shell?n=16", "camera": {"fvo": 30}})");
-  expect_failure(vkvol({"render", scene, "-o", out}), 1, "unknown key 'camera.fvo'");
+  expect_failure(run_vkvol({"render", scene, "-o", out}), 1, "unknown key 'camera.fvo'");
 
   write_file(scene, R"({"volume": "demo:shell?n=16", "slices": "many"})");
-  expect_failure(vkvol({"render", scene, "-o", out}), 1, "'slices'");
+  expect_failure(run_vkvol({"render", scene, "-o", out}), 1, "'slices'");
 
   write_file(scene, R"({"volume": "demo:shell?n=16", "slices": 99999})");
-  expect_failure(vkvol({"render", scene, "-o", out}), 1, "'slices'");
+  expect_failure(run_vkvol({"render", scene, "-o", out}), 1, "'slices'");
 
   write_file(scene, R"({"volume": "demo:shell?n=16", "image": {"width": 64, "height": 64}, )");
-  expect_failure(vkvol({"render", scene, "-o", out}), 1, "scene.json");
+  expect_failure(run_vkvol({"render", scene, "-o", out}), 1, "scene.json");
 
-  expect_failure(vkvol({"render", dir.file("nope.json"), "-o", out}), 1, "nope.json");
+  expect_failure(run_vkvol({"render", dir.file("nope.json"), "-o", out}), 1, "nope.json");
   EXPECT_FALSE(fs::exists(out));
   EXPECT_EQ(entries_in(dir.path()), 1u);  // just the scene
 }
@@ -162,13 +153,13 @@ TEST(Cli, UnwritableOutputExitsOneBeforeRendering) {
   test::TempDir dir;
   write_file(dir.file("plain"), "not a directory");
   // Root ignores permissions, so use a missing directory and a parent that is a regular file.
-  expect_failure(vkvol({"render", "--volume", "demo:shell?n=16", "-o", dir.file("missing/x.png")}), 1, "missing");
-  expect_failure(vkvol({"render", "--volume", "demo:shell?n=16", "-o", dir.file("plain/x.exr")}), 1, "plain");
+  expect_failure(run_vkvol({"render", "--volume", "demo:shell?n=16", "-o", dir.file("missing/x.png")}), 1, "missing");
+  expect_failure(run_vkvol({"render", "--volume", "demo:shell?n=16", "-o", dir.file("plain/x.exr")}), 1, "plain");
   EXPECT_EQ(entries_in(dir.path()), 1u);
 }
 
 TEST(Cli, InfoPrintsDims) {
-  const auto r = vkvol({"info", "demo:shell?n=16"});
+  const auto r = run_vkvol({"info", "demo:shell?n=16"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("16x16x16"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("value range"), std::string::npos) << r.out;
@@ -179,7 +170,7 @@ TEST(Cli, SmallRenderWritesPngAndExr) {
   test::TempDir dir;
   for (const char* name : {"x.png", "x.exr"}) {
     const std::string out = dir.file(name);
-    const auto r = vkvol({"render", "--volume", "demo:cloud?n=32", "--size", "64x64", "--slices", "32", "-o", out});
+    const auto r = run_vkvol({"render", "--volume", "demo:cloud?n=32", "--size", "64x64", "--slices", "32", "-o", out});
     EXPECT_EQ(r.exit_code, 0) << r.err;
     EXPECT_TRUE(fs::exists(out)) << name;
     if (fs::exists(out)) {
@@ -194,7 +185,7 @@ TEST(Cli, ReferenceRenderFromSceneWithRelativeOutput) {
   const std::string scene = dir.file("scene.json");
   write_file(scene, R"({"volume": "demo:shell?n=16", "image": {"width": 24, "height": 16},
                         "output": "out.exr", "camera": {"projection": "orthographic"}})");
-  const auto r = vkvol({"render", scene, "--reference", "--quiet"});
+  const auto r = run_vkvol({"render", scene, "--reference", "--quiet"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << r.err;  // --quiet
   EXPECT_TRUE(fs::exists(dir.file("out.exr")));
@@ -205,7 +196,7 @@ TEST(Cli, FlagsOverrideTheScene) {
   const std::string scene = dir.file("scene.json");
   write_file(scene, R"({"volume": "demo:missing-demo", "output": "scene_out.exr",
                         "image": {"width": 16, "height": 16}})");
-  const auto r = vkvol({"render", scene, "--volume", "demo:shell?n=16", "--reference", "--size", "8x8", "--quiet",
+  const auto r = run_vkvol({"render", scene, "--volume", "demo:shell?n=16", "--reference", "--size", "8x8", "--quiet",
                         "-o", dir.file("flag_out.exr")});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(fs::exists(dir.file("flag_out.exr")));
@@ -216,7 +207,7 @@ TEST(Cli, FlagsOverrideTheScene) {
 TEST(Cli, UnknownDeviceExitsOne) {
   test::TempDir dir;
   const std::string out = dir.file("x.png");
-  expect_failure(vkvol({"render", "--quiet", "--device", "no-such-gpu", "--volume", "demo:shell?n=16", "--size",
+  expect_failure(run_vkvol({"render", "--quiet", "--device", "no-such-gpu", "--volume", "demo:shell?n=16", "--size",
                         "8x8", "-o", out}),
                  1, "no-such-gpu");
   EXPECT_FALSE(fs::exists(out));
@@ -225,7 +216,7 @@ TEST(Cli, UnknownDeviceExitsOne) {
 TEST(Cli, ValidatedRenderSucceeds) {
   test::TempDir dir;
   const std::string out = dir.file("x.png");
-  const auto r = vkvol({"render", "--validate", "--volume", "demo:shell?n=16", "--size", "32x32", "--slices", "16",
+  const auto r = run_vkvol({"render", "--validate", "--volume", "demo:shell?n=16", "--size", "32x32", "--slices", "16",
                         "-o", out});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err.find("validation"), std::string::npos) << r.err;

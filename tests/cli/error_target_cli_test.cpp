@@ -5,7 +5,6 @@
 #include <algorithm>
 
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -15,22 +14,7 @@
 namespace vkvol {
 namespace {
 
-test::CommandResult run_vkvol(const std::vector<std::string>& args) {
-  std::string line = std::string("'") + VKVOL_CLI_PATH + "'";
-  for (const std::string& a : args) {
-    std::string quoted = "'";
-    for (char c : a) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    line += " " + quoted + "'";
-  }
-  return test::run_command(line);
-}
-
-std::string read(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::run_vkvol;
 
 TEST(ErrorTargetCli, RenderPrintsTheChoiceAndWritesTheImage) {
   test::TempDir dir;
@@ -62,7 +46,7 @@ TEST(ErrorTargetCli, BenchReportsEachTargetAndWhetherItWasMet) {
                             "--sweep", "technique=view-aligned", "--error-targets", "0.05,0.02", "--frames", "1",
                             "--no-ceiling", "--out", out, "--cache", dir.file("cache")});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const std::string csv = read(std::filesystem::path(out) / "bench.csv");
+  const std::string csv = test::read_text(std::filesystem::path(out) / "bench.csv");
   std::vector<std::string> lines;
   std::istringstream ss(csv);
   for (std::string l; std::getline(ss, l);) lines.push_back(l);
@@ -88,7 +72,7 @@ TEST(ErrorTargetCli, BenchReportsEachTargetAndWhetherItWasMet) {
     EXPECT_GT(std::stod(cell(i, "predicted_error")), 0.0) << lines[i];
     EXPECT_EQ(cell(i, "target_met"), "1") << "target not met: " << lines[i];
   }
-  const std::string md = read(std::filesystem::path(out) / "bench.md");
+  const std::string md = test::read_text(std::filesystem::path(out) / "bench.md");
   EXPECT_NE(md.find("| view-aligned | 5% |"), std::string::npos) << md;
   EXPECT_NE(md.find("| view-aligned | 2% |"), std::string::npos) << md;
 }

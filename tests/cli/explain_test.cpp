@@ -12,17 +12,9 @@
 namespace vkvol {
 namespace {
 
-namespace fs = std::filesystem;
+using test::run_vkvol;
 
-test::CommandResult vkvol(std::initializer_list<std::string> args) {
-  std::string line = std::string("'") + VKVOL_CLI_PATH + "'";
-  for (const std::string& a : args) {
-    std::string quoted = "'";
-    for (char c : a) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    line += " " + quoted + "'";
-  }
-  return test::run_command(line);
-}
+namespace fs = std::filesystem;
 
 std::string wax_scene() { return std::string(VKVOL_SOURCE_DIR) + "/scenes/wax.json"; }
 
@@ -31,7 +23,7 @@ void expect_has(const std::string& text, const std::string& needle) {
 }
 
 TEST(Explain, PrintsThePlanWithoutRendering) {
-  const auto r = vkvol({"render", wax_scene(), "--explain-only", "--size", "48x48", "--slices", "32", "--quiet"});
+  const auto r = run_vkvol({"render", wax_scene(), "--explain-only", "--size", "48x48", "--slices", "32", "--quiet"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << r.err;
   expect_has(r.out, "plan: translucent, pruning on");
@@ -51,14 +43,14 @@ TEST(Explain, TransportOneMinusAlphaRunsAsHalfAngle) {
   std::ofstream(tf) << R"({"reference_length": 0.05, "value_space": "normalized", "points": [
       {"value": 0.0, "color": [1, 1, 1], "alpha": 0.0}, {"value": 0.5, "color": [1, 1, 1], "alpha": 0.0},
       {"value": 0.6, "color": [1, 1, 1], "alpha": 0.5}, {"value": 1.0, "color": [1, 1, 1], "alpha": 0.5}]})";
-  const auto pruned = vkvol({"render", wax_scene(), "--tf", tf, "--explain-only", "--size", "48x48", "--slices", "32"});
+  const auto pruned = run_vkvol({"render", wax_scene(), "--tf", tf, "--explain-only", "--size", "48x48", "--slices", "32"});
   EXPECT_EQ(pruned.exit_code, 0) << pruned.err;
   expect_has(pruned.out, "plan: translucent (runs as half-angle), pruning on");
   expect_has(pruned.out, "term indirect light: off (transport = 1 - alpha and no blur");
   expect_has(pruned.out, "buffer light buffer: R32_SFLOAT 48x48");
   EXPECT_EQ(pruned.out.find("translucency light buffers"), std::string::npos) << pruned.out;
 
-  const auto full = vkvol({"render", wax_scene(), "--tf", tf, "--explain-only", "--no-prune", "--size", "48x48",
+  const auto full = run_vkvol({"render", wax_scene(), "--tf", tf, "--explain-only", "--no-prune", "--size", "48x48",
                            "--slices", "32"});
   EXPECT_EQ(full.exit_code, 0) << full.err;
   expect_has(full.out, "plan: translucent, pruning off");
@@ -66,7 +58,7 @@ TEST(Explain, TransportOneMinusAlphaRunsAsHalfAngle) {
 }
 
 TEST(Explain, DarkLightHasNoLightPasses) {
-  const auto r = vkvol({"render", wax_scene(), "--light-intensity", "0", "--explain-only", "--size", "48x48",
+  const auto r = run_vkvol({"render", wax_scene(), "--light-intensity", "0", "--explain-only", "--size", "48x48",
                         "--slices", "32"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   expect_has(r.out, "passes per slice: 1 eye, 0 light");
@@ -77,7 +69,7 @@ TEST(Explain, DarkLightHasNoLightPasses) {
 TEST(Explain, RendersAsUsualAndReportsWhatItMeasured) {
   test::TempDir dir;
   const std::string out = dir.file("wax.png");
-  const auto r = vkvol({"render", wax_scene(), "--explain", "--size", "32x32", "--slices", "16", "-o", out});
+  const auto r = run_vkvol({"render", wax_scene(), "--explain", "--size", "32x32", "--slices", "16", "-o", out});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(fs::exists(out));
   expect_has(r.out, "plan: translucent");
@@ -86,7 +78,7 @@ TEST(Explain, RendersAsUsualAndReportsWhatItMeasured) {
 }
 
 TEST(Explain, NeedsTheGpuRenderer) {
-  const auto r = vkvol({"render", wax_scene(), "--explain-only", "--reference"});
+  const auto r = run_vkvol({"render", wax_scene(), "--explain-only", "--reference"});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   expect_has(r.err, "--explain needs the GPU renderer");
 }

@@ -10,16 +10,7 @@
 namespace vkvol {
 namespace {
 
-// Single-quotes each argument for /bin/sh ('?' in demo specs would otherwise glob).
-test::CommandResult run_vkvol(std::initializer_list<std::string> args) {
-  std::string line = std::string("'") + VKVOL_CLI_PATH + "'";
-  for (const std::string& a : args) {
-    std::string quoted = "'";
-    for (char c : a) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    line += " " + quoted + "'";
-  }
-  return test::run_command(line);
-}
+using test::run_vkvol;
 
 TEST(SwitchingReport, SweepWritesTableCsvAndStrip) {
   test::TempDir dir;

@@ -13,15 +13,7 @@
 namespace vkvol {
 namespace {
 
-test::CommandResult run_vkvol(const std::vector<std::string>& args) {
-  std::string line = std::string("'") + VKVOL_CLI_PATH + "'";
-  for (const std::string& a : args) {
-    std::string quoted = "'";
-    for (char c : a) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    line += " " + quoted + "'";
-  }
-  return test::run_command(line);
-}
+using test::run_vkvol;
 
 TEST(TerminationCli, FlagRendersAndReachesThePlan) {
   test::TempDir dir;

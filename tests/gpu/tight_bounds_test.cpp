@@ -12,18 +12,37 @@ namespace {
 
 using test::GpuTest;
 
-// A blob in one corner of the box, zero elsewhere: most of the box is empty space.
-Volume corner_blob(int n) {
+// n³ voxels over [-1, 1]³, zero but for quadratic blobs of `radius` around `centres`.
+Volume blobs(int n, std::initializer_list<glm::dvec3> centres, double radius) {
   Volume v = Volume::create(glm::ivec3(n), VoxelType::Float32, glm::dvec3(2.0 / (n - 1)), glm::dvec3(-1.0)).value();
   for (int k = 0; k < n; ++k)
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
         const glm::dvec3 p = glm::dvec3(i, j, k) / double(n - 1) * 2.0 - 1.0;
-        const double r = glm::length(p - glm::dvec3(0.45, -0.4, 0.35)) / 0.35;
-        v.set_value(i, j, k, std::max(0.0, 1.0 - r * r));
+        double r = 1.0;
+        for (const glm::dvec3& c : centres) r = std::min(r, glm::length(p - c) / radius);
+        v.set_value(i, j, k, 1.0 - r * r);
       }
   v.update_range();
   return v;
+}
+
+// A blob in one corner of the box: most of the box is empty space.
+Volume corner_blob(int n) { return blobs(n, {{0.45, -0.4, 0.35}}, 0.35); }
+
+// Renders with `tuning`, then restores the default tuning.
+Result<Image> render_tuned(Engine& engine, const EngineTuning& tuning, const TransferFunction& tf, const Camera& camera,
+                           const Light& light, const RenderSettings& s, RenderStats* stats) {
+  engine.set_tuning(tuning);
+  auto image = engine.render(tf, camera, {&light, 1}, s, stats);
+  engine.set_tuning(EngineTuning{});
+  return image;
+}
+
+double mean_alpha(const Image& image) {
+  double alpha = 0.0;
+  for (std::size_t i = 3; i < image.rgba.size(); i += 4) alpha += double(image.rgba[i]);
+  return alpha / double(image.width * image.height);
 }
 
 // Transparent below 0.1 of the range, so the blob's fringe and the zeros outside it are empty.
@@ -60,11 +79,8 @@ TEST_P(TightBounds, ImageUnchangedWithin1e6Relative) {
   const TransferFunction tf = fringe_tf();
 
   RenderStats tight_stats, full_stats;
-  engine().set_tuning(EngineTuning{.tight_bounds = true, .pass_timing = false});
-  auto tight = engine().render(tf, camera, {&light, 1}, s, &tight_stats);
-  engine().set_tuning(EngineTuning{.tight_bounds = false, .pass_timing = false});
-  auto full = engine().render(tf, camera, {&light, 1}, s, &full_stats);
-  engine().set_tuning(EngineTuning{});
+  auto tight = render_tuned(engine(), EngineTuning{.tight_bounds = true}, tf, camera, light, s, &tight_stats);
+  auto full = render_tuned(engine(), EngineTuning{.tight_bounds = false}, tf, camera, light, s, &full_stats);
   ASSERT_TRUE(tight.ok()) << tight.error().message;
   ASSERT_TRUE(full.ok()) << full.error().message;
 
@@ -75,9 +91,7 @@ TEST_P(TightBounds, ImageUnchangedWithin1e6Relative) {
   EXPECT_EQ(tight_stats.slices, full_stats.slices) << "the planes do not depend on the data";
   const ImageError e = compare_images(*tight, *full);
   EXPECT_LE(e.relative_rmse, 1e-6);
-  double alpha = 0.0;
-  for (std::size_t i = 3; i < full->rgba.size(); i += 4) alpha += double(full->rgba[i]);
-  EXPECT_GT(alpha / (s.width * s.height), 0.02) << "the blob is visible";
+  EXPECT_GT(mean_alpha(*full), 0.02) << "the blob is visible";
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -95,18 +109,7 @@ INSTANTIATE_TEST_SUITE_P(
 
 // Two blobs in opposite corners: their bounding box is the whole volume, so only brick-level
 // skipping can shrink the slices (to the hull of the bricks each plane cuts).
-Volume opposite_blobs(int n) {
-  Volume v = Volume::create(glm::ivec3(n), VoxelType::Float32, glm::dvec3(2.0 / (n - 1)), glm::dvec3(-1.0)).value();
-  for (int k = 0; k < n; ++k)
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) {
-        const glm::dvec3 p = glm::dvec3(i, j, k) / double(n - 1) * 2.0 - 1.0;
-        const double r = std::min(glm::length(p - glm::dvec3(0.7)), glm::length(p + glm::dvec3(0.7))) / 0.3;
-        v.set_value(i, j, k, std::max(0.0, 1.0 - r * r));
-      }
-  v.update_range();
-  return v;
-}
+Volume opposite_blobs(int n) { return blobs(n, {glm::dvec3(0.7), glm::dvec3(-0.7)}, 0.3); }
 
 class BrickSkipping : public GpuTest, public ::testing::WithParamInterface<Case> {};
 
@@ -131,13 +134,12 @@ TEST_P(BrickSkipping, ImageUnchangedWithin1e6RelativeAndFewerFragments) {
   }
 
   RenderStats bricks_stats, box_stats, full_stats;
-  engine().set_tuning(EngineTuning{.tight_bounds = true, .brick_skipping = true});
-  auto bricks = engine().render(tf, camera, {&light, 1}, s, &bricks_stats);
-  engine().set_tuning(EngineTuning{.tight_bounds = true, .brick_skipping = false});
-  auto box = engine().render(tf, camera, {&light, 1}, s, &box_stats);
-  engine().set_tuning(EngineTuning{.tight_bounds = false, .brick_skipping = false});
-  auto full = engine().render(tf, camera, {&light, 1}, s, &full_stats);
-  engine().set_tuning(EngineTuning{});
+  auto bricks = render_tuned(engine(), EngineTuning{.tight_bounds = true, .brick_skipping = true}, tf, camera, light,
+                             s, &bricks_stats);
+  auto box = render_tuned(engine(), EngineTuning{.tight_bounds = true, .brick_skipping = false}, tf, camera, light, s,
+                          &box_stats);
+  auto full = render_tuned(engine(), EngineTuning{.tight_bounds = false, .brick_skipping = false}, tf, camera, light,
+                           s, &full_stats);
   ASSERT_TRUE(bricks.ok()) << bricks.error().message;
   ASSERT_TRUE(box.ok()) << box.error().message;
   ASSERT_TRUE(full.ok()) << full.error().message;
@@ -149,9 +151,7 @@ TEST_P(BrickSkipping, ImageUnchangedWithin1e6RelativeAndFewerFragments) {
               bricks_stats.fragments, box_stats.fragments, full_stats.fragments);
   EXPECT_LE(compare_images(*bricks, *full).relative_rmse, 1e-6);
   EXPECT_LE(compare_images(*box, *full).relative_rmse, 1e-6);
-  double alpha = 0.0;
-  for (std::size_t i = 3; i < full->rgba.size(); i += 4) alpha += double(full->rgba[i]);
-  EXPECT_GT(alpha / (s.width * s.height), 0.02) << "the blobs are visible";
+  EXPECT_GT(mean_alpha(*full), 0.02) << "the blobs are visible";
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -199,10 +199,8 @@ TEST_F(Performance, PassTimesAddUpToTheFrame) {
   s.slices = 24;
   const Camera camera = Camera::fit(volume.bounds(), {0, -0.3, -1}, Projection::Perspective, 1.0);
   const Light light;
-  engine().set_tuning(EngineTuning{.tight_bounds = true, .pass_timing = true});
   RenderStats st;
-  auto image = engine().render(test::ramp_tf(), camera, {&light, 1}, s, &st);
-  engine().set_tuning(EngineTuning{});
+  auto image = render_tuned(engine(), EngineTuning{.pass_timing = true}, test::ramp_tf(), camera, light, s, &st);
   ASSERT_TRUE(image.ok()) << image.error().message;
   if (st.gpu_ms <= 0.0) GTEST_SKIP() << "no timestamps on this device";
   EXPECT_GT(st.gpu_eye_ms, 0.0);

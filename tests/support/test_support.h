@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "vkvol/engine.h"
 
@@ -45,5 +46,11 @@ struct CommandResult {
   std::string out, err;
 };
 CommandResult run_command(const std::string& command_line);
+// The vkvol CLI with these arguments, each single-quoted for /bin/sh ('?' in demo specs would
+// otherwise glob).
+CommandResult run_vkvol(const std::vector<std::string>& args);
+
+// A whole file as text; empty when it cannot be read.
+std::string read_text(const std::filesystem::path& path);
 
 }  // namespace vkvol::test
