@@ -31,6 +31,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenEXR 3 REQUIRED)
 find_package(PNG REQUIRED)
 find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)
 find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOImage IOLegacy IOXML)
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 

@@ -2,6 +2,7 @@
 # VTK is linked privately and included only under src/io/.
 file(GLOB VKVOL_ENGINE_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/util/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/src/vk/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/src/slicing/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/src/render/*.cpp
@@ -28,4 +29,4 @@ target_compile_definitions(vkvol_engine
 target_link_libraries(vkvol_engine
   PUBLIC glm::glm
   PRIVATE vkvol_warnings vkvol_shaders Vulkan::Vulkan nlohmann_json::nlohmann_json
-          OpenEXR::OpenEXR PNG::PNG Threads::Threads ${VTK_LIBRARIES})
+          OpenEXR::OpenEXR PNG::PNG ZLIB::ZLIB Threads::Threads ${VTK_LIBRARIES})

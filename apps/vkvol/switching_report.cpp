@@ -8,10 +8,13 @@
 #include <fstream>
 #include <iostream>
 #include <optional>
+#include <sstream>
 #include <string_view>
 
+#include "exit_status.h"
 #include "vkvol/engine.h"
 #include "vkvol/image.h"
+#include "vkvol/output.h"
 #include "vkvol/reference.h"
 #include "vkvol/scene.h"
 #include "vkvol/volume_io.h"
@@ -19,118 +22,16 @@
 namespace vkvol::cli {
 namespace {
 
-constexpr int kExitOk = 0;
-constexpr int kExitFailure = 1;
-constexpr int kExitUsage = 2;
 constexpr double kPi = 3.14159265358979323846;
 
-struct ReportOptions {
-  bool help = false;
-  std::string scene_path;
-  std::optional<std::string> volume, tf_path;
-  double from_deg = 40.0, to_deg = 50.0, step_deg = 0.1;
-  int axis = 1;                       // rotation axis: 0 x, 1 y, 2 z
-  int slices = 0;                     // 0: every voxel plane of the stack
-  glm::ivec2 size{64, 64};            // small: the reference renders every frame
-  glm::ivec2 timing_size{512, 512};
-  int timing_repeats = 5;             // 0: no timing
-  double reference_step = 0.0;        // 0: the reference's default (a quarter voxel)
-  std::optional<Precision> precision; // default 32f: the differences measured are small
-  std::string strip_path, csv_path, device;
-};
-
-int fail(const std::string& message, int code) {
-  std::cerr << "vkvol: error: " << message << std::endl;
-  return code;
-}
-
-Result<double> number(std::string_view flag, std::string_view text) {
-  double v = 0.0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (text.empty() || ec != std::errc() || end != text.data() + text.size() || !std::isfinite(v))
-    return make_error(ErrorCode::InvalidArgument, std::string(flag) + ": expected a finite number, got '" +
-                                                      std::string(text) + "'");
-  return v;
-}
-
-Result<int> integer(std::string_view flag, std::string_view text, int lo, int hi) {
-  int v = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (text.empty() || ec != std::errc() || end != text.data() + text.size() || v < lo || v > hi)
-    return make_error(ErrorCode::InvalidArgument, std::string(flag) + ": expected an integer in [" +
-                                                      std::to_string(lo) + ", " + std::to_string(hi) + "], got '" +
-                                                      std::string(text) + "'");
-  return v;
-}
-
-Result<glm::ivec2> size(std::string_view flag, std::string_view text) {
-  const std::size_t x = text.find('x');
-  if (x == std::string_view::npos)
-    return make_error(ErrorCode::InvalidArgument,
-                      std::string(flag) + ": expected WxH, got '" + std::string(text) + "'");
-  VKVOL_ASSIGN(const int w, integer(flag, text.substr(0, x), 1, RenderSettings::kMaxImageSize));
-  VKVOL_ASSIGN(const int h, integer(flag, text.substr(x + 1), 1, RenderSettings::kMaxImageSize));
-  return glm::ivec2(w, h);
-}
-
-Result<ReportOptions> parse(const std::vector<std::string>& args) {
-  ReportOptions o;
-  auto bad = [](const std::string& m) { return make_error(ErrorCode::InvalidArgument, m); };
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    std::string_view arg = args[i];
-    if (arg == "-h" || arg == "--help") {
-      o.help = true;
-      continue;
-    }
-    if (arg.empty() || arg[0] != '-') {
-      if (!o.scene_path.empty()) return bad("vkvol switching-report: unexpected argument '" + std::string(arg) + "'");
-      o.scene_path = std::string(arg);
-      continue;
-    }
-    std::string_view name = arg, value;
-    bool inline_value = false;
-    if (const std::size_t eq = name.find('='); eq != std::string_view::npos) {
-      value = name.substr(eq + 1);
-      name = name.substr(0, eq);
-      inline_value = true;
-    }
-    if (!inline_value) {
-      if (i + 1 >= args.size()) return bad(std::string(name) + ": missing value");
-      value = args[++i];
-    }
-    if (name == "--volume") o.volume = std::string(value);
-    else if (name == "--tf") o.tf_path = std::string(value);
-    else if (name == "--from") { VKVOL_ASSIGN(o.from_deg, number(name, value)); }
-    else if (name == "--to") { VKVOL_ASSIGN(o.to_deg, number(name, value)); }
-    else if (name == "--step") { VKVOL_ASSIGN(o.step_deg, number(name, value)); }
-    else if (name == "--axis") {
-      if (value != "x" && value != "y" && value != "z")
-        return bad("--axis: expected x, y or z, got '" + std::string(value) + "'");
-      o.axis = value[0] - 'x';
-    } else if (name == "--slices") { VKVOL_ASSIGN(o.slices, integer(name, value, 0, RenderSettings::kMaxSlices)); }
-    else if (name == "--size") { VKVOL_ASSIGN(o.size, size(name, value)); }
-    else if (name == "--timing-size") { VKVOL_ASSIGN(o.timing_size, size(name, value)); }
-    else if (name == "--timing-repeats") { VKVOL_ASSIGN(o.timing_repeats, integer(name, value, 0, 1000)); }
-    else if (name == "--reference-step") {
-      VKVOL_ASSIGN(o.reference_step, number(name, value));
-      if (o.reference_step < 0.0) return bad("--reference-step: must be >= 0");
-    } else if (name == "--precision") {
-      auto p = parse_precision(value);
-      if (!p.ok()) return bad("--precision: " + p.error().message);
-      o.precision = *p;
-    } else if (name == "--strip") o.strip_path = std::string(value);
-    else if (name == "--csv") o.csv_path = std::string(value);
-    else if (name == "--device") o.device = std::string(value);
-    else
-      return bad("vkvol switching-report: unknown option '" + std::string(name) +
-                 "' (see vkvol switching-report --help)");
-  }
-  if (!(o.step_deg > 0.0)) return bad("--step: must be > 0");
-  if (!(o.to_deg > o.from_deg)) return bad("--to must be greater than --from");
-  if ((o.to_deg - o.from_deg) / o.step_deg > 100000.0) return bad("--step: more than 100000 frames");
+// Checks across flags, once all are read.
+Result<void> check(const SwitchingReportOptions& o) {
+  if (!(o.step_deg > 0.0)) return value::usage("--step: must be > 0");
+  if (!(o.to_deg > o.from_deg)) return value::usage("--to must be greater than --from");
+  if ((o.to_deg - o.from_deg) / o.step_deg > 100000.0) return value::usage("--step: more than 100000 frames");
   if (!o.strip_path.empty() && std::filesystem::path(o.strip_path).extension() != ".png")
-    return bad("--strip: expected a .png path, got '" + o.strip_path + "'");
-  return o;
+    return value::usage("--strip: expected a .png path, got '" + o.strip_path + "'");
+  return {};
 }
 
 // View direction at `deg` about `axis`: about y from −z towards +x, about x from −z towards +y,
@@ -174,56 +75,132 @@ double median(std::vector<double> v) {
 
 }  // namespace
 
-std::string switching_report_help_text() {
-  return "vkvol switching-report [SCENE.json] [options]\n"
-         "  Sweeps the camera about an axis across an axis-aligned stack switch (45°) and prints per frame\n"
-         "  the stack, the frame-to-frame difference (relative RMSE to the previous frame) and the error\n"
-         "  against the CPU reference (relative RMSE) of axis-aligned and view-aligned slicing at the same\n"
-         "  slice count; then both techniques' render times. The scene gives volume, transfer function,\n"
-         "  projection and fov; its camera direction is replaced by the sweep.\n"
-         "  --volume FILE|demo:NAME volume [default: the scene's, else demo:cloud]\n"
-         "  --tf FILE               transfer function JSON [default: the scene's, else the warm ramp]\n"
-         "  --from DEG              first angle [default: 40]\n"
-         "  --to DEG                last angle [default: 50]\n"
-         "  --step DEG              angle step [default: 0.1]\n"
-         "  --axis x|y|z            rotation axis: y turns -z to +x, x turns -z to +y, z turns +x to +y\n"
-         "                          [default: y]\n"
-         "  --slices N              axis-aligned slice count (rule in docs/AXIS_ALIGNED.md); view-aligned gets\n"
-         "                          the count axis-aligned drew [default: 0 (every voxel plane)]\n"
-         "  --size WxH              sweep image size [default: 64x64]\n"
-         "  --reference-step D      reference ray-march step [default: 0 (a quarter voxel)]\n"
-         "  --precision 8|16f|32f   eye buffer format [default: 32f]\n"
-         "  --strip OUT.png         frames around the first switch: rows axis-aligned, view-aligned,\n"
-         "                          reference; 3 frames before the switch, 3 from it [default: none]\n"
-         "  --csv OUT.csv           the per-frame table as CSV [default: none]\n"
-         "  --timing-size WxH       image size of the timing runs [default: 512x512]\n"
-         "  --timing-repeats N      timed renders per technique at the middle angle; 0: none [default: 5]\n"
-         "  --device NAME|INDEX     Vulkan device [default: $VKVOL_DEVICE, else discrete > integrated > cpu]\n";
+Command switching_report_command(SwitchingReportOptions& o) {
+  Command c;
+  c.name = "switching-report";
+  c.usage = "vkvol switching-report [SCENE.json] [options]";
+  c.summary =
+      "Axis- vs view-aligned across a stack switch. Sweeps the camera about an axis across an axis-aligned stack "
+      "switch (45°) and prints per frame the stack, the frame-to-frame difference (relative RMSE to the previous "
+      "frame) and the error against the CPU reference (relative RMSE) of axis-aligned and view-aligned slicing at "
+      "the same slice count; then both techniques' render times. The scene gives volume, transfer function, "
+      "projection and fov; its camera direction is replaced by the sweep.";
+  const auto degrees = [](const char* flag, double& out) {
+    return [flag, &out](std::string_view v) -> Result<void> {
+      VKVOL_ASSIGN(out, value::number(flag, v));
+      return {};
+    };
+  };
+  const auto image_size = [](const char* flag, glm::ivec2& out) {
+    return [flag, &out](std::string_view v) -> Result<void> {
+      VKVOL_ASSIGN(out, value::size(flag, v, RenderSettings::kMaxImageSize));
+      return {};
+    };
+  };
+  const auto size_text = [](glm::ivec2 s) { return std::to_string(s.x) + "x" + std::to_string(s.y); };
+  c.groups.push_back(
+      {"",
+       {
+           {"--volume", "FILE|demo:NAME", "volume", "the scene's, else demo:cloud",
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(o.volume, value::nonempty("--volume", v));
+              return {};
+            }},
+           {"--tf", "FILE", "transfer function JSON", "the scene's, else the warm ramp",
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(o.tf_path, value::nonempty("--tf", v));
+              return {};
+            }},
+           {"--from", "DEG", "first angle", format_number(o.from_deg), degrees("--from", o.from_deg)},
+           {"--to", "DEG", "last angle", format_number(o.to_deg), degrees("--to", o.to_deg)},
+           {"--step", "DEG", "angle step", format_number(o.step_deg), degrees("--step", o.step_deg)},
+           {"--axis", "x|y|z", "rotation axis: y turns -z to +x, x turns -z to +y, z turns +x to +y",
+            std::string(1, char('x' + o.axis)),
+            [&o](std::string_view v) -> Result<void> {
+              if (v != "x" && v != "y" && v != "z")
+                return value::usage("--axis: expected x, y or z, got '" + std::string(v) + "'");
+              o.axis = v[0] - 'x';
+              return {};
+            }},
+           {"--slices", "N",
+            "axis-aligned slice count (rule in docs/AXIS_ALIGNED.md); view-aligned gets the count axis-aligned drew",
+            "0 (every voxel plane)",
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(const std::int64_t n, value::integer("--slices", v, 0, RenderSettings::kMaxSlices));
+              o.slices = int(n);
+              return {};
+            }},
+           {"--size", "WxH", "sweep image size", size_text(o.size), image_size("--size", o.size)},
+           {"--reference-step", "D", "reference ray-march step", "0 (a quarter voxel)",
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(o.reference_step, value::number("--reference-step", v));
+              if (o.reference_step < 0.0) return value::usage("--reference-step: must be >= 0");
+              return {};
+            }},
+           {"--precision", "8|16f|32f", "eye buffer format", "32f",
+            [&o](std::string_view v) -> Result<void> {
+              auto p = parse_precision(v);
+              if (!p.ok()) return value::usage("--precision: " + p.error().message);
+              o.precision = *p;
+              return {};
+            }},
+           {"--strip", "OUT.png",
+            "frames around the first switch: rows axis-aligned, view-aligned, reference; 3 frames before the switch, "
+            "3 from it",
+            "none",
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(o.strip_path, value::nonempty("--strip", v));
+              return {};
+            }},
+           {"--csv", "OUT.csv", "the per-frame table as CSV", "none",
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(o.csv_path, value::nonempty("--csv", v));
+              return {};
+            }},
+           {"--timing-size", "WxH", "image size of the timing runs", size_text(o.timing_size),
+            image_size("--timing-size", o.timing_size)},
+           {"--timing-repeats", "N", "timed renders per technique at the middle angle; 0: none",
+            std::to_string(o.timing_repeats),
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(const std::int64_t n, value::integer("--timing-repeats", v, 0, 1000));
+              o.timing_repeats = int(n);
+              return {};
+            }},
+           {"--device", "NAME|INDEX", "Vulkan device", "$VKVOL_DEVICE, else discrete > integrated > cpu",
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(o.device, value::nonempty("--device", v));
+              return {};
+            }},
+       }});
+  return c;
 }
 
-int run_switching_report(const std::vector<std::string>& args) {
-  auto parsed = parse(args);
-  if (!parsed.ok()) return fail(parsed.error().message, kExitUsage);
-  const ReportOptions& o = *parsed;
-  if (o.help) {
-    std::cout << switching_report_help_text();
+int run_switching_report(std::span<const std::string> args) {
+  SwitchingReportOptions o;
+  const Command command = switching_report_command(o);
+  auto parsed = parse_args(command, args);
+  if (!parsed.ok()) return fail(parsed.error(), kExitUsage);
+  if (parsed->help) {
+    std::cout << help_text(command);
     return kExitOk;
   }
+  if (!parsed->operands.empty()) o.scene_path = parsed->operands.front();
+  if (auto r = check(o); !r.ok()) return fail(r.error(), kExitUsage);
 
   Scene scene;
   if (!o.scene_path.empty()) {
     auto loaded = load_scene_file(o.scene_path);
-    if (!loaded.ok()) return fail(loaded.error().message, kExitFailure);
+    if (!loaded.ok()) return fail(loaded.error());
     scene = std::move(loaded).value();
   }
   if (o.volume) scene.volume = *o.volume;
   auto loaded = load_volume(scene.volume, scene.load);
-  if (!loaded.ok()) return fail(loaded.error().message, kExitFailure);
+  if (!loaded.ok()) return fail(loaded.error());
   const Volume volume = std::move(loaded).value();
   TransferFunction tf;
   if (o.tf_path) {
     auto t = TransferFunction::load(*o.tf_path);
-    if (!t.ok()) return fail(t.error().message, kExitFailure);
+    if (!t.ok()) return fail(t.error());
     tf = std::move(t).value();
   } else if (scene.transfer_function) {
     tf = *scene.transfer_function;
@@ -231,13 +208,13 @@ int run_switching_report(const std::vector<std::string>& args) {
     const glm::dvec3 sp = volume.spacing();
     tf = TransferFunction::default_for(volume.value_min(), volume.value_max(), std::min({sp.x, sp.y, sp.z}));
   }
-  if (auto r = tf.validate(); !r.ok()) return fail(r.error().message, kExitFailure);
+  if (auto r = tf.validate(); !r.ok()) return fail(r.error());
 
   EngineOptions engine_options;
   engine_options.device = o.device;
   auto engine = Engine::create(engine_options);
-  if (!engine.ok()) return fail(engine.error().message, kExitFailure);
-  if (auto r = engine->set_volume(volume); !r.ok()) return fail(r.error().message, kExitFailure);
+  if (!engine.ok()) return fail(engine.error());
+  if (auto r = engine->set_volume(volume); !r.ok()) return fail(r.error());
 
   RenderSettings settings = scene.render;
   settings.width = o.size.x;
@@ -290,9 +267,9 @@ int run_switching_report(const std::vector<std::string>& args) {
     f.angle = o.from_deg + i * o.step_deg;
     const Camera camera = camera_at(f.angle, o.size);
     f.stack = stack_name(camera.view_dir());
-    if (auto r = render_pair(camera, settings, f); !r.ok()) return fail(r.error().message, kExitFailure);
+    if (auto r = render_pair(camera, settings, f); !r.ok()) return fail(r.error());
     auto ref = render_reference(volume, tf, camera, settings, ref_options);
-    if (!ref.ok()) return fail(ref.error().message, kExitFailure);
+    if (!ref.ok()) return fail(ref.error());
     f.reference = std::move(ref).value();
     f.axis_err = compare_images(f.axis, f.reference).relative_rmse;
     f.view_err = compare_images(f.view, f.reference).relative_rmse;
@@ -333,19 +310,12 @@ int run_switching_report(const std::vector<std::string>& args) {
               axis_worst->angle, view_worst->view_err, view_worst->angle);
 
   if (!o.csv_path.empty()) {
-    const std::string tmp = o.csv_path + ".tmp";
-    {
-      std::ofstream csv(tmp);
-      csv << "angle_deg,stack,slices,axis_diff,view_diff,axis_err,view_err,axis_gpu_ms,view_gpu_ms\n";
-      for (const Frame& f : frames) {
-        csv << f.angle << "," << f.stack << "," << f.slices << "," << f.axis_diff << "," << f.view_diff << ","
-            << f.axis_err << "," << f.view_err << "," << f.axis_gpu_ms << "," << f.view_gpu_ms << "\n";
-      }
-      if (!csv) return fail("could not write '" + o.csv_path + "'", kExitFailure);
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp, o.csv_path, ec);
-    if (ec) return fail("could not write '" + o.csv_path + "': " + ec.message(), kExitFailure);
+    std::ostringstream csv;
+    csv << "angle_deg,stack,slices,axis_diff,view_diff,axis_err,view_err,axis_gpu_ms,view_gpu_ms\n";
+    for (const Frame& f : frames)
+      csv << f.angle << "," << f.stack << "," << f.slices << "," << f.axis_diff << "," << f.view_diff << ","
+          << f.axis_err << "," << f.view_err << "," << f.axis_gpu_ms << "," << f.view_gpu_ms << "\n";
+    if (auto r = write_text_file(o.csv_path, csv.str()); !r.ok()) return fail(r.error());
     std::cout << "wrote " << o.csv_path << "\n";
   }
   if (!o.strip_path.empty()) {
@@ -358,7 +328,7 @@ int run_switching_report(const std::vector<std::string>& args) {
       paste(strip, frames[i].view, int(i - first), 1);
       paste(strip, frames[i].reference, int(i - first), 2);
     }
-    if (auto r = write_image(o.strip_path, strip); !r.ok()) return fail(r.error().message, kExitFailure);
+    if (auto r = write_image(o.strip_path, strip); !r.ok()) return fail(r.error());
     std::printf("wrote %s: frames %.2f°..%.2f°, rows axis-aligned, view-aligned, reference\n", o.strip_path.c_str(),
                 frames[first].angle, frames[last - 1].angle);
   }
@@ -369,11 +339,11 @@ int run_switching_report(const std::vector<std::string>& args) {
     timing.height = o.timing_size.y;
     const Camera camera = camera_at(0.5 * (o.from_deg + o.to_deg), o.timing_size);
     Frame warm;
-    if (auto r = render_pair(camera, timing, warm); !r.ok()) return fail(r.error().message, kExitFailure);
+    if (auto r = render_pair(camera, timing, warm); !r.ok()) return fail(r.error());
     double axis_ms = 0.0, view_ms = 0.0;
     for (int i = 0; i < o.timing_repeats; ++i) {
       Frame f;
-      if (auto r = render_pair(camera, timing, f); !r.ok()) return fail(r.error().message, kExitFailure);
+      if (auto r = render_pair(camera, timing, f); !r.ok()) return fail(r.error());
       axis_ms += f.axis_gpu_ms;
       view_ms += f.view_gpu_ms;
     }

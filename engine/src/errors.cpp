@@ -11,6 +11,7 @@ const char* to_string(ErrorCode code) {
     case ErrorCode::Unsupported: return "unsupported";
     case ErrorCode::DeviceLimit: return "device limit";
     case ErrorCode::Vulkan: return "Vulkan error";
+    case ErrorCode::NoDevice: return "no Vulkan device";
     case ErrorCode::Internal: return "internal error";
   }
   return "error";

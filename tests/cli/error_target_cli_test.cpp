@@ -73,8 +73,16 @@ TEST(ErrorTargetCli, BenchReportsEachTargetAndWhetherItWasMet) {
     EXPECT_EQ(cell(i, "target_met"), "1") << "target not met: " << lines[i];
   }
   const std::string md = test::read_text(std::filesystem::path(out) / "bench.md");
-  EXPECT_NE(md.find("| view-aligned | 5% |"), std::string::npos) << md;
-  EXPECT_NE(md.find("| view-aligned | 2% |"), std::string::npos) << md;
+  // The error-target table: one view-aligned row per target, the target in its own cell.
+  int rows_with_target[2] = {0, 0};
+  std::istringstream md_lines(md);
+  for (std::string l; std::getline(md_lines, l);) {
+    if (l.rfind("| view-aligned |", 0) != 0) continue;
+    rows_with_target[0] += l.find("| 5% |") != std::string::npos;
+    rows_with_target[1] += l.find("| 2% |") != std::string::npos;
+  }
+  EXPECT_EQ(rows_with_target[0], 1) << md;
+  EXPECT_EQ(rows_with_target[1], 1) << md;
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include <glm/glm.hpp>
 
+#include "vkvol/result.h"
 #include "vkvol/volume.h"
 
 namespace vkvol {
@@ -27,6 +28,13 @@ struct Camera {
   // A camera looking along `view_dir` at the box centre, framing the whole box.
   static Camera fit(const Box& box, glm::dvec3 view_dir, Projection projection, double aspect,
                     double fov_y_deg = 30.0);
+
+  // Whether this camera can make an image of `box`, with an error naming the field that cannot:
+  // finite vectors, an eye apart from the target, `up` not along the view, fov in (0, 180), a
+  // positive ortho height, near < far when both are set, and a framing whose scale relative to
+  // the box float arithmetic can carry (view height and eye distance within 10^6 of the box's
+  // size in either direction).
+  Result<void> validate(const Box& box) const;
 
   glm::dvec3 view_dir() const { return glm::normalize(target - position); }
   glm::dmat4 view_matrix() const;

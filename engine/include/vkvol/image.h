@@ -4,6 +4,7 @@
 #include <glm/glm.hpp>
 
 #include <cstddef>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -35,10 +36,16 @@ ImageError compare_images(const Image& test, const Image& reference);
 enum class ExrPixelType { Half, Float };
 
 // Writes by extension: .exr (linear premultiplied RGBA, half or float) or .png (8-bit sRGB,
-// straight alpha). The file is written under a temporary name and renamed, so a failure leaves
-// nothing at `path`.
+// straight alpha). The file is written under a temporary name beside `path` and renamed, so a
+// failure leaves nothing new at `path` and a file that was there untouched. Overwriting keeps the
+// existing file's permission bits; a new file gets 0666 less the umask, as `cp` would.
 Result<void> write_image(const std::string& path, const Image& image,
                          ExrPixelType exr_type = ExrPixelType::Half);
+// The same image to several paths, all or nothing: every temporary is written before any is
+// renamed into place, and a failure at any step restores every path to what it was.
+// remove_unfinished_writes (vkvol/output.h) cleans up after a signal.
+Result<void> write_images(std::span<const std::string> paths, const Image& image,
+                          ExrPixelType exr_type = ExrPixelType::Half);
 // Reads an .exr written by vkvol or another tool (for --reference images and tests).
 Result<Image> read_exr(const std::string& path);
 

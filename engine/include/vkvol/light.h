@@ -9,6 +9,9 @@
 
 #include <glm/glm.hpp>
 
+#include "vkvol/limits.h"
+#include "vkvol/result.h"
+
 namespace vkvol {
 
 enum class LightType { Directional, Point };
@@ -21,6 +24,10 @@ struct Light {
   double intensity = 1.0;                // >= 0, scales color
 
   bool operator==(const Light&) const = default;
+
+  // A known type, finite vectors (a non-zero direction for a directional light), colour and
+  // intensity in [0, kMaxRadiance]; the error names the field.
+  Result<void> validate() const;
 };
 
 }  // namespace vkvol

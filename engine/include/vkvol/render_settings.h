@@ -3,6 +3,7 @@
 
 #include <glm/glm.hpp>
 
+#include <span>
 #include <string_view>
 
 #include "vkvol/result.h"
@@ -17,6 +18,8 @@ enum class Technique {
 };
 enum class Precision { Unorm8, Float16, Float32 };
 
+// Every technique, in the order help and errors list them.
+std::span<const Technique> all_techniques();
 const char* to_string(Technique t);
 const char* to_string(Precision p);
 Result<Technique> parse_technique(std::string_view name);

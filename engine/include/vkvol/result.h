@@ -4,6 +4,7 @@
 
 #include <cassert>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <variant>
 
@@ -16,6 +17,7 @@ enum class ErrorCode {
   Unsupported,      // valid input that this build or device cannot handle
   DeviceLimit,      // the request exceeds a device limit (3D image size, memory)
   Vulkan,           // a Vulkan call failed; Error::vk_result holds its VkResult
+  NoDevice,         // no Vulkan driver, or no device that can run vkvol
   Internal,         // a broken invariant inside vkvol
 };
 
@@ -28,6 +30,11 @@ struct Error {
 };
 
 inline Error make_error(ErrorCode code, std::string message) { return Error{code, std::move(message), 0}; }
+
+// Text from outside (file names, keys, arguments) made safe to print: control characters and
+// bytes that are not valid UTF-8 become \xNN escapes. Idempotent. The engine's error messages
+// already pass what they quote through it.
+std::string printable(std::string_view text);
 
 template <class T>
 class [[nodiscard]] Result {

@@ -5,8 +5,10 @@
 #include <glm/glm.hpp>
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "vkvol/result.h"
 #include "vkvol/volume.h"
@@ -29,8 +31,18 @@ struct LoadOptions {
 };
 
 // `source` is a file path or a built-in name "demo:NAME[?n=N]". Formats by extension: .vti,
-// .vtk (legacy structured points), .mha/.mhd, .nrrd/.nhdr, .raw, or a directory of DICOM files.
+// .vtk (legacy structured points), .mha/.mhd, .nrrd/.nhdr, .nii/.nii.gz, .raw, or a directory
+// of DICOM files. Only regular files are read; what a header declares is checked against the
+// file's size before memory is allocated for it.
 Result<Volume> load_volume(const std::string& source, const LoadOptions& options = {});
+
+// Whether `source` names a volume by its form alone: demo:NAME, or a path ending in one of the
+// volume extensions above (case-insensitive). A directory is a volume too, but only on disk.
+bool is_volume_source(std::string_view source);
+// The volume extensions load_volume reads, as ".vti", ".nii.gz", ...
+std::span<const std::string_view> volume_extensions();
+// The sample types of a headerless raw file.
+std::span<const std::string_view> raw_sample_types();
 
 // Built-in procedural volumes, deterministic at any resolution:
 //   demo:cloud            soft blobs of varying density
@@ -40,5 +52,6 @@ Result<Volume> load_volume(const std::string& source, const LoadOptions& options
 // `spec` is "demo:NAME" with optional "?n=N" (cubic resolution; default 64).
 Result<Volume> make_demo_volume(std::string_view spec);
 bool is_demo_source(std::string_view source);
+std::vector<std::string_view> demo_volume_names();
 
 }  // namespace vkvol

@@ -1,19 +1,13 @@
-// write_image: validation, dispatch by extension, and the write-then-rename that keeps a failed
-// write from leaving anything at the destination.
-#include <fcntl.h>
-#include <unistd.h>
-
+// write_image(s): validation and dispatch by extension; io/atomic_output does the writing.
 #include <algorithm>
-#include <atomic>
 #include <cctype>
-#include <cerrno>
 #include <cmath>
-#include <cstdio>
-#include <cstring>
 #include <filesystem>
-#include <random>
+#include <vector>
 
+#include "io/atomic_output.h"
 #include "io/image_writers.h"
+#include "util/text.h"
 #include "vkvol/image.h"
 
 namespace vkvol {
@@ -38,49 +32,39 @@ bool image_is_valid(const Image& image, std::string& why) {
   return true;
 }
 
-// Creates an empty file with a fresh name next to `path` so the final rename stays within one
-// file system.
-Result<std::string> create_temporary_beside(const std::string& path) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  static std::atomic<unsigned> counter{0};
-  std::random_device rd;
-  for (int attempt = 0; attempt < 16; ++attempt) {
-    const fs::path tmp = dir / ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
-                                std::to_string(counter++) + "-" + std::to_string(rd() % 100000));
-    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-    if (fd >= 0) {
-      ::close(fd);
-      return tmp.string();
-    }
-    if (errno != EEXIST) return make_error(ErrorCode::Io, "cannot write " + path + ": " + std::strerror(errno));
-  }
-  return make_error(ErrorCode::Io, "cannot write " + path + ": no free temporary name");
+std::string extension_of(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return ext;
 }
 
 }  // namespace
 
-Result<void> write_image(const std::string& path, const Image& image, ExrPixelType exr_type) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  if (ext != ".exr" && ext != ".png")
-    return make_error(ErrorCode::InvalidArgument,
-                      path + ": unknown image format '" + ext + "'; supported: .exr, .png");
+Result<void> write_images(std::span<const std::string> paths, const Image& image, ExrPixelType exr_type) {
+  for (const std::string& path : paths) {
+    const std::string ext = extension_of(path);
+    if (ext != ".exr" && ext != ".png")
+      return make_error(ErrorCode::InvalidArgument,
+                        util::printable(path) + ": unknown image format '" + util::printable(ext) +
+                            "'; supported: .exr, .png");
+  }
   std::string why;
   // A NaN in a file outlives the bug that made it, so a bad image never reaches the disk.
-  if (!image_is_valid(image, why)) return make_error(ErrorCode::Internal, "refusing to write " + path + ": " + why);
+  if (!image_is_valid(image, why))
+    return make_error(ErrorCode::Internal, "refusing to write " + util::printable(paths.empty() ? "" : paths[0]) +
+                                               ": " + why);
 
-  VKVOL_ASSIGN(const std::string tmp, create_temporary_beside(path));
-  Result<void> written = ext == ".exr" ? io::write_exr_file(tmp, path, image, exr_type)
-                                       : io::write_png_file(tmp, path, image);
-  if (written.ok() && std::rename(tmp.c_str(), path.c_str()) != 0)
-    written = make_error(ErrorCode::Io, "cannot write " + path + ": " + std::strerror(errno));
-  if (!written.ok()) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-  }
-  return written;
+  std::vector<io::PendingOutput> outputs;
+  for (const std::string& path : paths)
+    outputs.push_back({path, [&image, exr_type, path](const std::string& temporary) {
+                         return extension_of(path) == ".exr" ? io::write_exr_file(temporary, path, image, exr_type)
+                                                             : io::write_png_file(temporary, path, image);
+                       }});
+  return io::commit_outputs(outputs);
+}
+
+Result<void> write_image(const std::string& path, const Image& image, ExrPixelType exr_type) {
+  return write_images(std::span<const std::string>(&path, 1), image, exr_type);
 }
 
 }  // namespace vkvol

@@ -95,6 +95,25 @@ std::size_t replace_non_finite(Volume& v) {
   return bad;
 }
 
+Result<int> choose_component(int components, int requested, const std::string& name) {
+  if (components > 1 && requested < 0)
+    return make_error(ErrorCode::InvalidArgument, name + " has " + std::to_string(components) +
+                                                      " components; choose one with --component");
+  if (requested >= components || requested < -1)
+    return make_error(ErrorCode::InvalidArgument, name + ": component " + std::to_string(requested) +
+                                                      " is out of range; the file has " + std::to_string(components) +
+                                                      " component(s)");
+  return requested < 0 ? 0 : requested;
+}
+
+void finish_volume(Volume& volume, const PlacedGeometry& placed, const std::string& label,
+                   std::vector<std::string> notes) {
+  for (auto& n : apply_flips(volume, placed)) notes.push_back(n);
+  if (const std::size_t bad = replace_non_finite(volume))
+    notes.push_back("replaced " + std::to_string(bad) + " non-finite voxels");
+  volume.description = make_description(label, notes);
+}
+
 std::string make_description(const std::string& base, const std::vector<std::string>& notes) {
   std::string s = base;
   for (const auto& n : notes) s += ", " + n;

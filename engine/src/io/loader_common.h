@@ -62,4 +62,13 @@ inline constexpr unsigned long long kMaxVoxels = 1ull << 32;
 
 std::string dims_string(glm::ivec3 dims);
 
+// The component to keep of `components` per voxel: `requested`, or 0 for single-component data;
+// fails when several exist and none was chosen, or the choice is out of range.
+Result<int> choose_component(int components, int requested, const std::string& name);
+
+// What every loader does last: mirror the flipped axes, apply the non-finite voxel rule and
+// describe the volume ("head.nrrd (NRRD), component 1 of 3, flipped y").
+void finish_volume(Volume& volume, const PlacedGeometry& placed, const std::string& label,
+                   std::vector<std::string> notes);
+
 }  // namespace vkvol::io

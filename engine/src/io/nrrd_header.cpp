@@ -3,8 +3,11 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <set>
 #include <sstream>
 #include <vector>
+
+#include "util/text.h"
 
 namespace vkvol::io {
 namespace {
@@ -55,25 +58,28 @@ bool parse_vector3(const std::string& s, glm::dvec3& out) {
 
 struct TypeName {
   const char* name;
-  const char* canonical;
-  std::size_t size;
+  SampleType type;
 };
-// The spellings vtkNrrdReader accepts.
+// The spellings of the NRRD format's type field.
 const TypeName kTypes[] = {
-    {"signed char", "int8", 1}, {"int8", "int8", 1}, {"int8_t", "int8", 1},
-    {"uchar", "uint8", 1}, {"unsigned char", "uint8", 1}, {"uint8", "uint8", 1}, {"uint8_t", "uint8", 1},
-    {"short", "int16", 2}, {"short int", "int16", 2}, {"signed short", "int16", 2},
-    {"signed short int", "int16", 2}, {"int16", "int16", 2}, {"int16_t", "int16", 2},
-    {"ushort", "uint16", 2}, {"unsigned short", "uint16", 2}, {"unsigned short int", "uint16", 2},
-    {"uint16", "uint16", 2}, {"uint16_t", "uint16", 2},
-    {"int", "int32", 4}, {"signed int", "int32", 4}, {"int32", "int32", 4}, {"int32_t", "int32", 4},
-    {"uint", "uint32", 4}, {"unsigned int", "uint32", 4}, {"uint32", "uint32", 4}, {"uint32_t", "uint32", 4},
-    {"longlong", "int64", 8}, {"long long", "int64", 8}, {"long long int", "int64", 8},
-    {"signed long long", "int64", 8}, {"signed long long int", "int64", 8}, {"int64", "int64", 8},
-    {"int64_t", "int64", 8},
-    {"ulonglong", "uint64", 8}, {"unsigned long long", "uint64", 8}, {"unsigned long long int", "uint64", 8},
-    {"uint64", "uint64", 8}, {"uint64_t", "uint64", 8},
-    {"float", "float", 4}, {"double", "double", 8},
+    {"signed char", SampleType::Int8}, {"int8", SampleType::Int8}, {"int8_t", SampleType::Int8},
+    {"uchar", SampleType::UInt8}, {"unsigned char", SampleType::UInt8}, {"uint8", SampleType::UInt8},
+    {"uint8_t", SampleType::UInt8},
+    {"short", SampleType::Int16}, {"short int", SampleType::Int16}, {"signed short", SampleType::Int16},
+    {"signed short int", SampleType::Int16}, {"int16", SampleType::Int16}, {"int16_t", SampleType::Int16},
+    {"ushort", SampleType::UInt16}, {"unsigned short", SampleType::UInt16},
+    {"unsigned short int", SampleType::UInt16}, {"uint16", SampleType::UInt16}, {"uint16_t", SampleType::UInt16},
+    {"int", SampleType::Int32}, {"signed int", SampleType::Int32}, {"int32", SampleType::Int32},
+    {"int32_t", SampleType::Int32},
+    {"uint", SampleType::UInt32}, {"unsigned int", SampleType::UInt32}, {"uint32", SampleType::UInt32},
+    {"uint32_t", SampleType::UInt32},
+    {"longlong", SampleType::Int64}, {"long long", SampleType::Int64}, {"long long int", SampleType::Int64},
+    {"signed long long", SampleType::Int64}, {"signed long long int", SampleType::Int64},
+    {"int64", SampleType::Int64}, {"int64_t", SampleType::Int64},
+    {"ulonglong", SampleType::UInt64}, {"unsigned long long", SampleType::UInt64},
+    {"unsigned long long int", SampleType::UInt64}, {"uint64", SampleType::UInt64},
+    {"uint64_t", SampleType::UInt64},
+    {"float", SampleType::Float32}, {"double", SampleType::Float64},
 };
 
 }  // namespace
@@ -105,6 +111,7 @@ Result<NrrdHeader> parse_nrrd_header(std::string_view text, const std::string& p
   std::vector<std::string> directions;
   std::vector<double> spacings;
   std::string data_file;
+  std::set<std::string> seen_fields;
 
   std::size_t line_start = header.find('\n');
   int line_no = 1;
@@ -122,9 +129,12 @@ Result<NrrdHeader> parse_nrrd_header(std::string_view text, const std::string& p
       if (line.find(":=") != std::string::npos) continue;  // key/value pair
       return fail("line " + std::to_string(line_no) + " is not a NRRD field");
     }
+    if (!seen_fields.insert(line.substr(0, colon)).second) {
+      return fail("field '" + util::printable(line.substr(0, colon)) + "' appears twice");
+    }
     const std::string field = line.substr(0, colon);
     const std::string value = trim(line.substr(colon + 2));
-    const std::string where = "field '" + field + "'";
+    const std::string where = "field '" + util::printable(field) + "'";
     if (field == "dimension") {
       long long d = 0;
       if (!parse_int(value, d)) return fail(where + " is not an integer");
@@ -150,48 +160,59 @@ Result<NrrdHeader> parse_nrrd_header(std::string_view text, const std::string& p
       if (int(spacings.size()) != dimension)
         return fail(where + " must list " + std::to_string(dimension) + " spacings");
     } else if (field == "type") {
+      h.has_type = false;
       for (const auto& t : kTypes)
         if (value == t.name) {
-          h.type = t.canonical;
-          h.type_size = t.size;
+          h.type = t.type;
+          h.has_type = true;
         }
-      if (h.type.empty()) return make_error(ErrorCode::Unsupported, path + ": unsupported NRRD type '" + value + "'");
+      if (!h.has_type)
+        return make_error(ErrorCode::Unsupported, path + ": unsupported NRRD type '" + util::printable(value) + "'");
     } else if (field == "encoding") {
       std::string e = value;
       for (auto& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
       if (e == "raw") h.encoding = "raw";
       else if (e == "ascii" || e == "txt" || e == "text") h.encoding = "ascii";
       else if (e == "gzip" || e == "gz") h.encoding = "gzip";
-      else return make_error(ErrorCode::Unsupported, path + ": unsupported NRRD encoding '" + value + "'");
+      else return make_error(ErrorCode::Unsupported, path + ": unsupported NRRD encoding '" + util::printable(value) + "'");
     } else if (field == "endian") {
       if (value != "little" && value != "big") return fail(where + " must be little or big");
+      h.big_endian = value == "big";
     } else if (field == "data file" || field == "datafile") {
       // vtkNrrdReader treats several words as a file pattern for snprintf; only a plain name is
       // passed through.
       if (value.empty() || value.find_first_of(" \t%") != std::string::npos || value.rfind("LIST", 0) == 0)
         return make_error(ErrorCode::Unsupported,
-                          path + ": only a single detached data file is supported, got '" + value + "'");
+                          path + ": only a single detached data file is supported, got '" + util::printable(value) + "'");
       data_file = value;
     } else if (field == "space") {
       if (value.find("time") != std::string::npos)
         return make_error(ErrorCode::Unsupported, path + ": NRRD spaces with time are not supported");
-      h.left_handed_space = value == "left-anterior-superior" || value == "LAS" || value == "3D-left-handed";
     } else if (field == "space dimension") {
       if (value != "3") return make_error(ErrorCode::Unsupported, path + ": only a 3D NRRD space is supported");
     } else if (field == "space origin") {
       if (!parse_vector3(value, h.geometry.origin)) return fail(where + " must be (x,y,z)");
     } else if (field == "space directions") {
       directions = split_ws(value);
-    } else if (field == "line skip" || field == "lineskip" || field == "byte skip" || field == "byteskip") {
-      if (value != "0") return make_error(ErrorCode::Unsupported, path + ": NRRD " + field + " is not supported");
+    } else if (field == "line skip" || field == "lineskip") {
+      long long n = 0;
+      if (!parse_int(value, n) || n < 0 || n > (1ll << 40)) return fail(where + " must be an integer >= 0");
+      h.line_skip = std::uint64_t(n);
+    } else if (field == "byte skip" || field == "byteskip") {
+      long long n = 0;
+      if (!parse_int(value, n) || n < -1 || n > (1ll << 50)) return fail(where + " must be an integer >= -1");
+      h.byte_skip = n;
     }
     // Other fields (kinds, units, labels, content, ...) do not change the layout.
   }
 
   if (dimension == 0) return fail("missing field 'dimension'");
   if (sizes.empty()) return fail("missing field 'sizes'");
-  if (h.type.empty()) return fail("missing field 'type'");
+  if (!h.has_type) return fail("missing field 'type'");
   if (h.encoding.empty()) return fail("missing field 'encoding'");
+  // Skipping bytes of a decompressed or ASCII stream is rare enough to refuse clearly.
+  if (h.byte_skip != 0 && h.encoding != "raw")
+    return make_error(ErrorCode::Unsupported, path + ": NRRD byte skip is supported with raw encoding only");
   // A 'dimension' repeated after 'sizes' or 'spacings' would leave them too short to index.
   if (int(sizes.size()) != dimension) return fail("field 'sizes' must list " + std::to_string(dimension) + " sizes");
   if (!spacings.empty() && int(spacings.size()) != dimension)

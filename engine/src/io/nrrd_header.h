@@ -1,6 +1,5 @@
-// A strict NRRD header parser. vtkNrrdReader reads the data, but it guesses layouts (a first
-// axis of size <= 9 becomes components), ignores orientation and trusts malformed headers, so
-// every header is checked here first and the geometry comes from this parse.
+// A strict NRRD header parser: the layout, encoding and geometry of a NRRD file, every field
+// checked. The payload is read by io/payload (raw, ASCII or gzip, attached or detached).
 #pragma once
 
 #include <cstdint>
@@ -8,6 +7,7 @@
 #include <string_view>
 
 #include "io/loader_common.h"
+#include "io/payload.h"
 #include "vkvol/result.h"
 
 namespace vkvol::io {
@@ -15,12 +15,14 @@ namespace vkvol::io {
 struct NrrdHeader {
   glm::ivec3 dims{0};
   int components = 1;            // a 4D file's leading axis
-  std::string type;              // canonical: int8 uint8 int16 uint16 int32 uint32 int64 uint64 float double
-  std::size_t type_size = 0;
+  SampleType type = SampleType::UInt8;
+  bool has_type = false;
   std::string encoding;          // raw, ascii or gzip
+  bool big_endian = false;       // 'endian: big' (multi-byte raw and gzip samples)
   std::string data_file;         // absolute or relative to the working dir; the header file itself if attached
-  std::uint64_t data_offset = 0; // where the data starts in data_file
-  bool left_handed_space = false;  // vtkNrrdReader reads such files bottom row first
+  std::uint64_t data_offset = 0; // where the data starts in data_file (before line/byte skip)
+  std::uint64_t line_skip = 0;   // lines of data_file to skip before the data
+  std::int64_t byte_skip = 0;    // bytes to skip after the lines; -1: the raw data ends the file
   SourceGeometry geometry;
 };
 

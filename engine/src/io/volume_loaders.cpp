@@ -6,11 +6,39 @@
 #include <filesystem>
 #include <fstream>
 
+#include "io/meta_image_loader.h"
+#include "io/nrrd_loader.h"
 #include "io/raw_loader.h"
 #include "io/vtk_loaders.h"
+#include "util/file_input.h"
+#include "util/text.h"
 #include "vkvol/volume_io.h"
 
 namespace vkvol {
+namespace {
+
+constexpr std::string_view kExtensions[] = {".vti", ".vtk", ".mha", ".mhd", ".nrrd", ".nhdr", ".nii", ".nii.gz", ".raw"};
+
+std::string lower(std::string_view s) {
+  std::string out(s);
+  std::transform(out.begin(), out.end(), out.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return out;
+}
+
+// The volume extension `source` ends with, or empty.
+std::string_view volume_extension(std::string_view source) {
+  const std::string l = lower(source);
+  std::string_view best;
+  for (std::string_view e : kExtensions)
+    if (l.size() > e.size() && l.compare(l.size() - e.size(), e.size(), e) == 0 && e.size() > best.size()) best = e;
+  return best;
+}
+
+}  // namespace
+
+std::span<const std::string_view> volume_extensions() { return kExtensions; }
+
+bool is_volume_source(std::string_view source) { return is_demo_source(source) || !volume_extension(source).empty(); }
 
 Result<Volume> load_volume(const std::string& source, const LoadOptions& options) {
   if (is_demo_source(source)) return make_demo_volume(source);
@@ -21,13 +49,11 @@ Result<Volume> load_volume(const std::string& source, const LoadOptions& options
     return make_error(ErrorCode::Io, "cannot open " + source + ": " +
                                          (ec ? ec.message() : std::string("no such file or directory")));
   if (fs::is_directory(status)) return io::load_vtk_volume(source, io::VtkFormat::DicomSeries, options.component);
-  {
-    std::ifstream probe(source, std::ios::binary);
-    if (!probe) return make_error(ErrorCode::Io, "cannot open " + source + ": " + std::strerror(errno));
-  }
+  // Only regular files are read (a FIFO or a device would block or never end); opening it here
+  // also reports an unreadable file before the format is looked at.
+  VKVOL_TRY(util::InputFile::open(source, "volume"));
 
-  std::string ext = fs::path(source).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  const std::string_view ext = volume_extension(source);
   // An explicit raw layout wins over the extension.
   if (options.raw.dims != glm::ivec3(0) || ext == ".raw") {
     if (options.raw.dims == glm::ivec3(0) || options.raw.type.empty())
@@ -37,14 +63,15 @@ Result<Volume> load_volume(const std::string& source, const LoadOptions& options
   }
   if (ext == ".vti") return io::load_vtk_volume(source, io::VtkFormat::XmlImageData, options.component);
   if (ext == ".vtk") return io::load_vtk_volume(source, io::VtkFormat::LegacyVtk, options.component);
-  if (ext == ".mha" || ext == ".mhd") return io::load_vtk_volume(source, io::VtkFormat::MetaImage, options.component);
-  if (ext == ".nrrd" || ext == ".nhdr") return io::load_vtk_volume(source, io::VtkFormat::Nrrd, options.component);
-  const bool gz_nifti = source.size() > 7 && ext == ".gz" &&
-                        fs::path(source).stem().extension().string() == ".nii";
-  if (ext == ".nii" || gz_nifti) return io::load_vtk_volume(source, io::VtkFormat::Nifti, options.component);
+  if (ext == ".mha" || ext == ".mhd") return io::load_meta_image(source, options.component);
+  if (ext == ".nrrd" || ext == ".nhdr") return io::load_nrrd_volume(source, options.component);
+  if (ext == ".nii" || ext == ".nii.gz") return io::load_vtk_volume(source, io::VtkFormat::Nifti, options.component);
+  std::string supported;
+  for (std::string_view e : kExtensions) supported += std::string(e) + " ";
   return make_error(ErrorCode::InvalidArgument,
-                    source + ": unknown volume format '" + ext +
-                        "'; supported: .vti .vtk .mha .mhd .nrrd .nhdr .nii .nii.gz .raw, a DICOM directory, or demo:NAME");
+                    util::printable(source) + ": unknown volume format '" +
+                        util::printable(fs::path(source).extension().string()) + "'; supported: " + supported +
+                        "a DICOM directory, or demo:NAME");
 }
 
 }  // namespace vkvol

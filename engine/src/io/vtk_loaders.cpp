@@ -7,9 +7,7 @@
 #include <vtkInformation.h>
 #include <vtkLogger.h>
 #include <vtkMatrix3x3.h>
-#include <vtkMetaImageReader.h>
 #include <vtkNIFTIImageReader.h>
-#include <vtkNrrdReader.h>
 #include <vtkObjectFactory.h>
 #include <vtkOutputWindow.h>
 #include <vtkPointData.h>
@@ -31,7 +29,9 @@
 #include <vector>
 
 #include "io/loader_common.h"
-#include "io/nrrd_header.h"
+#include "io/payload.h"
+#include "util/file_input.h"
+#include "util/text.h"
 
 namespace vkvol::io {
 namespace {
@@ -126,110 +126,10 @@ const char* format_label(VtkFormat f) {
   switch (f) {
     case VtkFormat::XmlImageData: return "VTK image data";
     case VtkFormat::LegacyVtk: return "legacy VTK";
-    case VtkFormat::MetaImage: return "MetaImage";
-    case VtkFormat::Nrrd: return "NRRD";
     case VtkFormat::Nifti: return "NIfTI";
     case VtkFormat::DicomSeries: return "DICOM series";
   }
   return "unknown";
-}
-
-// ---- Header facts VTK drops ---------------------------------------------------------------------
-
-// vtkMetaImageReader takes |ElementSpacing| and ignores TransformMatrix; both are read here so
-// flips and rotations are honoured.
-struct MetaGeometry {
-  std::optional<glm::dvec3> spacing;
-  std::optional<std::array<double, 9>> direction;
-  // Uncompressed data in one known file: where it starts, so truncation can be detected
-  // (vtkMetaImageReader accepts a short file).
-  std::optional<std::string> data_file;
-  std::uint64_t data_offset = 0;
-};
-
-Result<MetaGeometry> read_meta_geometry(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return make_error(ErrorCode::Io, "cannot open " + path + ": " + std::strerror(errno));
-  MetaGeometry g;
-  int ndims = 3;
-  bool compressed = false;
-  std::string line;
-  // The header is a few hundred bytes; a bound keeps a garbage file from being scanned whole.
-  for (int n = 0; n < 200 && std::getline(in, line); ++n) {
-    const std::size_t eq = line.find('=');
-    if (eq == std::string::npos) continue;
-    std::string key = line.substr(0, eq);
-    while (!key.empty() && std::isspace(static_cast<unsigned char>(key.back()))) key.pop_back();
-    std::istringstream values(line.substr(eq + 1));
-    std::vector<double> v;
-    for (double x; values >> x;) v.push_back(x);
-    if (key == "NDims" && !v.empty()) {
-      ndims = int(v[0]);
-    } else if (key == "ElementSpacing") {
-      if (int(v.size()) != ndims || ndims < 1 || ndims > 3)
-        return make_error(ErrorCode::Parse, path + ": key ElementSpacing needs " + std::to_string(ndims) + " values");
-      glm::dvec3 s(1.0);
-      for (int a = 0; a < ndims; ++a) s[a] = v[a];
-      g.spacing = s;
-    } else if (key == "TransformMatrix" || key == "Rotation" || key == "Orientation") {
-      if (ndims < 1 || ndims > 3 || int(v.size()) != ndims * ndims)
-        return make_error(ErrorCode::Parse, path + ": key " + key + " needs " + std::to_string(ndims * ndims) + " values");
-      std::array<double, 9> d{1, 0, 0, 0, 1, 0, 0, 0, 1};
-      for (int r = 0; r < ndims; ++r)
-        for (int c = 0; c < ndims; ++c) d[r * 3 + c] = v[r * ndims + c];
-      g.direction = d;
-    } else if (key == "CompressedData") {
-      compressed = line.find("True") != std::string::npos || line.find("true") != std::string::npos;
-    } else if (key == "ElementDataFile") {
-      std::string value = line.substr(eq + 1);
-      const std::size_t b = value.find_first_not_of(" \t"), e = value.find_last_not_of(" \t\r");
-      value = b == std::string::npos ? "" : value.substr(b, e - b + 1);
-      if (!compressed && value == "LOCAL") {
-        g.data_file = path;
-        g.data_offset = std::uint64_t(in.tellg());
-      } else if (!compressed && !value.empty() && value.find_first_of(" %") == std::string::npos &&
-                 value != "LIST") {
-        const std::filesystem::path df(value);
-        g.data_file = df.is_absolute() ? value : (std::filesystem::path(path).parent_path() / df).string();
-      }
-      break;
-    }
-  }
-  return g;
-}
-
-Result<NrrdHeader> read_nrrd_header(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return make_error(ErrorCode::Io, "cannot open " + path + ": " + std::strerror(errno));
-  // vtkNrrdReader looks at most 4 MiB into the file for the header; so does this.
-  std::string text(0x400000 - 1, '\0');
-  in.read(text.data(), std::streamsize(text.size()));
-  text.resize(std::size_t(in.gcount()));
-  VKVOL_ASSIGN(NrrdHeader h, parse_nrrd_header(text, path));
-
-  const std::uint64_t expected_values =
-      std::uint64_t(h.dims.x) * std::uint64_t(h.dims.y) * std::uint64_t(h.dims.z) * std::uint64_t(h.components);
-  if (expected_values > kMaxVoxels * 4)
-    return make_error(ErrorCode::DeviceLimit, path + ": " + dims_string(h.dims) + " voxels exceed the host limit");
-  std::error_code ec;
-  const std::uint64_t size = std::filesystem::file_size(h.data_file, ec);
-  if (ec) return make_error(ErrorCode::Io, "cannot open " + h.data_file + ": " + ec.message());
-  const std::uint64_t available = size > h.data_offset ? size - h.data_offset : 0;
-  // vtkImageReader2 zero-fills a short raw file and reads ASCII silently to the end, so
-  // truncation is caught here.
-  std::uint64_t got = expected_values;
-  if (h.encoding == "raw") {
-    got = available / h.type_size;
-  } else if (h.encoding == "ascii") {
-    std::ifstream data(h.data_file, std::ios::binary);
-    data.seekg(std::streamoff(h.data_offset));
-    got = 0;
-    for (std::string token; got < expected_values && data >> token;) ++got;
-  }
-  if (got < expected_values)
-    return make_error(ErrorCode::Parse, path + ": truncated data, expected " + std::to_string(expected_values) +
-                                            " values, got " + std::to_string(got));
-  return h;
 }
 
 // ---- Converting vtkImageData --------------------------------------------------------------------
@@ -286,16 +186,6 @@ vtkSmartPointer<vtkAlgorithm> make_reader(VtkFormat format, const std::string& p
       r->SetFileName(path.c_str());
       return r;
     }
-    case VtkFormat::MetaImage: {
-      auto r = vtkSmartPointer<vtkMetaImageReader>::New();
-      r->SetFileName(path.c_str());
-      return r;
-    }
-    case VtkFormat::Nrrd: {
-      auto r = vtkSmartPointer<vtkNrrdReader>::New();
-      r->SetFileName(path.c_str());
-      return r;
-    }
     case VtkFormat::Nifti: {
       auto r = vtkSmartPointer<vtkNIFTIImageReader>::New();
       r->SetFileName(path.c_str());
@@ -304,6 +194,32 @@ vtkSmartPointer<vtkAlgorithm> make_reader(VtkFormat format, const std::string& p
     case VtkFormat::DicomSeries: break;  // read file by file in read_dicom_series
   }
   return nullptr;
+}
+
+// Every sample of an uncompressed file takes at least one byte (one character in ASCII), and a
+// zlib-compressed one at most expands 1032:1; a compressed file that would expand by more than
+// 16:1 is inflated once, without keeping the output, to prove the data is there.
+Result<void> check_declared_size(VtkFormat format, const std::string& path, std::uint64_t samples,
+                                 std::uint64_t bytes) {
+  VKVOL_ASSIGN(const util::InputFile file, util::InputFile::open(path, "volume"));
+  bool compressed = false;
+  if (format == VtkFormat::XmlImageData) {
+    VKVOL_ASSIGN(const std::string head, file.read_text(0, 1u << 16));
+    compressed = head.find("compressor=") != std::string::npos;
+  } else if (format == VtkFormat::Nifti) {
+    compressed = path.size() > 3 && path.compare(path.size() - 3, 3, ".gz") == 0;
+  }
+  const std::string name = util::printable(path);
+  if (!compressed && samples > file.size())
+    return make_error(ErrorCode::Parse, name + ": declares " + std::to_string(samples) + " samples but the file is only " +
+                                            std::to_string(file.size()) + " bytes");
+  if (compressed && bytes > max_inflated_bytes(file.size()))
+    return make_error(ErrorCode::Parse, name + ": declares " + std::to_string(bytes) + " bytes of data but the file holds only " +
+                                            std::to_string(file.size()) +
+                                            " compressed bytes (deflate cannot expand more than 1032:1)");
+  if (compressed && format == VtkFormat::Nifti && bytes > 16 * file.size())
+    VKVOL_TRY(inflate_exactly(file, 0, file.size(), bytes, nullptr));
+  return {};
 }
 
 // Runs `reader` with VTK's errors captured: information first, so the extent is checked
@@ -336,6 +252,11 @@ Result<vtkSmartPointer<vtkImageData>> run_reader(vtkAlgorithm* reader, VtkFormat
     declared *= std::uint64_t(n);
     if (declared > kMaxVoxels) return make_error(ErrorCode::DeviceLimit, path + ": the volume exceeds the host limit");
   }
+  // VTK allocates the whole extent before it reads a sample, so what the header declares is
+  // held against what the file can contain first.
+  const std::uint64_t components = std::uint64_t(std::max(1, vtkImageData::GetNumberOfScalarComponents(info)));
+  const std::uint64_t sample_bytes = std::uint64_t(std::max(1, vtkDataArray::GetDataTypeSize(vtkImageData::GetScalarType(info))));
+  VKVOL_TRY(check_declared_size(format, path, declared * components, declared * components * sample_bytes));
   reader->Update();
   if (auto e = failed()) return parse_error(*e);
   vtkSmartPointer<vtkImageData> image = vtkImageData::SafeDownCast(reader->GetOutputDataObject(0));
@@ -422,14 +343,6 @@ Result<vtkSmartPointer<vtkImageData>> read_dicom_series(const std::string& dir) 
 }
 
 Result<Volume> load_with_vtk(const std::string& path, VtkFormat format, int component) {
-  std::optional<NrrdHeader> nrrd;
-  std::optional<MetaGeometry> meta;
-  if (format == VtkFormat::Nrrd) {
-    VKVOL_ASSIGN(nrrd, read_nrrd_header(path));
-  } else if (format == VtkFormat::MetaImage) {
-    VKVOL_ASSIGN(meta, read_meta_geometry(path));
-  }
-
   vtkSmartPointer<vtkAlgorithm> reader;
   vtkSmartPointer<vtkImageData> image;
   auto parse_error = [&](const std::string& what) { return make_error(ErrorCode::Parse, path + ": " + what); };
@@ -437,13 +350,7 @@ Result<Volume> load_with_vtk(const std::string& path, VtkFormat format, int comp
     VKVOL_ASSIGN(image, read_dicom_series(path));
   } else {
     reader = make_reader(format, path);
-    // MetaIO writes its complaints straight to std::cerr; they are held back during the read
-    // (the reader's own error becomes the Result).
-    std::ostringstream metaio_messages;
-    std::streambuf* saved_cerr = format == VtkFormat::MetaImage ? std::cerr.rdbuf(metaio_messages.rdbuf()) : nullptr;
-    auto read = run_reader(reader, format, path);
-    if (saved_cerr) std::cerr.rdbuf(saved_cerr);
-    VKVOL_ASSIGN(image, std::move(read));
+    VKVOL_ASSIGN(image, run_reader(reader, format, path));
   }
   vtkPointData* point_data = image->GetPointData();
   vtkDataArray* scalars = point_data ? point_data->GetScalars() : nullptr;
@@ -453,72 +360,30 @@ Result<Volume> load_with_vtk(const std::string& path, VtkFormat format, int comp
 
   int ext[6];
   image->GetExtent(ext);
-  glm::ivec3 vtk_dims{ext[1] - ext[0] + 1, ext[3] - ext[2] + 1, ext[5] - ext[4] + 1};
-  if (vtk_dims.x < 1 || vtk_dims.y < 1 || vtk_dims.z < 1) return parse_error("empty extent (dims must be at least 1)");
-  const int vtk_components = scalars->GetNumberOfComponents();
-  const std::uint64_t vtk_voxels = std::uint64_t(vtk_dims.x) * std::uint64_t(vtk_dims.y) * std::uint64_t(vtk_dims.z);
+  const glm::ivec3 dims{ext[1] - ext[0] + 1, ext[3] - ext[2] + 1, ext[5] - ext[4] + 1};
+  if (dims.x < 1 || dims.y < 1 || dims.z < 1) return parse_error("empty extent (dims must be at least 1)");
+  const int components = scalars->GetNumberOfComponents();
+  const std::uint64_t voxels = std::uint64_t(dims.x) * std::uint64_t(dims.y) * std::uint64_t(dims.z);
   const std::uint64_t tuples = std::uint64_t(scalars->GetNumberOfTuples());
-  if (tuples != vtk_voxels)
-    return parse_error("truncated data, expected " + std::to_string(vtk_voxels) + " values, got " +
-                       std::to_string(tuples));
+  if (tuples != voxels)
+    return parse_error("truncated data, expected " + std::to_string(voxels) + " values, got " + std::to_string(tuples));
 
   SourceGeometry geometry;
-  glm::ivec3 dims = vtk_dims;
-  int components = vtk_components;
-  std::vector<std::string> notes;
-  if (nrrd) {
-    // The flat scalar order is the file's; the reader's split into dims/components may be a guess.
-    const std::uint64_t expected = std::uint64_t(nrrd->dims.x) * std::uint64_t(nrrd->dims.y) *
-                                   std::uint64_t(nrrd->dims.z) * std::uint64_t(nrrd->components);
-    if (tuples * std::uint64_t(vtk_components) != expected)
-      return parse_error("the reader's layout (" + dims_string(vtk_dims) + " x " + std::to_string(vtk_components) +
-                         ") disagrees with the header (" + dims_string(nrrd->dims) + " x " +
-                         std::to_string(nrrd->components) + ")");
-    auto* image_reader = vtkImageReader2::SafeDownCast(reader);
-    if (nrrd->encoding == "raw" && image_reader && !image_reader->GetFileLowerLeft())
-      reverse_rows(static_cast<std::byte*>(scalars->GetVoidPointer(0)), vtk_dims,
-                   std::size_t(scalars->GetDataTypeSize()) * std::size_t(vtk_components));
-    dims = nrrd->dims;
-    components = nrrd->components;
-    geometry = nrrd->geometry;
-  } else {
-    geometry.dims = dims;
-    const double* spacing = image->GetSpacing();
-    geometry.spacing = {spacing[0], spacing[1], spacing[2]};
-    // The first voxel's world position, honouring an extent that does not start at 0.
-    double first[3];
-    image->TransformIndexToPhysicalPoint(ext[0], ext[2], ext[4], first);
-    geometry.origin = {first[0], first[1], first[2]};
-    if (vtkMatrix3x3* m = image->GetDirectionMatrix())
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) geometry.direction[r * 3 + c] = m->GetElement(r, c);
-    if (meta && meta->data_file) {
-      std::error_code ec;
-      const std::uint64_t size = std::filesystem::file_size(*meta->data_file, ec);
-      const std::uint64_t value_bytes = std::uint64_t(scalars->GetDataTypeSize()) * std::uint64_t(vtk_components);
-      const std::uint64_t got = !ec && size > meta->data_offset ? (size - meta->data_offset) / value_bytes : 0;
-      if (got < tuples)
-        return parse_error("truncated data, expected " + std::to_string(tuples) + " values, got " +
-                           std::to_string(got));
-    }
-    if (meta) {
-      if (meta->spacing)
-        for (int a = 0; a < 3; ++a) geometry.spacing[a] = (*meta->spacing)[a];
-      if (meta->direction) geometry.direction = *meta->direction;
-    }
-  }
+  geometry.dims = dims;
+  const double* spacing = image->GetSpacing();
+  geometry.spacing = {spacing[0], spacing[1], spacing[2]};
+  // The first voxel's world position, honouring an extent that does not start at 0.
+  double first[3];
+  image->TransformIndexToPhysicalPoint(ext[0], ext[2], ext[4], first);
+  geometry.origin = {first[0], first[1], first[2]};
+  if (vtkMatrix3x3* m = image->GetDirectionMatrix())
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) geometry.direction[r * 3 + c] = m->GetElement(r, c);
 
-  if (components > 1 && component < 0)
-    return make_error(ErrorCode::InvalidArgument, path + " has " + std::to_string(components) +
-                                                      " components; choose one with --component");
-  if (component >= components || component < -1)
-    return make_error(ErrorCode::InvalidArgument, path + ": component " + std::to_string(component) +
-                                                      " is out of range; the file has " +
-                                                      std::to_string(components) + " component(s)");
-  const int chosen = component < 0 ? 0 : component;
+  VKVOL_ASSIGN(const int chosen, choose_component(components, component, path));
+  std::vector<std::string> notes;
   if (components > 1) notes.push_back("component " + std::to_string(chosen) + " of " + std::to_string(components));
 
-  geometry.dims = dims;
   VKVOL_ASSIGN(const PlacedGeometry placed, place_axis_aligned(geometry, path));
   VKVOL_ASSIGN(Volume volume,
                Volume::create(dims, voxel_type_for(scalars->GetDataType()), placed.spacing, placed.origin));
@@ -531,12 +396,9 @@ Result<Volume> load_with_vtk(const std::string& path, VtkFormat format, int comp
                                                     " is not supported");
   }
   volume.update_range();
-  for (auto& n : apply_flips(volume, placed)) notes.push_back(n);
-  if (const std::size_t bad = replace_non_finite(volume))
-    notes.push_back("replaced " + std::to_string(bad) + " non-finite voxels");
   std::filesystem::path p(path);
   const std::string name = p.has_filename() ? p.filename().string() : p.parent_path().filename().string();
-  volume.description = make_description(name + " (" + format_label(format) + ")", notes);
+  finish_volume(volume, placed, name + " (" + format_label(format) + ")", std::move(notes));
   return volume;
 }
 

@@ -9,8 +9,9 @@
 namespace vkvol::io {
 
 // Nifti: .nii / .nii.gz; voxel axes are taken as stored with pixdim spacing (the qform/sform
-// orientation is not applied).
-enum class VtkFormat { XmlImageData, LegacyVtk, MetaImage, Nrrd, Nifti, DicomSeries };
+// orientation is not applied). NRRD and MetaImage are read by vkvol itself (nrrd_loader.h,
+// meta_image_loader.h).
+enum class VtkFormat { XmlImageData, LegacyVtk, Nifti, DicomSeries };
 
 // Reads `path` (a directory for DicomSeries). `component` selects one of several components;
 // -1 requires a single one.

@@ -1,18 +1,18 @@
 #include "reference/reference_renderer.h"
 
-#include <optional>
-
-#include "reference/light_transmittance.h"
-#include "reference/translucent_light_field.h"
-
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <exception>
 #include <new>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "reference/light_transmittance.h"
+#include "reference/translucent_light_field.h"
+#include "scene/frame_validation.h"
 
 namespace vkvol {
 namespace reference {
@@ -24,15 +24,6 @@ namespace {
 constexpr double kMaxStepsPerRay = 1e7;
 // Transmittance below which the rest of a ray cannot change any channel by more than this.
 constexpr double kOpaqueTransmittance = 1e-14;
-
-bool finite(glm::dvec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
-
-bool finite(const glm::dmat4& m) {
-  for (int c = 0; c < 4; ++c)
-    for (int r = 0; r < 4; ++r)
-      if (!std::isfinite(m[c][r])) return false;
-  return true;
-}
 
 struct Setup {
   Box box;
@@ -128,38 +119,11 @@ double phase_hg(double cos_theta, double g) {
 Result<Setup> prepare(const Volume& volume, const TransferFunction& tf, const Camera& camera,
                       std::span<const Light> lights, const RenderSettings& settings,
                       const ReferenceOptions& options) {
-  VKVOL_TRY(settings.validate());
-  if (settings.width < 1 || settings.height < 1 || settings.width > RenderSettings::kMaxImageSize ||
-      settings.height > RenderSettings::kMaxImageSize)
-    return make_error(ErrorCode::InvalidArgument,
-                      "render_reference: image size " + std::to_string(settings.width) + "x" +
-                          std::to_string(settings.height) + " is outside 1.." +
-                          std::to_string(RenderSettings::kMaxImageSize));
-  const glm::dvec4 bg = settings.background;
-  if (!finite(glm::dvec3(bg)) || !std::isfinite(bg.a))
-    return make_error(ErrorCode::InvalidArgument, "render_reference: background must be finite");
   const glm::ivec3 dims = volume.dims();
   if (dims.x < 1 || dims.y < 1 || dims.z < 1 || volume.voxel_count() == 0)
     return make_error(ErrorCode::InvalidArgument, "render_reference: the volume is empty");
-  VKVOL_TRY(tf.validate());
-
-  if (!finite(camera.position) || !finite(camera.target) || !finite(camera.up))
-    return make_error(ErrorCode::InvalidArgument,
-                      "render_reference: camera vectors must be finite");
-  const glm::dvec3 offset = camera.target - camera.position;
-  const double up_length = glm::length(camera.up);
-  if (!(glm::length(offset) > 0.0) ||
-      !(glm::length(glm::cross(glm::normalize(offset), camera.up)) > 1e-12 * up_length))
-    return make_error(ErrorCode::InvalidArgument,
-                      "render_reference: camera target equals its position or up is parallel to "
-                      "the view direction");
-  if (camera.projection == Projection::Perspective &&
-      !(camera.fov_y_deg > 0.0 && camera.fov_y_deg < 180.0))
-    return make_error(ErrorCode::InvalidArgument,
-                      "render_reference: fov_y_deg must be in (0, 180)");
-  if (camera.projection == Projection::Orthographic &&
-      !(camera.ortho_height > 0.0 && std::isfinite(camera.ortho_height)))
-    return make_error(ErrorCode::InvalidArgument, "render_reference: ortho_height must be > 0");
+  VKVOL_TRY(validate_frame(volume.bounds(), tf, camera, lights, settings));
+  const glm::dvec4 bg = settings.background;
 
   const glm::dvec3 spacing = volume.spacing();
   const double step = options.step_world == 0.0
@@ -179,9 +143,6 @@ Result<Setup> prepare(const Volume& volume, const TransferFunction& tf, const Ca
 
   s.step_world = step;
   s.matrices = camera_matrices(camera, s.box, double(settings.width) / double(settings.height));
-  if (!finite(s.matrices.inv_view_proj) || !finite(s.matrices.view_proj))
-    return make_error(ErrorCode::InvalidArgument,
-                      "render_reference: the camera gives a singular view-projection matrix");
   s.table = tf.bake(volume.value_min(), volume.value_max());  // the call the GPU path makes
   if (s.table.entries.empty())
     return make_error(ErrorCode::Internal, "render_reference: the transfer table is empty");
@@ -194,8 +155,6 @@ Result<Setup> prepare(const Volume& volume, const TransferFunction& tf, const Ca
       return make_error(ErrorCode::InvalidArgument, std::string("render_reference: ") + to_string(settings.technique) +
                                                         " needs exactly one light (got " + std::to_string(lights.size()) + ")");
     const Light& light = lights[0];
-    if (light.type == LightType::Directional && !(glm::length(light.direction) > 0.0))
-      return make_error(ErrorCode::InvalidArgument, "render_reference: the light direction is zero");
     const double light_step = options.light_step_world > 0.0 ? options.light_step_world : step;
     s.lighting = Setup::Lighting{light, light.color * light.intensity, settings.phase_g, {}, {}, tf.surface};
     if (settings.technique == Technique::HalfAngle) {

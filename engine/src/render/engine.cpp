@@ -1,5 +1,6 @@
 #include "vkvol/engine.h"
 
+#include <algorithm>
 #include <chrono>
 #include <optional>
 
@@ -15,6 +16,7 @@
 #include "render/translucent.h"
 #include "render/view_aligned.h"
 #include "render/volume_texture.h"
+#include "scene/frame_validation.h"
 #include "slicing/data_bounds.h"
 #include "vk/commands.h"
 #include "vk/context.h"
@@ -126,9 +128,8 @@ Result<void> Engine::set_volume(const Volume& volume) {
 
 Result<RenderPlan> Engine::plan(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
                                const RenderSettings& settings) {
-  VKVOL_TRY(settings.validate());
-  VKVOL_TRY(tf.validate());
   if (!impl_->volume) return make_error(ErrorCode::InvalidArgument, "Engine::plan called before set_volume");
+  VKVOL_TRY(validate_frame(impl_->volume->bounds(), tf, camera, lights, settings));
   const TransferTable table = tf.bake(impl_->volume->value_min(), impl_->volume->value_max());
   const CameraMatrices matrices =
       camera_matrices(camera, impl_->volume->bounds(), double(settings.width) / double(settings.height));
@@ -245,9 +246,8 @@ Result<void> Engine::Impl::record(render::Frame& frame, const RenderPlan& plan) 
 Result<Image> Engine::render(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
                              const RenderSettings& settings, RenderStats* stats) {
   const auto host_start = std::chrono::steady_clock::now();
-  VKVOL_TRY(settings.validate());
-  VKVOL_TRY(tf.validate());
   if (!impl_->volume) return make_error(ErrorCode::InvalidArgument, "Engine::render called before set_volume");
+  VKVOL_TRY(validate_frame(impl_->volume->bounds(), tf, camera, lights, settings));
   vk::Context& ctx = *impl_->ctx;
   render::VolumeTexture& volume = *impl_->volume;
 
@@ -269,7 +269,16 @@ Result<Image> Engine::render(const TransferFunction& tf, const Camera& camera, s
     last.replays = 0;
   }
   const Impl::FrameResults& frame = last.results;
-  VKVOL_ASSIGN(Image image, impl_->eye.read(ctx, settings.background));
+  auto read = impl_->eye.read(ctx, settings.background);
+  if (!read.ok() && read.error().code == ErrorCode::InvalidArgument && !lights.empty() &&
+      (settings.technique == Technique::HalfAngle || settings.technique == Technique::Translucent)) {
+    // Name the input most likely to blame: the light's radiance.
+    const Light& l = lights[0];
+    return make_error(ErrorCode::InvalidArgument, read.error().message + " (lights[0].intensity is " +
+                                                      std::to_string(l.intensity) + ", its colour peaks at " +
+                                                      std::to_string(std::max({l.color.r, l.color.g, l.color.b})) + ")");
+  }
+  VKVOL_ASSIGN(Image image, std::move(read));
   render::PassTimes passes;
   if (timer) {
     VKVOL_ASSIGN(passes, timer->resolve(ctx));
@@ -330,8 +339,8 @@ Result<void> Engine::Impl::record_frame(const TransferFunction& tf, const Camera
 }
 
 Result<RenderStats> Engine::render_probe(ProbeShader shader, const Camera& camera, const RenderSettings& settings) {
-  VKVOL_TRY(settings.validate());
   if (!impl_->volume) return make_error(ErrorCode::InvalidArgument, "Engine::render_probe called before set_volume");
+  VKVOL_TRY(validate_frame(impl_->volume->bounds(), TransferFunction{}, camera, {}, settings));
   vk::Context& ctx = *impl_->ctx;
   render::VolumeTexture& volume = *impl_->volume;
   VKVOL_ASSIGN(auto* probe, lazily(ctx, impl_->probe));

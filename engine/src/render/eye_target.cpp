@@ -84,9 +84,19 @@ Result<Image> EyeTarget::read(vk::Context& ctx, glm::dvec4 background) const {
       const float t = 1.0f - out.rgba[i + 3];
       for (int c = 0; c < 4; ++c) out.rgba[i + c] += t * bg[c];
     }
-  for (float v : out.rgba)
-    if (!std::isfinite(v))
-      return make_error(ErrorCode::Internal, "the rendered image contains NaN or Inf; refusing to return it");
+  for (float v : out.rgba) {
+    if (std::isinf(v)) {
+      // Inputs are bounded (kMaxRadiance), but their products can still exceed the buffer's range.
+      const bool half = image_.format() == VK_FORMAT_R16G16B16A16_SFLOAT;
+      return make_error(ErrorCode::InvalidArgument,
+                        std::string("the image overflowed the ") + (half ? "16f" : "32f") +
+                            " eye buffer (largest value " + (half ? "65504" : "3.4e38") +
+                            "): the scene is too bright for it; lower the light intensity or the background" +
+                            (half ? ", or render with precision 32f" : ""));
+    }
+    if (std::isnan(v))
+      return make_error(ErrorCode::Internal, "the rendered image contains NaN; refusing to return it");
+  }
   return out;
 }
 

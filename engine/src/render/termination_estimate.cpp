@@ -85,6 +85,8 @@ CoarseVolume CoarseVolume::average(const Volume& volume, int max_cells) {
 }
 
 double CoarseVolume::value(glm::dvec3 world) const {
+  // A non-finite position would become an out-of-range index below.
+  if (!std::isfinite(world.x) || !std::isfinite(world.y) || !std::isfinite(world.z)) return 0.0;
   const glm::dvec3 u = glm::clamp((world - first_centre_) / cell_, glm::dvec3(0.0), glm::dvec3(dims_ - 1));
   const glm::ivec3 i0 = glm::min(glm::ivec3(u), dims_ - 1);
   const glm::ivec3 i1 = glm::min(i0 + 1, dims_ - 1);
@@ -128,12 +130,14 @@ TerminationEstimate estimate_termination(const CoarseVolume& coarse, const Trans
       const Ray ray = unproject(s, x, y);
       auto [t0, t1] = clip_to_box(ray, s.draw_box);
       t0 = std::max(t0, 0.0);
-      if (!(t1 > t0)) continue;
+      if (!(t1 > t0) || !std::isfinite(t1 - t0)) continue;
       // Brick skipping draws about the span between the first and last visible sample (one step
       // of margin either side), so that span's slices are the ray's eye fragments.
       double depth = 0.0, visible_from = -1.0, visible_to = -1.0, saturated = -1.0;
-      for (double ta = t0; ta < t1; ta += step) {
-        const double tb = std::min(ta + step, t1);
+      // Counted steps: `ta += step` would stall where step falls below ta's last digit.
+      const double steps = std::min(std::ceil((t1 - t0) / step), 1e5);
+      for (double i = 0; i < steps; ++i) {
+        const double ta = t0 + i * step, tb = std::min(ta + step, t1);
         const double sigma = std::max(table.lookup(coarse.value(ray.origin + 0.5 * (ta + tb) * ray.dir)).a, 0.0);
         if (!(sigma > 0.0)) continue;
         if (visible_from < 0.0) visible_from = std::max(ta - step, t0);

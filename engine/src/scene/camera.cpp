@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <limits>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -54,6 +56,42 @@ Camera Camera::fit(const Box& box, glm::dvec3 view_dir, Projection projection, d
     cam.position = cam.target - dir * (2.0 * r);
   }
   return cam;
+}
+
+Result<void> Camera::validate(const Box& box) const {
+  const auto bad = [](const std::string& m) { return make_error(ErrorCode::InvalidArgument, "camera: " + m); };
+  const auto text = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3g", v);
+    return std::string(b);
+  };
+  if (projection != Projection::Perspective && projection != Projection::Orthographic)
+    return bad("projection has an unknown value");
+  if (!finite(position)) return bad("position must be finite");
+  if (!finite(target)) return bad("target must be finite");
+  if (!finite(up) || !(glm::length(up) > 0.0)) return bad("up must be a finite, non-zero vector");
+  const glm::dvec3 view = target - position;
+  if (!(glm::length(view) > 0.0) || !std::isfinite(glm::length(view))) return bad("position and target must differ");
+  if (glm::length(glm::cross(glm::normalize(view), glm::normalize(up))) < 1e-9)
+    return bad("up must not be parallel to the view direction");
+  if (!(fov_y_deg > 0.0 && fov_y_deg < 180.0)) return bad("fov_deg must be in (0, 180) (got " + text(fov_y_deg) + ")");
+  if (!std::isfinite(near_plane) || near_plane < 0.0) return bad("near must be finite and >= 0");
+  if (!std::isfinite(far_plane) || far_plane < 0.0) return bad("far must be finite and >= 0");
+  if (near_plane > 0.0 && far_plane > 0.0 && !(far_plane > near_plane)) return bad("far must be greater than near");
+  const double size = box.diagonal() > 0.0 && std::isfinite(box.diagonal()) ? box.diagonal() : 1.0;
+  constexpr double kScaleRange = 1e6;
+  if (projection == Projection::Orthographic) {
+    if (!(ortho_height > 0.0) || !std::isfinite(ortho_height))
+      return bad("ortho_height must be finite and > 0 (got " + text(ortho_height) + ")");
+    if (ortho_height > kScaleRange * size || ortho_height < size / kScaleRange)
+      return bad("ortho_height " + text(ortho_height) + " is out of range for a volume of size " + text(size) +
+                 " (must be within [" + text(size / kScaleRange) + ", " + text(size * kScaleRange) + "])");
+  }
+  const double distance = glm::length(box.center() - position);
+  if (distance > kScaleRange * size)
+    return bad("the eye is " + text(distance) + " from a volume of size " + text(size) + " (at most " +
+               text(kScaleRange * size) + ")");
+  return {};
 }
 
 glm::dmat4 Camera::view_matrix() const { return glm::lookAt(position, target, up); }

@@ -17,7 +17,6 @@ namespace vkvol {
 namespace {
 
 constexpr std::string_view kPrefix = "demo:";
-constexpr const char* kNames = "cloud, marschner-lobb, shell, wax";
 
 double smoothstep(double e0, double e1, double x) {
   const double t = std::clamp((x - e0) / (e1 - e0), 0.0, 1.0);
@@ -120,9 +119,21 @@ double shell(glm::dvec3 p) {
          (1.0 - smoothstep(outer - kEdge / 2, outer + kEdge / 2, r));
 }
 
+struct Demo {
+  std::string_view name;
+  double (*field)(glm::dvec3);
+};
+constexpr Demo kDemos[] = {{"cloud", cloud}, {"marschner-lobb", marschner_lobb}, {"shell", shell}, {"wax", wax}};
+
 }  // namespace
 
 bool is_demo_source(std::string_view s) { return s.substr(0, kPrefix.size()) == kPrefix; }
+
+std::vector<std::string_view> demo_volume_names() {
+  std::vector<std::string_view> names;
+  for (const Demo& d : kDemos) names.push_back(d.name);
+  return names;
+}
 
 Result<Volume> make_demo_volume(std::string_view spec) {
   const std::string spec_s(spec);
@@ -148,14 +159,15 @@ Result<Volume> make_demo_volume(std::string_view spec) {
       return make_error(ErrorCode::InvalidArgument,
                         spec_s + ": n must be an integer from 2 to 1024, got '" + std::string(value) + "'");
   }
-  std::function<double(glm::dvec3)> field;
-  if (name == "cloud") field = cloud;
-  else if (name == "marschner-lobb") field = marschner_lobb;
-  else if (name == "shell") field = shell;
-  else if (name == "wax") field = wax;
-  else
+  double (*field)(glm::dvec3) = nullptr;
+  std::string names;
+  for (const Demo& d : kDemos) {
+    if (d.name == name) field = d.field;
+    names += (names.empty() ? "" : ", ") + std::string(d.name);
+  }
+  if (!field)
     return make_error(ErrorCode::InvalidArgument,
-                      spec_s + ": unknown demo volume '" + std::string(name) + "'; available: " + kNames);
+                      spec_s + ": unknown demo volume '" + std::string(name) + "'; available: " + names);
 
   const double step = 2.0 / double(n - 1);
   VKVOL_ASSIGN(Volume volume, Volume::create(glm::ivec3(n), VoxelType::Float32, glm::dvec3(step), glm::dvec3(-1.0)));

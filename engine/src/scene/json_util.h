@@ -9,9 +9,12 @@
 #include <cmath>
 #include <cstdint>
 #include <initializer_list>
+#include <set>
 #include <string>
 #include <string_view>
+#include <vector>
 
+#include "util/text.h"
 #include "vkvol/result.h"
 
 namespace vkvol::json_util {
@@ -30,14 +33,40 @@ struct Where {
 };
 
 inline Error error_at(ErrorCode code, const Where& where, const std::string& what) {
-  return make_error(code, std::string(where.source) + ": '" + where.path + "' " + what);
+  return make_error(code, util::printable(where.source) + ": '" + util::printable(where.path) + "' " + what);
 }
 
+// Parses a whole document. Stricter than JSON itself in two ways docs/FORMATS.md promises: a key
+// repeated within one object is an error (JSON leaves it to the reader, and "last wins" hides
+// typos), and so is a NUL byte anywhere (text after one would be invisible to most tools).
 inline Result<Json> parse_text(std::string_view text, std::string_view source) {
+  if (const std::size_t nul = text.find('\0'); nul != std::string_view::npos)
+    return make_error(ErrorCode::Parse, util::printable(source) + ": invalid JSON: a NUL byte at offset " +
+                                            std::to_string(nul));
+  std::vector<std::set<std::string>> keys;  // of each object being parsed, innermost last
+  std::string duplicate;
+  const Json::parser_callback_t check = [&](int, Json::parse_event_t event, Json& parsed) {
+    switch (event) {
+      case Json::parse_event_t::object_start: keys.emplace_back(); break;
+      case Json::parse_event_t::object_end:
+        if (!keys.empty()) keys.pop_back();
+        break;
+      case Json::parse_event_t::key:
+        if (!keys.empty() && !keys.back().insert(parsed.get<std::string>()).second && duplicate.empty())
+          duplicate = parsed.get<std::string>();
+        break;
+      default: break;
+    }
+    return true;
+  };
   try {
-    return Json::parse(text.begin(), text.end());
+    Json j = Json::parse(text.begin(), text.end(), check);
+    if (!duplicate.empty())
+      return make_error(ErrorCode::Parse, util::printable(source) + ": invalid JSON: key '" +
+                                              util::printable(duplicate) + "' appears twice in one object");
+    return j;
   } catch (const Json::exception& e) {
-    return make_error(ErrorCode::Parse, std::string(source) + ": invalid JSON: " + e.what());
+    return make_error(ErrorCode::Parse, util::printable(source) + ": invalid JSON: " + util::printable(e.what()));
   }
 }
 
@@ -53,8 +82,8 @@ inline Result<void> check_keys(const Json& object, const Where& where,
     bool known = false;
     for (std::string_view a : allowed) known = known || it.key() == a;
     if (!known) {
-      return make_error(ErrorCode::Parse, std::string(where.source) + ": unknown key '" +
-                                              where.key(it.key()).path + "'");
+      return make_error(ErrorCode::Parse, util::printable(where.source) + ": unknown key '" +
+                                              util::printable(where.key(it.key()).path) + "'");
     }
   }
   return {};

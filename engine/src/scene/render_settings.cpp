@@ -1,8 +1,11 @@
 #include "vkvol/render_settings.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <string>
+
+#include "vkvol/limits.h"
 
 namespace vkvol {
 
@@ -16,6 +19,12 @@ std::string number_text(double v) {
 }
 
 }  // namespace
+
+std::span<const Technique> all_techniques() {
+  static constexpr Technique kAll[] = {Technique::ViewAligned, Technique::AxisAligned, Technique::HalfAngle,
+                                       Technique::Translucent};
+  return kAll;
+}
 
 const char* to_string(Technique t) {
   switch (t) {
@@ -37,12 +46,12 @@ const char* to_string(Precision p) {
 }
 
 Result<Technique> parse_technique(std::string_view name) {
-  if (name == "view-aligned") return Technique::ViewAligned;
-  if (name == "axis-aligned") return Technique::AxisAligned;
-  if (name == "half-angle") return Technique::HalfAngle;
-  if (name == "translucent") return Technique::Translucent;
-  return make_error(ErrorCode::InvalidArgument,
-                    "unknown technique '" + std::string(name) + "' (available: view-aligned, axis-aligned, half-angle, translucent)");
+  std::string names;
+  for (Technique t : all_techniques()) {
+    if (name == to_string(t)) return t;
+    names += (names.empty() ? "" : ", ") + std::string(to_string(t));
+  }
+  return make_error(ErrorCode::InvalidArgument, "unknown technique '" + std::string(name) + "' (available: " + names + ")");
 }
 
 Result<Precision> parse_precision(std::string_view name) {
@@ -73,6 +82,7 @@ Result<void> RenderSettings::validate() const {
     const std::string name = std::string("background.") + kChannel[c];
     if (!std::isfinite(v)) return bad(name + " must be finite");
     if (v < 0.0) return bad(name + " must be >= 0 (got " + number_text(v) + ")");
+    if (v > kMaxRadiance) return bad(name + " must be at most " + number_text(kMaxRadiance) + " (got " + number_text(v) + ")");
     if (c == 3 && v > 1.0) return bad(name + " must be in [0, 1] (got " + number_text(v) + ")");
   }
   switch (technique) {

@@ -1,12 +1,13 @@
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <string>
 
 #include "scene/json_util.h"
 #include "scene/transfer_function_json.h"
+#include "util/file_input.h"
 #include "vkvol/scene.h"
+#include "vkvol/volume_io.h"
 
 namespace vkvol {
 
@@ -63,13 +64,14 @@ Result<void> parse_raw(const Json& j, const Where& where, RawLayout& raw) {
     const Where w = where.key("type");
     VKVOL_ASSIGN(raw.type, get_string(*it, w));
     bool known = false;
-    for (const char* t : {"uint8", "int8", "uint16", "int16", "uint32", "int32", "float32", "float64"}) {
+    std::string list;
+    for (std::string_view t : raw_sample_types()) {
       known = known || raw.type == t;
+      list += (list.empty() ? "" : " ") + std::string(t);
     }
     if (!known) {
       return error_at(ErrorCode::InvalidArgument, w,
-                      "must be one of uint8 int8 uint16 int16 uint32 int32 float32 float64 (got \"" +
-                          raw.type + "\")");
+                      "must be one of " + list + " (got \"" + util::printable(raw.type) + "\")");
     }
   }
   if (auto it = j.find("spacing"); it != j.end()) {
@@ -225,15 +227,6 @@ Result<void> parse_background(const Json& j, const Where& where, glm::dvec4& bac
   return {};
 }
 
-Result<std::string> read_text_file(const std::string& path, const char* what) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) return make_error(ErrorCode::Io, std::string("cannot open ") + what + " '" + path + "'");
-  std::ostringstream ss;
-  ss << file.rdbuf();
-  if (file.bad()) return make_error(ErrorCode::Io, std::string("cannot read ") + what + " '" + path + "'");
-  return ss.str();
-}
-
 }  // namespace
 
 Camera CameraSpec::resolve(const Box& box, double aspect) const {
@@ -350,7 +343,7 @@ Result<Scene> parse_scene_json(std::string_view text, std::string_view source,
 }
 
 Result<Scene> load_scene_file(const std::string& path) {
-  VKVOL_ASSIGN(const std::string text, read_text_file(path, "scene file"));
+  VKVOL_ASSIGN(const std::string text, util::read_text_file(path, "scene file"));
   return parse_scene_json(text, path, std::filesystem::path(path).parent_path().string());
 }
 

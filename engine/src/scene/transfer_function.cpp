@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <sstream>
 #include <string>
 
 #include "scene/json_util.h"
 #include "scene/transfer_function_json.h"
+#include "util/file_input.h"
 
 namespace vkvol {
 
@@ -190,12 +190,8 @@ Result<TransferFunction> TransferFunction::from_json(std::string_view text, std:
 }
 
 Result<TransferFunction> TransferFunction::load(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) return make_error(ErrorCode::Io, "cannot open transfer function '" + path + "'");
-  std::ostringstream ss;
-  ss << file.rdbuf();
-  if (file.bad()) return make_error(ErrorCode::Io, "cannot read transfer function '" + path + "'");
-  return from_json(ss.str(), path);
+  VKVOL_ASSIGN(const std::string text, util::read_text_file(path, "transfer function"));
+  return from_json(text, path);
 }
 
 TransferFunction TransferFunction::default_for(double value_min, double value_max,

@@ -12,6 +12,8 @@ namespace vkvol::vk {
 namespace {
 
 constexpr const char* kValidationLayer = "VK_LAYER_KHRONOS_validation";
+constexpr const char* kNoDriver =
+    "no Vulkan driver found; install one (Debian: mesa-vulkan-drivers provides lavapipe, a CPU driver)";
 
 std::string device_type_name(VkPhysicalDeviceType type) {
   switch (type) {
@@ -93,7 +95,13 @@ Result<VkInstance> create_instance(bool validate, const VkDebugUtilsMessengerCre
   info.ppEnabledExtensionNames = extensions.data();
 
   VkInstance instance = VK_NULL_HANDLE;
-  VKVOL_VK_CHECK(vkCreateInstance(&info, nullptr, &instance));
+  const VkResult created = vkCreateInstance(&info, nullptr, &instance);
+  // The loader answers INCOMPATIBLE_DRIVER when it finds no driver at all (no ICD installed, or
+  // VK_ICD_FILENAMES naming none): a set-up problem, not a failed call.
+  if (created == VK_ERROR_INCOMPATIBLE_DRIVER)
+    return Error{ErrorCode::NoDevice, std::string(kNoDriver) + " (vkCreateInstance: VK_ERROR_INCOMPATIBLE_DRIVER)",
+                 static_cast<int>(created)};
+  VKVOL_VK_CHECK(created);
   return instance;
 }
 
@@ -155,7 +163,7 @@ Result<std::vector<Candidate>> candidates(VkInstance instance) {
 }
 
 Result<Candidate> choose(std::vector<Candidate> all, std::string requested) {
-  if (all.empty()) return make_error(ErrorCode::Unsupported, "no Vulkan device found (is mesa-vulkan-drivers installed?)");
+  if (all.empty()) return make_error(ErrorCode::NoDevice, kNoDriver);
   if (requested.empty())
     if (const char* env = std::getenv("VKVOL_DEVICE")) requested = env;
   if (!requested.empty()) {
@@ -174,9 +182,9 @@ Result<Candidate> choose(std::vector<Candidate> all, std::string requested) {
   std::stable_sort(all.begin(), all.end(), [](const Candidate& a, const Candidate& b) { return a.rank < b.rank; });
   for (auto& c : all)
     if (c.usable) return c;
-  return make_error(ErrorCode::Unsupported, "no Vulkan device supports Vulkan 1.3 with dynamic rendering and "
-                                            "synchronization2 (first: " + all.front().info.name + " " +
-                                            all.front().why_not + ")");
+  return make_error(ErrorCode::NoDevice, "no Vulkan device supports Vulkan 1.3 with dynamic rendering and "
+                                         "synchronization2 (first: " + all.front().info.name + " " +
+                                         all.front().why_not + ")");
 }
 
 }  // namespace

@@ -1,0 +1,167 @@
+// The flag table of `vkvol bench`.
+#include <algorithm>
+
+#include "bench/bench_command.h"
+
+namespace vkvol::cli {
+namespace {
+
+constexpr std::string_view kAblations[] = {"tight", "bricks", "termination", "replay", "prune", "plan"};
+
+// One axis of the sweep from its list: "slices=64,128", "precision=16f,8", ...
+Result<void> parse_axis(std::string_view axis, std::string_view list, BenchOptions& o) {
+  const std::string flag = "--sweep " + std::string(axis);
+  if (axis == "technique") {
+    std::vector<Technique> v;
+    for (auto w : value::split(list)) {
+      auto t = parse_technique(w);
+      if (!t.ok()) return value::usage(flag + ": " + t.error().message);
+      v.push_back(*t);
+    }
+    o.techniques = v;
+  } else if (axis == "slices") {
+    VKVOL_ASSIGN(const std::vector<std::int64_t> counts, value::integers(flag, list, 0, 1, RenderSettings::kMaxSlices));
+    o.slices = std::vector<int>(counts.begin(), counts.end());
+  } else if (axis == "precision") {
+    std::vector<Precision> v;
+    for (auto w : value::split(list)) {
+      auto p = parse_precision(w);
+      if (!p.ok()) return value::usage(flag + ": " + p.error().message);
+      v.push_back(*p);
+    }
+    o.precisions = v;
+  } else if (axis == "light-buffer") {
+    VKVOL_ASSIGN(const std::vector<double> v, value::numbers(flag, list, 0));
+    for (double s : v)
+      if (!(s > 0.0 && s <= 4.0))
+        return value::usage(flag + ": a fraction of the image size in (0, 4], got '" + format_number(s) + "'");
+    o.light_scales = v;
+  } else {
+    return value::usage("--sweep: unknown axis '" + std::string(axis) + "' (technique, slices, precision, light-buffer)");
+  }
+  return {};
+}
+
+}  // namespace
+
+Command bench_command(BenchOptions& o) {
+  Command c;
+  c.name = "bench";
+  c.usage = "vkvol bench [SCENE.json ...] [options]";
+  c.summary =
+      "Speed against error over a sweep of settings. For every point of a sweep over technique x slices x "
+      "precision x light-buffer size, times frames (GPU timestamps, per pass, host clock) and measures the error "
+      "against a converged CPU reference (cached). Writes bench.csv, bench.json, bench.md and one SVG plot per "
+      "scene to --out; columns in docs/PERFORMANCE.md. Progress on stderr. Scenes default to the demo cloud at "
+      "256^3, as scenes/demo.json.";
+  c.max_operands = -1;
+  c.groups.push_back(
+      {"",
+       {
+           {"--sweep", "AXIS=LIST",
+            "one axis of the sweep; repeatable. Axes: technique (view-aligned,half-angle), slices (64,128,256,512; "
+            "--quick: 64,256; up to 16384), precision (16f,32f,8; --quick: 16f), light-buffer (1,0.5: a fraction of "
+            "the image side, lit techniques only)",
+            "the lists given",
+            [&o](std::string_view v) -> Result<void> {
+              const std::size_t eq = v.find('=');
+              if (eq == std::string_view::npos) return value::usage("--sweep: expected AXIS=LIST, got '" + std::string(v) + "'");
+              return parse_axis(v.substr(0, eq), v.substr(eq + 1), o);
+            }},
+           {"--quick", "", "the short sweep above and 2 timed frames", "off",
+            [&o](std::string_view) -> Result<void> {
+              o.quick = true;
+              return {};
+            }},
+           {"--volume", "FILE|demo:NAME", "replaces every scene's volume", "the scene's",
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(o.volume, value::nonempty("--volume", v));
+              return {};
+            }},
+           {"--size", "WxH", "timed image size", "the scene's",
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(o.size, value::size("--size", v, RenderSettings::kMaxImageSize));
+              return {};
+            }},
+           {"--error-size", "WxH",
+            "image size of the error measurement; the GPU renders the same settings at this size, light buffer scaled "
+            "alike",
+            "128x128",
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(o.error_size, value::size("--error-size", v, RenderSettings::kMaxImageSize));
+              return {};
+            }},
+           {"--frames", "N", "timed frames per point", "3, --quick: 2",
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(const std::int64_t n, value::integer("--frames", v, 1, 1000));
+              o.frames = int(n);
+              return {};
+            }},
+           {"--warmup", "N", "untimed frames first", std::to_string(o.warmup),
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(const std::int64_t n, value::integer("--warmup", v, 0, 100));
+              o.warmup = int(n);
+              return {};
+            }},
+           {"--reference", "FILE.exr", "compare with this image instead of the CPU reference (its size is the error size)",
+            "none",
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(o.reference_path, value::nonempty("--reference", v));
+              return {};
+            }},
+           {"--reference-step", "D", "CPU reference step, world units", "0 (a quarter of the smallest voxel)",
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(o.reference_step, value::number("--reference-step", v));
+              if (o.reference_step < 0.0) return value::usage("--reference-step: must be >= 0");
+              return {};
+            }},
+           {"--cache", "DIR", "reference images, by a hash of scene and reference settings", o.cache_dir,
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(o.cache_dir, value::nonempty("--cache", v));
+              return {};
+            }},
+           {"--out", "DIR", "outputs", o.out_dir,
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(o.out_dir, value::nonempty("--out", v));
+              return {};
+            }},
+           {"--ablate", "LIST",
+            "measure every point also without each named optimisation, frames interleaved: tight (tight box and "
+            "bricks), bricks (brick skipping), termination (early ray termination), replay (command-buffer replay), "
+            "prune (render-plan pruning), plan (all of them off: \"unplanned\")",
+            "none",
+            [&o](std::string_view v) -> Result<void> {
+              for (auto w : value::split(v)) {
+                if (std::find(std::begin(kAblations), std::end(kAblations), w) == std::end(kAblations))
+                  return value::usage("--ablate: expected tight, bricks, termination, replay, prune or plan, got '" +
+                                      std::string(w) + "'");
+                if (std::find(o.ablations.begin(), o.ablations.end(), w) == o.ablations.end()) o.ablations.emplace_back(w);
+              }
+              return {};
+            }},
+           {"--error-targets", "LIST",
+            "per target (relative RMSE, e.g. 0.05,0.02,0.01) and technique, the settings vkvol render --error would "
+            "choose, timed and measured like a sweep point; replaces the slices, precision and light-buffer axes",
+            "none",
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(o.error_targets, value::numbers("--error-targets", v, 0));
+              for (double t : o.error_targets)
+                if (!(t > 0.0 && t < 1.0))
+                  return value::usage("--error-targets: each a relative RMSE in (0, 1), got '" + format_number(t) + "'");
+              return {};
+            }},
+           {"--no-ceiling", "", "skip the throughput-ceiling probe", "off",
+            [&o](std::string_view) -> Result<void> {
+              o.no_ceiling = true;
+              return {};
+            }},
+           {"--device", "NAME|INDEX", "Vulkan device", "$VKVOL_DEVICE, else discrete > integrated > cpu",
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(o.device, value::nonempty("--device", v));
+              return {};
+            }},
+       }});
+  return c;
+}
+
+}  // namespace vkvol::cli

@@ -1,0 +1,21 @@
+// `vkvol info`: what a volume holds, or which Vulkan devices there are.
+#pragma once
+
+#include <span>
+#include <string>
+
+#include "flags.h"
+#include "volume_flags.h"
+
+namespace vkvol::cli {
+
+struct InfoOptions {
+  std::string source;  // FILE or demo:NAME
+  bool list_devices = false;
+  VolumeFlags volume_flags;
+};
+
+Command info_command(InfoOptions& options);
+int run_info(std::span<const std::string> args);
+
+}  // namespace vkvol::cli

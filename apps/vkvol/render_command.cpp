@@ -1,0 +1,570 @@
+#include "render_command.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+#include <mutex>
+#include <sstream>
+
+#include "exit_status.h"
+#include "plan_report.h"
+#include "vkvol/engine.h"
+#include "vkvol/error_target.h"
+#include "vkvol/image.h"
+#include "vkvol/limits.h"
+#include "vkvol/reference.h"
+#include "vkvol/scene.h"
+#include "vkvol/volume_io.h"
+
+namespace vkvol::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+class Stopwatch {
+ public:
+  double ms() const {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+std::string technique_list() {
+  std::string list;
+  for (Technique t : all_techniques()) list += (list.empty() ? "" : ", ") + std::string(to_string(t));
+  return list;
+}
+
+std::string demo_list() {
+  std::string list;
+  for (std::string_view d : demo_volume_names()) list += (list.empty() ? "demo:" : ", demo:") + std::string(d);
+  return list;
+}
+
+bool is_lit(Technique t) { return t == Technique::HalfAngle || t == Technique::Translucent; }
+
+// Everything about an output path that can fail is checked before the slow work starts.
+Result<void> check_output_path(const std::string& path) {
+  const fs::path p(path);
+  const std::string ext = lower(p.extension().string());
+  if (ext != ".png" && ext != ".exr")
+    return make_error(ErrorCode::InvalidArgument, "output '" + path + "': unsupported extension (expected .png or .exr)");
+  const fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();
+  std::error_code ec;
+  const fs::file_status st = fs::status(dir, ec);
+  if (!fs::exists(st)) return make_error(ErrorCode::Io, "output '" + path + "': directory '" + dir.string() + "' does not exist");
+  if (!fs::is_directory(st)) return make_error(ErrorCode::Io, "output '" + path + "': '" + dir.string() + "' is not a directory");
+  if (::access(dir.c_str(), W_OK) != 0)
+    return make_error(ErrorCode::Io, "output '" + path + "': directory '" + dir.string() + "' is not writable");
+  const fs::file_status target = fs::status(p, ec);
+  if (fs::is_directory(target)) return make_error(ErrorCode::Io, "output '" + path + "' is a directory");
+  if (fs::exists(target) && !fs::is_regular_file(target))
+    return make_error(ErrorCode::Io, "output '" + path + "' exists and is not a regular file");
+  return {};
+}
+
+// The light a lit technique gets when the scene names none: white, from above and slightly
+// behind the left shoulder of a default camera, with irradiance 4π so that unshadowed isotropic
+// single scattering (phase 1/4π) returns the reflective colour.
+Light default_light() {
+  Light light;
+  light.direction = glm::normalize(glm::dvec3(0.4, -1.0, -0.3));
+  light.intensity = 4.0 * 3.14159265358979323846;
+  return light;
+}
+
+// Flags override the scene; a flag that changes how the camera is placed drops the scene's
+// explicit look-at so the two never mix.
+void apply_flags(const RenderOptions& o, Scene& scene) {
+  if (o.volume) scene.volume = *o.volume;
+  o.volume_flags.apply_to(scene.load);
+  if (o.technique) scene.render.technique = *o.technique;
+  if (o.slices) scene.render.slices = *o.slices;
+  if (o.sample_distance) scene.render.sample_distance_world = *o.sample_distance;
+  if (o.size) {
+    scene.render.width = o.size->x;
+    scene.render.height = o.size->y;
+  }
+  if (o.background) scene.render.background = *o.background;
+  if (o.precision) scene.render.precision = *o.precision;
+  if (o.exr_float) scene.exr_float = true;
+  CameraSpec& cam = scene.camera;
+  if (o.camera_dir) {
+    cam.direction = *o.camera_dir;
+    if (!o.camera_pos) cam.position.reset();
+    if (!o.camera_target) cam.target.reset();
+  }
+  if (o.camera_pos) cam.position = *o.camera_pos;
+  if (o.camera_target) cam.target = *o.camera_target;
+  if (o.camera_up) cam.up = *o.camera_up;
+  if (o.fov_deg) cam.fov_y_deg = *o.fov_deg;
+  if (o.ortho) cam.projection = Projection::Orthographic;
+  if (o.light_buffer) {
+    scene.render.light_buffer_width = o.light_buffer->x;
+    scene.render.light_buffer_height = o.light_buffer->y;
+  }
+  if (o.phase_g) scene.render.phase_g = *o.phase_g;
+  if (o.termination_opacity) scene.render.termination_opacity = *o.termination_opacity;
+  if (o.light_dir || o.light_pos || o.light_color || o.light_intensity) {
+    Light light = scene.lights.empty() ? default_light() : scene.lights.front();
+    if (o.light_dir) {
+      light.type = LightType::Directional;
+      light.direction = *o.light_dir;
+    }
+    if (o.light_pos) {
+      light.type = LightType::Point;
+      light.position = *o.light_pos;
+    }
+    if (o.light_color) light.color = *o.light_color;
+    if (o.light_intensity) light.intensity = *o.light_intensity;
+    scene.lights.assign(1, light);
+  }
+  if (is_lit(scene.render.technique) && scene.lights.empty()) scene.lights.push_back(default_light());
+}
+
+// Flags the chosen technique does not read: said once, so a silent no-op is never mistaken for
+// an effect.
+void warn_ignored_flags(const RenderOptions& o, Technique technique) {
+  if (is_lit(technique) || o.light_flags_given.empty()) return;
+  std::string flags;
+  for (const std::string& f : o.light_flags_given) flags += (flags.empty() ? "" : ", ") + f;
+  warn(std::string(to_string(technique)) + " renders emission and absorption only and ignores " + flags +
+       " (use --technique half-angle or translucent for lighting)");
+}
+
+// The volume itself given as the positional argument, as `paraview FILE` would take it.
+bool input_is_volume(const std::string& input) {
+  std::error_code ec;
+  return is_volume_source(input) || fs::is_directory(input, ec);
+}
+
+int render(const RenderOptions& o) {
+  const bool verbose = !o.quiet;
+  const Stopwatch total;
+
+  Scene scene;
+  if (!o.input.empty()) {
+    if (input_is_volume(o.input)) {
+      if (o.volume) return fail("vkvol render: give the volume once: as the argument or with --volume", kExitUsage);
+      scene.volume = o.input;
+    } else if (lower(fs::path(o.input).extension().string()) == ".json") {
+      auto loaded = load_scene_file(o.input);
+      if (!loaded.ok()) return fail(loaded.error());
+      scene = std::move(loaded).value();
+    } else {
+      return fail("vkvol render: '" + o.input + "' is neither a scene (.json) nor a volume (a volume extension, a "
+                  "DICOM directory or demo:NAME)", kExitUsage);
+    }
+  }
+  apply_flags(o, scene);
+  if (o.tf_path) {
+    auto tf = TransferFunction::load(*o.tf_path);
+    if (!tf.ok()) return fail(tf.error());
+    scene.transfer_function = std::move(tf).value();
+  }
+  const std::vector<std::string> outputs =
+      o.outputs.empty() ? (scene.output.empty() ? std::vector<std::string>{} : std::vector<std::string>{scene.output})
+                        : o.outputs;
+  if (o.explain && o.reference) return fail("--explain needs the GPU renderer, not --reference", kExitUsage);
+  if (outputs.empty() && !o.explain_only)
+    return fail("no output file: pass -o OUT.png|OUT.exr (or \"output\" in the scene)", kExitUsage);
+  if (auto r = scene.render.validate(); !r.ok()) return fail(r.error());
+  if (o.camera_pos && o.camera_target && *o.camera_pos == *o.camera_target)
+    return fail("--camera-pos and --camera-target must differ", kExitUsage);
+  for (const std::string& output : outputs) {
+    if (auto r = check_output_path(output); !r.ok()) {
+      // A bad -o is a usage error; a bad "output" in the scene file is the file's problem.
+      const bool from_flag = !o.outputs.empty();
+      return fail(r.error(), from_flag && r.error().code == ErrorCode::InvalidArgument ? kExitUsage : kExitFailure);
+    }
+  }
+  warn_ignored_flags(o, scene.render.technique);
+
+  const Stopwatch load_time;
+  auto loaded = load_volume(scene.volume, scene.load);
+  if (!loaded.ok()) return fail(loaded.error());
+  const Volume volume = std::move(loaded).value();
+  if (verbose) {
+    const glm::ivec3 d = volume.dims();
+    std::cerr << "vkvol: loaded " << scene.volume << ": " << d.x << "x" << d.y << "x" << d.z << " "
+              << to_string(volume.type()) << " in " << static_cast<long>(load_time.ms()) << " ms\n";
+  }
+
+  TransferFunction tf;
+  if (scene.transfer_function) {
+    tf = *scene.transfer_function;
+  } else {
+    const glm::dvec3 sp = volume.spacing();
+    tf = TransferFunction::default_for(volume.value_min(), volume.value_max(), std::min({sp.x, sp.y, sp.z}));
+  }
+  if (auto r = tf.validate(); !r.ok()) return fail(r.error());
+
+  RenderSettings& settings = scene.render;  // --error replaces slices, precision and light buffer
+  const double aspect = static_cast<double>(settings.width) / settings.height;
+  const Camera camera = scene.camera.resolve(volume.bounds(), aspect);
+
+  Image image;
+  const Stopwatch render_time;
+  std::string where;
+  Technique rendered_as = settings.technique;
+  if (o.reference) {
+    ReferenceOptions ref;
+    ref.step_world = o.reference_step;
+    auto rendered = render_reference(volume, tf, camera, scene.lights, settings, ref);
+    if (!rendered.ok()) return fail(rendered.error());
+    image = std::move(rendered).value();
+    where = "the CPU";
+  } else {
+    std::atomic<std::uint64_t> messages{0};
+    std::mutex print_mutex;
+    EngineOptions engine_options;
+    engine_options.device = o.device;
+    engine_options.validate = o.validate;
+    engine_options.on_validation_message = [&](const std::string& message) {
+      ++messages;
+      const std::lock_guard<std::mutex> lock(print_mutex);
+      std::cerr << "vkvol: validation: " << message << "\n";
+    };
+    auto engine = Engine::create(engine_options);
+    if (!engine.ok()) return fail(engine.error());
+    if (auto r = engine->set_volume(volume); !r.ok()) return fail(r.error());
+    EngineTuning tuning;
+    tuning.prune = !o.no_prune;
+    engine->set_tuning(tuning);
+    if (o.error_target) {
+      // Calibration progress only once it has taken long enough to be worth a line.
+      const Stopwatch calibration;
+      ErrorTargetOptions eto;
+      if (verbose)
+        eto.on_progress = [&](const std::string& what) {
+          if (calibration.ms() > 1000.0) std::cerr << "vkvol: " << what << "\n";
+        };
+      auto choice = choose_for_error(*engine, volume, tf, camera, scene.lights, settings, *o.error_target, eto);
+      if (!choice.ok()) return fail(choice.error());
+      settings = choice->settings;
+      // Not reachable is not a failure: the best settings found still render, with a warning.
+      if (!choice->reachable) warn("--error: " + choice->warning);
+      if (verbose) std::cerr << "vkvol: --error " << *o.error_target << ": " << describe(*choice) << "\n";
+      if (o.explain) std::cout << "error target: " << describe(*choice) << "\n";
+    }
+    if (o.explain) {
+      auto plan = engine->plan(tf, camera, scene.lights, settings);
+      if (!plan.ok()) return fail(plan.error());
+      print_plan(std::cout, *plan);
+      if (o.explain_only) return kExitOk;
+    }
+    RenderStats stats;
+    auto rendered = engine->render(tf, camera, scene.lights, settings, &stats);
+    if (!rendered.ok()) return fail(rendered.error());
+    image = std::move(rendered).value();
+    where = engine->device().name;
+    rendered_as = stats.technique;
+    if (o.explain)
+      std::cout << "  measured: gpu " << stats.gpu_ms << " ms, host " << stats.host_ms << " ms, device memory "
+                << bytes_text(stats.device_bytes) << " (" << stats.device_bytes << " B) allocated\n";
+    const std::uint64_t count = std::max<std::uint64_t>(messages.load(), engine->validation_message_count());
+    if (o.validate && count > 0)
+      return fail(std::to_string(count) + " validation message(s); no image written", kExitFailure);
+  }
+  if (settings.technique == Technique::Translucent && rendered_as != Technique::Translucent)
+    warn("translucent: the transfer function has no indirect or surface terms, so the image is the half-angle one "
+         "(see --explain)");
+  if (verbose) {
+    std::cerr << "vkvol: rendered " << settings.width << "x" << settings.height << ", ";
+    if (o.reference) {
+      std::cerr << "step " << (o.reference_step > 0.0 ? std::to_string(o.reference_step) : "default");
+    } else if (settings.sample_distance_world > 0.0) {
+      std::cerr << "sample distance " << settings.sample_distance_world;
+    } else {
+      std::cerr << settings.slices << " slices";
+    }
+    std::cerr << ", " << (o.reference ? "reference" : to_string(settings.technique)) << " on " << where << " in "
+              << static_cast<long>(render_time.ms()) << " ms\n";
+  }
+
+  // All or nothing: every output is written before any replaces what was there.
+  const ExrPixelType exr_type = scene.exr_float ? ExrPixelType::Float : ExrPixelType::Half;
+  if (auto r = write_images(outputs, image, exr_type); !r.ok()) return fail(r.error());
+  if (verbose) {
+    for (const std::string& out : outputs) std::cerr << "vkvol: wrote " << out << "\n";
+    std::cerr << "vkvol: done in " << static_cast<long>(total.ms()) << " ms\n";
+  }
+  return kExitOk;
+}
+
+Result<void> set_technique(RenderOptions& o, std::string_view v) {
+  auto t = parse_technique(v);
+  if (!t.ok()) return value::usage("--technique: " + t.error().message);
+  o.technique = *t;
+  return {};
+}
+
+}  // namespace
+
+Command render_command(RenderOptions& o) {
+  const Scene s;
+  const RenderSettings& r = s.render;
+  const auto light_flag = [&o](const char* name) { o.light_flags_given.emplace_back(name); };
+  Command c;
+  c.name = "render";
+  c.usage = "vkvol render [SCENE.json|VOLUME] [options] -o OUT.png|OUT.exr";
+  c.summary = "Renders a volume. The argument is a scene file (.json) or a volume (by its extension, a DICOM "
+              "directory or demo:NAME); flags override the scene, and without one the defaults below apply.";
+  c.groups.push_back(
+      {"",
+       {
+           {"-o", "FILE", "output image, .png (8-bit sRGB) or .exr (linear, premultiplied); repeatable, all written or none",
+            "the scene's \"output\"; required without one",
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(std::string path, value::nonempty("-o", v));
+              o.outputs.push_back(std::move(path));
+              return {};
+            }},
+           {"--volume", "FILE|demo:NAME", "volume file or built-in volume (" + demo_list() + ")", s.volume,
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(o.volume, value::nonempty("--volume", v));
+              return {};
+            }},
+           {"--tf", "FILE", "transfer function JSON (docs/FORMATS.md)", "a warm ramp over the data range",
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(o.tf_path, value::nonempty("--tf", v));
+              return {};
+            }},
+           {"--technique", "NAME", technique_list(), to_string(r.technique),
+            [&o](std::string_view v) { return set_technique(o, v); }},
+           {"--slices", "N", "slices across the volume's depth, 1 to " + std::to_string(RenderSettings::kMaxSlices),
+            std::to_string(r.slices),
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(const std::int64_t n, value::integer("--slices", v, 1, RenderSettings::kMaxSlices));
+              o.slices = int(n);
+              return {};
+            }},
+           {"--sample-distance", "D", "world distance between slices; > 0 overrides --slices", "0",
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(const double d, value::number("--sample-distance", v));
+              if (d < 0.0) return value::usage("--sample-distance: must be >= 0");
+              o.sample_distance = d;
+              return {};
+            }},
+           {"--error", "E",
+            "choose slices, precision and light buffer so the relative RMSE against the converged reference stays "
+            "under E (e.g. 0.01), from calibration renders; excludes --slices, --sample-distance, --precision",
+            "off",
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(const double e, value::number("--error", v));
+              if (!(e > 0.0 && e < 1.0))
+                return value::usage("--error: a relative RMSE in (0, 1) such as 0.01, got '" + std::string(v) + "'");
+              o.error_target = e;
+              return {};
+            }},
+           {"--size", "WxH", "image size", std::to_string(r.width) + "x" + std::to_string(r.height),
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(o.size, value::size("--size", v, RenderSettings::kMaxImageSize));
+              return {};
+            }},
+           {"--background", "R,G,B,A|transparent", "straight RGBA under the volume", format_vec(r.background),
+            [&o](std::string_view v) -> Result<void> {
+              if (v == "transparent") {
+                o.background = glm::dvec4(0.0);
+                return {};
+              }
+              VKVOL_ASSIGN(const std::vector<double> b, value::numbers("--background", v, 4));
+              for (double x : b)
+                if (!(x >= 0.0 && x <= kMaxRadiance))
+                  return value::usage("--background: colour must be in [0, 1e30] and alpha in [0, 1], got '" + std::string(v) + "'");
+              if (b[3] > 1.0) return value::usage("--background: alpha must be in [0, 1], got '" + std::string(v) + "'");
+              o.background = glm::dvec4(b[0], b[1], b[2], b[3]);
+              return {};
+            }},
+           {"--precision", "8|16f|32f", "eye (and light) buffer format", to_string(r.precision),
+            [&o](std::string_view v) -> Result<void> {
+              auto p = parse_precision(v);
+              if (!p.ok()) return value::usage("--precision: " + p.error().message);
+              o.precision = *p;
+              return {};
+            }},
+           {"--exr-float", "", "write 32-bit float EXR pixels", "off (half)",
+            [&o](std::string_view) -> Result<void> {
+              o.exr_float = true;
+              return {};
+            }},
+           {"--termination-opacity", "A",
+            "front-to-back eye passes stop a pixel once its alpha reaches A, in (0, 1]; 1 turns early ray "
+            "termination off",
+            format_number(r.termination_opacity),
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(const double a, value::number("--termination-opacity", v));
+              if (!(a > 0.0 && a <= 1.0))
+                return value::usage("--termination-opacity: must be in (0, 1], got '" + std::string(v) + "'");
+              o.termination_opacity = a;
+              return {};
+            }},
+       }});
+  c.groups.push_back(
+      {"Camera",
+       {
+           {"--camera-dir", "X,Y,Z", "view direction; the camera is fitted to the volume", format_vec(s.camera.direction),
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(o.camera_dir, value::direction("--camera-dir", v));
+              return {};
+            }},
+           {"--camera-pos", "X,Y,Z", "explicit eye position", "none (fitted)",
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(o.camera_pos, value::vec3("--camera-pos", v));
+              return {};
+            }},
+           {"--camera-target", "X,Y,Z", "point looked at", "the volume's centre",
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(o.camera_target, value::vec3("--camera-target", v));
+              return {};
+            }},
+           {"--camera-up", "X,Y,Z", "up direction", format_vec(s.camera.up),
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(o.camera_up, value::direction("--camera-up", v));
+              return {};
+            }},
+           {"--fov", "DEG", "vertical field of view, in (0, 180)", format_number(s.camera.fov_y_deg),
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(const double f, value::number("--fov", v));
+              if (!(f > 0.0 && f < 180.0)) return value::usage("--fov: must be in (0, 180) degrees, got '" + std::string(v) + "'");
+              o.fov_deg = f;
+              return {};
+            }},
+           {"--ortho", "", "orthographic projection", "off (perspective)",
+            [&o](std::string_view) -> Result<void> {
+              o.ortho = true;
+              return {};
+            }},
+       }});
+  c.groups.push_back(
+      {"Lighting (half-angle and translucent)",
+       {
+           {"--light-dir", "X,Y,Z", "a directional light travelling along this world direction",
+            "the scene's light, else (0.4,-1,-0.3)",
+            [&o, light_flag](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(o.light_dir, value::direction("--light-dir", v));
+              light_flag("--light-dir");
+              return {};
+            }},
+           {"--light-pos", "X,Y,Z", "a point light at this world position", "none",
+            [&o, light_flag](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(o.light_pos, value::vec3("--light-pos", v));
+              light_flag("--light-pos");
+              return {};
+            }},
+           {"--light-color", "R,G,B", "linear light colour, each in [0, 1e30]", "1,1,1",
+            [&o, light_flag](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(const glm::dvec3 col, value::vec3("--light-color", v));
+              for (int i = 0; i < 3; ++i)
+                if (!(col[i] >= 0.0 && col[i] <= kMaxRadiance))
+                  return value::usage("--light-color: components must be in [0, 1e30]");
+              o.light_color = col;
+              light_flag("--light-color");
+              return {};
+            }},
+           {"--light-intensity", "I",
+            "irradiance of a directional light (intensity per steradian of a point light), in [0, 1e30]",
+            "the scene's, else 4π",
+            [&o, light_flag](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(const double i, value::number("--light-intensity", v));
+              if (!(i >= 0.0 && i <= kMaxRadiance)) return value::usage("--light-intensity: must be in [0, 1e30]");
+              o.light_intensity = i;
+              light_flag("--light-intensity");
+              return {};
+            }},
+           {"--light-buffer", "WxH", "light buffer size", "the image size",
+            [&o, light_flag](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(o.light_buffer, value::size("--light-buffer", v, RenderSettings::kMaxImageSize));
+              light_flag("--light-buffer");
+              return {};
+            }},
+           {"--phase-g", "G", "Henyey-Greenstein asymmetry in (-1, 1); 0 is isotropic", format_number(r.phase_g),
+            [&o, light_flag](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(const double g, value::number("--phase-g", v));
+              if (!(g > -1.0 && g < 1.0)) return value::usage("--phase-g: must be in (-1, 1), got '" + std::string(v) + "'");
+              o.phase_g = g;
+              light_flag("--phase-g");
+              return {};
+            }},
+       }});
+  c.groups.push_back(
+      {"Device, reference and output",
+       {
+           {"--device", "NAME|INDEX", "Vulkan device (see vkvol info --devices)",
+            "$VKVOL_DEVICE, else discrete > integrated > cpu",
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(o.device, value::nonempty("--device", v));
+              return {};
+            }},
+           {"--validate", "", "Khronos validation; any message fails the run", "off",
+            [&o](std::string_view) -> Result<void> {
+              o.validate = true;
+              return {};
+            }},
+           {"--reference", "", "render with the CPU reference instead of the GPU (no Vulkan needed)", "off",
+            [&o](std::string_view) -> Result<void> {
+              o.reference = true;
+              return {};
+            }},
+           {"--reference-step", "D", "reference ray-march step, world units", "0 (a quarter voxel)",
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(o.reference_step, value::number("--reference-step", v));
+              if (o.reference_step < 0.0) return value::usage("--reference-step: must be >= 0");
+              return {};
+            }},
+           {"--quiet", "", "no progress lines on stderr (warnings and errors still print)", "off",
+            [&o](std::string_view) -> Result<void> {
+              o.quiet = true;
+              return {};
+            }},
+           {"--explain", "", "print the render plan (passes, terms and why, buffers, device memory) to stdout, then render",
+            "off",
+            [&o](std::string_view) -> Result<void> {
+              o.explain = true;
+              return {};
+            }},
+           {"--explain-only", "", "print the render plan and render nothing (no -o needed)", "off",
+            [&o](std::string_view) -> Result<void> {
+              o.explain = o.explain_only = true;
+              return {};
+            }},
+           {"--no-prune", "", "keep every term of the technique (the full model)", "off",
+            [&o](std::string_view) -> Result<void> {
+              o.no_prune = true;
+              return {};
+            }},
+       }});
+  c.groups.push_back(volume_flag_group(o.volume_flags));
+  return c;
+}
+
+int run_render(std::span<const std::string> args) {
+  RenderOptions o;
+  const Command command = render_command(o);
+  auto parsed = parse_args(command, args);
+  if (!parsed.ok()) return fail(parsed.error(), kExitUsage);
+  if (parsed->help) {
+    std::cout << help_text(command);
+    return kExitOk;
+  }
+  if (!parsed->operands.empty()) o.input = parsed->operands.front();
+  // --error chooses the slice count and the precision itself.
+  if (o.error_target && (o.slices || o.sample_distance || o.precision))
+    return fail("--error chooses slices and precision: it excludes --slices, --sample-distance and --precision",
+                kExitUsage);
+  if (o.error_target && o.reference) return fail("--error needs the GPU renderer, not --reference", kExitUsage);
+  return render(o);
+}
+
+}  // namespace vkvol::cli

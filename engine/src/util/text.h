@@ -1,0 +1,13 @@
+// Text that came from outside (file names, JSON keys, header fields) made safe to print: control
+// characters and bytes that are not valid UTF-8 become \xNN escapes, so an error message can
+// neither move the cursor nor hide a terminal escape sequence.
+#pragma once
+
+#include "vkvol/result.h"
+
+namespace vkvol::util {
+
+// Defined with the public API (vkvol/result.h): valid UTF-8 outside the C0/C1 controls passes.
+using vkvol::printable;
+
+}  // namespace vkvol::util
