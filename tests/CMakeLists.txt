@@ -2,17 +2,17 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Test support shared by every test binary (fixtures, temp dirs, the GPU engine with validation).
-add_library(vkvol_test_support STATIC support/test_support.cpp support/test_volumes.cpp)
+add_library(vkvol_test_support STATIC support/test_support.cpp support/test_volumes.cpp support/volume_files.cpp)
 target_include_directories(vkvol_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support
                            ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/shaders/shared)
-target_link_libraries(vkvol_test_support PUBLIC vkvol::engine GTest::gtest vkvol_warnings)
+target_link_libraries(vkvol_test_support PUBLIC vkvol::engine GTest::gtest vkvol_warnings ${VTK_LIBRARIES} ZLIB::ZLIB)
 target_compile_definitions(vkvol_test_support PUBLIC
   VKVOL_CLI_PATH="$<TARGET_FILE:vkvol>" VKVOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # CPU-only tests: no Vulkan device needed.
 file(GLOB UNIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 add_executable(vkvol_unit_tests ${UNIT_SOURCES})
-target_link_libraries(vkvol_unit_tests PRIVATE vkvol_test_support GTest::gtest_main
+target_link_libraries(vkvol_unit_tests PRIVATE vkvol_test_support GTest::gtest_main ZLIB::ZLIB
                       ${VTK_LIBRARIES} OpenEXR::OpenEXR PNG::PNG)
 gtest_discover_tests(vkvol_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
@@ -31,7 +31,7 @@ gtest_discover_tests(vkvol_stability_tests PROPERTIES LABELS stability DISCOVERY
 # The CLI, driven as a user would: exit codes, stderr, files left behind.
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(vkvol_cli_tests ${CLI_SOURCES})
-target_link_libraries(vkvol_cli_tests PRIVATE vkvol_test_support GTest::gtest_main)
+target_link_libraries(vkvol_cli_tests PRIVATE vkvol_test_support vkvol_cli GTest::gtest_main ZLIB::ZLIB nlohmann_json::nlohmann_json)
 add_dependencies(vkvol_cli_tests vkvol)
 gtest_discover_tests(vkvol_cli_tests PROPERTIES LABELS cli DISCOVERY_TIMEOUT 60)
 
@@ -51,6 +51,11 @@ set_tests_properties(embed.configure PROPERTIES FIXTURES_REQUIRED embed_installe
 set_tests_properties(embed.build PROPERTIES FIXTURES_REQUIRED embed_configured
                      FIXTURES_SETUP embed_built LABELS embed)
 set_tests_properties(embed.run PROPERTIES FIXTURES_REQUIRED embed_built LABELS embed)
+
+# Seed files for the loader fuzzers, written by the same writers the loader tests use
+# (tools/sanitize.sh runs it before fuzzing).
+add_executable(vkvol_fuzz_seeds fuzz/write_seeds.cpp)
+target_link_libraries(vkvol_fuzz_seeds PRIVATE vkvol_test_support)
 
 # libFuzzer targets for the parsers (Clang only; see docs/TESTING.md).
 if(VKVOL_FUZZ)

@@ -26,8 +26,14 @@ if [ "$installed" -ne 2 ]; then
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends clang-14 libclang-rt-14-dev
 fi
 CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$root/build-fuzz" -G Ninja -DVKVOL_FUZZ=ON >/dev/null
-targets=(scene_json tf_json raw_volume nrrd_header)
+targets=(scene_json tf_json raw_volume nrrd_header nrrd_volume meta_image vti legacy_vtk nifti)
 cmake --build "$root/build-fuzz" -j "$jobs" --target "${targets[@]/#/vkvol_fuzz_}"
+# Seeds for the loaders: small valid files of every encoding, from the test suite's own writers
+# (built in build/ by tools/test.sh).
+seeds="$root/build-fuzz/seeds"
+rm -rf "$seeds"
+cmake --build "$root/build" --target vkvol_fuzz_seeds >/dev/null
+"$root/build/tests/vkvol_fuzz_seeds" "$seeds"
 for t in "${targets[@]}"; do
   work="$root/build-fuzz/corpus/$t"
   mkdir -p "$work"
@@ -35,8 +41,16 @@ for t in "${targets[@]}"; do
   # New inputs go to the build tree; the committed seeds (and past crashes) are read only.
   log="$root/build-fuzz/fuzz_$t.log"
   rc=0
-  (cd "$root/build-fuzz" && "./tests/fuzz/vkvol_fuzz_$t" -max_total_time="$seconds" -timeout=10 \
-    -rss_limit_mb=2048 -print_final_stats=1 "$work" "$root/tests/fuzz/corpus/$t") >"$log" 2>&1 || rc=$?
+  corpora=()
+  for c in "$root/tests/fuzz/corpus/$t" "$seeds/$t"; do [ -d "$c" ] && corpora+=("$c"); done
+  # The loaders allocate what a (small) input declares: at most 1032 times its size, so the memory
+  # limit stays far from any input libFuzzer generates (-max_len 64 KiB). Leaks are checked in
+  # vkvol's own parsers; VTK's readers leak on some malformed files (its own objects), so not there.
+  leaks=1
+  [ "$t" = vti ] && leaks=0
+  (cd "$root/build-fuzz" && ASAN_OPTIONS="detect_leaks=$leaks:abort_on_error=1" \
+    "./tests/fuzz/vkvol_fuzz_$t" -max_total_time="$seconds" -timeout=10 \
+    -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 "$work" "${corpora[@]}") >"$log" 2>&1 || rc=$?
   grep -E '^stat::number_of_executed_units|ERROR|SUMMARY|Test unit written' "$log" >&2 || true
   if [ "$rc" -ne 0 ]; then
     echo "vkvol sanitize: fuzz_$t failed (exit $rc); see $log" >&2

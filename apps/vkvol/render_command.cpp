@@ -143,7 +143,8 @@ void warn_ignored_flags(const RenderOptions& o, Technique technique) {
        " (use --technique half-angle or translucent for lighting)");
 }
 
-// The volume itself given as the positional argument, as `paraview FILE` would take it.
+// The volume itself given as the positional argument, as `paraview FILE` would take it: decided
+// by the name (.json is a scene, a volume extension or demo:NAME a volume), or a directory (DICOM).
 bool input_is_volume(const std::string& input) {
   std::error_code ec;
   return is_volume_source(input) || fs::is_directory(input, ec);
@@ -155,13 +156,13 @@ int render(const RenderOptions& o) {
 
   Scene scene;
   if (!o.input.empty()) {
-    if (input_is_volume(o.input)) {
-      if (o.volume) return fail("vkvol render: give the volume once: as the argument or with --volume", kExitUsage);
-      scene.volume = o.input;
-    } else if (lower(fs::path(o.input).extension().string()) == ".json") {
+    if (lower(fs::path(o.input).extension().string()) == ".json") {
       auto loaded = load_scene_file(o.input);
       if (!loaded.ok()) return fail(loaded.error());
       scene = std::move(loaded).value();
+    } else if (input_is_volume(o.input)) {
+      if (o.volume) return fail("vkvol render: give the volume once: as the argument or with --volume", kExitUsage);
+      scene.volume = o.input;
     } else {
       return fail("vkvol render: '" + o.input + "' is neither a scene (.json) nor a volume (a volume extension, a "
                   "DICOM directory or demo:NAME)", kExitUsage);
@@ -217,7 +218,6 @@ int render(const RenderOptions& o) {
   Image image;
   const Stopwatch render_time;
   std::string where;
-  Technique rendered_as = settings.technique;
   if (o.reference) {
     ReferenceOptions ref;
     ref.step_world = o.reference_step;
@@ -258,10 +258,13 @@ int render(const RenderOptions& o) {
       if (verbose) std::cerr << "vkvol: --error " << *o.error_target << ": " << describe(*choice) << "\n";
       if (o.explain) std::cout << "error target: " << describe(*choice) << "\n";
     }
-    if (o.explain) {
+    if (o.explain || settings.technique == Technique::Translucent) {
       auto plan = engine->plan(tf, camera, scene.lights, settings);
       if (!plan.ok()) return fail(plan.error());
-      print_plan(std::cout, *plan);
+      if (settings.technique == Technique::Translucent && !plan->indirect_light && !plan->surface_shading)
+        warn("translucent: the transfer function has no indirect light (transport colours or a blur angle) and no "
+             "surface weight, so the image equals half-angle's (see --explain)");
+      if (o.explain) print_plan(std::cout, *plan);
       if (o.explain_only) return kExitOk;
     }
     RenderStats stats;
@@ -269,7 +272,6 @@ int render(const RenderOptions& o) {
     if (!rendered.ok()) return fail(rendered.error());
     image = std::move(rendered).value();
     where = engine->device().name;
-    rendered_as = stats.technique;
     if (o.explain)
       std::cout << "  measured: gpu " << stats.gpu_ms << " ms, host " << stats.host_ms << " ms, device memory "
                 << bytes_text(stats.device_bytes) << " (" << stats.device_bytes << " B) allocated\n";
@@ -277,9 +279,6 @@ int render(const RenderOptions& o) {
     if (o.validate && count > 0)
       return fail(std::to_string(count) + " validation message(s); no image written", kExitFailure);
   }
-  if (settings.technique == Technique::Translucent && rendered_as != Technique::Translucent)
-    warn("translucent: the transfer function has no indirect or surface terms, so the image is the half-angle one "
-         "(see --explain)");
   if (verbose) {
     std::cerr << "vkvol: rendered " << settings.width << "x" << settings.height << ", ";
     if (o.reference) {

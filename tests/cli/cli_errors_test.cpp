@@ -1,15 +1,20 @@
 // Every error path of the CLI, as a table: each row is a command that must fail with the
-// documented exit status (docs/TESTING.md: 1 runtime failure, 2 usage error), exactly one
-// "vkvol: error:" line on stderr naming what went wrong, and no output file left behind (no
-// temporary either: the directory holds only what the row created).
+// documented exit status (docs/TESTING.md: 1 runtime failure, 2 usage error, 3 no Vulkan
+// device), exactly one "vkvol: error:" line on stderr naming what went wrong, in printable
+// characters only, and no output file left behind (no temporary either: the directory holds only
+// what the row created). The rows after "hostile input" are the reproductions of the probe that
+// found them; each failed differently before (a crash, a hang, exit 0, a wrong message).
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <sys/stat.h>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <zlib.h>
 
 #include "test_support.h"
 #include "vkvol/engine.h"
@@ -23,11 +28,38 @@ void write_file(const fs::path& path, const std::string& bytes) {
   std::ofstream(path, std::ios::binary) << bytes;
 }
 
-std::string quote(const std::string& a) {
-  std::string q = "'";
-  for (char c : a) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
+// Bytes no decompressor accepts for long: a fixed pseudo-random sequence.
+std::string garbage(std::size_t n) {
+  std::string out(n, '\0');
+  std::uint32_t x = 2463534242u;
+  for (char& c : out) {
+    x ^= x << 13, x ^= x >> 17, x ^= x << 5;
+    c = char(x & 0xFF);
+  }
+  return out;
 }
+
+// A zlib stream of `bytes`.
+std::string deflated(const std::string& bytes) {
+  uLongf size = compressBound(uLong(bytes.size()));
+  std::string out(size, '\0');
+  compress(reinterpret_cast<Bytef*>(out.data()), &size, reinterpret_cast<const Bytef*>(bytes.data()), uLong(bytes.size()));
+  out.resize(size);
+  return out;
+}
+
+std::string mha_header(const std::string& dims, const std::string& extra, const std::string& data_file = "LOCAL") {
+  return "ObjectType = Image\nNDims = 3\nDimSize = " + dims + "\nElementType = MET_UCHAR\n" + extra +
+         "ElementDataFile = " + data_file + "\n";
+}
+
+std::string legacy_vtk_header(const std::string& dims, long long points) {
+  return "# vtk DataFile Version 3.0\nhostile\nBINARY\nDATASET STRUCTURED_POINTS\nDIMENSIONS " + dims +
+         "\nSPACING 1 1 1\nORIGIN 0 0 0\nPOINT_DATA " + std::to_string(points) +
+         "\nSCALARS s float 1\nLOOKUP_TABLE default\n";
+}
+
+void make_fifo(const fs::path& path) { ASSERT_EQ(::mkfifo(path.c_str(), 0600), 0) << path; }
 
 struct ErrorCase {
   const char* name;
@@ -39,13 +71,16 @@ struct ErrorCase {
   const char* shell = "";  // prefix run by /bin/sh before vkvol (limits)
 };
 
-std::uint32_t max_3d() {
-  static const std::uint32_t limit = [] {
+DeviceInfo first_device() {
+  static const DeviceInfo info = [] {
     auto devices = Engine::list_devices();
-    return devices.ok() && !devices->empty() ? devices->front().max_image_dimension_3d : 2048u;
+    DeviceInfo d;
+    d.max_image_dimension_3d = d.max_image_array_layers = 2048;
+    return devices.ok() && !devices->empty() ? devices->front() : d;
   }();
-  return limit;
+  return info;
 }
+std::uint32_t max_3d() { return first_device().max_image_dimension_3d; }
 
 const std::string kDemo = "demo:shell?n=16";
 const std::string kNrrdHeader = "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 4 4\nencoding: raw\n\n";
@@ -92,6 +127,57 @@ std::vector<ErrorCase> cases() {
       // bash; either is far below a 256x256 image).
       {"DiskFullExr", [](const fs::path&) { return Args{"render", "--quiet", "--volume", kDemo, "--size", "256x256", "--slices", "8", "--exr-float", "-o", "{out_exr}"}; }, 1, "cannot write", "ulimit -f 16;"},
       {"DiskFullPng", [](const fs::path&) { return Args{"render", "--quiet", "--volume", kDemo, "--size", "256x256", "--slices", "8", "-o", "{out}"}; }, 1, "cannot write", "ulimit -f 16;"},
+
+      // ---- hostile input: degenerate cameras (a NaN became an index: segfault) ----
+      {"OrthoHeightHuge", [](const fs::path& d) { write_file(d / "o.json", R"({"volume":"demo:shell?n=16","camera":{"projection":"orthographic","ortho_height":1e20}})"); return Args{"render", (d / "o.json").string(), "--quiet", "--size", "128x128", "--slices", "64", "-o", "{out_exr}"}; }, 1, "ortho_height"},
+      {"OrthoHeightTiny", [](const fs::path& d) { write_file(d / "o.json", R"({"volume":"demo:shell?n=16","camera":{"projection":"orthographic","ortho_height":1e-300}})"); return Args{"render", (d / "o.json").string(), "--quiet", "--size", "128x128", "--slices", "64", "-o", "{out_exr}"}; }, 1, "ortho_height"},
+      {"OrthoHeightHugeExplainOnly", [](const fs::path& d) { write_file(d / "o.json", R"({"volume":"demo:shell?n=16","camera":{"projection":"orthographic","ortho_height":1e20}})"); return Args{"render", (d / "o.json").string(), "--quiet", "--explain-only"}; }, 1, "ortho_height"},
+      {"CameraFarAway", [](const fs::path&) { return Args{"render", "--quiet", "--volume", kDemo, "--camera-pos", "0,0,1e12", "-o", "{out}"}; }, 1, "camera"},
+      // ---- compressed payloads that are not what they claim (loaded with exit 0 before) ----
+      {"CompressedMhaSizeZero", [](const fs::path& d) { write_file(d / "e.mha", mha_header("16 16 16", "CompressedData = True\nCompressedDataSize = 0\n")); return Args{"info", (d / "e.mha").string()}; }, 1, "CompressedDataSize"},
+      {"CompressedMhaGarbage", [](const fs::path& d) { write_file(d / "g.mha", mha_header("16 16 16", "CompressedData = True\n") + garbage(3000)); return Args{"info", (d / "g.mha").string()}; }, 1, "corrupt compressed data"},
+      {"CompressedMhaTruncated", [](const fs::path& d) { const std::string z = deflated(garbage(32768)); write_file(d / "t.mha", mha_header("32 32 32", "CompressedData = True\n") + z.substr(0, z.size() / 2)); return Args{"info", (d / "t.mha").string()}; }, 1, "compressed data"},
+      {"CompressedMhaShortStream", [](const fs::path& d) { write_file(d / "s.mha", mha_header("32 32 32", "CompressedData = True\n") + deflated(garbage(4096))); return Args{"info", (d / "s.mha").string()}; }, 1, "ends after 4096"},
+      {"CompressedMhaMissingPayload", [](const fs::path& d) { write_file(d / "m.mha", mha_header("16 16 16", "CompressedData = True\n")); return Args{"info", (d / "m.mha").string()}; }, 1, "compressed data"},
+      {"GzipNrrdGarbageClaiming4GiB", [](const fs::path& d) { write_file(d / "g.nrrd", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 1024 1024 4096\nencoding: gzip\n\n" + garbage(2000)); return Args{"info", (d / "g.nrrd").string()}; }, 1, "1032:1"},
+      {"GzipNrrdGarbage", [](const fs::path& d) { write_file(d / "g.nrrd", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 8 8 8\nencoding: gzip\n\n" + garbage(2000)); return Args{"info", (d / "g.nrrd").string()}; }, 1, "corrupt compressed data"},
+      // ---- tiny files that declare huge volumes (gigabytes allocated before failing) ----
+      {"LegacyVtkClaims1024Cubed", [](const fs::path& d) { write_file(d / "h.vtk", legacy_vtk_header("1024 1024 1024", 1ll << 30) + garbage(20)); return Args{"info", (d / "h.vtk").string()}; }, 1, "truncated data, expected 1073741824 values"},
+      {"LegacyVtkClaims2048x2048x1024", [](const fs::path& d) { write_file(d / "h.vtk", legacy_vtk_header("2048 2048 1024", 1ll << 32) + garbage(20)); return Args{"info", (d / "h.vtk").string()}; }, 1, "truncated data, expected 4294967296 values"},
+      {"VtiClaims1024Cubed", [](const fs::path& d) { write_file(d / "h.vti", "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"1.0\" byte_order=\"LittleEndian\">\n<ImageData WholeExtent=\"0 1023 0 1023 0 1023\" Origin=\"0 0 0\" Spacing=\"1 1 1\">\n<Piece Extent=\"0 1023 0 1023 0 1023\">\n<PointData Scalars=\"s\">\n<DataArray type=\"Float32\" Name=\"s\" format=\"ascii\">\n1 2 3\n</DataArray></PointData></Piece></ImageData></VTKFile>\n"); return Args{"info", (d / "h.vti").string()}; }, 1, "declares"},
+      {"CompressedMha1024CubedGarbage", [](const fs::path& d) { write_file(d / "h.mha", mha_header("1024 1024 1024", "CompressedData = True\n") + garbage(1 << 20)); return Args{"info", (d / "h.mha").string()}; }, 1, "corrupt compressed data"},
+      {"MhaDataFileIsDevZero", [](const fs::path& d) { write_file(d / "z.mha", mha_header("1024 1024 1024", "", "/dev/zero")); return Args{"info", (d / "z.mha").string()}; }, 1, "character device", "timeout 60"},
+      {"VolumeIsDevZero", [](const fs::path&) { return Args{"render", "--volume", "/dev/zero", "-o", "{out}"}; }, 1, "character device", "timeout 60"},
+      {"SceneIsDevZero", [](const fs::path& d) { fs::create_symlink("/dev/zero", d / "z.json"); return Args{"render", (d / "z.json").string(), "-o", "{out}"}; }, 1, "character device", "timeout 60"},
+      {"PositionalIsNeitherSceneNorVolume", [](const fs::path&) { return Args{"render", "/dev/zero", "-o", "{out}"}; }, 2, "neither a scene"},
+      {"SceneOverTheJsonLimit", [](const fs::path& d) { write_file(d / "big.json", "{\"volume\": \"demo:shell?n=16\"" + std::string(17u << 20, ' ') + "}"); return Args{"render", (d / "big.json").string(), "-o", "{out}"}; }, 1, "over the limit"},
+      {"TransferFunctionIsDevZero", [](const fs::path&) { return Args{"render", "--volume", kDemo, "--tf", "/dev/zero", "-o", "{out}"}; }, 1, "character device", "timeout 60"},
+      // ---- FIFOs (blocked forever before) ----
+      {"MhaDataFileIsAFifo", [](const fs::path& d) { make_fifo(d / "data.raw"); write_file(d / "f.mha", mha_header("4 4 4", "", "data.raw")); return Args{"info", (d / "f.mha").string()}; }, 1, "FIFO", "timeout 60"},
+      {"NrrdDataFileIsAFifo", [](const fs::path& d) { make_fifo(d / "data.raw"); write_file(d / "f.nhdr", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 4 4\nencoding: raw\ndata file: data.raw\n"); return Args{"info", (d / "f.nhdr").string()}; }, 1, "FIFO", "timeout 60"},
+      {"VolumeIsAFifo", [](const fs::path& d) { make_fifo(d / "v.mha"); return Args{"render", "--volume", (d / "v.mha").string(), "-o", "{out}"}; }, 1, "FIFO", "timeout 60"},
+      {"SceneIsAFifo", [](const fs::path& d) { make_fifo(d / "s.json"); return Args{"render", (d / "s.json").string(), "-o", "{out}"}; }, 1, "FIFO", "timeout 60"},
+      // ---- no Vulkan driver (raw source text before) ----
+      {"NoVulkanDriverListDevices", [](const fs::path&) { return Args{"info", "--devices"}; }, 3, "no Vulkan driver found", "VK_ICD_FILENAMES=/nonexistent VK_DRIVER_FILES=/nonexistent"},
+      {"NoVulkanDriverRender", [](const fs::path&) { return Args{"render", "--quiet", "--volume", kDemo, "-o", "{out}"}; }, 3, "--reference", "VK_ICD_FILENAMES=/nonexistent VK_DRIVER_FILES=/nonexistent"},
+      // ---- loose parsing and wrong messages ----
+      {"DuplicateSceneKey", [](const fs::path& d) { write_file(d / "s.json", R"({"volume": "demo:shell?n=16", "slices": 8, "slices": 9})"); return Args{"render", (d / "s.json").string(), "-o", "{out}"}; }, 1, "'slices' appears twice"},
+      {"DuplicateNestedKey", [](const fs::path& d) { write_file(d / "s.json", R"({"volume": "demo:shell?n=16", "camera": {"fov_deg": 20, "fov_deg": 40}})"); return Args{"render", (d / "s.json").string(), "-o", "{out}"}; }, 1, "'fov_deg' appears twice"},
+      {"DuplicateTransferFunctionKey", [](const fs::path& d) { write_file(d / "tf.json", R"({"points": [], "points": []})"); return Args{"render", "--volume", kDemo, "--tf", (d / "tf.json").string(), "-o", "{out}"}; }, 1, "appears twice"},
+      {"NulByteInScene", [](const fs::path& d) { write_file(d / "s.json", std::string(R"({"volume": "demo:shell?n=16"})") + '\0' + R"({"slices": 0})"); return Args{"render", (d / "s.json").string(), "-o", "{out}"}; }, 1, "NUL"},
+      {"ControlCharactersInKeyAreEscaped", [](const fs::path& d) { write_file(d / "s.json", "{\"volume\": \"demo:shell?n=16\", \"sl\\u001b[31mices\\r\": 8}"); return Args{"render", (d / "s.json").string(), "-o", "{out}"}; }, 1, "\\x1b[31mices\\x0d"},
+      {"RawControlCharactersInScene", [](const fs::path& d) { write_file(d / "s.json", "{\"volume\": \"demo:shell?n=16\", \"sl\x1b[31mices\r\": 8}"); return Args{"render", (d / "s.json").string(), "-o", "{out}"}; }, 1, "invalid JSON"},
+      {"SceneIsADirectory", [](const fs::path& d) { fs::create_directory(d / "scene.json"); return Args{"render", (d / "scene.json").string(), "-o", "{out}"}; }, 1, "is a directory"},
+      {"AxisAlignedStackOverTheLayerLimit", [](const fs::path& d) {
+         const std::uint32_t n = first_device().max_image_array_layers + 1;
+         write_file(d / "tall.raw", std::string(n, '\1'));
+         return Args{"render", "--quiet", "--volume", (d / "tall.raw").string(), "--raw-dims", "1,1," + std::to_string(n), "--raw-type", "uint8", "--technique", "axis-aligned", "--camera-dir", "0,0,-1", "--size", "32x32", "-o", "{out}"}; }, 1, "array layers"},
+      {"RawDimsInExponentForm", [](const fs::path&) { return Args{"render", "--volume", kDemo, "--raw-dims", "1e3,1,1", "-o", "{out}"}; }, 2, "--raw-dims"},
+      {"DeviceEmpty", [](const fs::path&) { return Args{"render", "--volume", kDemo, "--device", "", "-o", "{out}"}; }, 2, "--device"},
+      {"LightIntensityHugeInScene", [](const fs::path& d) { write_file(d / "s.json", R"({"volume": "demo:shell?n=16", "technique": "half-angle", "lights": [{"intensity": 1e308}]})"); return Args{"render", "--quiet", (d / "s.json").string(), "-o", "{out}"}; }, 1, "lights[0].intensity"},
+      {"BackgroundHugeInScene", [](const fs::path& d) { write_file(d / "s.json", R"({"volume": "demo:shell?n=16", "background": [1e308, 0, 0, 1]})"); return Args{"render", "--quiet", (d / "s.json").string(), "-o", "{out}"}; }, 1, "background"},
+      {"LightIntensityHugeFlag", [](const fs::path&) { return Args{"render", "--volume", kDemo, "--technique", "half-angle", "--light-intensity", "1e308", "-o", "{out}"}; }, 2, "--light-intensity"},
+      {"BackgroundHugeFlag", [](const fs::path&) { return Args{"render", "--volume", kDemo, "--background", "1e308,0,0,1", "-o", "{out}"}; }, 2, "--background"},
   };
 }
 
@@ -103,12 +189,12 @@ TEST_P(CliErrors, OneLineDocumentedExitNoOutput) {
   std::vector<std::string> args = c.setup(dir.path());
   std::vector<fs::path> before;
   for (const auto& e : fs::directory_iterator(dir.path())) before.push_back(e.path());
-  std::string line = std::string(c.shell) + " " + quote(VKVOL_CLI_PATH);
+  std::string line = std::string(c.shell) + " " + test::shell_quote(test::cli_path());
   for (std::string a : args) {
     if (a == "{out}") a = dir.file("out.png");
     if (a == "{out_exr}") a = dir.file("out.exr");
     if (a.rfind("{dir}", 0) == 0) a = dir.path().string() + a.substr(5);
-    line += " " + quote(a);
+    line += " " + test::shell_quote(a);
   }
   const test::CommandResult r = test::run_command(line);
   EXPECT_EQ(r.exit_code, c.exit_code) << r.err;
@@ -119,6 +205,8 @@ TEST_P(CliErrors, OneLineDocumentedExitNoOutput) {
   ASSERT_EQ(err.size(), 1u) << r.err;
   EXPECT_EQ(err[0].rfind("vkvol: error: ", 0), 0u) << err[0];
   EXPECT_NE(err[0].find(c.needle), std::string::npos) << err[0];
+  for (char ch : r.err)
+    EXPECT_TRUE(ch == '\n' || static_cast<unsigned char>(ch) >= 0x20) << "control character in: " << r.err;
   std::vector<fs::path> after;
   for (const auto& e : fs::directory_iterator(dir.path())) after.push_back(e.path());
   EXPECT_EQ(after.size(), before.size()) << "a file was left behind";

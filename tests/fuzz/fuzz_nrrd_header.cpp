@@ -10,7 +10,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   auto header = vkvol::io::parse_nrrd_header(text, "fuzz.nrrd");
   if (!header.ok()) return 0;
   const auto& h = *header;
-  if (h.dims.x < 1 || h.dims.y < 1 || h.dims.z < 1 || h.components < 1 || h.type_size == 0) __builtin_trap();
+  if (h.dims.x < 1 || h.dims.y < 1 || h.dims.z < 1 || h.components < 1 || !h.has_type) __builtin_trap();
   if (h.data_file == "fuzz.nrrd" && h.data_offset > size) __builtin_trap();
   return 0;
 }

@@ -73,13 +73,20 @@ CommandResult run_command(const std::string& command_line) {
   return r;
 }
 
+std::string cli_path() {
+  const char* override_path = std::getenv("VKVOL_TEST_CLI");
+  return override_path && *override_path ? override_path : VKVOL_CLI_PATH;
+}
+
+std::string shell_quote(const std::string& arg) {
+  std::string quoted = "'";
+  for (char c : arg) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
 CommandResult run_vkvol(const std::vector<std::string>& args) {
-  std::string line = std::string("'") + VKVOL_CLI_PATH + "'";
-  for (const std::string& a : args) {
-    std::string quoted = "'";
-    for (char c : a) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    line += " " + quoted + "'";
-  }
+  std::string line = shell_quote(cli_path());
+  for (const std::string& a : args) line += " " + shell_quote(a);
   return run_command(line);
 }
 

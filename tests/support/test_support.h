@@ -46,6 +46,11 @@ struct CommandResult {
   std::string out, err;
 };
 CommandResult run_command(const std::string& command_line);
+// The vkvol binary under test: $VKVOL_TEST_CLI if set (to run the CLI tests against another
+// build, e.g. an older commit), else the one built with the tests.
+std::string cli_path();
+// `arg` single-quoted for /bin/sh.
+std::string shell_quote(const std::string& arg);
 // The vkvol CLI with these arguments, each single-quoted for /bin/sh ('?' in demo specs would
 // otherwise glob).
 CommandResult run_vkvol(const std::vector<std::string>& args);

@@ -5,16 +5,13 @@
 #include <vtkDoubleArray.h>
 #include <vtkFloatArray.h>
 #include <vtkImageData.h>
-#include <vtkMetaImageWriter.h>
-#include <vtkNIFTIImageWriter.h>
 #include <vtkPointData.h>
 #include <vtkShortArray.h>
 #include <vtkSmartPointer.h>
-#include <vtkStructuredPointsWriter.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkUnsignedShortArray.h>
-#include <vtkXMLImageDataWriter.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -26,37 +23,19 @@
 
 #include "io/raw_loader.h"
 #include "test_support.h"
+#include "volume_files.h"
 #include "vkvol/volume_io.h"
 
 namespace vkvol {
 namespace {
 
+using test::gzip_of;
+using test::make_image;
+using test::pattern;
+using test::raw_bytes;
+using test::read_bytes;
 using test::TempDir;
-
-// A value that differs at every voxel and component and spans the type's range.
-double pattern(int vtk_type, std::size_t n, int c) {
-  const std::uint64_t h = (n * 2654435761u + std::uint64_t(c) * 40503u) % 65536u;
-  switch (vtk_type) {
-    case VTK_UNSIGNED_CHAR: return double(h % 256);
-    case VTK_UNSIGNED_SHORT: return double(h);
-    case VTK_SHORT: return double(h) - 32768.0;
-    default: return (double(h) - 30000.0) * 0.37;
-  }
-}
-
-vtkSmartPointer<vtkImageData> make_image(glm::ivec3 dims, int vtk_type, int components = 1,
-                                         glm::dvec3 spacing = {0.5, 1.25, 2.0},
-                                         glm::dvec3 origin = {-3.0, 1.5, 10.0}) {
-  auto image = vtkSmartPointer<vtkImageData>::New();
-  image->SetDimensions(dims.x, dims.y, dims.z);
-  image->SetSpacing(spacing.x, spacing.y, spacing.z);
-  image->SetOrigin(origin.x, origin.y, origin.z);
-  image->AllocateScalars(vtk_type, components);
-  vtkDataArray* a = image->GetPointData()->GetScalars();
-  for (vtkIdType n = 0; n < a->GetNumberOfTuples(); ++n)
-    for (int c = 0; c < components; ++c) a->SetComponent(n, c, pattern(vtk_type, std::size_t(n), c));
-  return image;
-}
+using test::write_bytes;
 
 void expect_matches(const Volume& v, glm::ivec3 dims, int vtk_type, int component = 0, int components = 1) {
   ASSERT_EQ(v.dims(), dims);
@@ -83,47 +62,12 @@ VoxelType expected_type(int vtk_type) {
   }
 }
 
-void write_vti(const std::string& path, vtkImageData* image) {
-  auto w = vtkSmartPointer<vtkXMLImageDataWriter>::New();
-  w->SetFileName(path.c_str());
-  w->SetInputData(image);
-  ASSERT_EQ(w->Write(), 1);
+void write_vti(const std::string& path, vtkImageData* image) { ASSERT_TRUE(test::write_vti(path, image)); }
+void write_legacy(const std::string& path, vtkImageData* image) { ASSERT_TRUE(test::write_legacy(path, image)); }
+void write_legacy_ascii(const std::string& path, vtkImageData* image) {
+  ASSERT_TRUE(test::write_legacy(path, image, false));
 }
-void write_legacy(const std::string& path, vtkImageData* image) {
-  auto w = vtkSmartPointer<vtkStructuredPointsWriter>::New();
-  w->SetFileName(path.c_str());
-  w->SetInputData(image);
-  w->SetFileTypeToBinary();
-  ASSERT_EQ(w->Write(), 1);
-}
-void write_mha(const std::string& path, vtkImageData* image) {
-  auto w = vtkSmartPointer<vtkMetaImageWriter>::New();
-  w->SetFileName(path.c_str());
-  w->SetCompression(false);
-  w->SetInputData(image);
-  w->Write();
-  ASSERT_TRUE(std::filesystem::exists(path));
-}
-
-void write_bytes(const std::string& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary);
-  out.write(bytes.data(), std::streamsize(bytes.size()));
-}
-std::string read_bytes(const std::string& path) {
-  std::string s(std::filesystem::file_size(path), '\0');
-  std::ifstream in(path, std::ios::binary);
-  in.read(s.data(), std::streamsize(s.size()));
-  return s;
-}
-
-template <class T>
-std::string raw_bytes(const std::vector<T>& values, bool big_endian = false) {
-  std::string s(values.size() * sizeof(T), '\0');
-  std::memcpy(s.data(), values.data(), s.size());
-  if (big_endian)
-    for (std::size_t i = 0; i < s.size(); i += sizeof(T)) std::reverse(s.begin() + long(i), s.begin() + long(i + sizeof(T)));
-  return s;
-}
+void write_mha(const std::string& path, vtkImageData* image) { ASSERT_TRUE(test::write_mha(path, image)); }
 
 // ---- Round trips through the VTK writers -------------------------------------------------------
 
@@ -133,12 +77,15 @@ struct Format {
   Writer write;
 };
 const Format kFormats[] = {{".vti", write_vti}, {".vtk", write_legacy}, {".mha", write_mha}};
+const Format kAsciiLegacy = {".vtk", write_legacy_ascii};
 
 TEST(Loaders, VtkWrittenFormatsRoundTripEveryTypeAndValue) {
   TempDir dir;
   const glm::ivec3 dims{5, 4, 3};
-  for (const Format& f : kFormats)
+  for (const Format& f : {kFormats[0], kFormats[1], kFormats[2], kAsciiLegacy})
     for (int type : {VTK_UNSIGNED_CHAR, VTK_UNSIGNED_SHORT, VTK_SHORT, VTK_FLOAT, VTK_DOUBLE}) {
+      // ASCII legacy files print floats to 6 digits: integers only here, floats below.
+      if (f.write == kAsciiLegacy.write && (type == VTK_FLOAT || type == VTK_DOUBLE)) continue;
       SCOPED_TRACE(std::string(f.ext) + " type " + std::to_string(type));
       const std::string path = dir.file("v" + std::to_string(type) + f.ext);
       f.write(path, make_image(dims, type));
@@ -156,6 +103,18 @@ TEST(Loaders, VtkWrittenFormatsRoundTripEveryTypeAndValue) {
     }
 }
 
+TEST(Loaders, AsciiLegacyFloatsToTheirPrintedDigits) {
+  TempDir dir;
+  const glm::ivec3 dims{5, 4, 3};
+  write_legacy_ascii(dir.file("f.vtk"), make_image(dims, VTK_FLOAT));
+  auto v = load_volume(dir.file("f.vtk"));
+  ASSERT_TRUE(v.ok()) << v.error().message;
+  for (int n = 0; n < dims.x * dims.y * dims.z; ++n) {
+    const double want = pattern(VTK_FLOAT, std::size_t(n), 0);
+    ASSERT_NEAR(v->value(n % 5, (n / 5) % 4, n / 20), want, 1e-5 * std::max(1.0, std::fabs(want))) << n;
+  }
+}
+
 // NIfTI (.nii and gzipped .nii.gz): dims, spacing (pixdim) and every value; the qform/sform
 // orientation is not applied (docs/FORMATS.md), so the origin is not compared.
 TEST(Loaders, NiftiRoundTripsPlainAndGzipped) {
@@ -165,11 +124,7 @@ TEST(Loaders, NiftiRoundTripsPlainAndGzipped) {
     for (int type : {VTK_UNSIGNED_CHAR, VTK_SHORT, VTK_FLOAT}) {
       SCOPED_TRACE(std::string(ext) + " type " + std::to_string(type));
       const std::string path = dir.file("v" + std::to_string(type) + ext);
-      auto w = vtkSmartPointer<vtkNIFTIImageWriter>::New();
-      w->SetFileName(path.c_str());
-      w->SetInputData(make_image(dims, type));
-      w->Write();
-      ASSERT_TRUE(std::filesystem::exists(path));
+      ASSERT_TRUE(test::write_nifti(path, make_image(dims, type)));
       auto v = load_volume(path);
       ASSERT_TRUE(v.ok()) << v.error().message;
       EXPECT_EQ(v->type(), expected_type(type));
@@ -337,6 +292,252 @@ TEST(Loaders, NrrdAttachedDetachedAndDirections) {
   EXPECT_EQ(c->dims(), glm::ivec3(3, 2, 2));
   EXPECT_EQ(c->value(2, 1, 1), 23.0);
   EXPECT_FALSE(load_volume(dir.file("c.nrrd")).ok());
+}
+
+// vkvol reads NRRD and MetaImage itself (vtkNrrdReader left an ASCII volume uninitialised and
+// vtkMetaImageReader accepted any compressed payload); every encoding is checked value by value.
+
+// vtkXMLImageDataReader returns a cut appended section without an error and with the rest of
+// the array unset; vkvol checks the blocks against the file first (vtk_loaders.cpp).
+TEST(Loaders, VtiCutShortFailsInEveryEncoding) {
+  TempDir dir;
+  auto image = make_image({20, 20, 20}, VTK_FLOAT);
+  for (test::VtiEncoding e : {test::VtiEncoding::Ascii, test::VtiEncoding::Binary, test::VtiEncoding::Appended,
+                              test::VtiEncoding::AppendedRaw, test::VtiEncoding::Compressed}) {
+    const std::string good = dir.file("good" + std::to_string(int(e)) + ".vti");
+    ASSERT_TRUE(test::write_vti(good, image, e));
+    ASSERT_TRUE(load_volume(good).ok());
+    const std::string full = read_bytes(good);
+    for (double keep : {0.95, 0.66, 0.3}) {
+      SCOPED_TRACE("encoding " + std::to_string(int(e)) + ", kept " + std::to_string(keep));
+      const std::string cut = dir.file("cut.vti");
+      write_bytes(cut, full.substr(0, std::size_t(double(full.size()) * keep)));
+      auto v = load_volume(cut);
+      ASSERT_FALSE(v.ok()) << "a cut file loaded";
+      EXPECT_NE(v.error().message.find("cut.vti"), std::string::npos) << v.error().message;
+    }
+  }
+}
+
+// NIfTI headers built field by field, so every variant is exact: version 1 and 2, byte order,
+// scaling, more than three dimensions, and fields a hostile file gets wrong.
+struct NiftiSpec {
+  int version = 1;
+  bool big_endian = false;
+  std::vector<std::int64_t> dim = {3, 3, 2, 2};  // dim[0], then the sizes
+  int datatype = 4;                               // int16
+  float pixdim0 = 1.0f;
+  double slope = 0.0, inter = 0.0;
+  std::int64_t vox_offset = -1;                   // -1: right after the header
+};
+
+template <class T>
+void put(std::string& h, std::size_t offset, T v, bool big_endian) {
+  char b[sizeof(T)];
+  std::memcpy(b, &v, sizeof(T));
+  if (big_endian) std::reverse(b, b + sizeof(T));
+  std::memcpy(h.data() + offset, b, sizeof(T));
+}
+
+std::string nifti_header(const NiftiSpec& n) {
+  const bool be = n.big_endian;
+  const std::size_t size = n.version == 1 ? 348 : 540, data = n.version == 1 ? 352 : 544;
+  std::string h(data, '\0');
+  put<std::int32_t>(h, 0, std::int32_t(size), be);
+  const std::int64_t offset = n.vox_offset < 0 ? std::int64_t(data) : n.vox_offset;
+  if (n.version == 1) {
+    for (std::size_t i = 0; i < n.dim.size(); ++i) put<std::int16_t>(h, 40 + 2 * i, std::int16_t(n.dim[i]), be);
+    put<std::int16_t>(h, 70, std::int16_t(n.datatype), be);
+    put<float>(h, 76, n.pixdim0, be);
+    for (int i = 1; i < 4; ++i) put<float>(h, 76 + 4 * std::size_t(i), 0.5f * float(i), be);
+    put<float>(h, 108, float(offset), be);
+    put<float>(h, 112, float(n.slope), be);
+    put<float>(h, 116, float(n.inter), be);
+    std::memcpy(h.data() + 344, "n+1\0", 4);
+  } else {
+    std::memcpy(h.data() + 4, "n+2\0\r\n\032\n", 8);
+    put<std::int16_t>(h, 12, std::int16_t(n.datatype), be);
+    for (std::size_t i = 0; i < n.dim.size(); ++i) put<std::int64_t>(h, 16 + 8 * i, n.dim[i], be);
+    put<double>(h, 104, double(n.pixdim0), be);
+    for (int i = 1; i < 4; ++i) put<double>(h, 104 + 8 * std::size_t(i), 0.5 * i, be);
+    put<std::int64_t>(h, 168, offset, be);
+    put<double>(h, 176, n.slope, be);
+    put<double>(h, 184, n.inter, be);
+  }
+  return h;
+}
+
+TEST(Loaders, NiftiVersionsByteOrdersScalingAndVolumes) {
+  TempDir dir;
+  std::vector<std::int16_t> values(3 * 2 * 2 * 2);
+  for (std::size_t i = 0; i < values.size(); ++i) values[i] = std::int16_t(int(i) * 300 - 2000);
+  for (int version : {1, 2})
+    for (bool be : {false, true}) {
+      SCOPED_TRACE("version " + std::to_string(version) + (be ? " big-endian" : " little-endian"));
+      NiftiSpec spec;
+      spec.version = version, spec.big_endian = be;
+      spec.dim = {4, 3, 2, 2, 2};  // two volumes of 3x2x2
+      const std::string file = nifti_header(spec) + raw_bytes(values, be);
+      write_bytes(dir.file("v.nii"), file);
+      write_bytes(dir.file("v.nii.gz"), gzip_of(file));
+      for (const char* name : {"v.nii", "v.nii.gz"}) {
+        LoadOptions second;
+        second.component = 1;
+        auto v = load_volume(dir.file(name), second);
+        ASSERT_TRUE(v.ok()) << name << ": " << v.error().message;
+        EXPECT_EQ(v->type(), VoxelType::Int16);
+        EXPECT_EQ(v->dims(), glm::ivec3(3, 2, 2));
+        EXPECT_DOUBLE_EQ(v->spacing().z, 1.5);
+        for (int n = 0; n < 12; ++n) ASSERT_EQ(v->value(n % 3, (n / 3) % 2, n / 6), double(values[std::size_t(12 + n)])) << name;
+        EXPECT_FALSE(load_volume(dir.file(name)).ok()) << "two volumes need --component";
+      }
+    }
+  // scl_slope/scl_inter give the data's real values, as float.
+  NiftiSpec scaled;
+  scaled.dim = {3, 3, 2, 2};
+  scaled.slope = 0.5, scaled.inter = 10.0;
+  write_bytes(dir.file("s.nii"), nifti_header(scaled) + raw_bytes(std::vector<std::int16_t>(values.begin(), values.begin() + 12)));
+  auto s = load_volume(dir.file("s.nii"));
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  EXPECT_EQ(s->type(), VoxelType::Float32);
+  EXPECT_EQ(s->value(1, 0, 0), 0.5 * values[1] + 10.0);
+  // qfac −1 reverses the slices.
+  NiftiSpec mirrored;
+  mirrored.dim = {3, 3, 2, 2};
+  mirrored.pixdim0 = -1.0f;
+  write_bytes(dir.file("q.nii"), nifti_header(mirrored) + raw_bytes(std::vector<std::int16_t>(values.begin(), values.begin() + 12)));
+  auto q = load_volume(dir.file("q.nii"));
+  ASSERT_TRUE(q.ok()) << q.error().message;
+  EXPECT_EQ(q->value(0, 0, 0), double(values[6]));
+  EXPECT_EQ(q->value(0, 0, 1), double(values[0]));
+}
+
+TEST(Loaders, NiftiHostileHeadersFailNamingTheFile) {
+  TempDir dir;
+  auto expect_failure = [&](const NiftiSpec& spec, const std::string& data, const char* needle) {
+    write_bytes(dir.file("h.nii"), nifti_header(spec) + data);
+    auto v = load_volume(dir.file("h.nii"));
+    ASSERT_FALSE(v.ok()) << needle;
+    EXPECT_NE(v.error().message.find("h.nii"), std::string::npos) << v.error().message;
+    EXPECT_NE(v.error().message.find(needle), std::string::npos) << v.error().message;
+  };
+  const std::string data(24, '\1');
+  NiftiSpec n;
+  n.datatype = 0x6c69;  // the field fuzz_nifti found vtkNIFTIImageReader crashing on
+  expect_failure(n, data, "datatype");
+  n = NiftiSpec{};
+  n.dim = {9, 3, 2, 2};
+  expect_failure(n, data, "dim[0]");
+  n = NiftiSpec{};
+  n.dim = {3, 3, -2, 2};
+  expect_failure(n, data, "dim[2]");
+  n = NiftiSpec{};
+  n.dim = {3, 1024, 1024, 1024};
+  expect_failure(n, data, "truncated");
+  n = NiftiSpec{};
+  n.vox_offset = 100;
+  expect_failure(n, data, "vox_offset");
+  write_bytes(dir.file("h.nii.gz"), gzip_of(nifti_header(NiftiSpec{})).substr(0, 40));
+  EXPECT_FALSE(load_volume(dir.file("h.nii.gz")).ok());
+}
+
+TEST(Loaders, NrrdAsciiLoadsEveryValue) {
+  TempDir dir;
+  std::string text = "NRRD0004\ntype: float\ndimension: 3\nsizes: 4 4 4\nencoding: ascii\n\n";
+  for (int n = 1; n <= 64; ++n) text += std::to_string(n) + (n % 5 ? " " : "\n");
+  write_bytes(dir.file("a.nrrd"), text);
+  auto v = load_volume(dir.file("a.nrrd"));
+  ASSERT_TRUE(v.ok()) << v.error().message;
+  for (int n = 0; n < 64; ++n) EXPECT_EQ(v->value(n % 4, (n / 4) % 4, n / 16), double(n + 1)) << n;
+  EXPECT_EQ(v->value_min(), 1.0);
+  EXPECT_EQ(v->value_max(), 64.0);
+  // Too few values, or one that is not a number, is an error naming the file.
+  write_bytes(dir.file("short.nrrd"), "NRRD0004\ntype: float\ndimension: 3\nsizes: 4 4 4\nencoding: ascii\n\n1 2 3");
+  EXPECT_FALSE(load_volume(dir.file("short.nrrd")).ok());
+  write_bytes(dir.file("word.nrrd"), "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 1 1\nencoding: ascii\n\n1 x\n");
+  auto word = load_volume(dir.file("word.nrrd"));
+  ASSERT_FALSE(word.ok());
+  EXPECT_NE(word.error().message.find("'x'"), std::string::npos) << word.error().message;
+}
+
+TEST(Loaders, NrrdGzipBigEndianComponentsAndSkips) {
+  TempDir dir;
+  std::vector<std::uint16_t> values(2 * 3 * 4 * 5);
+  for (std::size_t n = 0; n < values.size(); ++n) values[n] = std::uint16_t(pattern(VTK_UNSIGNED_SHORT, n, 0));
+  const std::string header = "NRRD0004\ntype: ushort\ndimension: 4\nsizes: 2 3 4 5\nendian: big\nencoding: gzip\n\n";
+  write_bytes(dir.file("g.nrrd"), header + gzip_of(raw_bytes(values, true)));
+  LoadOptions second;
+  second.component = 1;
+  auto g = load_volume(dir.file("g.nrrd"), second);
+  ASSERT_TRUE(g.ok()) << g.error().message;
+  EXPECT_EQ(g->type(), VoxelType::UInt16);
+  for (int n = 0; n < 3 * 4 * 5; ++n) ASSERT_EQ(g->value(n % 3, (n / 3) % 4, n / 12), double(values[std::size_t(2 * n + 1)]));
+
+  // A detached file with a text preamble: two lines, then 3 bytes, then the samples; and byte
+  // skip -1 (the samples end the file).
+  std::vector<std::uint8_t> bytes(24);
+  for (std::size_t n = 0; n < bytes.size(); ++n) bytes[n] = std::uint8_t(7 * n);
+  write_bytes(dir.file("data.bin"), "first line\nsecond\nXYZ" + raw_bytes(bytes));
+  write_bytes(dir.file("s.nhdr"), "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 3 4\nencoding: raw\n"
+                                  "line skip: 2\nbyte skip: 3\ndata file: data.bin\n");
+  write_bytes(dir.file("e.nhdr"), "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 3 4\nencoding: raw\n"
+                                  "byte skip: -1\ndata file: data.bin\n");
+  for (const char* name : {"s.nhdr", "e.nhdr"}) {
+    auto v = load_volume(dir.file(name));
+    ASSERT_TRUE(v.ok()) << name << ": " << v.error().message;
+    for (int n = 0; n < 24; ++n) ASSERT_EQ(v->value(n % 2, (n / 2) % 3, n / 6), double(bytes[std::size_t(n)])) << name;
+  }
+}
+
+TEST(Loaders, MetaImageCompressedByVtkRoundTripsEveryType) {
+  TempDir dir;
+  const glm::ivec3 dims{5, 4, 3};
+  for (int type : {VTK_UNSIGNED_CHAR, VTK_UNSIGNED_SHORT, VTK_SHORT, VTK_FLOAT, VTK_DOUBLE}) {
+    SCOPED_TRACE("type " + std::to_string(type));
+    const std::string path = dir.file("z" + std::to_string(type) + ".mha");
+    ASSERT_TRUE(test::write_mha(path, make_image(dims, type), true));
+    ASSERT_NE(read_bytes(path).find("CompressedData = True"), std::string::npos);
+    auto v = load_volume(path);
+    ASSERT_TRUE(v.ok()) << v.error().message;
+    EXPECT_EQ(v->type(), expected_type(type));
+    EXPECT_DOUBLE_EQ(v->spacing().y, 1.25);
+    EXPECT_DOUBLE_EQ(v->origin().z, 10.0);
+    expect_matches(*v, dims, type);
+  }
+}
+
+TEST(Loaders, MetaImageDetachedHeaderSizeChannelsAndAscii) {
+  TempDir dir;
+  std::vector<std::int32_t> values(2 * 3 * 4 * 2);
+  for (std::size_t n = 0; n < values.size(); ++n) values[n] = std::int32_t(n * 1000) - 20000;
+  write_bytes(dir.file("d.raw"), std::string(16, 'H') + raw_bytes(values, true));
+  write_bytes(dir.file("d.mhd"), "ObjectType = Image\nNDims = 3\nDimSize = 2 3 4\nElementType = MET_INT\n"
+                                 "ElementNumberOfChannels = 2\nBinaryDataByteOrderMSB = True\nHeaderSize = 16\n"
+                                 "ElementSpacing = 1 2 3\nOffset = 4 5 6\nElementDataFile = d.raw\n");
+  LoadOptions second;
+  second.component = 1;
+  auto d = load_volume(dir.file("d.mhd"), second);
+  ASSERT_TRUE(d.ok()) << d.error().message;
+  EXPECT_EQ(d->type(), VoxelType::Float32);
+  EXPECT_DOUBLE_EQ(d->spacing().z, 3.0);
+  EXPECT_DOUBLE_EQ(d->origin().y, 5.0);
+  for (int n = 0; n < 24; ++n) ASSERT_EQ(d->value(n % 2, (n / 2) % 3, n / 6), double(values[std::size_t(2 * n + 1)]));
+  EXPECT_FALSE(load_volume(dir.file("d.mhd")).ok()) << "two channels need --component";
+
+  write_bytes(dir.file("a.mha"), "ObjectType = Image\nNDims = 2\nDimSize = 3 2\nElementType = MET_SHORT\n"
+                                 "BinaryData = False\nElementDataFile = LOCAL\n-3 -2 -1\n0 1 2\n");
+  auto a = load_volume(dir.file("a.mha"));
+  ASSERT_TRUE(a.ok()) << a.error().message;
+  EXPECT_EQ(a->dims(), glm::ivec3(3, 2, 1));
+  EXPECT_EQ(a->value(0, 0, 0), -3.0);
+  EXPECT_EQ(a->value(2, 1, 0), 2.0);
+
+  // A key given twice is an error rather than a silent choice.
+  write_bytes(dir.file("twice.mha"), "NDims = 3\nDimSize = 2 2 2\nDimSize = 4 4 4\nElementType = MET_UCHAR\n"
+                                     "ElementDataFile = LOCAL\n12345678");
+  auto twice = load_volume(dir.file("twice.mha"));
+  ASSERT_FALSE(twice.ok());
+  EXPECT_NE(twice.error().message.find("DimSize"), std::string::npos) << twice.error().message;
 }
 
 // ---- Non-finite voxels --------------------------------------------------------------------------

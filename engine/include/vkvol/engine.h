@@ -30,6 +30,7 @@ struct DeviceInfo {
   std::string driver;
   std::uint64_t device_local_bytes = 0;
   std::uint32_t max_image_dimension_3d = 0;
+  std::uint32_t max_image_array_layers = 0;  // the axis-aligned slice stacks are 2D arrays
 };
 
 struct EngineOptions {

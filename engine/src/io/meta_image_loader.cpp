@@ -86,7 +86,9 @@ class Header {
         return fail("key " + key + ": '" + util::printable(w) + "' is not a finite number");
       out.push_back(x);
     }
-    if (out.size() != count) return fail("key " + key + " needs " + std::to_string(count) + " values");
+    // Files in the wild give 2D images three spacings; MetaIO reads the first NDims, so does vkvol.
+    if (out.size() < count) return fail("key " + key + " needs " + std::to_string(count) + " values");
+    out.resize(count);
     return out;
   }
   Result<std::int64_t> integer(const std::string& key, std::int64_t fallback, std::int64_t lo, std::int64_t hi) const {

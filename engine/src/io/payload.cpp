@@ -93,11 +93,13 @@ void SampleDecoder::store(double v) {
   const std::size_t i = std::size_t(sample / components_);
   std::byte* dst = volume_.data();
   switch (volume_.type()) {
-    // The storage type equals the sample type for these, so the value is exact.
-    case VoxelType::UInt8: reinterpret_cast<std::uint8_t*>(dst)[i] = std::uint8_t(std::clamp(v, 0.0, 255.0)); break;
-    case VoxelType::UInt16: reinterpret_cast<std::uint16_t*>(dst)[i] = std::uint16_t(std::clamp(v, 0.0, 65535.0)); break;
+    // Binary samples of these types are exact integers; ASCII text is rounded to the nearest.
+    case VoxelType::UInt8: reinterpret_cast<std::uint8_t*>(dst)[i] = std::uint8_t(std::lround(std::clamp(v, 0.0, 255.0))); break;
+    case VoxelType::UInt16:
+      reinterpret_cast<std::uint16_t*>(dst)[i] = std::uint16_t(std::lround(std::clamp(v, 0.0, 65535.0)));
+      break;
     case VoxelType::Int16:
-      reinterpret_cast<std::int16_t*>(dst)[i] = std::int16_t(std::clamp(v, -32768.0, 32767.0));
+      reinterpret_cast<std::int16_t*>(dst)[i] = std::int16_t(std::lround(std::clamp(v, -32768.0, 32767.0)));
       break;
     case VoxelType::Float32: reinterpret_cast<float*>(dst)[i] = to_float(v); break;
   }
@@ -151,7 +153,9 @@ Result<void> inflate_exactly(const util::InputFile& file, std::uint64_t offset, 
   z_stream z{};
   // 15 + 32: a zlib or a gzip header, detected from the stream itself.
   if (inflateInit2(&z, 15 + 32) != Z_OK) return make_error(ErrorCode::Internal, "zlib: inflateInit2 failed");
-  std::vector<std::byte> in(kChunkBytes), out(kChunkBytes);
+  // Buffers no larger than the work: a header read inflates a few hundred bytes.
+  std::vector<std::byte> in(std::size_t(std::clamp<std::uint64_t>(length, 1, kChunkBytes))),
+      out(std::size_t(std::clamp<std::uint64_t>(expected, 1, kChunkBytes)));
   std::uint64_t read = 0, produced = 0;
   Result<void> result;
   bool stream_end = false;
@@ -204,7 +208,7 @@ Result<void> inflate_exactly(const util::InputFile& file, std::uint64_t offset, 
 namespace {
 
 // The ASCII payload: numbers separated by white space (or commas, which NRRD allows).
-Result<void> decode_ascii(std::string_view text, SampleDecoder& decoder, const std::string& name) {
+Result<void> decode_ascii(std::string_view text, double scale, SampleDecoder& decoder, const std::string& name) {
   const char* p = text.data();
   const char* end = p + text.size();
   auto separator = [](char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == ',' || c == '\f' || c == '\v'; };
@@ -220,7 +224,7 @@ Result<void> decode_ascii(std::string_view text, SampleDecoder& decoder, const s
       return parse_error(name, "ASCII data: '" + util::printable(std::string_view(p, std::size_t(stop - p))) +
                                    "' (value " + std::to_string(decoder.samples_decoded() + 1) + ") is not a number");
     }
-    decoder.feed_value(v);
+    decoder.feed_value(v * scale);
     p = next;
   }
   if (decoder.samples_decoded() < decoder.samples_expected())
@@ -283,7 +287,7 @@ Result<Volume> read_payload(const util::InputFile& file, const PayloadLayout& la
       VKVOL_ASSIGN(const std::string text, file.read_text(layout.offset, length));
       VKVOL_ASSIGN(Volume volume, allocate(layout, spacing, origin));
       SampleDecoder decoder(volume, layout.type, layout.components, layout.component, layout.big_endian);
-      VKVOL_TRY(decode_ascii(text, decoder, name));
+      VKVOL_TRY(decode_ascii(text, layout.ascii_scale, decoder, name));
       volume.update_range();
       return volume;
     }

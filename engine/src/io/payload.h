@@ -36,6 +36,7 @@ struct PayloadLayout {
   PayloadEncoding encoding = PayloadEncoding::Raw;
   std::uint64_t offset = 0;               // first payload byte in the file
   std::optional<std::uint64_t> length;    // payload bytes (compressed size), if the header says
+  double ascii_scale = 1.0;               // ASCII values are multiplied by this (legacy colour scalars: 255)
 };
 
 // Streams samples into a volume's voxels, in order, from chunks of any size.

@@ -6,7 +6,9 @@
 #include <filesystem>
 #include <fstream>
 
+#include "io/legacy_vtk_loader.h"
 #include "io/meta_image_loader.h"
+#include "io/nifti_loader.h"
 #include "io/nrrd_loader.h"
 #include "io/raw_loader.h"
 #include "io/vtk_loaders.h"
@@ -62,10 +64,10 @@ Result<Volume> load_volume(const std::string& source, const LoadOptions& options
     return io::load_raw_volume(source, options.raw);
   }
   if (ext == ".vti") return io::load_vtk_volume(source, io::VtkFormat::XmlImageData, options.component);
-  if (ext == ".vtk") return io::load_vtk_volume(source, io::VtkFormat::LegacyVtk, options.component);
+  if (ext == ".vtk") return io::load_legacy_vtk(source, options.component);
   if (ext == ".mha" || ext == ".mhd") return io::load_meta_image(source, options.component);
   if (ext == ".nrrd" || ext == ".nhdr") return io::load_nrrd_volume(source, options.component);
-  if (ext == ".nii" || ext == ".nii.gz") return io::load_vtk_volume(source, io::VtkFormat::Nifti, options.component);
+  if (ext == ".nii" || ext == ".nii.gz") return io::load_nifti_volume(source, options.component);
   std::string supported;
   for (std::string_view e : kExtensions) supported += std::string(e) + " ";
   return make_error(ErrorCode::InvalidArgument,

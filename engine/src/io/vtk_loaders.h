@@ -8,10 +8,10 @@
 
 namespace vkvol::io {
 
-// Nifti: .nii / .nii.gz; voxel axes are taken as stored with pixdim spacing (the qform/sform
-// orientation is not applied). NRRD and MetaImage are read by vkvol itself (nrrd_loader.h,
-// meta_image_loader.h).
-enum class VtkFormat { XmlImageData, LegacyVtk, Nifti, DicomSeries };
+// NRRD, MetaImage, NIfTI and legacy VTK are read by vkvol itself (nrrd_loader.h,
+// meta_image_loader.h, nifti_loader.h, legacy_vtk_loader.h): VTK's readers for them accepted
+// corrupt data or crashed on hostile headers.
+enum class VtkFormat { XmlImageData, DicomSeries };
 
 // Reads `path` (a directory for DicomSeries). `component` selects one of several components;
 // -1 requires a single one.

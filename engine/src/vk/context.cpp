@@ -123,6 +123,7 @@ Result<std::vector<Candidate>> candidates(VkInstance instance) {
     c.info.type = device_type_name(props.deviceType);
     c.info.api_version = version_text(props.apiVersion);
     c.info.max_image_dimension_3d = props.limits.maxImageDimension3D;
+    c.info.max_image_array_layers = props.limits.maxImageArrayLayers;
     for (std::uint32_t h = 0; h < mem.memoryHeapCount; ++h)
       if (mem.memoryHeaps[h].flags & VK_MEMORY_HEAP_DEVICE_LOCAL_BIT) c.info.device_local_bytes += mem.memoryHeaps[h].size;
 

@@ -28,9 +28,14 @@ Result<Image> Image::create(Context& ctx, const ImageDesc& desc) {
                       std::string(desc.what) + ": format " + std::to_string(desc.format) + " is not supported");
   VKVOL_VK_CHECK(support);
   if (desc.extent.width > fp.maxExtent.width || desc.extent.height > fp.maxExtent.height ||
-      desc.extent.depth > fp.maxExtent.depth || desc.layers > fp.maxArrayLayers)
+      desc.extent.depth > fp.maxExtent.depth)
     return make_error(ErrorCode::DeviceLimit, std::string(desc.what) + " of " + extent_text(desc.extent) +
                                                   " exceeds the format's limit of " + extent_text(fp.maxExtent));
+  if (desc.layers > fp.maxArrayLayers)
+    return make_error(ErrorCode::DeviceLimit, std::string(desc.what) + ": " + std::to_string(desc.layers) +
+                                                  " layers exceed the device's limit of " +
+                                                  std::to_string(fp.maxArrayLayers) + " array layers (" +
+                                                  ctx.info().name + ")");
 
   VkImageCreateInfo info{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
   info.imageType = desc.type;
