@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools glslang-tools
-  libglm-dev libopenexr-dev libpng-dev nlohmann-json3-dev libvtk9-dev libgtest-dev
+  libglm-dev libopenexr-dev libpng-dev zlib1g-dev nlohmann-json3-dev libvtk9-dev libgtest-dev valgrind
 )
 
 missing=()
