@@ -44,11 +44,8 @@ for t in "${targets[@]}"; do
   corpora=()
   for c in "$root/tests/fuzz/corpus/$t" "$seeds/$t"; do [ -d "$c" ] && corpora+=("$c"); done
   # The loaders allocate what a (small) input declares: at most 1032 times its size, so the memory
-  # limit stays far from any input libFuzzer generates (-max_len 64 KiB). Leaks are checked in
-  # vkvol's own parsers; VTK's readers leak on some malformed files (its own objects), so not there.
-  leaks=1
-  [ "$t" = vti ] && leaks=0
-  (cd "$root/build-fuzz" && ASAN_OPTIONS="detect_leaks=$leaks:abort_on_error=1" \
+  # limit stays far from any input libFuzzer generates (-max_len 64 KiB). Leaks are checked too.
+  (cd "$root/build-fuzz" && ASAN_OPTIONS="detect_leaks=1:abort_on_error=1" \
     "./tests/fuzz/vkvol_fuzz_$t" -max_total_time="$seconds" -timeout=10 \
     -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 "$work" "${corpora[@]}") >"$log" 2>&1 || rc=$?
   grep -E '^stat::number_of_executed_units|ERROR|SUMMARY|Test unit written' "$log" >&2 || true

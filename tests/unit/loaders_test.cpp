@@ -298,7 +298,7 @@ TEST(Loaders, NrrdAttachedDetachedAndDirections) {
 // vtkMetaImageReader accepted any compressed payload); every encoding is checked value by value.
 
 // vtkXMLImageDataReader returns a cut appended section without an error and with the rest of
-// the array unset; vkvol checks the blocks against the file first (vtk_loaders.cpp).
+// the array unset; vkvol reads VTI itself and checks every block against the file (vti_loader.cpp).
 TEST(Loaders, VtiCutShortFailsInEveryEncoding) {
   TempDir dir;
   auto image = make_image({20, 20, 20}, VTK_FLOAT);

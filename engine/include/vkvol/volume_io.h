@@ -1,5 +1,5 @@
-// Loading volumes: files (through VTK, hidden behind this header), raw bricks and built-in
-// procedural volumes.
+// Loading volumes: files (vkvol's own readers, and VTK for DICOM, hidden behind this header), raw
+// bricks and built-in procedural volumes.
 #pragma once
 
 #include <glm/glm.hpp>

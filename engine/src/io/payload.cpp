@@ -205,9 +205,6 @@ Result<void> inflate_exactly(const util::InputFile& file, std::uint64_t offset, 
   return {};
 }
 
-namespace {
-
-// The ASCII payload: numbers separated by white space (or commas, which NRRD allows).
 Result<void> decode_ascii(std::string_view text, double scale, SampleDecoder& decoder, const std::string& name) {
   const char* p = text.data();
   const char* end = p + text.size();
@@ -232,6 +229,8 @@ Result<void> decode_ascii(std::string_view text, double scale, SampleDecoder& de
                                  " values, got " + std::to_string(decoder.samples_decoded()));
   return {};
 }
+
+namespace {
 
 Result<std::uint64_t> payload_values(const PayloadLayout& layout, const std::string& name) {
   const glm::ivec3 d = layout.dims;

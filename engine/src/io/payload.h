@@ -62,6 +62,10 @@ class SampleDecoder {
   std::size_t partial_size_ = 0;
 };
 
+// Numbers separated by white space (or commas, which NRRD allows) into `decoder`, each times
+// `scale`; fails on a token that is not a number or fewer values than the decoder expects.
+Result<void> decode_ascii(std::string_view text, double scale, SampleDecoder& decoder, const std::string& name);
+
 // Zlib's deflate expands at most 1032:1, so a stream of n bytes cannot hold more than this.
 std::uint64_t max_inflated_bytes(std::uint64_t compressed_bytes);
 

@@ -7,11 +7,12 @@
 #include <fstream>
 
 #include "io/legacy_vtk_loader.h"
+#include "io/dicom_series.h"
 #include "io/meta_image_loader.h"
 #include "io/nifti_loader.h"
 #include "io/nrrd_loader.h"
 #include "io/raw_loader.h"
-#include "io/vtk_loaders.h"
+#include "io/vti_loader.h"
 #include "util/file_input.h"
 #include "util/text.h"
 #include "vkvol/volume_io.h"
@@ -50,7 +51,7 @@ Result<Volume> load_volume(const std::string& source, const LoadOptions& options
   if (ec || !fs::exists(status))
     return make_error(ErrorCode::Io, "cannot open " + source + ": " +
                                          (ec ? ec.message() : std::string("no such file or directory")));
-  if (fs::is_directory(status)) return io::load_vtk_volume(source, io::VtkFormat::DicomSeries, options.component);
+  if (fs::is_directory(status)) return io::load_dicom_series(source, options.component);
   // Only regular files are read (a FIFO or a device would block or never end); opening it here
   // also reports an unreadable file before the format is looked at.
   VKVOL_TRY(util::InputFile::open(source, "volume"));
@@ -63,7 +64,7 @@ Result<Volume> load_volume(const std::string& source, const LoadOptions& options
                         source + ": a raw volume needs its dims and type (--raw-dims, --raw-type)");
     return io::load_raw_volume(source, options.raw);
   }
-  if (ext == ".vti") return io::load_vtk_volume(source, io::VtkFormat::XmlImageData, options.component);
+  if (ext == ".vti") return io::load_vti(source, options.component);
   if (ext == ".vtk") return io::load_legacy_vtk(source, options.component);
   if (ext == ".mha" || ext == ".mhd") return io::load_meta_image(source, options.component);
   if (ext == ".nrrd" || ext == ".nhdr") return io::load_nrrd_volume(source, options.component);

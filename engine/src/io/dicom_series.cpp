@@ -1,4 +1,4 @@
-#include "io/vtk_loaders.h"
+#include "io/dicom_series.h"
 
 #include <vtkCommand.h>
 #include <vtkDICOMImageReader.h>
@@ -12,23 +12,18 @@
 #include <vtkPointData.h>
 #include <vtkSmartPointer.h>
 #include <vtkStreamingDemandDrivenPipeline.h>
-#include <vtkXMLImageDataReader.h>
 
 #include <algorithm>
-#include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <iostream>
 #include <mutex>
 #include <optional>
 #include <sstream>
 #include <vector>
 
 #include "io/loader_common.h"
-#include "io/payload.h"
 #include "util/file_input.h"
 #include "util/text.h"
 
@@ -121,14 +116,6 @@ std::optional<std::string> first_error(const ErrorObserver& observer, const Wind
   return std::nullopt;
 }
 
-const char* format_label(VtkFormat f) {
-  switch (f) {
-    case VtkFormat::XmlImageData: return "VTK image data";
-    case VtkFormat::DicomSeries: return "DICOM series";
-  }
-  return "unknown";
-}
-
 // ---- Converting vtkImageData --------------------------------------------------------------------
 
 VoxelType voxel_type_for(int vtk_type) {
@@ -171,152 +158,19 @@ void reverse_rows(std::byte* data, glm::ivec3 dims, std::size_t bytes_per_voxel)
   }
 }
 
-vtkSmartPointer<vtkAlgorithm> make_reader(VtkFormat format, const std::string& path) {
-  switch (format) {
-    case VtkFormat::XmlImageData: {
-      auto r = vtkSmartPointer<vtkXMLImageDataReader>::New();
-      r->SetFileName(path.c_str());
-      return r;
-    }
-    case VtkFormat::DicomSeries: break;  // read file by file in read_dicom_series
-  }
-  return nullptr;
-}
-
-// vtkXMLImageDataReader reads an uncompressed appended section that the file cuts short without
-// an error, leaving the rest of the array unset; so the blocks are checked here. Each DataArray
-// with format="appended" names an offset into the bytes after the '_' of <AppendedData>; there a
-// byte count (UInt32, or UInt64 with header_type="UInt64") precedes its data, both raw or one
-// base64 stream. Every block must lie inside the file, and a point-data block must hold every
-// sample.
-std::string xml_attribute(std::string_view tag, std::string_view name) {
-  const std::string key = " " + std::string(name) + "=\"";
-  const std::size_t at = tag.find(key);
-  if (at == std::string_view::npos) return {};
-  const std::size_t begin = at + key.size(), end = tag.find('"', begin);
-  return end == std::string_view::npos ? std::string() : std::string(tag.substr(begin, end - begin));
-}
-
-// Decodes `n` base64 characters (a multiple of 4) in place into the front of `bytes`.
-bool decode_base64_prefix(std::byte* bytes, std::size_t n) {
-  auto value = [](char c) -> int {
-    if (c >= 'A' && c <= 'Z') return c - 'A';
-    if (c >= 'a' && c <= 'z') return c - 'a' + 26;
-    if (c >= '0' && c <= '9') return c - '0' + 52;
-    if (c == '+') return 62;
-    if (c == '/') return 63;
-    if (c == '=') return 0;
-    return -1;
-  };
-  std::size_t out = 0;
-  for (std::size_t i = 0; i + 4 <= n; i += 4) {
-    std::uint32_t group = 0;
-    for (std::size_t k = 0; k < 4; ++k) {
-      const int v = value(char(bytes[i + k]));
-      if (v < 0) return false;
-      group = group << 6 | std::uint32_t(v);
-    }
-    bytes[out++] = std::byte(group >> 16);
-    bytes[out++] = std::byte(group >> 8);
-    bytes[out++] = std::byte(group);
-  }
-  return true;
-}
-
-std::uint64_t xml_type_size(const std::string& type) {
-  if (type == "Int8" || type == "UInt8") return 1;
-  if (type == "Int16" || type == "UInt16") return 2;
-  if (type == "Int64" || type == "UInt64" || type == "Float64") return 8;
-  return 4;
-}
-
-Result<void> check_appended_vti(const util::InputFile& file, const std::string& path) {
-  VKVOL_ASSIGN(const std::string head, file.read_text(0, 8u << 20));
-  const std::size_t appended = head.find("<AppendedData");
-  if (appended == std::string::npos) return {};
-  const std::size_t appended_end = head.find('>', appended);
-  if (appended_end == std::string::npos) return {};
-  const std::string_view appended_tag = std::string_view(head).substr(appended, appended_end - appended);
-  const std::size_t vtkfile = head.find("<VTKFile");
-  const std::string_view file_tag = std::string_view(head).substr(vtkfile == std::string::npos ? 0 : vtkfile, 512);
-  // Compressed blocks fail loudly in VTK when cut; uncompressed ones do not.
-  if (!xml_attribute(file_tag, "compressor").empty()) return {};
-  const bool base64 = xml_attribute(appended_tag, "encoding") == "base64";
-  const std::size_t underscore = head.find('_', appended_end);
-  if (underscore == std::string::npos) return make_error(ErrorCode::Parse, util::printable(path) + ": appended data has no '_' marker");
-  const std::uint64_t data_start = underscore + 1;
-  const std::uint64_t header_bytes = xml_attribute(file_tag, "header_type") == "UInt64" ? 8 : 4;
-
-  std::uint64_t voxels = 0;
-  {
-    const std::size_t image = head.find("<ImageData");
-    std::istringstream extent(image == std::string::npos ? "" : xml_attribute(std::string_view(head).substr(image, 512), "WholeExtent"));
-    long long e[6];
-    if (extent >> e[0] >> e[1] >> e[2] >> e[3] >> e[4] >> e[5])
-      voxels = std::uint64_t(std::max(0ll, e[1] - e[0] + 1)) * std::uint64_t(std::max(0ll, e[3] - e[2] + 1)) *
-               std::uint64_t(std::max(0ll, e[5] - e[4] + 1));
-  }
-  const std::size_t point_data = head.find("<PointData"), point_data_end = head.find("</PointData>");
-  for (std::size_t at = head.find("<DataArray"); at != std::string::npos && at < appended; at = head.find("<DataArray", at + 1)) {
-    const std::size_t close = head.find('>', at);
-    if (close == std::string::npos) break;
-    const std::string_view tag = std::string_view(head).substr(at, close - at);
-    if (xml_attribute(tag, "format") != "appended") continue;
-    std::uint64_t offset = 0;
-    const std::string offset_text = xml_attribute(tag, "offset");
-    const auto [end, ec] = std::from_chars(offset_text.data(), offset_text.data() + offset_text.size(), offset);
-    if (ec != std::errc() || end != offset_text.data() + offset_text.size())
-      return make_error(ErrorCode::Parse, util::printable(path) + ": a DataArray has no valid offset");
-    // Stored bytes of n decoded ones: base64 turns 3 into 4 characters.
-    const auto stored = [base64](std::uint64_t n) { return base64 ? (n + 2) / 3 * 4 : n; };
-    if (data_start + offset + stored(header_bytes) > file.size())
-      return make_error(ErrorCode::Parse, util::printable(path) + ": truncated appended data");
-    std::byte header[12] = {};
-    VKVOL_TRY(file.read_exact(data_start + offset, std::span(header, std::size_t(stored(header_bytes)))));
-    if (base64 && !decode_base64_prefix(header, std::size_t(stored(header_bytes))))
-      return make_error(ErrorCode::Parse, util::printable(path) + ": appended data is not base64");
-    std::uint64_t length = 0;
-    std::memcpy(&length, header, std::size_t(header_bytes));  // little-endian (the writer's byte_order is checked by VTK)
-    if (stored(header_bytes + length) > file.size() - (data_start + offset))
-      return make_error(ErrorCode::Parse, util::printable(path) + ": truncated appended data: an array of " +
-                                              std::to_string(length) + " bytes runs past the end of the file");
-    const bool point = point_data != std::string::npos && at > point_data && at < point_data_end;
-    const std::uint64_t size = xml_type_size(xml_attribute(tag, "type"));
-    const std::string components = xml_attribute(tag, "NumberOfComponents");
-    const std::uint64_t n = components.empty() ? 1 : std::uint64_t(std::max(1, std::atoi(components.c_str())));
-    if (point && voxels > 0 && length < voxels * n * size)
-      return make_error(ErrorCode::Parse, util::printable(path) + ": truncated data, an array holds " +
-                                              std::to_string(length) + " of the " + std::to_string(voxels * n * size) +
-                                              " bytes its extent needs");
-  }
-  return {};
-}
-
-// Every sample of an uncompressed file takes at least one byte (one character in ASCII), and a
-// zlib-compressed one expands at most 1032:1.
-Result<void> check_declared_size(VtkFormat format, const std::string& path, std::uint64_t samples,
-                                 std::uint64_t bytes) {
-  VKVOL_ASSIGN(const util::InputFile file, util::InputFile::open(path, "volume"));
-  if (format == VtkFormat::XmlImageData) VKVOL_TRY(check_appended_vti(file, path));
-  bool compressed = false;
-  if (format == VtkFormat::XmlImageData) {
-    VKVOL_ASSIGN(const std::string head, file.read_text(0, 1u << 16));
-    compressed = head.find("compressor=") != std::string::npos;
-  }
-  const std::string name = util::printable(path);
-  if (!compressed && samples > file.size())
-    return make_error(ErrorCode::Parse, name + ": declares " + std::to_string(samples) + " samples but the file is only " +
-                                            std::to_string(file.size()) + " bytes");
-  if (compressed && bytes > max_inflated_bytes(file.size()))
-    return make_error(ErrorCode::Parse, name + ": declares " + std::to_string(bytes) + " bytes of data but the file holds only " +
-                                            std::to_string(file.size()) +
-                                            " compressed bytes (deflate cannot expand more than 1032:1)");
+// A DICOM slice's pixels take at least a byte each (vtkDICOMImageReader reads no compressed
+// transfer syntax): what the header declares is held against the file before VTK allocates it.
+Result<void> check_declared_size(const std::string& path, std::uint64_t samples) {
+  VKVOL_ASSIGN(const util::InputFile file, util::InputFile::open(path, "DICOM file"));
+  if (samples > file.size())
+    return make_error(ErrorCode::Parse, util::printable(path) + ": declares " + std::to_string(samples) +
+                                            " samples but the file is only " + std::to_string(file.size()) + " bytes");
   return {};
 }
 
 // Runs `reader` with VTK's errors captured: information first, so the extent is checked
 // before anything is allocated, then the data.
-Result<vtkSmartPointer<vtkImageData>> run_reader(vtkAlgorithm* reader, VtkFormat format, const std::string& path) {
+Result<vtkSmartPointer<vtkImageData>> run_reader(vtkAlgorithm* reader, const std::string& path) {
   install_silent_output_window();
   WindowErrorScope scope;
   auto observer = vtkSmartPointer<ErrorObserver>::New();
@@ -345,7 +199,7 @@ Result<vtkSmartPointer<vtkImageData>> run_reader(vtkAlgorithm* reader, VtkFormat
   // held against what the file can contain first.
   const std::uint64_t components = std::uint64_t(std::max(1, vtkImageData::GetNumberOfScalarComponents(info)));
   const std::uint64_t sample_bytes = std::uint64_t(std::max(1, vtkDataArray::GetDataTypeSize(vtkImageData::GetScalarType(info))));
-  VKVOL_TRY(check_declared_size(format, path, declared * components, declared * components * sample_bytes));
+  VKVOL_TRY(check_declared_size(path, declared * components * sample_bytes));
   reader->Update();
   if (auto e = failed()) return parse_error(*e);
   vtkSmartPointer<vtkImageData> image = vtkImageData::SafeDownCast(reader->GetOutputDataObject(0));
@@ -378,7 +232,7 @@ Result<vtkSmartPointer<vtkImageData>> read_dicom_series(const std::string& dir) 
   for (const auto& file : files) {
     auto reader = vtkSmartPointer<vtkDICOMImageReader>::New();
     reader->SetFileName(file.c_str());
-    VKVOL_ASSIGN(auto image, run_reader(reader, VtkFormat::DicomSeries, file));
+    VKVOL_ASSIGN(auto image, run_reader(reader, file));
     const float* o = reader->GetImageOrientationPatient();
     auto near = [&](int i, double v) { return std::fabs(double(o[i]) - v) < 1e-4; };
     const bool absent = near(0, 0) && near(1, 0) && near(2, 0) && near(3, 0) && near(4, 0) && near(5, 0);
@@ -431,16 +285,9 @@ Result<vtkSmartPointer<vtkImageData>> read_dicom_series(const std::string& dir) 
   return volume;
 }
 
-Result<Volume> load_with_vtk(const std::string& path, VtkFormat format, int component) {
-  vtkSmartPointer<vtkAlgorithm> reader;
-  vtkSmartPointer<vtkImageData> image;
+Result<Volume> load_series(const std::string& path, int component) {
   auto parse_error = [&](const std::string& what) { return make_error(ErrorCode::Parse, path + ": " + what); };
-  if (format == VtkFormat::DicomSeries) {
-    VKVOL_ASSIGN(image, read_dicom_series(path));
-  } else {
-    reader = make_reader(format, path);
-    VKVOL_ASSIGN(image, run_reader(reader, format, path));
-  }
+  VKVOL_ASSIGN(vtkSmartPointer<vtkImageData> image, read_dicom_series(path));
   vtkPointData* point_data = image->GetPointData();
   vtkDataArray* scalars = point_data ? point_data->GetScalars() : nullptr;
   if (!scalars && point_data && point_data->GetNumberOfArrays() > 0) scalars = point_data->GetArray(0);
@@ -487,16 +334,16 @@ Result<Volume> load_with_vtk(const std::string& path, VtkFormat format, int comp
   volume.update_range();
   std::filesystem::path p(path);
   const std::string name = p.has_filename() ? p.filename().string() : p.parent_path().filename().string();
-  finish_volume(volume, placed, name + " (" + format_label(format) + ")", std::move(notes));
+  finish_volume(volume, placed, name + " (DICOM series)", std::move(notes));
   return volume;
 }
 
 }  // namespace
 
-Result<Volume> load_vtk_volume(const std::string& path, VtkFormat format, int component) {
+Result<Volume> load_dicom_series(const std::string& path, int component) {
   // VTK and the standard library may throw (bad_alloc on a lying header); nothing escapes.
   try {
-    return load_with_vtk(path, format, component);
+    return load_series(path, component);
   } catch (const std::exception& e) {
     return make_error(ErrorCode::Parse, path + ": " + e.what());
   } catch (...) {
