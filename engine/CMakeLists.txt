@@ -1,17 +1,58 @@
-# The engine library, vkvol::engine. Each subdirectory of src/ is one layer (see STYLE.md);
-# VTK is linked privately and included only under src/io/.
-file(GLOB VKVOL_ENGINE_SOURCES CONFIGURE_DEPENDS
-     ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/src/util/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/src/vk/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/src/slicing/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/src/render/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/src/scene/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/src/io/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/src/reference/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/src/planning/*.cpp)
+# The engine library, vkvol::engine, built from one object library per layer (STYLE.md):
+#
+#   util ← scene ← slicing ← plan ← render ← engine
+#   util ← io (scene)       util ← vk ← render      scene ← reference
+#
+# Each layer compiles against an include root that holds only itself and the layers below it
+# (a directory of links made here), so an upward include — slicing/ including render/, say — is a
+# compile error, not a convention. VTK is linked into io only; Vulkan into vk and above.
+set(VKVOL_LAYER_ROOTS ${CMAKE_CURRENT_BINARY_DIR}/layers)
 
-add_library(vkvol_engine SHARED ${VKVOL_ENGINE_SOURCES})
+# vkvol_layer(NAME [DEPENDS layer...] [LIBRARIES target...])
+function(vkvol_layer name)
+  cmake_parse_arguments(L "" "" "DEPENDS;LIBRARIES" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${name}/*.cpp)
+  add_library(vkvol_layer_${name} OBJECT ${sources})
+  # The include root: this layer and everything it may see, as links to the source folders.
+  set(root ${VKVOL_LAYER_ROOTS}/${name})
+  file(MAKE_DIRECTORY ${root})
+  set(visible ${name})
+  foreach(dep ${L_DEPENDS})
+    list(APPEND visible ${dep})
+    get_target_property(dep_visible vkvol_layer_${dep} VKVOL_VISIBLE_LAYERS)
+    list(APPEND visible ${dep_visible})
+  endforeach()
+  list(REMOVE_DUPLICATES visible)
+  foreach(layer ${visible})
+    if(NOT EXISTS ${root}/${layer})
+      file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/src/${layer} ${root}/${layer} SYMBOLIC)
+    endif()
+  endforeach()
+  set_target_properties(vkvol_layer_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON VKVOL_VISIBLE_LAYERS "${visible}")
+  target_include_directories(vkvol_layer_${name} PRIVATE ${root} ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_compile_features(vkvol_layer_${name} PRIVATE cxx_std_20)
+  target_compile_definitions(vkvol_layer_${name} PRIVATE GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS
+                                                    VKVOL_VERSION="${PROJECT_VERSION}")
+  target_link_libraries(vkvol_layer_${name} PRIVATE vkvol_warnings glm::glm ${L_LIBRARIES})
+  set(VKVOL_ENGINE_OBJECTS ${VKVOL_ENGINE_OBJECTS} $<TARGET_OBJECTS:vkvol_layer_${name}> PARENT_SCOPE)
+endfunction()
+define_property(TARGET PROPERTY VKVOL_VISIBLE_LAYERS BRIEF_DOCS "vkvol layers a layer may include"
+                FULL_DOCS "The layer itself and every layer below it.")
+
+vkvol_layer(util)
+vkvol_layer(scene DEPENDS util LIBRARIES nlohmann_json::nlohmann_json Threads::Threads)
+vkvol_layer(slicing DEPENDS scene)
+vkvol_layer(io DEPENDS scene LIBRARIES OpenEXR::OpenEXR PNG::PNG ZLIB::ZLIB ${VTK_LIBRARIES})
+vkvol_layer(reference DEPENDS scene)
+vkvol_layer(vk DEPENDS util LIBRARIES Vulkan::Vulkan)
+vkvol_layer(plan DEPENDS slicing)
+vkvol_layer(render DEPENDS plan vk LIBRARIES Vulkan::Vulkan vkvol_shaders)
+vkvol_layer(engine DEPENDS render io reference LIBRARIES Vulkan::Vulkan vkvol_shaders)
+# The structs shared with GLSL, seen by render and the engine that holds its techniques.
+target_include_directories(vkvol_layer_render PRIVATE ${PROJECT_SOURCE_DIR}/shaders/shared)
+target_include_directories(vkvol_layer_engine PRIVATE ${PROJECT_SOURCE_DIR}/shaders/shared)
+
+add_library(vkvol_engine SHARED ${VKVOL_ENGINE_OBJECTS})
 add_library(vkvol::engine ALIAS vkvol_engine)
 set_target_properties(vkvol_engine PROPERTIES
   OUTPUT_NAME vkvol
@@ -21,12 +62,9 @@ set_target_properties(vkvol_engine PROPERTIES
 target_compile_features(vkvol_engine PUBLIC cxx_std_20)
 target_include_directories(vkvol_engine
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/shaders/shared)
-target_compile_definitions(vkvol_engine
-  PUBLIC GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS
-  PRIVATE VKVOL_VERSION="${PROJECT_VERSION}")
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_definitions(vkvol_engine PUBLIC GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS)
 target_link_libraries(vkvol_engine
   PUBLIC glm::glm
-  PRIVATE vkvol_warnings vkvol_shaders Vulkan::Vulkan nlohmann_json::nlohmann_json
-          OpenEXR::OpenEXR PNG::PNG ZLIB::ZLIB Threads::Threads ${VTK_LIBRARIES})
+  PRIVATE vkvol_shaders Vulkan::Vulkan nlohmann_json::nlohmann_json OpenEXR::OpenEXR PNG::PNG ZLIB::ZLIB
+          Threads::Threads ${VTK_LIBRARIES})

@@ -5,7 +5,6 @@
 #include <mutex>
 #include <set>
 
-
 namespace vkvol::cli {
 namespace {
 
@@ -25,6 +24,18 @@ int fail(const Error& error, int exit_code) {
   if (error.code == ErrorCode::NoDevice)
     return fail(error.message + "; or render on the CPU with `vkvol render --reference`", kExitNoDevice);
   return fail(error.message, exit_code);
+}
+
+std::optional<int> parse_or_exit(const Command& command, std::span<const std::string> args,
+                                 std::vector<std::string>& operands) {
+  auto parsed = parse_args(command, args);
+  if (!parsed.ok()) return fail(parsed.error(), kExitUsage);
+  if (parsed->help) {
+    std::cout << help_text(command);
+    return kExitOk;
+  }
+  operands = std::move(parsed->operands);
+  return std::nullopt;
 }
 
 void warn(const std::string& message) {

@@ -1,8 +1,12 @@
 // How every vkvol command ends: one "vkvol: error:" line on stderr and a documented exit status.
 #pragma once
 
+#include <optional>
+#include <span>
 #include <string>
+#include <vector>
 
+#include "flags.h"
 #include "vkvol/result.h"
 
 namespace vkvol::cli {
@@ -17,6 +21,11 @@ inline constexpr int kExitNoDevice = 3;  // no Vulkan driver or no usable device
 // the CPU).
 int fail(const Error& error, int exit_code = kExitFailure);
 int fail(const std::string& message, int exit_code);
+
+// Parses a command's words into its flag table. Returns the exit status where the run ends here
+// (a usage error printed, or --help printed on stdout); otherwise the operands are in `operands`.
+std::optional<int> parse_or_exit(const Command& command, std::span<const std::string> args,
+                                 std::vector<std::string>& operands);
 
 // "vkvol: warning: ..." on stderr, each distinct message once per run.
 void warn(const std::string& message);

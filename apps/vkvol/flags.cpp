@@ -201,6 +201,79 @@ Result<std::string> nonempty(std::string_view flag, std::string_view text) {
 
 }  // namespace value
 
+namespace flag {
+
+Flag on(std::string name, std::string help, bool& target, std::string default_text) {
+  return {std::move(name), "", std::move(help), std::move(default_text), [&target](std::string_view) -> Result<void> {
+            target = true;
+            return {};
+          }};
+}
+
+namespace {
+template <class Target>
+Flag text_into(std::string name, std::string value, std::string help, std::string default_text, Target& target) {
+  std::string flag = name;
+  return {std::move(name), std::move(value), std::move(help), std::move(default_text),
+          [flag, &target](std::string_view v) -> Result<void> {
+            VKVOL_ASSIGN(target, value::nonempty(flag, v));
+            return {};
+          }};
+}
+template <class Target>
+Flag size_into(std::string name, std::string help, std::string default_text, Target& target) {
+  std::string flag = name;
+  return {std::move(name), "WxH", std::move(help), std::move(default_text),
+          [flag, &target](std::string_view v) -> Result<void> {
+            VKVOL_ASSIGN(target, value::size(flag, v, RenderSettings::kMaxImageSize));
+            return {};
+          }};
+}
+}  // namespace
+
+Flag text(std::string name, std::string value, std::string help, std::string default_text, std::string& target) {
+  return text_into(std::move(name), std::move(value), std::move(help), std::move(default_text), target);
+}
+Flag text(std::string name, std::string value, std::string help, std::string default_text,
+          std::optional<std::string>& target) {
+  return text_into(std::move(name), std::move(value), std::move(help), std::move(default_text), target);
+}
+Flag size(std::string name, std::string help, std::string default_text, glm::ivec2& target) {
+  return size_into(std::move(name), std::move(help), std::move(default_text), target);
+}
+Flag size(std::string name, std::string help, std::string default_text, std::optional<glm::ivec2>& target) {
+  return size_into(std::move(name), std::move(help), std::move(default_text), target);
+}
+
+Flag precision(std::string help, std::string default_text, std::optional<Precision>& target) {
+  return {"--precision", "8|16f|32f", std::move(help), std::move(default_text),
+          [&target](std::string_view v) -> Result<void> {
+            auto p = parse_precision(v);
+            if (!p.ok()) return value::usage("--precision: " + p.error().message);
+            target = *p;
+            return {};
+          }};
+}
+
+Flag reference_step(std::string help, std::string default_text, double& target) {
+  return {"--reference-step", "D", std::move(help), std::move(default_text),
+          [&target](std::string_view v) -> Result<void> {
+            VKVOL_ASSIGN(const double step, value::number("--reference-step", v));
+            if (step < 0.0) return value::usage("--reference-step: must be >= 0");
+            target = step;
+            return {};
+          }};
+}
+
+Flag device(std::string& target) {
+  return text("--device", "NAME|INDEX", "Vulkan device (see vkvol info --devices)",
+              "$VKVOL_DEVICE, else discrete > integrated > cpu", target);
+}
+
+}  // namespace flag
+
+std::string format_size(glm::ivec2 size) { return std::to_string(size.x) + "x" + std::to_string(size.y); }
+
 std::string format_number(double v) {
   std::ostringstream ss;
   ss << v;

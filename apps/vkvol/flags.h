@@ -7,11 +7,13 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "vkvol/render_settings.h"
 #include "vkvol/result.h"
 
 namespace vkvol::cli {
@@ -67,6 +69,29 @@ Result<glm::ivec2> size(std::string_view flag, std::string_view text, int max); 
 Result<std::string> nonempty(std::string_view flag, std::string_view text);
 std::vector<std::string_view> split(std::string_view text, char separator = ',');
 }  // namespace value
+
+// Flag kinds more than one command has: each kind's parsing and checks are written once, the
+// command gives the name, help and default. A target changes only when its value parses.
+namespace flag {
+// A switch: sets the target to true. Help prints the default, "off" unless given.
+Flag on(std::string name, std::string help, bool& target, std::string default_text = "off");
+// A non-empty word (a path, a device name).
+Flag text(std::string name, std::string value, std::string help, std::string default_text, std::string& target);
+Flag text(std::string name, std::string value, std::string help, std::string default_text,
+          std::optional<std::string>& target);
+// WxH, each side 1 to RenderSettings::kMaxImageSize.
+Flag size(std::string name, std::string help, std::string default_text, glm::ivec2& target);
+Flag size(std::string name, std::string help, std::string default_text, std::optional<glm::ivec2>& target);
+// --precision 8|16f|32f.
+Flag precision(std::string help, std::string default_text, std::optional<Precision>& target);
+// --reference-step D: the CPU reference's ray-march step, >= 0 (0: its default).
+Flag reference_step(std::string help, std::string default_text, double& target);
+// --device NAME|INDEX, the same for every command.
+Flag device(std::string& target);
+}  // namespace flag
+
+// "64x48".
+std::string format_size(glm::ivec2 size);
 
 // Numbers as help and messages print them: shortest round-trip form.
 std::string format_number(double v);

@@ -80,11 +80,7 @@ Command info_command(InfoOptions& o) {
   c.summary = "Prints dims, spacing, box, type, value range and memory of a volume, or lists the Vulkan devices "
               "(exit status 3 when there are none).";
   c.groups.push_back({"",
-                      {{"--devices", "", "list the Vulkan devices instead", "off",
-                        [&o](std::string_view) -> Result<void> {
-                          o.list_devices = true;
-                          return {};
-                        }}}});
+                      {flag::on("--devices", "list the Vulkan devices instead", o.list_devices)}});
   c.groups.push_back(volume_flag_group(o.volume_flags));
   return c;
 }
@@ -92,13 +88,9 @@ Command info_command(InfoOptions& o) {
 int run_info(std::span<const std::string> args) {
   InfoOptions o;
   const Command command = info_command(o);
-  auto parsed = parse_args(command, args);
-  if (!parsed.ok()) return fail(parsed.error(), kExitUsage);
-  if (parsed->help) {
-    std::cout << help_text(command);
-    return kExitOk;
-  }
-  if (!parsed->operands.empty()) o.source = parsed->operands.front();
+  std::vector<std::string> operands;
+  if (const auto done = parse_or_exit(command, args, operands)) return *done;
+  if (!operands.empty()) o.source = operands.front();
   if (o.list_devices) return list_devices();
   if (o.source.empty()) return fail("vkvol info: expected a volume (FILE or demo:NAME) or --devices", kExitUsage);
   return describe_volume(o);

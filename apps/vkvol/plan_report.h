@@ -5,7 +5,7 @@
 #include <ostream>
 #include <string>
 
-#include "vkvol/engine.h"
+#include "vkvol/render_plan.h"
 
 namespace vkvol::cli {
 

@@ -12,6 +12,7 @@
 
 #include "exit_status.h"
 #include "plan_report.h"
+#include "vkvol/diagnostics.h"
 #include "vkvol/engine.h"
 #include "vkvol/error_target.h"
 #include "vkvol/image.h"
@@ -51,8 +52,6 @@ std::string demo_list() {
   for (std::string_view d : demo_volume_names()) list += (list.empty() ? "demo:" : ", demo:") + std::string(d);
   return list;
 }
-
-bool is_lit(Technique t) { return t == Technique::HalfAngle || t == Technique::Translucent; }
 
 // Everything about an output path that can fail is checked before the slow work starts.
 Result<void> check_output_path(const std::string& path) {
@@ -241,7 +240,7 @@ int render(const RenderOptions& o) {
     if (auto r = engine->set_volume(volume); !r.ok()) return fail(r.error());
     EngineTuning tuning;
     tuning.prune = !o.no_prune;
-    engine->set_tuning(tuning);
+    set_tuning(*engine, tuning);
     if (o.error_target) {
       // Calibration progress only once it has taken long enough to be worth a line.
       const Stopwatch calibration;
@@ -330,16 +329,10 @@ Command render_command(RenderOptions& o) {
               o.outputs.push_back(std::move(path));
               return {};
             }},
-           {"--volume", "FILE|demo:NAME", "volume file or built-in volume (" + demo_list() + ")", s.volume,
-            [&o](std::string_view v) -> Result<void> {
-              VKVOL_ASSIGN(o.volume, value::nonempty("--volume", v));
-              return {};
-            }},
-           {"--tf", "FILE", "transfer function JSON (docs/FORMATS.md)", "a warm ramp over the data range",
-            [&o](std::string_view v) -> Result<void> {
-              VKVOL_ASSIGN(o.tf_path, value::nonempty("--tf", v));
-              return {};
-            }},
+           flag::text("--volume", "FILE|demo:NAME", "volume file or built-in volume (" + demo_list() + ")", s.volume,
+                      o.volume),
+           flag::text("--tf", "FILE", "transfer function JSON (docs/FORMATS.md)", "a warm ramp over the data range",
+                      o.tf_path),
            {"--technique", "NAME", technique_list(), to_string(r.technique),
             [&o](std::string_view v) { return set_technique(o, v); }},
            {"--slices", "N", "slices across the volume's depth, 1 to " + std::to_string(RenderSettings::kMaxSlices),
@@ -367,11 +360,7 @@ Command render_command(RenderOptions& o) {
               o.error_target = e;
               return {};
             }},
-           {"--size", "WxH", "image size", std::to_string(r.width) + "x" + std::to_string(r.height),
-            [&o](std::string_view v) -> Result<void> {
-              VKVOL_ASSIGN(o.size, value::size("--size", v, RenderSettings::kMaxImageSize));
-              return {};
-            }},
+           flag::size("--size", "image size", format_size({r.width, r.height}), o.size),
            {"--background", "R,G,B,A|transparent", "straight RGBA under the volume", format_vec(r.background),
             [&o](std::string_view v) -> Result<void> {
               if (v == "transparent") {
@@ -386,18 +375,8 @@ Command render_command(RenderOptions& o) {
               o.background = glm::dvec4(b[0], b[1], b[2], b[3]);
               return {};
             }},
-           {"--precision", "8|16f|32f", "eye (and light) buffer format", to_string(r.precision),
-            [&o](std::string_view v) -> Result<void> {
-              auto p = parse_precision(v);
-              if (!p.ok()) return value::usage("--precision: " + p.error().message);
-              o.precision = *p;
-              return {};
-            }},
-           {"--exr-float", "", "write 32-bit float EXR pixels", "off (half)",
-            [&o](std::string_view) -> Result<void> {
-              o.exr_float = true;
-              return {};
-            }},
+           flag::precision("eye (and light) buffer format", to_string(r.precision), o.precision),
+           flag::on("--exr-float", "write 32-bit float EXR pixels", o.exr_float, "off (half)"),
            {"--termination-opacity", "A",
             "front-to-back eye passes stop a pixel once its alpha reaches A, in (0, 1]; 1 turns early ray "
             "termination off",
@@ -440,11 +419,7 @@ Command render_command(RenderOptions& o) {
               o.fov_deg = f;
               return {};
             }},
-           {"--ortho", "", "orthographic projection", "off (perspective)",
-            [&o](std::string_view) -> Result<void> {
-              o.ortho = true;
-              return {};
-            }},
+           flag::on("--ortho", "orthographic projection", o.ortho, "off (perspective)"),
        }});
   c.groups.push_back(
       {"Lighting (half-angle and translucent)",
@@ -500,49 +475,20 @@ Command render_command(RenderOptions& o) {
   c.groups.push_back(
       {"Device, reference and output",
        {
-           {"--device", "NAME|INDEX", "Vulkan device (see vkvol info --devices)",
-            "$VKVOL_DEVICE, else discrete > integrated > cpu",
-            [&o](std::string_view v) -> Result<void> {
-              VKVOL_ASSIGN(o.device, value::nonempty("--device", v));
-              return {};
-            }},
-           {"--validate", "", "Khronos validation; any message fails the run", "off",
-            [&o](std::string_view) -> Result<void> {
-              o.validate = true;
-              return {};
-            }},
-           {"--reference", "", "render with the CPU reference instead of the GPU (no Vulkan needed)", "off",
-            [&o](std::string_view) -> Result<void> {
-              o.reference = true;
-              return {};
-            }},
-           {"--reference-step", "D", "reference ray-march step, world units", "0 (a quarter voxel)",
-            [&o](std::string_view v) -> Result<void> {
-              VKVOL_ASSIGN(o.reference_step, value::number("--reference-step", v));
-              if (o.reference_step < 0.0) return value::usage("--reference-step: must be >= 0");
-              return {};
-            }},
-           {"--quiet", "", "no progress lines on stderr (warnings and errors still print)", "off",
-            [&o](std::string_view) -> Result<void> {
-              o.quiet = true;
-              return {};
-            }},
-           {"--explain", "", "print the render plan (passes, terms and why, buffers, device memory) to stdout, then render",
-            "off",
-            [&o](std::string_view) -> Result<void> {
-              o.explain = true;
-              return {};
-            }},
+           flag::device(o.device),
+           flag::on("--validate", "Khronos validation; any message fails the run", o.validate),
+           flag::on("--reference", "render with the CPU reference instead of the GPU (no Vulkan needed)", o.reference),
+           flag::reference_step("reference ray-march step, world units", "0 (a quarter voxel)", o.reference_step),
+           flag::on("--quiet", "no progress lines on stderr (warnings and errors still print)", o.quiet),
+           flag::on("--explain",
+                    "print the render plan (passes, terms and why, buffers, device memory) to stdout, then render",
+                    o.explain),
            {"--explain-only", "", "print the render plan and render nothing (no -o needed)", "off",
             [&o](std::string_view) -> Result<void> {
               o.explain = o.explain_only = true;
               return {};
             }},
-           {"--no-prune", "", "keep every term of the technique (the full model)", "off",
-            [&o](std::string_view) -> Result<void> {
-              o.no_prune = true;
-              return {};
-            }},
+           flag::on("--no-prune", "keep every term of the technique (the full model)", o.no_prune),
        }});
   c.groups.push_back(volume_flag_group(o.volume_flags));
   return c;
@@ -551,13 +497,9 @@ Command render_command(RenderOptions& o) {
 int run_render(std::span<const std::string> args) {
   RenderOptions o;
   const Command command = render_command(o);
-  auto parsed = parse_args(command, args);
-  if (!parsed.ok()) return fail(parsed.error(), kExitUsage);
-  if (parsed->help) {
-    std::cout << help_text(command);
-    return kExitOk;
-  }
-  if (!parsed->operands.empty()) o.input = parsed->operands.front();
+  std::vector<std::string> operands;
+  if (const auto done = parse_or_exit(command, args, operands)) return *done;
+  if (!operands.empty()) o.input = operands.front();
   // --error chooses the slice count and the precision itself.
   if (o.error_target && (o.slices || o.sample_distance || o.precision))
     return fail("--error chooses slices and precision: it excludes --slices, --sample-distance and --precision",

@@ -91,26 +91,11 @@ Command switching_report_command(SwitchingReportOptions& o) {
       return {};
     };
   };
-  const auto image_size = [](const char* flag, glm::ivec2& out) {
-    return [flag, &out](std::string_view v) -> Result<void> {
-      VKVOL_ASSIGN(out, value::size(flag, v, RenderSettings::kMaxImageSize));
-      return {};
-    };
-  };
-  const auto size_text = [](glm::ivec2 s) { return std::to_string(s.x) + "x" + std::to_string(s.y); };
   c.groups.push_back(
       {"",
        {
-           {"--volume", "FILE|demo:NAME", "volume", "the scene's, else demo:cloud",
-            [&o](std::string_view v) -> Result<void> {
-              VKVOL_ASSIGN(o.volume, value::nonempty("--volume", v));
-              return {};
-            }},
-           {"--tf", "FILE", "transfer function JSON", "the scene's, else the warm ramp",
-            [&o](std::string_view v) -> Result<void> {
-              VKVOL_ASSIGN(o.tf_path, value::nonempty("--tf", v));
-              return {};
-            }},
+           flag::text("--volume", "FILE|demo:NAME", "volume", "the scene's, else demo:cloud", o.volume),
+           flag::text("--tf", "FILE", "transfer function JSON", "the scene's, else the warm ramp", o.tf_path),
            {"--from", "DEG", "first angle", format_number(o.from_deg), degrees("--from", o.from_deg)},
            {"--to", "DEG", "last angle", format_number(o.to_deg), degrees("--to", o.to_deg)},
            {"--step", "DEG", "angle step", format_number(o.step_deg), degrees("--step", o.step_deg)},
@@ -130,35 +115,15 @@ Command switching_report_command(SwitchingReportOptions& o) {
               o.slices = int(n);
               return {};
             }},
-           {"--size", "WxH", "sweep image size", size_text(o.size), image_size("--size", o.size)},
-           {"--reference-step", "D", "reference ray-march step", "0 (a quarter voxel)",
-            [&o](std::string_view v) -> Result<void> {
-              VKVOL_ASSIGN(o.reference_step, value::number("--reference-step", v));
-              if (o.reference_step < 0.0) return value::usage("--reference-step: must be >= 0");
-              return {};
-            }},
-           {"--precision", "8|16f|32f", "eye buffer format", "32f",
-            [&o](std::string_view v) -> Result<void> {
-              auto p = parse_precision(v);
-              if (!p.ok()) return value::usage("--precision: " + p.error().message);
-              o.precision = *p;
-              return {};
-            }},
-           {"--strip", "OUT.png",
-            "frames around the first switch: rows axis-aligned, view-aligned, reference; 3 frames before the switch, "
-            "3 from it",
-            "none",
-            [&o](std::string_view v) -> Result<void> {
-              VKVOL_ASSIGN(o.strip_path, value::nonempty("--strip", v));
-              return {};
-            }},
-           {"--csv", "OUT.csv", "the per-frame table as CSV", "none",
-            [&o](std::string_view v) -> Result<void> {
-              VKVOL_ASSIGN(o.csv_path, value::nonempty("--csv", v));
-              return {};
-            }},
-           {"--timing-size", "WxH", "image size of the timing runs", size_text(o.timing_size),
-            image_size("--timing-size", o.timing_size)},
+           flag::size("--size", "sweep image size", format_size(o.size), o.size),
+           flag::reference_step("reference ray-march step", "0 (a quarter voxel)", o.reference_step),
+           flag::precision("eye buffer format", "32f", o.precision),
+           flag::text("--strip", "OUT.png",
+                      "frames around the first switch: rows axis-aligned, view-aligned, reference; 3 frames before "
+                      "the switch, 3 from it",
+                      "none", o.strip_path),
+           flag::text("--csv", "OUT.csv", "the per-frame table as CSV", "none", o.csv_path),
+           flag::size("--timing-size", "image size of the timing runs", format_size(o.timing_size), o.timing_size),
            {"--timing-repeats", "N", "timed renders per technique at the middle angle; 0: none",
             std::to_string(o.timing_repeats),
             [&o](std::string_view v) -> Result<void> {
@@ -166,11 +131,7 @@ Command switching_report_command(SwitchingReportOptions& o) {
               o.timing_repeats = int(n);
               return {};
             }},
-           {"--device", "NAME|INDEX", "Vulkan device", "$VKVOL_DEVICE, else discrete > integrated > cpu",
-            [&o](std::string_view v) -> Result<void> {
-              VKVOL_ASSIGN(o.device, value::nonempty("--device", v));
-              return {};
-            }},
+           flag::device(o.device),
        }});
   return c;
 }
@@ -178,13 +139,9 @@ Command switching_report_command(SwitchingReportOptions& o) {
 int run_switching_report(std::span<const std::string> args) {
   SwitchingReportOptions o;
   const Command command = switching_report_command(o);
-  auto parsed = parse_args(command, args);
-  if (!parsed.ok()) return fail(parsed.error(), kExitUsage);
-  if (parsed->help) {
-    std::cout << help_text(command);
-    return kExitOk;
-  }
-  if (!parsed->operands.empty()) o.scene_path = parsed->operands.front();
+  std::vector<std::string> operands;
+  if (const auto done = parse_or_exit(command, args, operands)) return *done;
+  if (!operands.empty()) o.scene_path = operands.front();
   if (auto r = check(o); !r.ok()) return fail(r.error(), kExitUsage);
 
   Scene scene;

@@ -47,11 +47,8 @@ FlagGroup volume_flag_group(VolumeFlags& o) {
                  VKVOL_ASSIGN(o.raw_origin, value::vec3("--raw-origin", v));
                  return {};
                }},
-              {"--raw-big-endian", "", "multi-byte samples of a .raw file are big-endian", "off (little-endian)",
-               [&o](std::string_view) -> Result<void> {
-                 o.raw_big_endian = true;
-                 return {};
-               }},
+              flag::on("--raw-big-endian", "multi-byte samples of a .raw file are big-endian", o.raw_big_endian,
+                       "off (little-endian)"),
               {"--raw-header", "BYTES", "bytes to skip before the samples of a .raw file", std::to_string(raw.header_bytes),
                [&o](std::string_view v) -> Result<void> {
                  VKVOL_ASSIGN(const std::int64_t h, value::integer("--raw-header", v, 0, INT64_MAX));

@@ -211,8 +211,9 @@ TEST(HostileInput, HelpNamesEveryFlagTechniqueAndDemoVolume) {
     for (const cli::FlagGroup& g : c.groups)
       for (const cli::Flag& f : g.flags) {
         EXPECT_NE(help.out.find("  " + f.name + " "), std::string::npos) << c.name << " --help lacks " << f.name;
-        if (c.name == "render" || c.name == "info")
+        if (c.name == "render" || c.name == "info") {
           EXPECT_NE(overview.find("  " + f.name + " "), std::string::npos) << "vkvol --help lacks " << f.name;
+        }
       }
   }
   const std::string render_help = run_vkvol({"render", "--help"}).out;

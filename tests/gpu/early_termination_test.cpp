@@ -12,7 +12,7 @@
 #include <cstdio>
 #include <string>
 
-#include "render/termination_estimate.h"
+#include "plan/termination_estimate.h"
 #include "test_support.h"
 #include "test_volumes.h"
 #include "vkvol/reference.h"
@@ -22,36 +22,16 @@
 namespace vkvol {
 namespace {
 
+using test::dense_ball;
+using test::dense_tf;
 using test::GpuTest;
+using test::plan_has_buffer;
+using test::plan_term;
 
 constexpr double kPi = 3.14159265358979323846;
 // Float32 rounding between the two compositing orders (view-aligned turns from "over" back to
 // front into "under" front to back when terminating): measured ≤ 2e-6 here.
 constexpr double kFloatNoise = 2e-5;
-
-// A dense ball of radius 0.7 in [-1, 1]³ with a soft edge: central rays reach alpha 0.999
-// halfway through it, grazing ones never do.
-Volume dense_ball(int n, double radius = 0.7) {
-  const double h = 2.0 / (n - 1);
-  Volume v = Volume::create({n, n, n}, VoxelType::Float32, glm::dvec3(h), glm::dvec3(-1.0)).value();
-  for (int k = 0; k < n; ++k)
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) {
-        const double r = glm::length(glm::dvec3(-1.0) + h * glm::dvec3(i, j, k));
-        v.set_value(i, j, k, std::clamp((radius - r) / 0.15, 0.0, 1.0));
-      }
-  v.update_range();
-  return v;
-}
-
-// Colour varies with depth into the ball, so what a stopped pixel misses is not its front colour.
-TransferFunction dense_tf() {
-  TransferFunction tf;
-  tf.normalized = true;
-  tf.reference_length = 0.05;
-  tf.points = {{0.0, {0.0, 0.0, 0.0}, 0.0}, {0.3, {0.9, 0.4, 0.1}, 0.3}, {1.0, {0.2, 0.6, 1.0}, 0.5}};
-  return tf;
-}
 
 Light light_at(glm::dvec3 view, double degrees) {
   const double a = glm::radians(degrees);
@@ -61,16 +41,6 @@ Light light_at(glm::dvec3 view, double degrees) {
   light.direction = std::cos(a) * v + std::sin(a) * side;
   light.intensity = 4.0 * kPi;  // isotropic phase 1/4π: radiance per unit opacity ≤ the colour
   return light;
-}
-
-const PlanTerm* term(const RenderPlan& plan, const std::string& name) {
-  for (const PlanTerm& t : plan.terms)
-    if (t.name == name) return &t;
-  return nullptr;
-}
-
-bool has_buffer(const RenderPlan& plan, const std::string& name) {
-  return std::any_of(plan.buffers.begin(), plan.buffers.end(), [&](const PlanBuffer& b) { return b.name == name; });
 }
 
 struct Case {
@@ -96,7 +66,7 @@ class EarlyTermination : public GpuTest {
     light_ = light_at(view_, 30.0);  // from behind the camera: the eye composites front to back
   }
   void TearDown() override {
-    engine().set_tuning(EngineTuning{});
+    set_tuning(engine(), EngineTuning{});
     GpuTest::TearDown();
   }
   // Translucency with a chromatic transport colour, so it records its own path (not half-angle).
@@ -117,9 +87,9 @@ class EarlyTermination : public GpuTest {
     EngineTuning tuning;
     tuning.early_termination = terminate;
     tuning.force_early_termination = terminate;
-    engine().set_tuning(tuning);
+    set_tuning(engine(), tuning);
     auto image = engine().render(tf_for(technique), camera_, {&light_, 1}, settings_for(technique, opacity));
-    engine().set_tuning(EngineTuning{});
+    set_tuning(engine(), EngineTuning{});
     EXPECT_TRUE(image.ok()) << image.error().message;
     if (!image.ok()) return Image(settings_.width, settings_.height);
     EXPECT_TRUE(image->all_finite());
@@ -129,9 +99,9 @@ class EarlyTermination : public GpuTest {
     EngineTuning tuning;
     tuning.early_termination = terminate;
     tuning.force_early_termination = terminate;
-    engine().set_tuning(tuning);
+    set_tuning(engine(), tuning);
     auto p = engine().plan(tf_for(technique), camera_, {&light_, 1}, settings_for(technique, opacity));
-    engine().set_tuning(EngineTuning{});
+    set_tuning(engine(), EngineTuning{});
     EXPECT_TRUE(p.ok()) << p.error().message;
     return p.ok() ? std::move(p).value() : RenderPlan{};
   }
@@ -209,63 +179,17 @@ TEST_F(EarlyTermination, BackToFrontHalfAngleKeepsItOff) {
   for (Technique technique : {Technique::HalfAngle, Technique::Translucent}) {
     light_ = light_at(view_, 150.0);
     const RenderPlan back = plan(technique);
-    const PlanTerm* t = term(back, "early termination");
+    const PlanTerm* t = plan_term(back, "early termination");
     ASSERT_NE(t, nullptr);
     EXPECT_FALSE(t->on);
     EXPECT_NE(t->reason.find("back to front"), std::string::npos) << t->reason;
     EXPECT_FALSE(back.early_termination);
-    EXPECT_FALSE(has_buffer(back, "termination mask"));
+    EXPECT_FALSE(plan_has_buffer(back, "termination mask"));
     const Image image = render(technique, 0.5, true);  // renders, unterminated
     EXPECT_LT(compare_images(image, render(technique, 0.5, false)).max_abs[0], 1e-7);
     light_ = light_at(view_, 30.0);
     EXPECT_TRUE(plan(technique).early_termination);
   }
-}
-
-// The plan's term per case, and the mask buffer exactly when it is on.
-TEST_F(EarlyTermination, PlanTermPerCase) {
-  for (const Case& c : kCases) {
-    const RenderPlan on = plan(c.technique);
-    const PlanTerm* t = term(on, "early termination");
-    ASSERT_NE(t, nullptr) << c.name;
-    EXPECT_TRUE(t->on) << c.name << ": " << t->reason;
-    EXPECT_TRUE(has_buffer(on, "termination mask")) << c.name;
-
-    const RenderPlan threshold_one = plan(c.technique, 1.0);
-    EXPECT_FALSE(threshold_one.early_termination);
-    EXPECT_NE(term(threshold_one, "early termination")->reason.find("opacity 1"), std::string::npos);
-    EXPECT_FALSE(has_buffer(threshold_one, "termination mask"));
-
-    const RenderPlan tuning_off = plan(c.technique, 0.999, false);
-    EXPECT_FALSE(tuning_off.early_termination);
-    EXPECT_NE(term(tuning_off, "early termination")->reason.find("EngineTuning"), std::string::npos);
-    EXPECT_LT(tuning_off.device_bytes, on.device_bytes);
-  }
-  // View-aligned: one back-to-front draw off, one draw per chunk of slices on.
-  const RenderPlan view_on = plan(Technique::ViewAligned);
-  EXPECT_EQ(view_on.eye_draws, (view_on.slices_drawn + 15) / 16);
-  EXPECT_EQ(plan(Technique::ViewAligned, 1.0).eye_draws, 1);
-
-  // Axis-aligned composites back to front.
-  const RenderPlan axis = plan(Technique::AxisAligned);
-  EXPECT_FALSE(axis.early_termination);
-  EXPECT_NE(term(axis, "early termination")->reason.find("axis-aligned"), std::string::npos);
-
-  // Material too faint for any ray to reach the threshold: off, it could only cost.
-  TransferFunction faint = dense_tf();
-  for (auto& p : faint.points) p.alpha *= 0.002;
-  auto p = engine().plan(faint, camera_, {}, settings_for(Technique::ViewAligned, 0.999));
-  ASSERT_TRUE(p.ok());
-  EXPECT_FALSE(p->early_termination);
-  EXPECT_NE(term(*p, "early termination")->reason.find("no ray reaches"), std::string::npos)
-      << term(*p, "early termination")->reason;
-
-  // No more drawn slices than one interval: no saturation pass would run, even when forced.
-  settings_.slices = 12;
-  const RenderPlan few = plan(Technique::ViewAligned);
-  EXPECT_FALSE(few.early_termination);
-  EXPECT_NE(term(few, "early termination")->reason.find("no saturation pass"), std::string::npos)
-      << term(few, "early termination")->reason;
 }
 
 // The plan's own choice (no forcing): an opaque ball filling the box, where most eye fragments
@@ -280,7 +204,7 @@ TEST_F(EarlyTermination, PredictionTurnsItOnForAnOpaqueBall) {
       for (auto& p : opaque.points) p.transport = glm::dvec3(0.9, 0.8, 0.7);
     auto p = engine().plan(opaque, camera_, {&light_, 1}, settings_for(c.technique, 0.999));
     ASSERT_TRUE(p.ok()) << p.error().message;
-    const PlanTerm* t = term(*p, "early termination");
+    const PlanTerm* t = plan_term(*p, "early termination");
     std::printf("%-12s opaque ball: %s\n", c.name, t->reason.c_str());
     EXPECT_TRUE(p->early_termination) << c.name << ": " << t->reason;
     EXPECT_NE(t->reason.find("predicted"), std::string::npos) << t->reason;
@@ -302,21 +226,21 @@ TEST_F(EarlyTermination, PredictionTurnsItOffForTheDemoCloud) {
     s.technique = technique;
     auto p = engine().plan(*scene->transfer_function, camera, scene->lights, s);
     ASSERT_TRUE(p.ok()) << p.error().message;
-    const PlanTerm* t = term(*p, "early termination");
+    const PlanTerm* t = plan_term(*p, "early termination");
     std::printf("%-12s demo cloud: %s\n", to_string(technique), t->reason.c_str());
     EXPECT_FALSE(p->early_termination) << t->reason;
     EXPECT_NE(t->reason.find("predicted"), std::string::npos) << t->reason;
     EXPECT_NE(t->reason.find("would cost more"), std::string::npos) << t->reason;
-    EXPECT_FALSE(has_buffer(*p, "termination mask"));
+    EXPECT_FALSE(plan_has_buffer(*p, "termination mask"));
 
     EngineTuning forced;
     forced.force_early_termination = true;
-    engine().set_tuning(forced);
+    set_tuning(engine(), forced);
     auto f = engine().plan(*scene->transfer_function, camera, scene->lights, s);
-    engine().set_tuning(EngineTuning{});
+    set_tuning(engine(), EngineTuning{});
     ASSERT_TRUE(f.ok());
-    EXPECT_TRUE(f->early_termination) << term(*f, "early termination")->reason;
-    EXPECT_NE(term(*f, "early termination")->reason.find("forced"), std::string::npos);
+    EXPECT_TRUE(f->early_termination) << plan_term(*f, "early termination")->reason;
+    EXPECT_NE(plan_term(*f, "early termination")->reason.find("forced"), std::string::npos);
   }
 }
 
@@ -332,22 +256,22 @@ TEST(TerminationEstimate, CoarseMatchesFullResolutionAndIsCheap) {
   const TransferTable table = scene->transfer_function->bake(cloud->value_min(), cloud->value_max());
   const Camera camera = scene->camera.resolve(box, 1.0);
   const CameraMatrices matrices = camera_matrices(camera, box, 1.0);
-  const render::EyeSlicing slicing{matrices, camera.view_dir(), camera.view_dir(), box.diagonal() / 256, box,
+  const plan::EyeSlicing slicing{matrices, camera.view_dir(), camera.view_dir(), box.diagonal() / 256, box,
                                    512, 512, 256, 16};
   const double needed_depth = -std::log1p(-0.999);
 
   const auto start = std::chrono::steady_clock::now();
-  const render::CoarseVolume coarse = render::CoarseVolume::average(*cloud);
+  const plan::CoarseVolume coarse = plan::CoarseVolume::average(*cloud);
   const double average_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  const render::CoarseVolume full = render::CoarseVolume::average(*cloud, n);
+  const plan::CoarseVolume full = plan::CoarseVolume::average(*cloud, n);
   double estimate_ms = 1e30;
-  render::TerminationEstimate e;
+  plan::TerminationEstimate e;
   for (int i = 0; i < 5; ++i) {  // the fastest of five: others share this machine
     const auto t0 = std::chrono::steady_clock::now();
-    e = render::estimate_termination(coarse, table, slicing, needed_depth, false);
+    e = plan::estimate_termination(coarse, table, slicing, needed_depth, false);
     estimate_ms = std::min(estimate_ms, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   }
-  const render::TerminationEstimate f = render::estimate_termination(full, table, slicing, needed_depth, false);
+  const plan::TerminationEstimate f = plan::estimate_termination(full, table, slicing, needed_depth, false);
   std::printf("demo cloud n=%d: saved %.3f (full resolution %.3f), saturated rays %.3f (%.3f), first slice %d (%d); "
               "estimate %.2f ms, coarse copy %.1f ms\n",
               n, e.saved_fraction(), f.saved_fraction(), e.saturated_rays, f.saturated_rays, e.first_saturated_slice,

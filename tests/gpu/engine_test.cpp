@@ -103,12 +103,12 @@ TEST_F(EngineTest, IdenticalFramesReplayTheRecordedCommands) {
     // Off: never replays.
     EngineTuning tuning;
     tuning.replay = false;
-    engine().set_tuning(tuning);
+    set_tuning(engine(), tuning);
     for (int i = 0; i < 3; ++i) {
       ASSERT_TRUE(engine().render(tf, camera, {&light, 1}, s, &st).ok());
       EXPECT_FALSE(st.replayed);
     }
-    engine().set_tuning(EngineTuning{});
+    set_tuning(engine(), EngineTuning{});
   }
 }
 
@@ -126,10 +126,10 @@ TEST_F(EngineTest, ReplayStopsAfterWorkThatMovesTheFramesImages) {
   RenderStats st;
   for (int i = 0; i < 3; ++i) ASSERT_TRUE(engine().render(tf, camera, {&light, 1}, s, &st).ok());
   EXPECT_TRUE(st.replayed);
-  ASSERT_TRUE(engine().read_light_buffer().ok());
+  ASSERT_TRUE(read_light_buffer(engine()).ok());
   ASSERT_TRUE(engine().render(tf, camera, {&light, 1}, s, &st).ok());
   EXPECT_FALSE(st.replayed);
-  ASSERT_TRUE(engine().render_probe(ProbeShader::Trivial, camera, s).ok());
+  ASSERT_TRUE(render_probe(engine(), ProbeShader::Trivial, camera, s).ok());
   ASSERT_TRUE(engine().render(tf, camera, {&light, 1}, s, &st).ok());
   EXPECT_FALSE(st.replayed);
   ASSERT_TRUE(engine().set_volume(volume).ok());

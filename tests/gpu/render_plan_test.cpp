@@ -1,6 +1,7 @@
-// The render plan: each pruning rule keeps its term for a scene that needs it and drops it for one
-// that does not, and the pruned image is the full model's (EngineTuning::prune off) within 1e-6
-// relative.
+// The render plan on the device: the pruned image is the full model's (EngineTuning::prune off)
+// within 1e-6 relative, the plan reports what the render does, and each slice set is
+// triangulated once per recorded frame. Which term each scene keeps is derive_plan's rule, tested
+// without a device in tests/unit/derive_plan_test.cpp.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,6 +9,7 @@
 #include <optional>
 #include <string>
 
+#include "slicing/slice_region.h"
 #include "test_support.h"
 #include "test_volumes.h"
 #include "vkvol/volume_io.h"
@@ -16,12 +18,9 @@ namespace vkvol {
 namespace {
 
 using test::GpuTest;
+using test::wax_tf;
 
 constexpr double kPi = 3.14159265358979323846;
-
-bool has_buffer(const RenderPlan& plan, const std::string& name) {
-  return std::any_of(plan.buffers.begin(), plan.buffers.end(), [&](const PlanBuffer& b) { return b.name == name; });
-}
 
 // The wax block from the front, lit from above and in front (as in translucent_test.cpp).
 class RenderPlanTest : public GpuTest {
@@ -44,37 +43,24 @@ class RenderPlanTest : public GpuTest {
     light_.intensity = 4.0 * kPi;
   }
   void TearDown() override {
-    engine().set_tuning(EngineTuning{});
+    set_tuning(engine(), EngineTuning{});
     GpuTest::TearDown();
-  }
-  // Transport colour `transport` (unset: 1 − α) and blur angle.
-  static TransferFunction wax_tf(std::optional<glm::dvec3> transport, double blur_deg) {
-    TransferFunction tf;
-    tf.normalized = true;
-    tf.reference_length = 0.05;
-    tf.points = {{0.0, {1, 1, 1}, 0.0, transport ? std::optional(glm::dvec3(1.0)) : std::nullopt},
-                 {0.5, {1, 1, 1}, 0.0, transport ? std::optional(glm::dvec3(1.0)) : std::nullopt},
-                 {0.6, {1, 0.9, 0.8}, 0.3, transport},
-                 {1.0, {1, 0.9, 0.8}, 0.3, transport}};
-    tf.indirect.blur_angle_deg = blur_deg;
-    tf.indirect.blur_reference_distance = 0.1;
-    return tf;
   }
   RenderPlan plan(const TransferFunction& tf, bool prune = true) {
     EngineTuning tuning;
     tuning.prune = prune;
-    engine().set_tuning(tuning);
+    set_tuning(engine(), tuning);
     auto p = engine().plan(tf, camera_, {&light_, 1}, settings_);
-    engine().set_tuning(EngineTuning{});
+    set_tuning(engine(), EngineTuning{});
     EXPECT_TRUE(p.ok()) << p.error().message;
     return p.ok() ? std::move(p).value() : RenderPlan{};
   }
   Image render(const TransferFunction& tf, bool prune, RenderStats* stats = nullptr) {
     EngineTuning tuning;
     tuning.prune = prune;
-    engine().set_tuning(tuning);
+    set_tuning(engine(), tuning);
     auto image = engine().render(tf, camera_, {&light_, 1}, settings_, stats);
-    engine().set_tuning(EngineTuning{});
+    set_tuning(engine(), EngineTuning{});
     EXPECT_TRUE(image.ok()) << image.error().message;
     if (!image.ok()) return Image(settings_.width, settings_.height);
     EXPECT_TRUE(image->all_finite());
@@ -92,39 +78,6 @@ class RenderPlanTest : public GpuTest {
   Light light_;
 };
 
-// Rule (a): indirect light equal to the direct light and no blur → translucency runs as half-angle.
-TEST_F(RenderPlanTest, IndirectLightOnlyWhenItDiffersFromDirect) {
-  const RenderPlan chromatic = plan(wax_tf(glm::dvec3(0.97, 0.88, 0.72), 0.0));
-  EXPECT_TRUE(chromatic.indirect_light);
-  EXPECT_EQ(chromatic.technique, Technique::Translucent);
-  EXPECT_TRUE(has_buffer(chromatic, "translucency light buffers"));
-
-  const RenderPlan blurred = plan(wax_tf(std::nullopt, 20.0));
-  EXPECT_TRUE(blurred.indirect_light);
-  EXPECT_EQ(blurred.technique, Technique::Translucent);
-
-  for (const auto& transport : {std::optional<glm::dvec3>{}, std::optional(glm::dvec3(0.7))}) {  // both 1 − α
-    const RenderPlan same = plan(wax_tf(transport, 0.0));
-    EXPECT_FALSE(same.indirect_light);
-    EXPECT_EQ(same.requested, Technique::Translucent);
-    EXPECT_EQ(same.technique, Technique::HalfAngle);
-    EXPECT_FALSE(has_buffer(same, "translucency light buffers"));
-    EXPECT_TRUE(has_buffer(same, "light buffer"));
-    EXPECT_LT(same.device_bytes, plan(wax_tf(transport, 0.0), false).device_bytes);
-  }
-  // Below 32f the half-angle light pass rounds differently from translucency's: the translucent
-  // path stays (a dark light switches at any precision).
-  settings_.precision = Precision::Float16;
-  EXPECT_EQ(plan(wax_tf(std::nullopt, 0.0)).technique, Technique::Translucent);
-  EXPECT_FALSE(plan(wax_tf(std::nullopt, 0.0)).indirect_light);
-  light_.intensity = 0.0;
-  EXPECT_EQ(plan(wax_tf(std::nullopt, 0.0)).technique, Technique::HalfAngle);
-  light_.intensity = 4.0 * kPi;
-  settings_.precision = Precision::Float32;
-  // Unpruned, every term is on.
-  EXPECT_TRUE(plan(wax_tf(std::nullopt, 0.0), false).indirect_light);
-}
-
 TEST_F(RenderPlanTest, HalfAnglePathEqualsTheTranslucentModel) {
   for (const auto& transport : {std::optional<glm::dvec3>{}, std::optional(glm::dvec3(0.7))}) {
     RenderStats pruned_stats, full_stats;
@@ -139,56 +92,10 @@ TEST_F(RenderPlanTest, HalfAnglePathEqualsTheTranslucentModel) {
   }
 }
 
-// Rule (b): the gradient volume and the S term only when the surface weight is > 0.
-TEST_F(RenderPlanTest, SurfaceShadingOnlyWithSurfaceWeight) {
-  TransferFunction tf = wax_tf(glm::dvec3(0.97, 0.88, 0.72), 0.0);
-  const RenderPlan volume_only = plan(tf);
-  EXPECT_FALSE(volume_only.surface_shading);
-  EXPECT_FALSE(has_buffer(volume_only, "gradient volume"));
-  tf.surface.weight = 0.5;
-  const RenderPlan surface = plan(tf);
-  EXPECT_TRUE(surface.surface_shading);
-  EXPECT_TRUE(has_buffer(surface, "gradient volume"));
-  EXPECT_EQ(surface.technique, Technique::Translucent);
-  // The half-angle path has no surface term: equal indirect light alone does not switch to it.
-  TransferFunction plain = wax_tf(std::nullopt, 0.0);
-  plain.surface.weight = 0.5;
-  const RenderPlan kept = plan(plain);
-  EXPECT_FALSE(kept.indirect_light);
-  EXPECT_EQ(kept.technique, Technique::Translucent);
-}
-
 TEST_F(RenderPlanTest, NoSurfaceTermEqualsTheFullModel) {
   const double err = pruning_error(wax_tf(glm::dvec3(0.97, 0.88, 0.72), 20.0));
   std::printf("surface weight 0: pruned vs full %.3e\n", err);
   EXPECT_LT(err, 1e-6);
-}
-
-// Rule (c): a dark light has no light passes; the eye passes leave only the attenuation.
-TEST_F(RenderPlanTest, LightPassesOnlyWhenTheLightCarriesEnergy) {
-  TransferFunction tf = wax_tf(glm::dvec3(0.97, 0.88, 0.72), 20.0);
-  tf.surface.weight = 0.5;
-  for (Technique technique : {Technique::HalfAngle, Technique::Translucent}) {
-    settings_.technique = technique;
-    const RenderPlan lit = plan(tf);
-    EXPECT_TRUE(lit.light_passes);
-    EXPECT_GT(lit.light_draws, 0);
-    for (const auto& [color, intensity] : {std::pair{glm::dvec3(1.0), 0.0}, std::pair{glm::dvec3(0.0), 5.0}}) {
-      light_.color = color;
-      light_.intensity = intensity;
-      const RenderPlan dark = plan(tf);
-      EXPECT_FALSE(dark.light_passes);
-      EXPECT_EQ(dark.light_draws, 0);
-      EXPECT_EQ(dark.light_passes_per_slice, 0);
-      EXPECT_FALSE(dark.surface_shading);
-      EXPECT_FALSE(dark.indirect_light);
-      EXPECT_EQ(dark.technique, Technique::HalfAngle);
-      EXPECT_TRUE(plan(tf, false).light_passes);
-    }
-    light_ = Light{};
-    light_.direction = glm::normalize(glm::dvec3(0.0, -1.0, -0.6));
-    light_.intensity = 4.0 * kPi;
-  }
 }
 
 TEST_F(RenderPlanTest, DarkLightEqualsTheFullModel) {
@@ -240,6 +147,42 @@ TEST_F(RenderPlanTest, PlanMatchesTheRender) {
   std::uint64_t sum = 0;
   for (const PlanBuffer& b : p.buffers) sum += b.bytes;
   EXPECT_EQ(p.device_bytes, sum);
+}
+
+// derive_plan triangulates each slice set a frame draws, once, and the technique records those
+// triangles: the eye's set, and for lit half-angle the light's grown set too. A replayed frame
+// triangulates nothing.
+TEST_F(RenderPlanTest, EachSliceSetIsTriangulatedOncePerRecordedFrame) {
+  struct Row {
+    const char* name;
+    Technique technique;
+    std::optional<glm::dvec3> transport;  // unset: translucency records as half-angle (32f)
+    double intensity;
+    int sets;
+  };
+  const glm::dvec3 chromatic(0.97, 0.88, 0.72);
+  const Row rows[] = {{"view-aligned", Technique::ViewAligned, chromatic, 4.0 * kPi, 1},
+                      {"axis-aligned", Technique::AxisAligned, chromatic, 4.0 * kPi, 1},
+                      {"half-angle", Technique::HalfAngle, chromatic, 4.0 * kPi, 2},
+                      {"half-angle, dark light", Technique::HalfAngle, chromatic, 0.0, 1},
+                      {"translucent", Technique::Translucent, chromatic, 4.0 * kPi, 1},
+                      {"translucent as half-angle", Technique::Translucent, std::nullopt, 4.0 * kPi, 2}};
+  for (const Row& row : rows) {
+    settings_.technique = row.technique;
+    light_.intensity = row.intensity;
+    const TransferFunction tf = wax_tf(row.transport, 0.0);
+    std::uint64_t before = slicing::slice_sets_triangulated();
+    plan(tf);
+    EXPECT_EQ(slicing::slice_sets_triangulated() - before, std::uint64_t(row.sets)) << row.name << ": plan";
+    for (int frame = 0; frame < 3; ++frame) {
+      before = slicing::slice_sets_triangulated();
+      RenderStats stats;
+      render(tf, true, &stats);
+      const std::uint64_t expected = stats.replayed ? 0 : std::uint64_t(row.sets);
+      EXPECT_EQ(slicing::slice_sets_triangulated() - before, expected) << row.name << ": frame " << frame;
+      EXPECT_EQ(stats.replayed, frame == 2) << row.name << ": the third equal frame replays";
+    }
+  }
 }
 
 TEST_F(RenderPlanTest, LitTechniqueWithoutALightFails) {

@@ -33,9 +33,9 @@ Volume corner_blob(int n) { return blobs(n, {{0.45, -0.4, 0.35}}, 0.35); }
 // Renders with `tuning`, then restores the default tuning.
 Result<Image> render_tuned(Engine& engine, const EngineTuning& tuning, const TransferFunction& tf, const Camera& camera,
                            const Light& light, const RenderSettings& s, RenderStats* stats) {
-  engine.set_tuning(tuning);
+  set_tuning(engine, tuning);
   auto image = engine.render(tf, camera, {&light, 1}, s, stats);
-  engine.set_tuning(EngineTuning{});
+  set_tuning(engine, EngineTuning{});
   return image;
 }
 
@@ -221,7 +221,7 @@ TEST_F(Performance, ThroughputProbeCountsTheSliceArea) {
   // square covering the full 64×64 image (fit leaves a margin, so somewhat less).
   const Camera camera = Camera::fit(volume.bounds(), {0, 0, -1}, Projection::Orthographic, 1.0);
   for (ProbeShader shader : {ProbeShader::Trivial, ProbeShader::VolumeFetch}) {
-    auto st = engine().render_probe(shader, camera, s);
+    auto st = render_probe(engine(), shader, camera, s);
     ASSERT_TRUE(st.ok()) << st.error().message;
     EXPECT_EQ(st->slices, 10);
     EXPECT_GT(st->fragments, 10 * 0.3 * 64 * 64);

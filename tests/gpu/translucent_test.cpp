@@ -127,13 +127,13 @@ TEST_F(Translucent, ReducesToHalfAngleShadows) {
   TransferFunction tf = wax_tf(glm::dvec3(1.0 - 0.3), 0.0);  // transport = 1 − α: τ_i = τ
   settings_.slices = 128;
   // The render plan would run this scene as half-angle outright; the full model is under test.
-  EngineTuning full = engine().tuning();
+  EngineTuning full = tuning(engine());
   full.prune = false;
-  engine().set_tuning(full);
+  set_tuning(engine(), full);
   RenderStats stats;
   auto rendered = engine().render(tf, camera_, {&light_, 1}, settings_, &stats);
   full.prune = true;
-  engine().set_tuning(full);
+  set_tuning(engine(), full);
   ASSERT_TRUE(rendered.ok()) << rendered.error().message;
   EXPECT_EQ(stats.technique, Technique::Translucent);
   const Image translucent = std::move(rendered).value();
@@ -164,7 +164,7 @@ TEST_F(Translucent, ReducesToBlinnPhongShadedSlicing) {
 TEST_F(Translucent, LightNeverExceedsTheIncidentLight) {
   settings_.slices = 256;
   render(wax_tf({0.97, 0.88, 0.72}, 60.0));
-  auto light = engine().read_light_buffer();
+  auto light = read_light_buffer(engine());
   ASSERT_TRUE(light.ok()) << light.error().message;
   float lowest = 1.0f;
   for (float v : light->rgba) {

@@ -90,6 +90,18 @@ CommandResult run_vkvol(const std::vector<std::string>& args) {
   return run_command(line);
 }
 
+const PlanTerm* plan_term(const RenderPlan& plan, const std::string& name) {
+  for (const PlanTerm& t : plan.terms)
+    if (t.name == name) return &t;
+  return nullptr;
+}
+
+bool plan_has_buffer(const RenderPlan& plan, const std::string& name) {
+  for (const PlanBuffer& b : plan.buffers)
+    if (b.name == name) return true;
+  return false;
+}
+
 std::string read_text(const std::filesystem::path& path) {
   std::ifstream f(path, std::ios::binary);
   std::stringstream ss;

@@ -7,7 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "vkvol/diagnostics.h"
 #include "vkvol/engine.h"
+#include "vkvol/render_plan.h"
 
 namespace vkvol::test {
 
@@ -54,6 +56,10 @@ std::string shell_quote(const std::string& arg);
 // The vkvol CLI with these arguments, each single-quoted for /bin/sh ('?' in demo specs would
 // otherwise glob).
 CommandResult run_vkvol(const std::vector<std::string>& args);
+
+// The plan's term or buffer of this name; null / false when it has none.
+const PlanTerm* plan_term(const RenderPlan& plan, const std::string& name);
+bool plan_has_buffer(const RenderPlan& plan, const std::string& name);
 
 // A whole file as text; empty when it cannot be read.
 std::string read_text(const std::filesystem::path& path);

@@ -1,5 +1,6 @@
 #include "test_volumes.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace vkvol::test {
@@ -42,6 +43,41 @@ TransferFunction ramp_tf(double max_alpha, double reference_length) {
                {0.2, {0.2, 0.3, 0.9}, 0.2 * max_alpha},
                {0.6, {0.9, 0.5, 0.2}, 0.6 * max_alpha},
                {1.0, {1.0, 1.0, 0.9}, max_alpha}};
+  return tf;
+}
+
+Volume dense_ball(int n, double radius) {
+  const double h = 2.0 / (n - 1);
+  Volume v = Volume::create({n, n, n}, VoxelType::Float32, glm::dvec3(h), glm::dvec3(-1.0)).value();
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const double r = glm::length(glm::dvec3(-1.0) + h * glm::dvec3(i, j, k));
+        v.set_value(i, j, k, std::clamp((radius - r) / 0.15, 0.0, 1.0));
+      }
+  v.update_range();
+  return v;
+}
+
+TransferFunction dense_tf() {
+  TransferFunction tf;
+  tf.normalized = true;
+  tf.reference_length = 0.05;
+  tf.points = {{0.0, {0.0, 0.0, 0.0}, 0.0}, {0.3, {0.9, 0.4, 0.1}, 0.3}, {1.0, {0.2, 0.6, 1.0}, 0.5}};
+  return tf;
+}
+
+TransferFunction wax_tf(std::optional<glm::dvec3> transport, double blur_deg) {
+  TransferFunction tf;
+  tf.normalized = true;
+  tf.reference_length = 0.05;
+  const std::optional<glm::dvec3> clear = transport ? std::optional(glm::dvec3(1.0)) : std::nullopt;
+  tf.points = {{0.0, {1, 1, 1}, 0.0, clear},
+               {0.5, {1, 1, 1}, 0.0, clear},
+               {0.6, {1, 0.9, 0.8}, 0.3, transport},
+               {1.0, {1, 0.9, 0.8}, 0.3, transport}};
+  tf.indirect.blur_angle_deg = blur_deg;
+  tf.indirect.blur_reference_distance = 0.1;
   return tf;
 }
 

@@ -13,10 +13,7 @@ glm::dvec3 project(const glm::dmat4& view_proj, glm::dvec3 p) {
   return glm::dvec3(c) / c.w;
 }
 
-glm::dvec3 corner(const Box& box, int c) {
-  return {(c & 1) ? box.max.x : box.min.x, (c & 2) ? box.max.y : box.min.y,
-          (c & 4) ? box.max.z : box.min.z};
-}
+glm::dvec3 corner(const Box& box, int c) { return box.corner(c); }
 
 const Box kBox{{-1.0, 0.0, 2.0}, {2.0, 1.5, 2.5}};
 

@@ -36,13 +36,9 @@ std::string file_stem(const std::string& name) {
 int run_bench(std::span<const std::string> args) {
   BenchOptions o;
   const Command command = bench_command(o);
-  auto parsed = parse_args(command, args);
-  if (!parsed.ok()) return fail(parsed.error(), kExitUsage);
-  if (parsed->help) {
-    std::cout << help_text(command);
-    return kExitOk;
-  }
-  o.scenes = parsed->operands;
+  std::vector<std::string> operands;
+  if (const auto done = parse_or_exit(command, args, operands)) return *done;
+  o.scenes = operands;
   if (!o.error_targets.empty() && (o.slices || o.precisions || o.light_scales))
     return fail("--error-targets chooses slices, precision and light buffer: it excludes those --sweep axes", kExitUsage);
   const int frames = o.frames.value_or(o.quick ? 2 : 3);

@@ -68,29 +68,13 @@ Command bench_command(BenchOptions& o) {
               if (eq == std::string_view::npos) return value::usage("--sweep: expected AXIS=LIST, got '" + std::string(v) + "'");
               return parse_axis(v.substr(0, eq), v.substr(eq + 1), o);
             }},
-           {"--quick", "", "the short sweep above and 2 timed frames", "off",
-            [&o](std::string_view) -> Result<void> {
-              o.quick = true;
-              return {};
-            }},
-           {"--volume", "FILE|demo:NAME", "replaces every scene's volume", "the scene's",
-            [&o](std::string_view v) -> Result<void> {
-              VKVOL_ASSIGN(o.volume, value::nonempty("--volume", v));
-              return {};
-            }},
-           {"--size", "WxH", "timed image size", "the scene's",
-            [&o](std::string_view v) -> Result<void> {
-              VKVOL_ASSIGN(o.size, value::size("--size", v, RenderSettings::kMaxImageSize));
-              return {};
-            }},
-           {"--error-size", "WxH",
-            "image size of the error measurement; the GPU renders the same settings at this size, light buffer scaled "
-            "alike",
-            "128x128",
-            [&o](std::string_view v) -> Result<void> {
-              VKVOL_ASSIGN(o.error_size, value::size("--error-size", v, RenderSettings::kMaxImageSize));
-              return {};
-            }},
+           flag::on("--quick", "the short sweep above and 2 timed frames", o.quick),
+           flag::text("--volume", "FILE|demo:NAME", "replaces every scene's volume", "the scene's", o.volume),
+           flag::size("--size", "timed image size", "the scene's", o.size),
+           flag::size("--error-size",
+                      "image size of the error measurement; the GPU renders the same settings at this size, light "
+                      "buffer scaled alike",
+                      format_size(o.error_size), o.error_size),
            {"--frames", "N", "timed frames per point", "3, --quick: 2",
             [&o](std::string_view v) -> Result<void> {
               VKVOL_ASSIGN(const std::int64_t n, value::integer("--frames", v, 1, 1000));
@@ -103,28 +87,14 @@ Command bench_command(BenchOptions& o) {
               o.warmup = int(n);
               return {};
             }},
-           {"--reference", "FILE.exr", "compare with this image instead of the CPU reference (its size is the error size)",
-            "none",
-            [&o](std::string_view v) -> Result<void> {
-              VKVOL_ASSIGN(o.reference_path, value::nonempty("--reference", v));
-              return {};
-            }},
-           {"--reference-step", "D", "CPU reference step, world units", "0 (a quarter of the smallest voxel)",
-            [&o](std::string_view v) -> Result<void> {
-              VKVOL_ASSIGN(o.reference_step, value::number("--reference-step", v));
-              if (o.reference_step < 0.0) return value::usage("--reference-step: must be >= 0");
-              return {};
-            }},
-           {"--cache", "DIR", "reference images, by a hash of scene and reference settings", o.cache_dir,
-            [&o](std::string_view v) -> Result<void> {
-              VKVOL_ASSIGN(o.cache_dir, value::nonempty("--cache", v));
-              return {};
-            }},
-           {"--out", "DIR", "outputs", o.out_dir,
-            [&o](std::string_view v) -> Result<void> {
-              VKVOL_ASSIGN(o.out_dir, value::nonempty("--out", v));
-              return {};
-            }},
+           flag::text("--reference", "FILE.exr",
+                      "compare with this image instead of the CPU reference (its size is the error size)", "none",
+                      o.reference_path),
+           flag::reference_step("CPU reference step, world units", "0 (a quarter of the smallest voxel)",
+                                o.reference_step),
+           flag::text("--cache", "DIR", "reference images, by a hash of scene and reference settings", o.cache_dir,
+                      o.cache_dir),
+           flag::text("--out", "DIR", "outputs", o.out_dir, o.out_dir),
            {"--ablate", "LIST",
             "measure every point also without each named optimisation, frames interleaved: tight (tight box and "
             "bricks), bricks (brick skipping), termination (early ray termination), replay (command-buffer replay), "
@@ -150,16 +120,8 @@ Command bench_command(BenchOptions& o) {
                   return value::usage("--error-targets: each a relative RMSE in (0, 1), got '" + format_number(t) + "'");
               return {};
             }},
-           {"--no-ceiling", "", "skip the throughput-ceiling probe", "off",
-            [&o](std::string_view) -> Result<void> {
-              o.no_ceiling = true;
-              return {};
-            }},
-           {"--device", "NAME|INDEX", "Vulkan device", "$VKVOL_DEVICE, else discrete > integrated > cpu",
-            [&o](std::string_view v) -> Result<void> {
-              VKVOL_ASSIGN(o.device, value::nonempty("--device", v));
-              return {};
-            }},
+           flag::on("--no-ceiling", "skip the throughput-ceiling probe", o.no_ceiling),
+           flag::device(o.device),
        }});
   return c;
 }

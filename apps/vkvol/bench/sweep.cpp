@@ -171,7 +171,7 @@ Result<void> run_sweep(Engine& engine, std::vector<SceneCase>& cases, SweepPlan&
       for (ProbeShader shader : {ProbeShader::Trivial, ProbeShader::VolumeFetch}) {
         std::vector<double> rates;
         for (int f = 0; f < o.warmup + frames; ++f) {
-          VKVOL_ASSIGN(const RenderStats st, engine.render_probe(shader, camera, s));
+          VKVOL_ASSIGN(const RenderStats st, render_probe(engine, shader, camera, s));
           if (f >= o.warmup && st.gpu_ms > 0) rates.push_back(st.fragments / (st.gpu_ms * 1e-3));
         }
         const double rate = rates.empty() ? 0.0 : summarize(rates).med;
@@ -206,7 +206,7 @@ Result<void> run_sweep(Engine& engine, std::vector<SceneCase>& cases, SweepPlan&
         s.width = sz.x, s.height = sz.y;
         progress.update(done_work, c.name + ": " + to_string(group->technique) + " calibrating for --error " +
                                        format_number(group->error_target));
-        engine.set_tuning(EngineTuning{});  // one choice for every variant, made with the engine as shipped
+        set_tuning(engine, EngineTuning{});  // one choice for every variant, made with the engine as shipped
         VKVOL_ASSIGN(const ErrorTargetChoice choice,
                      choose_for_error(engine, c.volume, c.tf, camera, c.lights, s, group->error_target));
         for (std::size_t v = 0; v < nv; ++v) {
@@ -241,7 +241,7 @@ Result<void> run_sweep(Engine& engine, std::vector<SceneCase>& cases, SweepPlan&
       for (int f = 0; f < o.warmup + frames; ++f) {
         for (std::size_t v = 0; v < nv; ++v) {
           Point& p = group[v];
-          engine.set_tuning(p.tuning);
+          set_tuning(engine, p.tuning);
           RenderStats st;
           const int repeats = nv > 1 && p.tuning.replay ? 3 : 1;
           for (int r = 0; r < repeats; ++r) VKVOL_TRY(engine.render(c.tf, camera, c.lights, settings_for(p, sz), &st));
@@ -268,14 +268,14 @@ Result<void> run_sweep(Engine& engine, std::vector<SceneCase>& cases, SweepPlan&
         // Per-pass split: one frame with timestamps around every pass.
         EngineTuning timed_tuning = p.tuning;
         timed_tuning.pass_timing = true;
-        engine.set_tuning(timed_tuning);
+        set_tuning(engine, timed_tuning);
         RenderStats st;
         VKVOL_TRY(engine.render(c.tf, camera, c.lights, settings_for(p, sz), &st));
         p.eye_ms = st.gpu_eye_ms, p.light_ms = st.gpu_light_ms;
         p.other_ms = std::max(0.0, st.gpu_ms - st.gpu_eye_ms - st.gpu_light_ms);
 
         // Error at the error size, same settings.
-        engine.set_tuning(p.tuning);
+        set_tuning(engine, p.tuning);
         VKVOL_ASSIGN(const Image small, engine.render(c.tf, error_camera, c.lights, settings_for(p, error_size)));
         const ImageError e = compare_images(small, references[reference_model(p.technique)]);
         p.rel_rmse = e.relative_rmse, p.psnr = e.psnr_db;
@@ -286,7 +286,7 @@ Result<void> run_sweep(Engine& engine, std::vector<SceneCase>& cases, SweepPlan&
     }
   }
   progress.finish();
-  engine.set_tuning(EngineTuning{});
+  set_tuning(engine, EngineTuning{});
   seconds = progress.seconds();
   return {};
 }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "bench/bench_command.h"
+#include "vkvol/diagnostics.h"
 #include "vkvol/engine.h"
 #include "vkvol/scene.h"
 

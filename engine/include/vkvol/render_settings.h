@@ -20,6 +20,8 @@ enum class Precision { Unorm8, Float16, Float32 };
 
 // Every technique, in the order help and errors list them.
 std::span<const Technique> all_techniques();
+// Whether the technique takes lights (half-angle and translucent).
+constexpr bool is_lit(Technique t) { return t == Technique::HalfAngle || t == Technique::Translucent; }
 const char* to_string(Technique t);
 const char* to_string(Precision p);
 Result<Technique> parse_technique(std::string_view name);

@@ -31,6 +31,10 @@ struct Box {
   glm::dvec3 size() const { return max - min; }
   glm::dvec3 center() const { return 0.5 * (min + max); }
   double diagonal() const { return glm::length(max - min); }
+  // Corner i of 8: bit 0 picks max.x, bit 1 max.y, bit 2 max.z.
+  glm::dvec3 corner(int i) const {
+    return {(i & 1) ? max.x : min.x, (i & 2) ? max.y : min.y, (i & 4) ? max.z : min.z};
+  }
 };
 
 class Volume {

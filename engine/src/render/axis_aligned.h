@@ -3,18 +3,9 @@
 // front with premultiplied "over". Emission–absorption only.
 #pragma once
 
-#include <glm/glm.hpp>
-
-#include <cstdint>
-#include <map>
-#include <optional>
-
+#include "plan/frame_plan.h"
 #include "render/frame.h"
-#include "render/slice_stacks.h"
-#include "vk/buffer.h"
-#include "vk/descriptors.h"
-#include "vk/commands.h"
-#include "vk/pipeline.h"
+#include "render/technique_bindings.h"
 
 namespace vkvol::render {
 
@@ -22,29 +13,13 @@ class AxisAligned {
  public:
   static Result<AxisAligned> create(vk::Context& ctx);
 
-  // Builds the slice stacks on first use for the current volume (its own submission, before
-  // the frame's), plans the slices, clears the eye buffer and composites them back to front.
-  // Reads the chosen stack and the table (SampledFragment); the volume texture goes through
-  // TransferSrc only while the stacks are built and is back in SampledFragment before any of
-  // the frame's commands. Enters: eye buffer in any use; leaves: ColorAttachment.
-  Result<void> record(Frame& frame);
-
-  // Drops the stacks (the volume is being replaced); the next record() rebuilds them.
-  void release_stacks() { stacks_.reset(); }
-  // Texel bytes of the stacks when built, else 0.
-  std::uint64_t stack_bytes() const { return stacks_ ? stacks_->bytes() : 0; }
+  // Clears the eye buffer and composites the plan's slices back to front. Reads the chosen stack
+  // of frame.stacks (built before the frame: Engine prepare) and the table (SampledFragment).
+  // Enters: eye buffer in any use; leaves: ColorAttachment.
+  Result<void> record(Frame& frame, const plan::FramePlan& plan);
 
  private:
-  Result<VkPipeline> pipeline_for(vk::Context& ctx, VkFormat format);
-
-  vk::Commands build_commands_;  // the frame's command buffer is recording while stacks build
-  std::optional<SliceStacks> stacks_;
-  vk::Unique<VkSampler> sampler_;
-  vk::DescriptorSets descriptors_;
-  vk::Unique<VkPipelineLayout> layout_;
-  std::map<VkFormat, vk::Unique<VkPipeline>> pipelines_;
-  vk::Buffer params_;
-  vk::Buffer vertices_;
+  TechniqueBindings bindings_;
 };
 
 }  // namespace vkvol::render

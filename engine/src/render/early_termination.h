@@ -1,33 +1,21 @@
 // Early ray termination (docs/MODEL.md): where the eye buffer composites front to back, every few
 // eye passes a saturation pass marks the pixels whose alpha reached the threshold in the eye
 // target's stencil mask, and the eye pipelines (built with the mask's format) reject their
-// fragments in the early fragment tests, so the slice shader does not run for them.
+// fragments in the early fragment tests, so the slice shader does not run for them. The schedule
+// (interval, threshold, rectangle) is the frame plan's.
 #pragma once
 
+#include "plan/frame_plan.h"
 #include "render/frame.h"
 #include "vk/barriers.h"
 
 namespace vkvol::render {
 
-// Eye passes (drawn slices) between saturation passes, so the passes cost ≲ 5% of a frame. On
-// lavapipe at 512² one costs ~0.8 ms: about one view-aligned slice (those are shaded in bulk, one
-// draw per chunk) but a third of a half-angle or translucent eye pass (a scope of its own with the
-// light fetch). A stopped pixel is shaded at most interval − 1 slices too long. docs/MODEL.md.
-int saturation_interval(Technique technique);
-
-// The pixels `box` covers under `view_proj` (all of them when a corner lies behind the eye).
-VkRect2D screen_footprint(const glm::dmat4& view_proj, const Box& box, int width, int height);
-
-// The threshold as the shaders compare it: the smallest float ≥ `opacity`, so a stopped pixel's
-// alpha is never below the threshold the bound is stated for.
-float termination_threshold(double opacity);
-
-// One frame's termination schedule; inactive (every call a no-op) unless the plan turned
-// termination on (Frame::early_termination).
+// One frame's termination schedule; inactive (every call a no-op) unless the plan has one.
 class EarlyTermination {
  public:
-  // Makes the eye target's mask on first use; `box` bounds every eye-pass fragment.
-  static Result<EarlyTermination> start(Frame& frame, const Box& box);
+  // Makes the eye target's mask on first use.
+  static Result<EarlyTermination> start(Frame& frame, const plan::FramePlan& plan);
   int interval() const { return interval_; }
 
   bool active() const { return eye_ != nullptr; }

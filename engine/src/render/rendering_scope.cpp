@@ -55,13 +55,17 @@ void begin_scope(VkCommandBuffer cmd, const vk::Image& image, VkAttachmentLoadOp
   set_viewport_and_scissor(cmd, extent);
 }
 
-void draw_in_scope(VkCommandBuffer cmd, const vk::Image& image, const SliceDraw& draw, const vk::Image* stencil) {
-  begin_scope(cmd, image, VK_ATTACHMENT_LOAD_OP_LOAD, {{0.0f, 0.0f, 0.0f, 0.0f}}, stencil);
+void record_draw(VkCommandBuffer cmd, const SliceDraw& draw) {
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, draw.pipeline);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, draw.layout, 0, 1, &draw.set, 0, nullptr);
   const VkDeviceSize offset = 0;
   vkCmdBindVertexBuffers(cmd, 0, 1, &draw.vertices, &offset);
   vkCmdDraw(cmd, draw.count, 1, draw.first, 0);
+}
+
+void draw_in_scope(VkCommandBuffer cmd, const vk::Image& image, const SliceDraw& draw, const vk::Image* stencil) {
+  begin_scope(cmd, image, VK_ATTACHMENT_LOAD_OP_LOAD, {{0.0f, 0.0f, 0.0f, 0.0f}}, stencil);
+  record_draw(cmd, draw);
   end_scope(cmd);
 }
 

@@ -23,6 +23,9 @@ struct SliceDraw {
   VkBuffer vertices;
   std::uint32_t first, count;
 };
+// Binds and draws, inside a scope already begun.
+void record_draw(VkCommandBuffer cmd, const SliceDraw& draw);
+
 // A whole scope around one slice pass (loading what `image` and `stencil` hold).
 void draw_in_scope(VkCommandBuffer cmd, const vk::Image& image, const SliceDraw& draw,
                    const vk::Image* stencil = nullptr);

@@ -1,19 +1,14 @@
 // View-aligned slicing (Real-Time Volume Graphics ch. 3.5): proxy polygons perpendicular to the
 // view axis sample the 3D texture and are composited back to front with premultiplied "over" —
 // or, with early ray termination, front to back with "under" in chunks of slices, saturated
-// pixels stencilled out between chunks.
+// pixels stencilled out between chunks. The throughput probe is the same draw with a reduced
+// fragment shader.
 #pragma once
 
-#include <glm/glm.hpp>
-
-#include <map>
-#include <span>
-
+#include "plan/frame_plan.h"
 #include "render/frame.h"
-#include "slice_params.h"
-#include "vk/buffer.h"
-#include "vk/descriptors.h"
-#include "vk/pipeline.h"
+#include "render/technique_bindings.h"
+#include "vkvol/diagnostics.h"
 
 namespace vkvol::render {
 
@@ -21,21 +16,16 @@ class ViewAligned {
  public:
   static Result<ViewAligned> create(vk::Context& ctx);
 
-  // Plans the slices, clears the eye buffer and composites the slices into it. Reads volume and
-  // table (SampledFragment). Enters: eye buffer in any use; leaves: ColorAttachment. With early
+  // The full shader, or a throughput probe's (which reads no table and never terminates).
+  enum class Shader { Full, ProbeTrivial, ProbeFetch };
+
+  // Clears the eye buffer and composites the plan's slices into it. Reads volume and table
+  // (SampledFragment). Enters: eye buffer in any use; leaves: ColorAttachment. With early
   // termination also the eye target's mask (cleared; StencilAttachment).
-  Result<void> record(Frame& frame);
+  Result<void> record(Frame& frame, const plan::FramePlan& plan, Shader shader = Shader::Full);
 
  private:
-  // Without a mask format: back to front ("over"); with one: front to back ("under"), stencil tested.
-  Result<VkPipeline> pipeline_for(vk::Context& ctx, VkFormat format, VkFormat mask_format);
-
-  vk::Unique<VkSampler> sampler_;
-  vk::DescriptorSets descriptors_;
-  vk::Unique<VkPipelineLayout> layout_;
-  std::map<std::pair<VkFormat, VkFormat>, vk::Unique<VkPipeline>> pipelines_;
-  vk::Buffer params_;
-  vk::Buffer vertices_;
+  TechniqueBindings bindings_;
 };
 
 }  // namespace vkvol::render

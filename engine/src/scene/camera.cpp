@@ -117,9 +117,7 @@ ClipRange clip_range(const Camera& camera, const Box& box) {
   // Depth is linear over the box, so its extremes are at corners.
   double zmin = std::numeric_limits<double>::infinity(), zmax = -zmin;
   for (int c = 0; c < 8; ++c) {
-    const glm::dvec3 p{(c & 1) ? box.max.x : box.min.x, (c & 2) ? box.max.y : box.min.y,
-                       (c & 4) ? box.max.z : box.min.z};
-    const double z = glm::dot(p - eye, axis);
+    const double z = glm::dot(box.corner(c) - eye, axis);
     zmin = std::min(zmin, z);
     zmax = std::max(zmax, z);
   }

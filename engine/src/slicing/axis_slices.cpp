@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "slicing/slice_region.h"
+
 namespace vkvol::slicing {
 
 int choose_stack_axis(glm::dvec3 view_dir) {
@@ -53,6 +55,7 @@ AxisSlicePlan plan_axis_slices(const Box& box, glm::ivec3 dims, glm::dvec3 view_
 }
 
 std::vector<glm::vec3> triangulate_axis_slices(const Box& box, const AxisSlicePlan& plan) {
+  count_slice_set_triangulated();
   std::vector<glm::vec3> triangles;
   triangles.reserve(plan.slices.size() * 6);
   const int a = plan.axis, u = (a + 1) % 3, v = (a + 2) % 3;

@@ -10,15 +10,11 @@
 namespace vkvol::slicing {
 namespace {
 
-glm::dvec3 corner(const Box& box, int c) {
-  return {(c & 1) ? box.max.x : box.min.x, (c & 2) ? box.max.y : box.min.y, (c & 4) ? box.max.z : box.min.z};
-}
-
 // [min, max] of dot(axis, p) over the box.
 glm::dvec2 box_range(const Box& box, glm::dvec3 axis) {
   glm::dvec2 r(std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity());
   for (int c = 0; c < 8; ++c) {
-    const double o = glm::dot(axis, corner(box, c));
+    const double o = glm::dot(axis, box.corner(c));
     r.x = std::min(r.x, o);
     r.y = std::max(r.y, o);
   }
@@ -94,6 +90,7 @@ CameraMatrices light_matrices(const Light& light, const Box& box) {
 }
 
 SliceTriangles triangulate_planes(const SliceRegion& region, glm::dvec3 axis, const std::vector<double>& offsets) {
+  count_slice_set_triangulated();
   SliceTriangles out;
   const PlaneSweep sweep(region, axis);
   out.first.reserve(offsets.size());

@@ -8,12 +8,6 @@ namespace vkvol::slicing {
 
 namespace {
 
-// Corner c has coordinate x from max when bit 0 is set, y when bit 1, z when bit 2.
-glm::dvec3 corner(const Box& box, int c) {
-  return {(c & 1) ? box.max.x : box.min.x, (c & 2) ? box.max.y : box.min.y,
-          (c & 4) ? box.max.z : box.min.z};
-}
-
 // The 12 edges as corner pairs: 4 along x, 4 along y, 4 along z.
 constexpr std::array<std::array<int, 2>, 12> kEdges = {{
     {0, 1}, {2, 3}, {4, 5}, {6, 7},
@@ -48,7 +42,7 @@ std::vector<glm::dvec3> intersect_plane_box(const Box& box, glm::dvec3 normal, d
   std::array<int, 8> side;
   int positive = 0, negative = 0;
   for (int c = 0; c < 8; ++c) {
-    dist[c] = glm::dot(n, corner(box, c)) - d0;
+    dist[c] = glm::dot(n, box.corner(c)) - d0;
     side[c] = dist[c] > tol ? 1 : (dist[c] < -tol ? -1 : 0);
     positive += side[c] > 0;
     negative += side[c] < 0;
@@ -63,14 +57,14 @@ std::vector<glm::dvec3> intersect_plane_box(const Box& box, glm::dvec3 normal, d
     points.push_back(p);
   };
   for (int c = 0; c < 8; ++c)
-    if (side[c] == 0) add(corner(box, c));
+    if (side[c] == 0) add(box.corner(c));
   for (const auto& e : kEdges) {
     const int a = e[0], b = e[1];
     if (side[a] * side[b] >= 0) continue;  // no strict sign change along this edge
     // |dist[a] - dist[b]| > 2·tol here, so t is well conditioned; clamping keeps the point on
     // the edge, and the two coordinates the edge does not vary stay exactly on the box.
     const double t = std::clamp(dist[a] / (dist[a] - dist[b]), 0.0, 1.0);
-    const glm::dvec3 pa = corner(box, a), pb = corner(box, b);
+    const glm::dvec3 pa = box.corner(a), pb = box.corner(b);
     glm::dvec3 p = pa;
     for (int k = 0; k < 3; ++k)
       if (pa[k] != pb[k]) p[k] = pa[k] + t * (pb[k] - pa[k]);

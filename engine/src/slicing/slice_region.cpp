@@ -1,6 +1,7 @@
 #include "slicing/slice_region.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 #include "slicing/plane_box.h"
@@ -9,6 +10,8 @@ namespace vkvol::slicing {
 
 namespace {
 
+std::atomic<std::uint64_t> triangulated_sets{0};
+
 Box grow_box(const Box& b, double margin) { return {b.min - glm::dvec3(margin), b.max + glm::dvec3(margin)}; }
 
 // Where the plane crosses the box's 12 edges (both ends of an edge lying in it), unordered.
@@ -16,7 +19,7 @@ void add_edge_crossings(const Box& b, glm::dvec3 normal, double offset, std::vec
   glm::dvec3 corner[8];
   double dist[8];
   for (int c = 0; c < 8; ++c) {
-    corner[c] = {(c & 1) ? b.max.x : b.min.x, (c & 2) ? b.max.y : b.min.y, (c & 4) ? b.max.z : b.min.z};
+    corner[c] = b.corner(c);
     dist[c] = glm::dot(normal, corner[c]) - offset;
   }
   for (int c = 0; c < 8; ++c)
@@ -107,5 +110,8 @@ std::vector<glm::dvec3> PlaneSweep::polygon(double offset) const {
     if (std::abs(it->center - offset) <= it->radius) add_edge_crossings(it->box, normal_, offset, points);
   return convex_hull(std::move(points), normal_);
 }
+
+std::uint64_t slice_sets_triangulated() { return triangulated_sets.load(std::memory_order_relaxed); }
+void count_slice_set_triangulated() { triangulated_sets.fetch_add(1, std::memory_order_relaxed); }
 
 }  // namespace vkvol::slicing

@@ -6,6 +6,7 @@
 
 #include <glm/glm.hpp>
 
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -45,5 +46,10 @@ class PlaneSweep {
   double max_radius_ = 0.0;
   bool narrow_ = false;
 };
+
+// Slice sets triangulated in this process: each triangulate_planes or triangulate_axis_slices call
+// counts one. A test checks that a recorded frame triangulates each of its sets exactly once.
+std::uint64_t slice_sets_triangulated();
+void count_slice_set_triangulated();
 
 }  // namespace vkvol::slicing

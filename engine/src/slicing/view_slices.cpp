@@ -19,9 +19,7 @@ SlicePlan plan_view_slices(const Box& box, const Camera& camera, const ClipRange
 
   double zmin = std::numeric_limits<double>::infinity(), zmax = -zmin;
   for (int c = 0; c < 8; ++c) {
-    const glm::dvec3 p{(c & 1) ? box.max.x : box.min.x, (c & 2) ? box.max.y : box.min.y,
-                       (c & 4) ? box.max.z : box.min.z};
-    const double z = glm::dot(p - plan.eye, axis);
+    const double z = glm::dot(box.corner(c) - plan.eye, axis);
     zmin = std::min(zmin, z);
     zmax = std::max(zmax, z);
   }

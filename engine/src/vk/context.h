@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "vkvol/engine.h"
+#include "vkvol/device.h"
 #include "vkvol/result.h"
 
 namespace vkvol::vk {

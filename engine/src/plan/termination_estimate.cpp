@@ -1,11 +1,11 @@
-#include "render/termination_estimate.h"
+#include "plan/termination_estimate.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "render/early_termination.h"
+#include "slicing/screen_rect.h"
 
-namespace vkvol::render {
+namespace vkvol::plan {
 namespace {
 
 // Eye rays per image axis, spread over the saturation pass's rectangle: 576 rays of ≲ 100 steps.
@@ -106,16 +106,14 @@ TerminationEstimate estimate_termination(const CoarseVolume& coarse, const Trans
   TerminationEstimate e;
   const int interval = std::max(s.interval, 1);
   e.saturation_passes = s.slices_drawn > 0 ? (s.slices_drawn - 1) / interval : 0;
-  const VkRect2D rect = screen_footprint(s.matrices.view_proj, s.draw_box, s.width, s.height);
-  e.footprint_pixels = double(rect.extent.width) * double(rect.extent.height);
+  const slicing::PixelRect rect = slicing::project_box_rect(s.matrices.view_proj, s.draw_box, s.width, s.height, 1.0);
+  e.footprint_pixels = rect.area();
   if (coarse.empty() || e.footprint_pixels <= 0.0 || !(s.spacing_world > 0.0)) return e;
 
   // Slice index of a point: 0 at the draw box's first plane in eye order.
   double front = 1e300;
   for (int c = 0; c < 8; ++c) {
-    const glm::dvec3 p{(c & 1) ? s.draw_box.max.x : s.draw_box.min.x, (c & 2) ? s.draw_box.max.y : s.draw_box.min.y,
-                       (c & 4) ? s.draw_box.max.z : s.draw_box.min.z};
-    front = std::min(front, glm::dot(s.axis, p));
+    front = std::min(front, glm::dot(s.axis, s.draw_box.corner(c)));
   }
   auto slice_at = [&](glm::dvec3 p) { return (glm::dot(s.axis, p) - front) / s.spacing_world; };
 
@@ -125,8 +123,8 @@ TerminationEstimate estimate_termination(const CoarseVolume& coarse, const Trans
   double first = 1e300;
   for (int yi = 0; yi < kRaysPerAxis; ++yi)
     for (int xi = 0; xi < kRaysPerAxis; ++xi) {
-      const double x = rect.offset.x + (xi + 0.5) * rect.extent.width / kRaysPerAxis;
-      const double y = rect.offset.y + (yi + 0.5) * rect.extent.height / kRaysPerAxis;
+      const double x = rect.x + (xi + 0.5) * rect.width / kRaysPerAxis;
+      const double y = rect.y + (yi + 0.5) * rect.height / kRaysPerAxis;
       const Ray ray = unproject(s, x, y);
       auto [t0, t1] = clip_to_box(ray, s.draw_box);
       t0 = std::max(t0, 0.0);
@@ -165,4 +163,4 @@ TerminationEstimate estimate_termination(const CoarseVolume& coarse, const Trans
   return e;
 }
 
-}  // namespace vkvol::render
+}  // namespace vkvol::plan

@@ -13,7 +13,7 @@
 #include "vkvol/transfer_function.h"
 #include "vkvol/volume.h"
 
-namespace vkvol::render {
+namespace vkvol::plan {
 
 // The volume's data values averaged over blocks of voxels, at most `max_cells` blocks per axis:
 // enough to tell where rays saturate, small enough to march a few hundred rays in a millisecond.
@@ -64,4 +64,4 @@ struct TerminationEstimate {
 TerminationEstimate estimate_termination(const CoarseVolume& coarse, const TransferTable& table,
                                          const EyeSlicing& slicing, double needed_depth, bool lit);
 
-}  // namespace vkvol::render
+}  // namespace vkvol::plan

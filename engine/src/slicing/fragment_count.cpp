@@ -1,8 +1,8 @@
-#include "render/fragment_count.h"
+#include "slicing/fragment_count.h"
 
 #include <cmath>
 
-namespace vkvol::render {
+namespace vkvol::slicing {
 
 double projected_pixels(std::span<const glm::vec3> triangles, const glm::dmat4& view_proj, int width, int height) {
   double area = 0.0;
@@ -24,4 +24,4 @@ double projected_pixels(std::span<const glm::vec3> triangles, const glm::dmat4& 
   return area;
 }
 
-}  // namespace vkvol::render
+}  // namespace vkvol::slicing

@@ -7,10 +7,10 @@
 
 #include <span>
 
-namespace vkvol::render {
+namespace vkvol::slicing {
 
 // Triangles in world space, `view_proj` to clip space, a `width`×`height` viewport. Triangles
 // with a vertex behind the eye (w ≤ 0) are skipped: slices through the camera are rare.
 double projected_pixels(std::span<const glm::vec3> triangles, const glm::dmat4& view_proj, int width, int height);
 
-}  // namespace vkvol::render
+}  // namespace vkvol::slicing

@@ -18,7 +18,6 @@ constexpr double kMinLightOrder = 0.5, kMaxLightOrder = 2.0;  // bilinear light 
 constexpr int kLightSlices = 128;        // slices of the light-floor renders, at most
 constexpr int kLightMeasuredMax = 1024;  // light buffers measured up to this side; extrapolated beyond
 
-bool is_lit(Technique t) { return t == Technique::HalfAngle || t == Technique::Translucent; }
 
 int floor_pow2(double v) {
   int p = 1;

@@ -1,0 +1,268 @@
+// Engine: the public facade. Each frame is planned on the CPU (plan/), its derived resources
+// prepared from the plan, then recorded by the plan's technique (render/) into one command buffer
+// that is replayed while nothing it was recorded from changes.
+#include "vkvol/engine.h"
+
+#include <algorithm>
+#include <chrono>
+#include <optional>
+
+#include "engine/frame_replay.h"
+#include "engine/techniques.h"
+#include "engine/volume_state.h"
+#include "plan/frame_plan.h"
+#include "render/eye_target.h"
+#include "render/formats.h"
+#include "render/frame.h"
+#include "render/gpu_timer.h"
+#include "render/transfer_texture.h"
+#include "scene/frame_validation.h"
+#include "vk/commands.h"
+#include "vk/context.h"
+#include "vkvol/diagnostics.h"
+
+namespace vkvol {
+
+// Members are destroyed in reverse order: the context, declared first, outlives every resource.
+struct Engine::Impl {
+  std::unique_ptr<vk::Context> ctx;
+  vk::Commands commands;        // uploads and derived resources, submitted before a frame
+  vk::Commands frame_commands;  // the frame's own buffer, kept for replay
+  std::optional<VolumeState> volume;
+  render::TransferTexture table;
+  render::TransferTexture indirect_table;  // translucency: τ_i per entry
+  render::EyeTarget eye;
+  Techniques techniques;
+  EngineTuning tuning;
+  std::optional<render::PassTimer> timer;  // created when pass timing is first asked for
+  FrameReplay replay;
+
+  Result<plan::FramePlan> make_plan(const TransferFunction& tf, const TransferTable& baked, const Camera& camera,
+                                    const CameraMatrices& matrices, std::span<const Light> lights,
+                                    const RenderSettings& settings);
+  // Builds every derived resource the plan lists and the frame does not have yet.
+  Result<void> prepare(const TransferTable& baked, const plan::FramePlan& plan);
+  Result<render::PassTimer*> pass_timer();
+  // Plans, prepares, records and submits one frame; returns what it reports.
+  Result<FrameReplay::Results> record_frame(const TransferFunction& tf, const Camera& camera,
+                                            std::span<const Light> lights, const RenderSettings& settings,
+                                            render::PassTimer* timer);
+};
+
+Engine::Impl& engine_impl(Engine& engine) { return *engine.impl_; }
+
+Engine::Engine(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Engine::Engine(Engine&&) noexcept = default;
+Engine& Engine::operator=(Engine&&) noexcept = default;
+Engine::~Engine() = default;
+
+Result<Engine> Engine::create(const EngineOptions& options) {
+  auto impl = std::make_unique<Impl>();
+  vk::ContextOptions co;
+  co.device = options.device;
+  co.validate = options.validate;
+  co.on_validation_message = options.on_validation_message;
+  VKVOL_ASSIGN(impl->ctx, vk::Context::create(co));
+  VKVOL_ASSIGN(impl->commands, vk::Commands::create(*impl->ctx));
+  VKVOL_ASSIGN(impl->frame_commands, vk::Commands::create(*impl->ctx));
+  return Engine(std::move(impl));
+}
+
+Result<std::vector<DeviceInfo>> Engine::list_devices() { return vk::Context::enumerate_devices(); }
+
+const DeviceInfo& Engine::device() const { return impl_->ctx->info(); }
+
+std::uint64_t Engine::validation_message_count() const { return impl_->ctx->validation_message_count(); }
+
+Result<void> Engine::set_volume(const Volume& volume) {
+  impl_->replay.forget();
+  impl_->volume.reset();  // free the old textures first: two large volumes may not fit together
+  VKVOL_ASSIGN(auto state, VolumeState::upload(*impl_->ctx, impl_->commands, volume));
+  impl_->volume.emplace(std::move(state));
+  return {};
+}
+
+Result<plan::FramePlan> Engine::Impl::make_plan(const TransferFunction& tf, const TransferTable& baked,
+                                                const Camera& camera, const CameraMatrices& matrices,
+                                                std::span<const Light> lights, const RenderSettings& settings) {
+  const slicing::SliceRegion region = volume->draw_region(baked, tuning);
+  const VkFormat mask = render::termination_mask_format(*ctx);
+  return plan::derive_plan({tf, baked, lights, settings, camera, matrices, volume->desc(), region,
+                            volume->bounds(tuning), tuning.brick_skipping, tuning.prune, tuning.early_termination,
+                            mask == VK_FORMAT_UNDEFINED ? std::nullopt : render::texel_format(mask),
+                            &volume->coarse(), tuning.force_early_termination});
+}
+
+Result<RenderPlan> Engine::plan(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
+                               const RenderSettings& settings) {
+  if (!impl_->volume) return make_error(ErrorCode::InvalidArgument, "Engine::plan called before set_volume");
+  VKVOL_TRY(validate_frame(impl_->volume->desc().bounds, tf, camera, lights, settings));
+  render::VolumeTexture& texture = impl_->volume->texture();
+  const TransferTable table = tf.bake(texture.value_min(), texture.value_max());
+  const CameraMatrices matrices =
+      camera_matrices(camera, texture.bounds(), double(settings.width) / double(settings.height));
+  VKVOL_ASSIGN(plan::FramePlan plan, impl_->make_plan(tf, table, camera, matrices, lights, settings));
+  return plan.report;
+}
+
+Result<void> Engine::Impl::prepare(const TransferTable& baked, const plan::FramePlan& plan) {
+  if (plan.resource(plan::Resource::IndirectTable)) {
+    // Without transport colours the indirect light is attenuated like the direct light: τ_i = σ.
+    std::vector<glm::vec4> indirect = baked.indirect;
+    if (indirect.empty())
+      for (const glm::vec4& e : baked.entries) indirect.emplace_back(e.a, e.a, e.a, 0.0f);
+    VKVOL_TRY(indirect_table.update(*ctx, commands, indirect));
+  }
+  VKVOL_TRY(volume->prepare(*ctx, commands, plan));
+  if (plan.termination) VKVOL_TRY(eye.ensure_termination_mask(*ctx));
+  return {};
+}
+
+Result<render::PassTimer*> Engine::Impl::pass_timer() {
+  if (!tuning.pass_timing || !ctx->timestamps_supported()) return nullptr;
+  // Half-angle draws two passes per slice at most, plus the clears.
+  if (!timer) {
+    VKVOL_ASSIGN(auto created, render::PassTimer::create(*ctx, 2 * RenderSettings::kMaxSlices + 8));
+    timer.emplace(std::move(created));
+  }
+  return &*timer;
+}
+
+Result<Image> Engine::render(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
+                             const RenderSettings& settings, RenderStats* stats) {
+  const auto host_start = std::chrono::steady_clock::now();
+  if (!impl_->volume) return make_error(ErrorCode::InvalidArgument, "Engine::render called before set_volume");
+  VKVOL_TRY(validate_frame(impl_->volume->desc().bounds, tf, camera, lights, settings));
+  vk::Context& ctx = *impl_->ctx;
+
+  FrameReplay::Inputs inputs{tf, camera, {lights.begin(), lights.end()}, settings, impl_->tuning};
+  FrameReplay& replay = impl_->replay;
+  VKVOL_ASSIGN(render::PassTimer* timer, impl_->pass_timer());
+  if (impl_->tuning.replay && replay.can_replay(inputs)) {
+    // Nothing the recording depends on changed, and the images start where the last frame left
+    // them: submit the same commands again.
+    VKVOL_TRY(impl_->frame_commands.submit_again_and_wait());
+    replay.replayed();
+  } else {
+    const bool same = replay.same_as_last(inputs);
+    replay.recording();
+    VKVOL_ASSIGN(const FrameReplay::Results results, impl_->record_frame(tf, camera, lights, settings, timer));
+    replay.recorded(std::move(inputs), results, same);
+  }
+  const FrameReplay::Results& frame = replay.results();
+  auto read = impl_->eye.read(ctx, settings.background);
+  if (!read.ok() && read.error().code == ErrorCode::InvalidArgument && !lights.empty() && is_lit(settings.technique)) {
+    // Name the input most likely to blame: the light's radiance.
+    const Light& l = lights[0];
+    return make_error(ErrorCode::InvalidArgument, read.error().message + " (lights[0].intensity is " +
+                                                      std::to_string(l.intensity) + ", its colour peaks at " +
+                                                      std::to_string(std::max({l.color.r, l.color.g, l.color.b})) + ")");
+  }
+  VKVOL_ASSIGN(Image image, std::move(read));
+  render::PassTimes passes;
+  if (timer) {
+    VKVOL_ASSIGN(passes, timer->resolve(ctx));
+  }
+
+  if (stats) {
+    stats->slices = frame.slices;
+    stats->sample_distance_world = frame.slice_spacing_world;
+    stats->gpu_ms = impl_->frame_commands.gpu_ms();
+    stats->host_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - host_start).count();
+    stats->device_bytes = ctx.allocated_bytes();
+    stats->gpu_eye_ms = passes.eye_ms;
+    stats->gpu_light_ms = passes.light_ms;
+    stats->fragments = frame.fragments;
+    stats->technique = frame.technique;
+    stats->light_passes = frame.light_passes_drawn;
+    stats->replayed = replay.replaying();
+    const glm::dvec3 full = impl_->volume->desc().bounds.size(), drawn = glm::max(frame.draw_box.size(), glm::dvec3(0.0));
+    const double full_volume = full.x * full.y * full.z;
+    stats->drawn_box_fraction = full_volume > 0.0 ? drawn.x * drawn.y * drawn.z / full_volume : 1.0;
+  }
+  return image;
+}
+
+Result<FrameReplay::Results> Engine::Impl::record_frame(const TransferFunction& tf, const Camera& camera,
+                                                        std::span<const Light> lights, const RenderSettings& settings,
+                                                        render::PassTimer* pass_timer) {
+  render::VolumeTexture& texture = volume->texture();
+  const TransferTable baked = tf.bake(texture.value_min(), texture.value_max());
+  VKVOL_TRY(table.update(*ctx, commands, baked));
+  const CameraMatrices matrices =
+      camera_matrices(camera, texture.bounds(), double(settings.width) / double(settings.height));
+  VKVOL_TRY(eye.ensure(*ctx, settings.width, settings.height, render::eye_format(settings.precision)));
+  VKVOL_ASSIGN(const plan::FramePlan plan, make_plan(tf, baked, camera, matrices, lights, settings));
+  VKVOL_TRY(prepare(baked, plan));
+  // The plan's technique records: translucency without its extra terms runs as half-angle.
+  RenderSettings planned = settings;
+  planned.technique = plan.technique;
+  VKVOL_ASSIGN(VkCommandBuffer cmd, frame_commands.begin(vk::Commands::Use::Reusable));
+  render::Frame frame{*ctx, cmd, techniques.pipelines(), eye, texture, table, baked, &tf, camera, matrices, planned, lights};
+  frame.indirect_table = &indirect_table;
+  frame.gradient = volume->gradient();
+  frame.stacks = volume->stacks();
+  frame.timer = pass_timer;
+  if (pass_timer) pass_timer->reset(cmd);
+  frame_commands.write_start_timestamp();
+  VKVOL_TRY(techniques.record(*ctx, frame, plan));
+  eye.record_readback(cmd);
+  frame_commands.write_end_timestamp();
+  VKVOL_TRY(frame_commands.submit_and_wait());
+  return FrameReplay::Results{plan.slices,   plan.slice_spacing_world, plan.fragments, frame.light_passes_drawn,
+                              plan.draw_box, plan.technique};
+}
+
+// ---- vkvol/diagnostics.h ------------------------------------------------------------------------
+
+void set_tuning(Engine& engine, const EngineTuning& tuning) { engine_impl(engine).tuning = tuning; }
+
+const EngineTuning& tuning(const Engine& engine) { return engine_impl(const_cast<Engine&>(engine)).tuning; }
+
+Result<Image> read_light_buffer(Engine& engine) {
+  Engine::Impl& impl = engine_impl(engine);
+  render::Translucent* translucent = impl.techniques.translucent();
+  if (!translucent) return make_error(ErrorCode::InvalidArgument, "read_light_buffer: no translucent render yet");
+  impl.replay.forget();  // the readback moves the light buffer out of the state frames leave it in
+  return translucent->read_light_buffer(*impl.ctx, impl.commands);
+}
+
+Result<RenderStats> render_probe(Engine& engine, ProbeShader shader, const Camera& camera,
+                                 const RenderSettings& settings) {
+  Engine::Impl& impl = engine_impl(engine);
+  if (!impl.volume) return make_error(ErrorCode::InvalidArgument, "render_probe called before set_volume");
+  VKVOL_TRY(validate_frame(impl.volume->desc().bounds, TransferFunction{}, camera, {}, settings));
+  vk::Context& ctx = *impl.ctx;
+  impl.replay.forget();  // the probe draws into the eye buffer
+  render::VolumeTexture& texture = impl.volume->texture();
+  const CameraMatrices matrices =
+      camera_matrices(camera, texture.bounds(), double(settings.width) / double(settings.height));
+  VKVOL_TRY(impl.eye.ensure(ctx, settings.width, settings.height, render::eye_format(settings.precision)));
+  // View-aligned slices over the whole box: no tight bounds, no termination, no table.
+  RenderSettings probe = settings;
+  probe.technique = Technique::ViewAligned;
+  const TransferFunction no_tf;
+  const TransferTable no_table;
+  VKVOL_ASSIGN(const plan::FramePlan plan,
+               plan::derive_plan({no_tf, no_table, {}, probe, camera, matrices, impl.volume->desc(),
+                                  impl.volume->desc().bounds, nullptr, false, true, false, std::nullopt, nullptr,
+                                  false}));
+  const auto host_start = std::chrono::steady_clock::now();
+  VKVOL_ASSIGN(VkCommandBuffer cmd, impl.commands.begin());
+  render::Frame frame{ctx, cmd, impl.techniques.pipelines(), impl.eye, texture, impl.table, no_table, nullptr,
+                      camera, matrices, probe, {}};
+  impl.commands.write_start_timestamp();
+  VKVOL_TRY(impl.techniques.record_probe(ctx, frame, plan, shader));
+  impl.commands.write_end_timestamp();
+  VKVOL_TRY(impl.commands.submit_and_wait());
+  RenderStats stats;
+  stats.slices = plan.slices;
+  stats.sample_distance_world = plan.slice_spacing_world;
+  stats.gpu_ms = impl.commands.gpu_ms();
+  stats.host_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - host_start).count();
+  stats.device_bytes = ctx.allocated_bytes();
+  stats.fragments = plan.fragments;
+  return stats;
+}
+
+}  // namespace vkvol

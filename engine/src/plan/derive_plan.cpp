@@ -1,0 +1,341 @@
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "plan/frame_plan.h"
+#include "slicing/fragment_count.h"
+
+namespace vkvol::plan {
+namespace {
+
+ResourceNeed need(Resource role, std::string name, TexelFormat format, int w, int h = 1, int d = 1, int count = 1) {
+  return {role, std::move(name), format, w, h, d, count};
+}
+
+int nonzero(const std::vector<std::uint32_t>& counts, std::size_t limit) {
+  int n = 0;
+  for (std::size_t i = 0; i < std::min(limit, counts.size()); ++i) n += counts[i] > 0 ? 1 : 0;
+  return n;
+}
+
+std::string short_number(double v) {
+  std::ostringstream out;
+  out.precision(4);
+  out << v;
+  return out.str();
+}
+
+std::string percent(double fraction) {
+  std::ostringstream out;
+  out.precision(2);
+  out << 100.0 * fraction << "%";
+  return out.str();
+}
+
+// The terms of the lit techniques, and the path translucency records on.
+void plan_terms(const PlanInputs& in, FramePlan& plan) {
+  const RenderSettings& s = in.settings;
+  const TransferFunction& tf = in.tf;
+  std::vector<PlanTerm>& terms = plan.report.terms;
+  if (!is_lit(s.technique)) return;
+  const bool dark = light_is_dark(in.lights[0]);
+  plan.light_passes = !(in.prune && dark);
+  terms.push_back({"light passes", plan.light_passes,
+                   !in.prune ? "pruning off"
+                   : dark    ? "the light has zero intensity or colour: eye samples only attenuate"
+                             : "the light carries energy"});
+  if (s.technique != Technique::Translucent) return;
+  const bool weight = tf.surface.weight > 0.0;
+  plan.surface_shading = !in.prune || (weight && !dark);
+  terms.push_back({"surface shading", plan.surface_shading,
+                   !in.prune ? "pruning off"
+                   : !weight ? "surface weight is 0: S = 0 everywhere, no gradient volume"
+                   : dark    ? "the light is dark: shading multiplies zero radiance"
+                             : "surface weight > 0"});
+  const bool transport = !indirect_equals_direct(in.table);
+  const bool blur = tf.indirect.blur_angle_deg > 0.0;
+  plan.indirect_light = !in.prune || ((transport || blur) && !dark);
+  terms.push_back({"indirect light", plan.indirect_light,
+                   !in.prune  ? "pruning off"
+                   : dark      ? "the light is dark"
+                   : transport ? "transport colours differ from 1 - alpha"
+                   : blur      ? "blur angle > 0"
+                               : "transport = 1 - alpha and no blur: indirect light equals direct"});
+  // Neither term: the eye pass is half-angle's (max(T_d, T_i) = T_d) and so is the light. The two
+  // light passes round differently (blending rasterized slices into a one-channel buffer vs a
+  // full-screen pass computing in 32-bit and storing the buffer's format): on the wax scene ~3e-6
+  // relative at 32f but ~3e-5 at 16f, so only 32f switches, and a dark light, whose buffer no
+  // sample's colour depends on.
+  const bool same_model = !plan.indirect_light && !plan.surface_shading;
+  if (same_model && (s.precision == Precision::Float32 || dark)) plan.technique = Technique::HalfAngle;
+  terms.push_back({"translucent path", plan.technique == Technique::Translucent,
+                   plan.technique == Technique::HalfAngle ? "no indirect light and no surface shading: runs as half-angle"
+                   : plan.indirect_light                  ? "the indirect light needs its ping-pong buffers"
+                   : plan.surface_shading                 ? "surface shading needs the translucent eye shader"
+                                                          : "below 32f the half-angle light pass would round differently"});
+}
+
+// Early ray termination. Whether it runs is a cost question only (a stopped pixel is within the
+// stated bound either way). First whether any ray can saturate at all: the densest material along
+// the longest path through the drawn box, plus a few slices' paths for perspective and half-angle
+// obliquity. Then whether enough of the eye work lies behind the saturation points to pay for the
+// saturation passes (termination_estimate.h).
+void plan_termination(const PlanInputs& in, bool eye_front_to_back, glm::dvec3 eye_axis, double eye_spacing,
+                      FramePlan& plan) {
+  const RenderSettings& s = in.settings;
+  RenderPlan& r = plan.report;
+  float max_sigma = 0.0f;
+  for (const glm::vec4& e : in.table.entries) max_sigma = std::max(max_sigma, e.a);
+  const double max_depth = double(max_sigma) * (in.draw_region.box.diagonal() + 4.0 * eye_spacing);
+  const double needed_depth = -std::log1p(-std::min(s.termination_opacity, 1.0));  // alpha A ⇔ depth −ln(1 − A)
+  const std::string threshold = short_number(s.termination_opacity);
+  std::string why;
+  if (plan.technique == Technique::AxisAligned) why = "axis-aligned slicing composites back to front";
+  else if (!in.early_termination) why = "EngineTuning::early_termination off";
+  else if (!(s.termination_opacity < 1.0)) why = "termination opacity 1";
+  else if (!eye_front_to_back) why = "the eye composites back to front: the light faces the camera";
+  else if (!in.termination_mask) why = "the device has no stencil attachment format";
+  else if (r.slices_drawn == 0) why = "no slice is drawn";
+  else if (max_depth < needed_depth)
+    why = "no ray reaches alpha " + threshold + ": optical depth at most " + short_number(max_depth);
+  const int interval = saturation_interval(plan.technique);
+  if (why.empty() && r.slices_drawn <= interval)
+    why = "at most " + std::to_string(interval) + " drawn slices: no saturation pass would run";
+  std::string predicted;  // what the estimate says, when it decided
+  if (why.empty() && in.force_early_termination) {
+    predicted = "forced on (EngineTuning::force_early_termination)";
+  } else if (why.empty() && in.coarse) {
+    const EyeSlicing slicing{in.matrices, in.camera.view_dir(), eye_axis, eye_spacing, in.draw_region.box,
+                             s.width, s.height, r.slices_drawn, interval};
+    const TerminationEstimate e = estimate_termination(*in.coarse, in.table, slicing, needed_depth, is_lit(s.technique));
+    predicted = "predicted " + percent(e.saved_fraction()) + " of eye fragments past alpha " + threshold + " (" +
+                percent(e.saturated_rays) + " of covered rays saturate)";
+    if (!e.pays())
+      why = predicted + ": " + std::to_string(e.saturation_passes) + " saturation passes would cost more";
+  }
+  r.early_termination = why.empty();
+  if (r.early_termination) {
+    why = (predicted.empty() ? "pixels stop at alpha " + threshold : predicted) + "; a saturation pass every " +
+          std::to_string(interval) + " drawn slices";
+    // One pixel of margin for rasterization at the rectangle's edge.
+    plan.termination = TerminationSchedule{
+        interval, termination_threshold(s.termination_opacity),
+        slicing::project_box_rect(in.matrices.view_proj, in.draw_region.box, s.width, s.height, 1.0)};
+    // View-aligned slices then composite front to back, one draw per chunk.
+    if (plan.technique == Technique::ViewAligned) r.eye_draws = (r.slices_drawn + interval - 1) / interval;
+  }
+  r.terms.push_back({"early termination", r.early_termination, why});
+}
+
+// The terms the engine's geometry and storage decide: the volume texture's format, the tight box
+// and brick skipping.
+void plan_storage_terms(const PlanInputs& in, FramePlan& plan) {
+  std::vector<PlanTerm>& terms = plan.report.terms;
+  const TexelFormat vf = in.volume.format;
+  terms.push_back({"volume texture", true,
+                   vf == TexelFormat::R8Unorm    ? "8-bit voxels as stored: R8_UNORM"
+                   : vf == TexelFormat::R16Unorm ? "16-bit voxels as stored: R16_UNORM (int16 offset by 32768)"
+                                                 : "float voxels as stored: R32_SFLOAT"});
+  // Empty-space skipping happens in the geometry, so it is reported with the storage.
+  const slicing::DataBounds* b = in.bounds;
+  const std::string bricks_seen =
+      b ? std::to_string(b->visible_bricks) + " of " + std::to_string(b->total_bricks) + " bricks of 16³ visible" : "";
+  terms.push_back({"tight box", b != nullptr,
+                   b ? "slices clipped to the visible bricks' box: " + bricks_seen : "tight bounds off"});
+  terms.push_back({"brick skipping", !in.draw_region.bricks.empty(),
+                   !b || !in.brick_skipping ? "brick skipping off"
+                   : in.draw_region.bricks.empty()
+                       ? "nothing visible to narrow to"
+                       : "each slice cut to the hull of the " + std::to_string(in.draw_region.bricks.size()) +
+                             " surface bricks it crosses"});
+}
+
+}  // namespace
+
+VolumeDesc describe(const Volume& volume) { return {volume.bounds(), volume.dims(), volume_format(volume.type())}; }
+
+std::uint64_t ResourceNeed::bytes() const {
+  return std::uint64_t(width) * std::uint64_t(height) * std::uint64_t(depth) * texel_bytes(format) *
+         std::uint64_t(count);
+}
+
+const ResourceNeed* FramePlan::resource(Resource role) const {
+  for (const ResourceNeed& r : resources)
+    if (r.role == role) return &r;
+  return nullptr;
+}
+
+bool light_is_dark(const Light& light) {
+  return !(light.intensity > 0.0) || glm::all(glm::lessThanEqual(light.color, glm::dvec3(0.0)));
+}
+
+bool indirect_equals_direct(const TransferTable& table) {
+  if (table.indirect.empty()) return true;  // no transport colours: τ_i = σ by definition
+  for (std::size_t i = 0; i < table.entries.size() && i < table.indirect.size(); ++i) {
+    const float sigma = table.entries[i].a;
+    for (int c = 0; c < 3; ++c)
+      if (std::abs(table.indirect[i][c] - sigma) > 1e-6f * sigma) return false;
+  }
+  return true;
+}
+
+int saturation_interval(Technique technique) { return technique == Technique::ViewAligned ? 16 : 8; }
+
+float termination_threshold(double opacity) {
+  float t = float(opacity);
+  if (double(t) < opacity) t = std::nextafter(t, 2.0f);
+  return t;
+}
+
+double blur_variance_per_slice(const IndirectLight& indirect, double light_path) {
+  const double t = std::tan(glm::radians(0.5 * indirect.blur_angle_deg));
+  if (!(t > 0.0)) return 0.0;
+  if (indirect.rule == BlurRule::PerSlice) {
+    const double r = indirect.blur_reference_distance * t;
+    return 0.25 * r * r;
+  }
+  return indirect.blur_reference_distance * t * t * light_path;
+}
+
+Result<FramePlan> derive_plan(const PlanInputs& in) {
+  const RenderSettings& s = in.settings;
+  FramePlan plan;
+  RenderPlan& r = plan.report;
+  r.requested = plan.technique = s.technique;
+  r.pruned = in.prune;
+  const bool lit = is_lit(s.technique);
+  if (lit && in.lights.size() != 1)
+    return make_error(ErrorCode::InvalidArgument, std::string("the ") + to_string(s.technique) +
+                                                      " technique needs exactly one light (got " +
+                                                      std::to_string(in.lights.size()) + ")");
+  const Box box = in.volume.bounds;
+  plan.draw_box = in.draw_region.box;
+  const glm::dvec3 full = box.size(), drawn = glm::max(in.draw_region.box.size(), glm::dvec3(0.0));
+  const double full_volume = full.x * full.y * full.z;
+  r.drawn_box_fraction = full_volume > 0.0 ? drawn.x * drawn.y * drawn.z / full_volume : 1.0;
+
+  // Terms. Without pruning every term of the requested technique is on (the full model).
+  plan_terms(in, plan);
+  r.technique = plan.technique;
+  r.light_passes = plan.light_passes;
+  r.surface_shading = plan.surface_shading;
+  r.indirect_light = plan.indirect_light;
+
+  // Slices, their polygons (each slice set triangulated here, once) and the light's view.
+  const int light_w = s.light_buffer_width > 0 ? s.light_buffer_width : s.width;
+  const int light_h = s.light_buffer_height > 0 ? s.light_buffer_height : s.height;
+  bool eye_front_to_back = false;  // the eye passes can composite front to back
+  glm::dvec3 eye_axis{0.0};        // slice normal, eye passes in increasing dot(axis, p)
+  switch (plan.technique) {
+    case Technique::ViewAligned: {
+      plan.view = slicing::plan_view_slices(box, in.camera, in.matrices.clip, s.slices, s.sample_distance_world);
+      // Planes placed in the whole box, polygons cut to the visible data's region (outside it σ = 0).
+      std::vector<double> offsets;
+      for (double d : plan.view.depths) offsets.push_back(d + glm::dot(plan.view.eye, plan.view.axis));
+      plan.eye = slicing::triangulate_planes(in.draw_region, plan.view.axis, offsets);
+      plan.slices = int(plan.view.depths.size());
+      plan.slice_spacing_world = plan.view.spacing_world;
+      r.slices_drawn = nonzero(plan.eye.count, plan.eye.count.size());
+      r.eye_draws = r.slices_drawn > 0 ? 1 : 0;  // one draw for every slice (back to front)
+      plan.fragments = slicing::projected_pixels(plan.eye.vertices, in.matrices.view_proj, s.width, s.height);
+      eye_front_to_back = true;  // in chunks, when terminating
+      eye_axis = plan.view.axis;
+      break;
+    }
+    case Technique::AxisAligned: {
+      plan.axis = slicing::plan_axis_slices(box, in.volume.dims, in.camera.view_dir(), s.slices, s.sample_distance_world);
+      const std::vector<glm::vec3> triangles = slicing::triangulate_axis_slices(box, plan.axis);
+      for (std::size_t i = 0; i < plan.axis.slices.size(); ++i) {
+        plan.eye.first.push_back(std::uint32_t(6 * i));
+        plan.eye.count.push_back(6);
+      }
+      plan.eye.vertices = triangles;
+      plan.slices = r.slices_drawn = int(plan.axis.slices.size());  // drawn over the whole box
+      plan.slice_spacing_world = plan.axis.spacing_world;
+      r.eye_draws = plan.slices > 0 ? 1 : 0;
+      break;
+    }
+    case Technique::HalfAngle:
+    case Technique::Translucent: {
+      const Light& light = in.lights[0];
+      LightView& lv = plan.light_view;
+      lv.width = light_w, lv.height = light_h;
+      lv.direction = slicing::light_travel_direction(light, box);
+      lv.matrices = slicing::light_matrices(light, box);
+      plan.half_angle =
+          slicing::plan_half_angle_slices(box, in.camera.view_dir(), lv.direction, s.slices, s.sample_distance_world);
+      const slicing::HalfAngleSlicing& hp = plan.half_angle;
+      plan.eye = slicing::triangulate_planes(in.draw_region, hp.axis, hp.offsets);
+      plan.slices = int(hp.offsets.size());
+      plan.slice_spacing_world = hp.spacing_world;
+      r.slices_drawn = nonzero(plan.eye.count, plan.eye.count.size());
+      plan.fragments = slicing::projected_pixels(plan.eye.vertices, in.matrices.view_proj, s.width, s.height);
+      eye_front_to_back = hp.eye_front_to_back;
+      eye_axis = hp.axis;  // offsets increase along it, the eye's order when front to back
+      const std::size_t before_last = hp.offsets.empty() ? 0 : hp.offsets.size() - 1;
+      if (plan.technique == Technique::HalfAngle) {
+        r.eye_draws = r.slices_drawn;
+        if (plan.light_passes) {
+          // The light pass draws the slices grown by a light texel: otherwise texels on the box's
+          // silhouette (seen from the light) are never written, and eye samples on faces the light
+          // grazes would read unattenuated light through bilinear filtering. The margin samples the
+          // clamped border voxels, i.e. the medium continued for less than a texel.
+          lv.grow_world = 1.5 * box.diagonal() / double(std::min(light_w, light_h));
+          plan.light = slicing::triangulate_planes(in.draw_region.grown(lv.grow_world), hp.axis, hp.offsets);
+          r.light_draws = nonzero(plan.light.count, before_last);
+          plan.fragments += slicing::projected_pixels(plan.light.vertices, lv.matrices.view_proj, light_w, light_h);
+        }
+      } else {
+        const double extent = light.type == LightType::Directional ? 2.0 * 0.5 * box.diagonal() * 1.01 : box.diagonal();
+        lv.texel_world = extent / double(std::min(light_w, light_h));
+        const double light_path = hp.spacing_world / std::max(std::abs(glm::dot(hp.axis, lv.direction)), 1e-4);
+        lv.blur_variance_texels =
+            blur_variance_per_slice(in.tf.indirect, light_path) / (lv.texel_world * lv.texel_world);
+        const double total_variance = lv.blur_variance_texels * double(hp.offsets.size());
+        lv.region = slicing::project_box_rect(lv.matrices.view_proj, plan.draw_box, light_w, light_h,
+                                              2.0 + std::ceil(4.0 * std::sqrt(std::max(total_variance, 0.0))));
+        r.eye_draws = plan.slices;                                // every slice opens its scope
+        r.light_draws = plan.light_passes ? int(before_last) : 0;  // full-screen
+        plan.fragments += lv.region.area() * double(before_last);
+      }
+      break;
+    }
+  }
+  r.slices = plan.slices;
+  r.light_passes_per_slice = r.light_draws > 0 ? 1 : 0;
+  plan_termination(in, eye_front_to_back, eye_axis, plan.slice_spacing_world, plan);
+  plan_storage_terms(in, plan);
+
+  // Resources, in the order --explain lists them; the memory report is their sum.
+  const glm::ivec3 d = in.volume.dims;
+  const TexelFormat vf = in.volume.format;
+  std::vector<ResourceNeed>& res = plan.resources;
+  res.push_back(need(Resource::Volume, "volume", vf, d.x, d.y, d.z));
+  if (plan.technique == Technique::AxisAligned)
+    res.push_back(need(Resource::AxisStacks, "axis slice stacks", vf, d.x, d.y, d.z, 3));
+  const int table_size = int(in.table.entries.size());
+  res.push_back(need(Resource::TransferTable, "transfer table", TexelFormat::Rgba32Float, table_size));
+  const TexelFormat eye = eye_format(s.precision);
+  res.push_back(need(Resource::EyeBuffer, "eye buffer", eye, s.width, s.height));
+  res.push_back(need(Resource::EyeReadback, "eye readback", eye, s.width, s.height));
+  if (plan.termination)
+    res.push_back(need(Resource::TerminationMask, "termination mask", *in.termination_mask, s.width, s.height));
+  if (plan.technique == Technique::HalfAngle)
+    res.push_back(need(Resource::LightBuffer, "light buffer", light_format(s.precision), light_w, light_h));
+  if (plan.technique == Technique::Translucent) {
+    res.push_back(need(Resource::TranslucencyLightBuffers, "translucency light buffers",
+                       translucent_light_format(s.precision), light_w, light_h, 1, 2));
+    res.push_back(need(Resource::IndirectTable, "indirect extinction table", TexelFormat::Rgba32Float, table_size));
+    if (plan.surface_shading)
+      res.push_back(need(Resource::GradientVolume, "gradient volume", TexelFormat::Rgba32Float, d.x, d.y, d.z));
+  }
+  const std::size_t vertices = plan.eye.vertices.size() + plan.light.vertices.size();
+  res.push_back(need(Resource::SliceVertices, "slice vertices", TexelFormat::Rgb32Float, int(vertices)));
+  for (const ResourceNeed& n : res) {
+    r.buffers.push_back({n.name, format_name(n.format), n.width, n.height, n.depth, n.count, n.bytes()});
+    r.device_bytes += n.bytes();
+  }
+  return plan;
+}
+
+}  // namespace vkvol::plan

@@ -1,0 +1,148 @@
+// The frame plan: everything a frame draws, derived from the scene on the CPU before recording,
+// and the one source every consumer reads. The techniques record exactly this (slices, polygons,
+// passes, light view, termination schedule, resources) and compute none of it; `--explain` and
+// Engine::plan report it. Deriving it needs no device: the volume enters as plain data.
+//
+// Pruning drops every term that is exactly zero for the scene, so the pruned image is the full
+// model's (up to float rounding where a different path records: derive_plan.cpp):
+//   - surface shading (and its gradient volume) only when S can be > 0 and the light reaches it;
+//   - the indirect light (two ping-pong buffers, full-screen light passes) only when some
+//     transport colour differs from 1 − α or the blur angle is > 0; otherwise translucency is
+//     half-angle slicing (max(T_d, T_i) = T_d when τ_i = σ and nothing blurs) and records as
+//     such at 32f;
+//   - light passes only when the light carries energy: with zero radiance every eye sample's
+//     colour is 0 whatever the light buffer holds, and its alpha does not read the buffer.
+#pragma once
+
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "plan/termination_estimate.h"
+#include "plan/texel_format.h"
+#include "slicing/axis_slices.h"
+#include "slicing/data_bounds.h"
+#include "slicing/half_angle.h"
+#include "slicing/screen_rect.h"
+#include "slicing/slice_region.h"
+#include "slicing/view_slices.h"
+#include "vkvol/camera.h"
+#include "vkvol/light.h"
+#include "vkvol/render_plan.h"
+#include "vkvol/render_settings.h"
+#include "vkvol/transfer_function.h"
+
+namespace vkvol::plan {
+
+// What the plan needs of the volume: where it is and how it is stored.
+struct VolumeDesc {
+  Box bounds;
+  glm::ivec3 dims{0};
+  TexelFormat format = TexelFormat::R32Float;
+};
+VolumeDesc describe(const Volume& volume);
+
+// The device resources a frame uses. Each role appears at most once in FramePlan::resources.
+enum class Resource {
+  Volume, AxisStacks, TransferTable, EyeBuffer, EyeReadback, TerminationMask, LightBuffer,
+  TranslucencyLightBuffers, IndirectTable, GradientVolume, SliceVertices,
+};
+struct ResourceNeed {
+  Resource role;
+  std::string name;  // as --explain prints it
+  TexelFormat format;
+  int width = 0, height = 1, depth = 1, count = 1;
+  std::uint64_t bytes() const;
+};
+
+// The light's side of a lit frame.
+struct LightView {
+  int width = 0, height = 0;        // light buffer extent (RenderSettings, else the image size)
+  CameraMatrices matrices{};        // the light's view of the volume (slicing::light_matrices)
+  glm::dvec3 direction{0, -1, 0};   // the direction light travels through the volume
+  // Half-angle: the light polygons are the eye's grown by this (a light texel), so silhouette
+  // texels are attenuated too (half_angle.cpp).
+  double grow_world = 0.0;
+  // Translucency: world size of a light texel, the blur's variance per slice in texels², and the
+  // light-buffer texels light passes may change (the light's view of the drawn box grown by four
+  // standard deviations of the total blur and two texels).
+  double texel_world = 0.0;
+  double blur_variance_texels = 0.0;
+  slicing::PixelRect region;
+};
+
+// Early ray termination's schedule.
+struct TerminationSchedule {
+  int interval = 1;          // drawn eye passes between saturation passes
+  float threshold = 1.0f;    // alpha compared in the shader (termination_threshold)
+  slicing::PixelRect footprint;  // the saturation pass's rectangle: the drawn box on screen
+};
+
+struct FramePlan {
+  RenderPlan report;  // what --explain prints: the terms, counts and the buffers of `resources`
+
+  Technique technique = Technique::ViewAligned;  // the path that records
+  bool light_passes = false, surface_shading = false, indirect_light = false;
+
+  // The slice stack, in the form of the recording technique.
+  slicing::SlicePlan view;               // view-aligned: planes back to front
+  slicing::HalfAngleSlicing half_angle;  // lit: planes front to back for the light
+  slicing::AxisSlicePlan axis;           // axis-aligned
+  // The eye polygons, one range per slice in the stack's order (view-aligned: back to front);
+  // half-angle's light polygons (grown); translucency draws its light passes full-screen.
+  slicing::SliceTriangles eye, light;
+  LightView light_view;
+  std::optional<TerminationSchedule> termination;
+  Box draw_box;                   // the tight box the polygons are clipped to
+  int slices = 0;                 // planned
+  double slice_spacing_world = 0.0;
+  double fragments = 0.0;         // estimated shaded fragments, eye and light passes together
+  std::vector<ResourceNeed> resources;
+
+  const ResourceNeed* resource(Resource role) const;
+};
+
+struct PlanInputs {
+  const TransferFunction& tf;
+  const TransferTable& table;  // baked over the volume's range
+  std::span<const Light> lights;
+  const RenderSettings& settings;
+  const Camera& camera;
+  const CameraMatrices& matrices;
+  VolumeDesc volume;
+  slicing::SliceRegion draw_region;  // tight proxy geometry and visible bricks (the volume's box when off)
+  // The tight box's account, for its term: null when tight bounds are off.
+  const slicing::DataBounds* bounds = nullptr;
+  bool brick_skipping = true;  // EngineTuning::brick_skipping
+  bool prune = true;
+  bool early_termination = true;                         // EngineTuning::early_termination
+  std::optional<TexelFormat> termination_mask;           // the device's stencil format (none: off)
+  // For the estimate of whether termination pays; none (or force_early_termination): on wherever
+  // it can run.
+  const CoarseVolume* coarse = nullptr;
+  bool force_early_termination = false;  // EngineTuning::force_early_termination
+};
+
+// A light that delivers nothing: zero intensity or a black colour.
+bool light_is_dark(const Light& light);
+// Every entry's indirect extinction equals its direct σ (within 1e-6 relative) in all channels.
+bool indirect_equals_direct(const TransferTable& table);
+// Drawn eye passes between saturation passes (docs/MODEL.md): view-aligned shades slices in bulk,
+// the lit techniques open a scope per slice.
+int saturation_interval(Technique technique);
+// The threshold as the shaders compare it: the smallest float ≥ `opacity`, so a stopped pixel's
+// alpha is never below the threshold the bound is stated for.
+float termination_threshold(double opacity);
+// Per-slice variance of translucency's indirect blur, in world units² per axis. Distance rule:
+// Gaussian variance grows linearly with distance, σ_blur(D) = D·tan(θ/2) at the reference
+// distance D, so one slice adds D·tan²(θ/2)·Δ, independent of how the distance is cut into
+// slices. Per-slice rule (Kniss 2002): a fixed disk of radius D·tan(θ/2) every slice, variance
+// r²/4 per axis.
+double blur_variance_per_slice(const IndirectLight& indirect, double light_path);
+
+// Fails (InvalidArgument) where the technique cannot run, e.g. a lit technique without exactly
+// one light.
+Result<FramePlan> derive_plan(const PlanInputs& in);
+
+}  // namespace vkvol::plan

@@ -1,0 +1,28 @@
+#include "slicing/screen_rect.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace vkvol::slicing {
+
+PixelRect project_box_rect(const glm::dmat4& view_proj, const Box& box, int width, int height, double margin) {
+  const PixelRect all{0, 0, width, height};
+  glm::dvec2 lo(1e30), hi(-1e30);
+  for (int c = 0; c < 8; ++c) {
+    const glm::dvec4 clip = view_proj * glm::dvec4(box.corner(c), 1.0);
+    if (!(clip.w > 0.0)) return all;
+    const glm::dvec2 pixel = (glm::dvec2(clip) / clip.w * 0.5 + 0.5) * glm::dvec2(width, height);
+    lo = glm::min(lo, pixel);
+    hi = glm::max(hi, pixel);
+  }
+  // NaN (a degenerate matrix) clamps to 0 like anything else below the image: no index from it.
+  const auto clamp = [](double v, double top) { return std::isnan(v) ? 0.0 : std::clamp(v, 0.0, top); };
+  const int x0 = int(clamp(std::floor(lo.x - margin), double(width)));
+  const int y0 = int(clamp(std::floor(lo.y - margin), double(height)));
+  const int x1 = int(clamp(std::ceil(hi.x + margin), double(width)));
+  const int y1 = int(clamp(std::ceil(hi.y + margin), double(height)));
+  if (x1 <= x0 || y1 <= y0) return {};
+  return {x0, y0, x1 - x0, y1 - y0};
+}
+
+}  // namespace vkvol::slicing
