@@ -73,16 +73,6 @@ Result<void> check_output_path(const std::string& path) {
   return {};
 }
 
-// The light a lit technique gets when the scene names none: white, from above and slightly
-// behind the left shoulder of a default camera, with irradiance 4π so that unshadowed isotropic
-// single scattering (phase 1/4π) returns the reflective colour.
-Light default_light() {
-  Light light;
-  light.direction = glm::normalize(glm::dvec3(0.4, -1.0, -0.3));
-  light.intensity = 4.0 * 3.14159265358979323846;
-  return light;
-}
-
 // Flags override the scene; a flag that changes how the camera is placed drops the scene's
 // explicit look-at so the two never mix.
 void apply_flags(const RenderOptions& o, Scene& scene) {
@@ -99,8 +89,9 @@ void apply_flags(const RenderOptions& o, Scene& scene) {
   if (o.precision) scene.render.precision = *o.precision;
   if (o.exr_float) scene.exr_float = true;
   CameraSpec& cam = scene.camera;
-  if (o.camera_dir) {
-    cam.direction = *o.camera_dir;
+  if (o.camera_dir || o.view) {
+    cam.direction = o.camera_dir;
+    cam.view = o.view;
     if (!o.camera_pos) cam.position.reset();
     if (!o.camera_target) cam.target.reset();
   }
@@ -115,21 +106,22 @@ void apply_flags(const RenderOptions& o, Scene& scene) {
   }
   if (o.phase_g) scene.render.phase_g = *o.phase_g;
   if (o.termination_opacity) scene.render.termination_opacity = *o.termination_opacity;
-  if (o.light_dir || o.light_pos || o.light_color || o.light_intensity) {
-    Light light = scene.lights.empty() ? default_light() : scene.lights.front();
-    if (o.light_dir) {
+  if (o.light_dir || o.light_camera_dir || o.light_pos || o.light_color || o.light_intensity) {
+    Light light = scene.lights.empty() ? camera_key_light() : scene.lights.front();
+    if (o.light_dir || o.light_camera_dir) {
       light.type = LightType::Directional;
-      light.direction = *o.light_dir;
+      light.space = o.light_dir ? LightSpace::World : LightSpace::Camera;
+      light.direction = o.light_dir ? *o.light_dir : *o.light_camera_dir;
     }
     if (o.light_pos) {
       light.type = LightType::Point;
+      light.space = LightSpace::World;
       light.position = *o.light_pos;
     }
     if (o.light_color) light.color = *o.light_color;
     if (o.light_intensity) light.intensity = *o.light_intensity;
     scene.lights.assign(1, light);
   }
-  if (is_lit(scene.render.technique) && scene.lights.empty()) scene.lights.push_back(default_light());
 }
 
 // Flags the chosen technique does not read: said once, so a silent no-op is never mistaken for
@@ -167,12 +159,10 @@ int render(const RenderOptions& o) {
                   "DICOM directory or demo:NAME)", kExitUsage);
     }
   }
+  for (const std::string& w : scene.warnings) warn(w);
   apply_flags(o, scene);
-  if (o.tf_path) {
-    auto tf = TransferFunction::load(*o.tf_path);
-    if (!tf.ok()) return fail(tf.error());
-    scene.transfer_function = std::move(tf).value();
-  }
+  if (auto r = o.transfer.apply_to(scene); !r.ok())
+    return fail(r.error(), r.error().code == ErrorCode::InvalidArgument ? kExitUsage : kExitFailure);
   const std::vector<std::string> outputs =
       o.outputs.empty() ? (scene.output.empty() ? std::vector<std::string>{} : std::vector<std::string>{scene.output})
                         : o.outputs;
@@ -201,18 +191,16 @@ int render(const RenderOptions& o) {
               << to_string(volume.type()) << " in " << static_cast<long>(load_time.ms()) << " ms\n";
   }
 
-  TransferFunction tf;
-  if (scene.transfer_function) {
-    tf = *scene.transfer_function;
-  } else {
-    const glm::dvec3 sp = volume.spacing();
-    tf = TransferFunction::default_for(volume.value_min(), volume.value_max(), std::min({sp.x, sp.y, sp.z}));
-  }
-  if (auto r = tf.validate(); !r.ok()) return fail(r.error());
+  // The transfer function, camera and lights for this volume: the scene's, else chosen from the
+  // data (its histogram and orientation).
+  auto resolved = resolve_scene(scene, volume);
+  if (!resolved.ok()) return fail(resolved.error());
+  const TransferFunction& tf = resolved->tf;
+  const Camera& camera = resolved->camera;
+  scene.lights = resolved->lights;
+  if (verbose) std::cerr << "vkvol: transfer function: " << resolved->tf_source << "\n";
 
   RenderSettings& settings = scene.render;  // --error replaces slices, precision and light buffer
-  const double aspect = static_cast<double>(settings.width) / settings.height;
-  const Camera camera = scene.camera.resolve(volume.bounds(), aspect);
 
   Image image;
   const Stopwatch render_time;
@@ -331,8 +319,6 @@ Command render_command(RenderOptions& o) {
             }},
            flag::text("--volume", "FILE|demo:NAME", "volume file or built-in volume (" + demo_list() + ")", s.volume,
                       o.volume),
-           flag::text("--tf", "FILE", "transfer function JSON (docs/FORMATS.md)", "a warm ramp over the data range",
-                      o.tf_path),
            {"--technique", "NAME", technique_list(), to_string(r.technique),
             [&o](std::string_view v) { return set_technique(o, v); }},
            {"--slices", "N", "slices across the volume's depth, 1 to " + std::to_string(RenderSettings::kMaxSlices),
@@ -389,10 +375,22 @@ Command render_command(RenderOptions& o) {
               return {};
             }},
        }});
+  c.groups.push_back(transfer_flag_group(o.transfer));
   c.groups.push_back(
       {"Camera",
        {
-           {"--camera-dir", "X,Y,Z", "view direction; the camera is fitted to the volume", format_vec(s.camera.direction),
+           {"--view", "NAME",
+            "look at one side: anterior, posterior, left, right, superior, inferior (of an oriented volume: "
+            "NIfTI, NRRD, MetaImage, DICOM), or +x, -x, +y, -y, +z, -z (seen from that side)",
+            "anterior for an oriented volume, else --camera-dir's default",
+            [&o](std::string_view v) -> Result<void> {
+              auto view = parse_view(v);
+              if (!view.ok()) return value::usage("--view: " + view.error().message);
+              o.view = *view;
+              return {};
+            }},
+           {"--camera-dir", "X,Y,Z", "view direction; the camera is fitted to the volume",
+            format_vec(CameraSpec::default_direction()),
             [&o](std::string_view v) -> Result<void> {
               VKVOL_ASSIGN(o.camera_dir, value::direction("--camera-dir", v));
               return {};
@@ -407,7 +405,7 @@ Command render_command(RenderOptions& o) {
               VKVOL_ASSIGN(o.camera_target, value::vec3("--camera-target", v));
               return {};
             }},
-           {"--camera-up", "X,Y,Z", "up direction", format_vec(s.camera.up),
+           {"--camera-up", "X,Y,Z", "up direction", "superior for an oriented volume, +z for --view +x..-y, else +y",
             [&o](std::string_view v) -> Result<void> {
               VKVOL_ASSIGN(o.camera_up, value::direction("--camera-up", v));
               return {};
@@ -425,10 +423,19 @@ Command render_command(RenderOptions& o) {
       {"Lighting (half-angle and translucent)",
        {
            {"--light-dir", "X,Y,Z", "a directional light travelling along this world direction",
-            "the scene's light, else (0.4,-1,-0.3)",
+            "the scene's light, else a key light from the viewer's upper left (see --light-camera-dir)",
             [&o, light_flag](std::string_view v) -> Result<void> {
               VKVOL_ASSIGN(o.light_dir, value::direction("--light-dir", v));
               light_flag("--light-dir");
+              return {};
+            }},
+           {"--light-camera-dir", "X,Y,Z",
+            "a directional light fixed to the camera, travelling along this direction of the camera's frame (x "
+            "right, y up, z towards the viewer), so it turns with the view",
+            format_vec(camera_key_light().direction),
+            [&o, light_flag](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(o.light_camera_dir, value::direction("--light-camera-dir", v));
+              light_flag("--light-camera-dir");
               return {};
             }},
            {"--light-pos", "X,Y,Z", "a point light at this world position", "none",
@@ -500,6 +507,10 @@ int run_render(std::span<const std::string> args) {
   std::vector<std::string> operands;
   if (const auto done = parse_or_exit(command, args, operands)) return *done;
   if (!operands.empty()) o.input = operands.front();
+  if (o.view && o.camera_dir) return fail("--view and --camera-dir both say where to look: give one", kExitUsage);
+  if (o.light_dir && o.light_camera_dir)
+    return fail("--light-dir (world) and --light-camera-dir (camera) both give the light's direction: give one",
+                kExitUsage);
   // --error chooses the slice count and the precision itself.
   if (o.error_target && (o.slices || o.sample_distance || o.precision))
     return fail("--error chooses slices and precision: it excludes --slices, --sample-distance and --precision",

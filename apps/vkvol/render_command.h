@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "flags.h"
+#include "transfer_flags.h"
 #include "volume_flags.h"
 #include "vkvol/light.h"
 #include "vkvol/render_settings.h"
@@ -18,13 +19,14 @@ namespace vkvol::cli {
 struct RenderOptions {
   std::string input;                           // positional SCENE.json or VOLUME
   std::optional<std::string> volume;           // --volume
-  std::optional<std::string> tf_path;          // --tf
+  TransferFlags transfer;                      // --tf, --window, --level
   std::optional<Technique> technique;
   std::optional<int> slices;
   std::optional<double> sample_distance;
   std::optional<double> error_target;          // --error: relative RMSE
   std::optional<glm::ivec2> size;
   std::optional<glm::dvec3> camera_dir, camera_pos, camera_target, camera_up;
+  std::optional<View> view;
   std::optional<double> fov_deg;
   bool ortho = false;
   std::optional<glm::dvec4> background;
@@ -40,7 +42,7 @@ struct RenderOptions {
   std::vector<std::string> outputs;            // -o, repeatable; empty: the scene's "output"
 
   // The light: any of these replaces the scene's first light (or the default one).
-  std::optional<glm::dvec3> light_dir, light_pos, light_color;
+  std::optional<glm::dvec3> light_dir, light_camera_dir, light_pos, light_color;
   std::optional<double> light_intensity;
   std::optional<glm::ivec2> light_buffer;
   std::optional<double> phase_g;

@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include "exit_status.h"
+#include "transfer_flags.h"
 #include "vkvol/engine.h"
 #include "vkvol/image.h"
 #include "vkvol/output.h"
@@ -76,15 +77,12 @@ double median(std::vector<double> v) {
 }  // namespace
 
 Command switching_report_command(SwitchingReportOptions& o) {
-  Command c;
-  c.name = "switching-report";
-  c.usage = "vkvol switching-report [SCENE.json] [options]";
-  c.summary =
+  Command c{"switching-report", "vkvol switching-report [SCENE.json] [options]",
       "Axis- vs view-aligned across a stack switch. Sweeps the camera about an axis across an axis-aligned stack "
       "switch (45°) and prints per frame the stack, the frame-to-frame difference (relative RMSE to the previous "
       "frame) and the error against the CPU reference (relative RMSE) of axis-aligned and view-aligned slicing at "
       "the same slice count; then both techniques' render times. The scene gives volume, transfer function, "
-      "projection and fov; its camera direction is replaced by the sweep.";
+      "projection and fov; its camera direction is replaced by the sweep."};
   const auto degrees = [](const char* flag, double& out) {
     return [flag, &out](std::string_view v) -> Result<void> {
       VKVOL_ASSIGN(out, value::number(flag, v));
@@ -154,18 +152,12 @@ int run_switching_report(std::span<const std::string> args) {
   auto loaded = load_volume(scene.volume, scene.load);
   if (!loaded.ok()) return fail(loaded.error());
   const Volume volume = std::move(loaded).value();
-  TransferFunction tf;
   if (o.tf_path) {
-    auto t = TransferFunction::load(*o.tf_path);
-    if (!t.ok()) return fail(t.error());
-    tf = std::move(t).value();
-  } else if (scene.transfer_function) {
-    tf = *scene.transfer_function;
-  } else {
-    const glm::dvec3 sp = volume.spacing();
-    tf = TransferFunction::default_for(volume.value_min(), volume.value_max(), std::min({sp.x, sp.y, sp.z}));
+    if (auto r = set_transfer_function(*o.tf_path, scene); !r.ok()) return fail(r.error());
   }
-  if (auto r = tf.validate(); !r.ok()) return fail(r.error());
+  auto resolved = resolve_scene(scene, volume);
+  if (!resolved.ok()) return fail(resolved.error());
+  const TransferFunction tf = resolved->tf;
 
   EngineOptions engine_options;
   engine_options.device = o.device;
@@ -174,6 +166,7 @@ int run_switching_report(std::span<const std::string> args) {
   if (auto r = engine->set_volume(volume); !r.ok()) return fail(r.error());
 
   RenderSettings settings = scene.render;
+  settings.technique = Technique::ViewAligned;  // emission-absorption, as both slicings here and their reference
   settings.width = o.size.x;
   settings.height = o.size.y;
   settings.sample_distance_world = 0.0;

@@ -36,7 +36,7 @@ TEST(ErrorTargetCli, RenderPrintsTheChoiceAndWritesTheImage) {
                             "--explain-only", "--quiet"});
   ASSERT_EQ(e.exit_code, 0) << e.err;
   EXPECT_EQ(e.out.rfind("error target: ", 0), 0u) << e.out;
-  EXPECT_NE(e.out.find("plan: view-aligned"), std::string::npos) << e.out;
+  EXPECT_NE(e.out.find("plan: half-angle"), std::string::npos) << e.out << "(the scene default: lit)";
 }
 
 TEST(ErrorTargetCli, BenchReportsEachTargetAndWhetherItWasMet) {

@@ -155,8 +155,8 @@ TEST(HostileInput, OverwriteKeepsTheModeAndNewFilesFollowTheUmask) {
 // A flag the technique does not read is said once, and the render still succeeds.
 TEST(HostileInput, IgnoredLightFlagsWarnOnce) {
   test::TempDir dir;
-  const auto r = run_vkvol({"render", "--quiet", "--volume", kDemo, "--size", "32x32", "--slices", "8", "--light-dir",
-                            "0,-1,0", "--phase-g", "0.3", "-o", dir.file("v.png")});
+  const auto r = run_vkvol({"render", "--quiet", "--volume", kDemo, "--size", "32x32", "--slices", "8", "--technique",
+                            "view-aligned", "--light-dir", "0,-1,0", "--phase-g", "0.3", "-o", dir.file("v.png")});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto err = lines_of(r.err);
   ASSERT_EQ(err.size(), 1u) << r.err;

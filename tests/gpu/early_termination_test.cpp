@@ -219,7 +219,7 @@ TEST_F(EarlyTermination, PredictionTurnsItOffForTheDemoCloud) {
   auto cloud = load_volume("demo:cloud?n=48");
   ASSERT_TRUE(cloud.ok()) << cloud.error().message;
   ASSERT_TRUE(engine().set_volume(*cloud).ok());
-  const Camera camera = scene->camera.resolve(cloud->bounds(), 1.0);
+  const Camera camera = scene->camera.resolve(cloud->bounds(), 1.0).value();
   RenderSettings s = scene->render;
   s.width = s.height = 128;
   for (Technique technique : {Technique::ViewAligned, Technique::HalfAngle}) {
@@ -254,7 +254,7 @@ TEST(TerminationEstimate, CoarseMatchesFullResolutionAndIsCheap) {
   ASSERT_TRUE(cloud.ok()) << cloud.error().message;
   const Box box = cloud->bounds();
   const TransferTable table = scene->transfer_function->bake(cloud->value_min(), cloud->value_max());
-  const Camera camera = scene->camera.resolve(box, 1.0);
+  const Camera camera = scene->camera.resolve(box, 1.0).value();
   const CameraMatrices matrices = camera_matrices(camera, box, 1.0);
   const plan::EyeSlicing slicing{matrices, camera.view_dir(), camera.view_dir(), box.diagonal() / 256, box,
                                    512, 512, 256, 16};

@@ -35,7 +35,7 @@ class EngineTest : public GpuTest {};
 TEST_F(EngineTest, RenderBeforeSetVolumeIsAnError) {
   auto fresh = Engine::create({});
   ASSERT_TRUE(fresh.ok()) << fresh.error().message;
-  auto image = fresh->render(TransferFunction::default_for(0, 1, 1), Camera{}, RenderSettings{});
+  auto image = fresh->render(test::normalized_ramp_tf(1), Camera{}, RenderSettings{});
   ASSERT_FALSE(image.ok());
   EXPECT_EQ(image.error().code, ErrorCode::InvalidArgument);
 }
@@ -57,7 +57,7 @@ TEST_F(EngineTest, InvalidSettingsAreRejectedBeforeAnyWork) {
   ASSERT_TRUE(engine().set_volume(*volume).ok());
   RenderSettings settings;
   settings.slices = 0;
-  auto image = engine().render(TransferFunction::default_for(0, 1, 1), Camera{}, settings);
+  auto image = engine().render(test::normalized_ramp_tf(1), Camera{}, settings);
   ASSERT_FALSE(image.ok());
   EXPECT_EQ(image.error().code, ErrorCode::InvalidArgument);
 }

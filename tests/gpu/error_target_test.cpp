@@ -55,7 +55,7 @@ TEST_P(ErrorTarget, ChosenSettingsMeetTheTargetAgainstTheReference) {
   RenderSettings base = scene.render;
   base.technique = c.technique;
   base.width = base.height = 64;  // the light buffer follows: 64² unless the choice raises it
-  const Camera camera = scene.camera.resolve(volume->bounds(), 1.0);
+  const Camera camera = scene.camera.resolve(volume->bounds(), 1.0).value();
   ReferenceOptions reference_options;
   reference_options.light_rays = c.light_rays;
   const glm::dvec3 spacing = volume->spacing();
@@ -92,7 +92,7 @@ TEST_F(ErrorTarget, LooserTargetFewerSlicesAndBadTargetsFail) {
   RenderSettings base = scene->render;
   base.technique = Technique::ViewAligned;
   base.width = base.height = 64;
-  const Camera camera = scene->camera.resolve(volume->bounds(), 1.0);
+  const Camera camera = scene->camera.resolve(volume->bounds(), 1.0).value();
   const TransferFunction& tf = *scene->transfer_function;
   auto loose = choose_for_error(engine(), *volume, tf, camera, {}, base, 0.02);
   auto tight = choose_for_error(engine(), *volume, tf, camera, {}, base, 0.002);
@@ -118,7 +118,7 @@ TEST_F(ErrorTarget, UnreachableTargetIsReportedNotAnError) {
   base.light_buffer_width = base.light_buffer_height = 16;
   ErrorTargetOptions options;
   options.max_light_buffer = 16;
-  const Camera camera = scene->camera.resolve(volume->bounds(), 1.0);
+  const Camera camera = scene->camera.resolve(volume->bounds(), 1.0).value();
   auto choice = choose_for_error(engine(), *volume, *scene->transfer_function, camera, scene->lights, base, 0.002, options);
   ASSERT_TRUE(choice.ok()) << choice.error().message;
   EXPECT_FALSE(choice->reachable);

@@ -89,18 +89,18 @@ TEST_F(StabilityTest, AnisotropicSpacing1To1To20) {
   }
 }
 
-// A constant volume (zero-width value range) with the default and a data-space transfer
+// A constant volume (zero-width value range) with a normalised and a data-space transfer
 // function: the slab's analytic opacity.
 TEST_F(StabilityTest, ConstantVolume) {
   const Volume cube = unit_cube(8, 7.0);
   const Camera camera = ortho_view(cube.bounds(), {0, 0, -1});
-  const TransferFunction def = TransferFunction::default_for(7.0, 7.0, 0.1);
-  // The default ramp puts constant data mid-range (normalized 0.5): α0 = 0.01 + (0.08 − 0.01)·0.5.
+  const TransferFunction def = test::normalized_ramp_tf(0.1);
+  // A normalised ramp puts constant data mid-range (normalized 0.5): α0 = 0.01 + (0.08 − 0.01)·0.5.
   const Image image = gpu(cube, def, camera, small_settings(16, 128));
-  expect_sane(image, "constant, default tf");
+  expect_sane(image, "constant, normalised tf");
   const double a0 = 0.01 + (0.08 - 0.01) * (0.5 - 0.35) / (0.65 - 0.35);
   const double exact = correct_opacity(a0, 0.1, 1.0);
-  VKVOL_MEASURED("constant volume, default tf: centre alpha %.6f, analytic %.6f\n", double(image.pixel(8, 8).a), exact);
+  VKVOL_MEASURED("constant volume, normalised tf: centre alpha %.6f, analytic %.6f\n", double(image.pixel(8, 8).a), exact);
   EXPECT_NEAR(image.pixel(8, 8).a, exact, 2e-3);
   TransferFunction data;
   data.reference_length = 0.5;
@@ -110,8 +110,8 @@ TEST_F(StabilityTest, ConstantVolume) {
 }
 
 // All zero, in every voxel type. A data-space transfer function that is clear at 0 gives the
-// background exactly; the default (normalized) one follows the constant-volume rule (a zero-width
-// range sits mid-ramp), giving the same uniform slab in every type.
+// background exactly; a normalised one follows the constant-volume rule (a zero-width range sits
+// mid-ramp), giving the same uniform slab in every type.
 TEST_F(StabilityTest, AllZeroVolume) {
   TransferFunction clear_at_zero;
   clear_at_zero.points = {{0.0, {1, 1, 1}, 0.0}, {1.0, {1, 1, 1}, 0.5}};
@@ -122,7 +122,7 @@ TEST_F(StabilityTest, AllZeroVolume) {
     const Image clear = gpu(v, clear_at_zero, camera, small_settings(16, 64));
     expect_sane(clear, to_string(type));
     EXPECT_EQ(max_alpha(clear), 0.0) << to_string(type);
-    const Image ramp = gpu(v, TransferFunction::default_for(0, 0, 1.0), camera, small_settings(16, 64));
+    const Image ramp = gpu(v, test::normalized_ramp_tf(1.0), camera, small_settings(16, 64));
     expect_sane(ramp, to_string(type));
     const double centre = ramp.pixel(8, 8).a;
     if (first_centre < 0.0) first_centre = centre;
@@ -156,9 +156,9 @@ TEST_F(StabilityTest, NanInfVoxelsFollowTheRule) {
   EXPECT_EQ(compare_images(from_dirty, from_clean).rmse, 0.0);
   EXPECT_GT(max_alpha(from_dirty), 0.01f);
 
-  // All NaN: no finite voxel, so everything becomes 0 (transparent under the default tf).
+  // All NaN: no finite voxel, so everything becomes 0 (transparent under the normalised ramp).
   Volume all_nan = test::constant_volume({4, 4, 4}, double(nan));
-  const Image empty = gpu(all_nan, TransferFunction::default_for(0, 1, 1), camera, settings);
+  const Image empty = gpu(all_nan, test::normalized_ramp_tf(1), camera, settings);
   expect_sane(empty, "all NaN");
 
   // Through a loader: a float32 raw file with NaN/±Inf is sanitised and the count reported.

@@ -11,7 +11,7 @@ namespace {
 TEST_F(StabilityTest, PrecisionOrders8Then16FThen32F) {
   auto cloud = make_demo_volume("demo:cloud?n=32");
   ASSERT_TRUE(cloud.ok()) << cloud.error().message;
-  const TransferFunction tf = TransferFunction::default_for(cloud->value_min(), cloud->value_max(), 0.02);
+  const TransferFunction tf = test::normalized_ramp_tf(0.02);
   const Camera camera = Camera::fit(cloud->bounds(), {-0.4, -0.5, -1}, Projection::Perspective, 1.0);
   RenderSettings settings = small_settings(32, 512);
   const Image ref = reference(*cloud, tf, camera, settings, 0.001);

@@ -59,6 +59,18 @@ Volume dense_ball(int n, double radius) {
   return v;
 }
 
+TransferFunction normalized_ramp_tf(double reference_length) {
+  TransferFunction tf;
+  tf.normalized = true;
+  tf.reference_length = reference_length;
+  tf.points = {{0.00, {0.00, 0.00, 0.00}, 0.00},
+               {0.10, {0.50, 0.08, 0.02}, 0.00},
+               {0.35, {0.90, 0.30, 0.05}, 0.01},
+               {0.65, {1.00, 0.70, 0.25}, 0.08},
+               {1.00, {1.00, 0.97, 0.90}, 0.50}};
+  return tf;
+}
+
 TransferFunction dense_tf() {
   TransferFunction tf;
   tf.normalized = true;

@@ -17,6 +17,9 @@ TransferFunction ramp_tf(double max_alpha = 0.3, double reference_length = 0.05)
 // A dense ball of radius `radius` in [-1, 1]³ with a soft edge (0.15 wide), n³ floats: with
 // dense_tf, central rays reach alpha 0.999 halfway through the 0.7 ball, grazing ones never do.
 Volume dense_ball(int n, double radius = 0.7);
+// A normalised warm ramp over the data range (vkvol's default before the histogram-based one):
+// clear up to 10 % of the range, 0.01 per reference length at 35 %, 0.08 at 65 %, 0.5 at the top.
+TransferFunction normalized_ramp_tf(double reference_length);
 // For dense_ball: colour varies with depth into the ball, so what an early-terminated pixel
 // misses is not its front colour.
 TransferFunction dense_tf();

@@ -110,4 +110,56 @@ std::string gzip_of(const std::string& bytes) {
   return out;
 }
 
+namespace {
+template <class T>
+void put(std::string& h, std::size_t offset, T v, bool big_endian) {
+  char b[sizeof(T)];
+  std::memcpy(b, &v, sizeof(T));
+  if (big_endian) std::reverse(b, b + sizeof(T));
+  std::memcpy(h.data() + offset, b, sizeof(T));
+}
+}  // namespace
+
+std::string nifti_header(const NiftiSpec& n) {
+  const bool be = n.big_endian;
+  const std::size_t size = n.version == 1 ? 348 : 540, data = n.version == 1 ? 352 : 544;
+  std::string h(data, '\0');
+  put<std::int32_t>(h, 0, std::int32_t(size), be);
+  const std::int64_t offset = n.vox_offset < 0 ? std::int64_t(data) : n.vox_offset;
+  if (n.version == 1) {
+    for (std::size_t i = 0; i < n.dim.size(); ++i) put<std::int16_t>(h, 40 + 2 * i, std::int16_t(n.dim[i]), be);
+    put<std::int16_t>(h, 70, std::int16_t(n.datatype), be);
+    put<float>(h, 76, n.pixdim0, be);
+    for (int i = 1; i < 4; ++i) put<float>(h, 76 + 4 * std::size_t(i), 0.5f * float(i), be);
+    put<float>(h, 108, float(offset), be);
+    put<float>(h, 112, float(n.slope), be);
+    put<float>(h, 116, float(n.inter), be);
+    put<std::int16_t>(h, 252, std::int16_t(n.qform_code), be);
+    put<std::int16_t>(h, 254, std::int16_t(n.sform_code), be);
+    for (std::size_t i = 0; i < 3; ++i) {
+      put<float>(h, 256 + 4 * i, float(n.quatern[i]), be);
+      put<float>(h, 268 + 4 * i, float(n.qoffset[i]), be);
+      for (std::size_t c = 0; c < 4; ++c) put<float>(h, 280 + 16 * i + 4 * c, float(n.srow[i][c]), be);
+    }
+    std::memcpy(h.data() + 344, "n+1\0", 4);
+  } else {
+    std::memcpy(h.data() + 4, "n+2\0\r\n\032\n", 8);
+    put<std::int16_t>(h, 12, std::int16_t(n.datatype), be);
+    for (std::size_t i = 0; i < n.dim.size(); ++i) put<std::int64_t>(h, 16 + 8 * i, n.dim[i], be);
+    put<double>(h, 104, double(n.pixdim0), be);
+    for (int i = 1; i < 4; ++i) put<double>(h, 104 + 8 * std::size_t(i), 0.5 * i, be);
+    put<std::int64_t>(h, 168, offset, be);
+    put<double>(h, 176, n.slope, be);
+    put<double>(h, 184, n.inter, be);
+    put<std::int32_t>(h, 344, n.qform_code, be);
+    put<std::int32_t>(h, 348, n.sform_code, be);
+    for (std::size_t i = 0; i < 3; ++i) {
+      put<double>(h, 352 + 8 * i, n.quatern[i], be);
+      put<double>(h, 376 + 8 * i, n.qoffset[i], be);
+      for (std::size_t c = 0; c < 4; ++c) put<double>(h, 400 + 32 * i + 8 * c, n.srow[i][c], be);
+    }
+  }
+  return h;
+}
+
 }  // namespace vkvol::test

@@ -8,6 +8,7 @@
 #include <glm/glm.hpp>
 
 #include <algorithm>
+#include <cstdint>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -38,6 +39,22 @@ std::string raw_bytes(const std::vector<T>& values, bool big_endian = false) {
     for (std::size_t i = 0; i < s.size(); i += sizeof(T)) std::reverse(s.begin() + long(i), s.begin() + long(i + sizeof(T)));
   return s;
 }
+
+// A NIfTI header built field by field (VTK writes one form only), the data to follow at
+// vox_offset. pixdim[1..3] are 0.5, 1, 1.5.
+struct NiftiSpec {
+  int version = 1;
+  bool big_endian = false;
+  std::vector<std::int64_t> dim = {3, 3, 2, 2};  // dim[0], then the sizes
+  int datatype = 4;                               // int16
+  float pixdim0 = 1.0f;                           // qfac
+  double slope = 0.0, inter = 0.0;
+  std::int64_t vox_offset = -1;                   // -1: right after the header
+  int qform_code = 0, sform_code = 0;
+  double quatern[3] = {0, 0, 0}, qoffset[3] = {0, 0, 0};
+  double srow[3][4] = {{0.5, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1.5, 0}};
+};
+std::string nifti_header(const NiftiSpec& spec);
 
 // A gzip (RFC 1952) stream of `bytes`, as NRRD's gzip encoding stores it.
 std::string gzip_of(const std::string& bytes);

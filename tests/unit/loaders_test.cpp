@@ -31,6 +31,8 @@ namespace {
 
 using test::gzip_of;
 using test::make_image;
+using test::nifti_header;
+using test::NiftiSpec;
 using test::pattern;
 using test::raw_bytes;
 using test::read_bytes;
@@ -215,13 +217,24 @@ TEST(Loaders, DirectionMatrixFlipAndRotation) {
   EXPECT_EQ(v->value(0, 1, 0), pattern(VTK_UNSIGNED_CHAR, 0, 0));
   EXPECT_NE(v->description.find("flipped y"), std::string::npos);
 
-  const double c = std::cos(0.3), s = std::sin(0.3);
+  // Rotated up to 30°: shown on the nearest axis-aligned grid, and said so.
+  double c = std::cos(0.3), s = std::sin(0.3);
   image->SetDirectionMatrix(c, -s, 0, s, c, 0, 0, 0, 1);
   write_vti(dir.file("rot.vti"), image);
-  auto rotated = load_volume(dir.file("rot.vti"));
+  auto slight = load_volume(dir.file("rot.vti"));
+  ASSERT_TRUE(slight.ok()) << slight.error().message;
+  EXPECT_EQ(slight->dims(), glm::ivec3(3, 2, 2));
+  EXPECT_NE(slight->description.find("rotated 17 degrees"), std::string::npos) << slight->description;
+  EXPECT_EQ(slight->value(1, 1, 0), pattern(VTK_UNSIGNED_CHAR, 4, 0));
+  // Further, the nearest grid would misplace the data: refused, naming the file and the angle.
+  c = std::cos(0.7), s = std::sin(0.7);
+  image->SetDirectionMatrix(c, -s, 0, s, c, 0, 0, 0, 1);
+  write_vti(dir.file("rot40.vti"), image);
+  auto rotated = load_volume(dir.file("rot40.vti"));
   ASSERT_FALSE(rotated.ok());
   EXPECT_EQ(rotated.error().code, ErrorCode::Unsupported);
-  EXPECT_NE(rotated.error().message.find("rot.vti"), std::string::npos);
+  EXPECT_NE(rotated.error().message.find("rot40.vti"), std::string::npos);
+  EXPECT_NE(rotated.error().message.find("40 degrees"), std::string::npos) << rotated.error().message;
 }
 
 TEST(Loaders, MetaImageTransformMatrixFlips) {
@@ -240,12 +253,21 @@ TEST(Loaders, MetaImageTransformMatrixFlips) {
   EXPECT_EQ(v->value(2, 1, 0), 4.0);
   EXPECT_NE(v->description.find("MetaImage"), std::string::npos);
 
-  const std::string rotated = "ObjectType = Image\nNDims = 3\nTransformMatrix = 0 1 0 -1 0 0 0 0 1\n"
-                              "DimSize = 3 2 1\nElementType = MET_FLOAT\nElementDataFile = LOCAL\n";
-  write_bytes(dir.file("r.mha"), rotated + raw_bytes(values));
+  // A quarter turn: row i of TransformMatrix is axis i's direction (ITK's reading), so the file's
+  // i runs along world +y and its j along world -x; the voxels are reordered onto the world axes.
+  const std::string turned = "ObjectType = Image\nNDims = 3\nTransformMatrix = 0 1 0 -1 0 0 0 0 1\n"
+                             "DimSize = 3 2 1\nElementType = MET_FLOAT\nElementDataFile = LOCAL\n";
+  write_bytes(dir.file("r.mha"), turned + raw_bytes(values));
   auto r = load_volume(dir.file("r.mha"));
-  ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.error().code, ErrorCode::Unsupported);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->dims(), glm::ivec3(2, 3, 1));
+  EXPECT_DOUBLE_EQ(r->origin().x, -1.0);
+  EXPECT_DOUBLE_EQ(r->origin().y, 0.0);
+  for (int y = 0; y < 3; ++y)
+    for (int x = 0; x < 2; ++x) EXPECT_EQ(r->value(x, y, 0), values[std::size_t(y + 3 * (1 - x))]) << x << "," << y;
+  EXPECT_NE(r->description.find("file axes j,i,k along x,y,z"), std::string::npos) << r->description;
+  EXPECT_NE(r->description.find("flipped x"), std::string::npos) << r->description;
+  EXPECT_FALSE(r->anatomy.has_value()) << "no AnatomicalOrientation: not a patient's data";
 }
 
 // ---- NRRD (VTK 9.1 has no writer) ---------------------------------------------------------------
@@ -321,52 +343,6 @@ TEST(Loaders, VtiCutShortFailsInEveryEncoding) {
 
 // NIfTI headers built field by field, so every variant is exact: version 1 and 2, byte order,
 // scaling, more than three dimensions, and fields a hostile file gets wrong.
-struct NiftiSpec {
-  int version = 1;
-  bool big_endian = false;
-  std::vector<std::int64_t> dim = {3, 3, 2, 2};  // dim[0], then the sizes
-  int datatype = 4;                               // int16
-  float pixdim0 = 1.0f;
-  double slope = 0.0, inter = 0.0;
-  std::int64_t vox_offset = -1;                   // -1: right after the header
-};
-
-template <class T>
-void put(std::string& h, std::size_t offset, T v, bool big_endian) {
-  char b[sizeof(T)];
-  std::memcpy(b, &v, sizeof(T));
-  if (big_endian) std::reverse(b, b + sizeof(T));
-  std::memcpy(h.data() + offset, b, sizeof(T));
-}
-
-std::string nifti_header(const NiftiSpec& n) {
-  const bool be = n.big_endian;
-  const std::size_t size = n.version == 1 ? 348 : 540, data = n.version == 1 ? 352 : 544;
-  std::string h(data, '\0');
-  put<std::int32_t>(h, 0, std::int32_t(size), be);
-  const std::int64_t offset = n.vox_offset < 0 ? std::int64_t(data) : n.vox_offset;
-  if (n.version == 1) {
-    for (std::size_t i = 0; i < n.dim.size(); ++i) put<std::int16_t>(h, 40 + 2 * i, std::int16_t(n.dim[i]), be);
-    put<std::int16_t>(h, 70, std::int16_t(n.datatype), be);
-    put<float>(h, 76, n.pixdim0, be);
-    for (int i = 1; i < 4; ++i) put<float>(h, 76 + 4 * std::size_t(i), 0.5f * float(i), be);
-    put<float>(h, 108, float(offset), be);
-    put<float>(h, 112, float(n.slope), be);
-    put<float>(h, 116, float(n.inter), be);
-    std::memcpy(h.data() + 344, "n+1\0", 4);
-  } else {
-    std::memcpy(h.data() + 4, "n+2\0\r\n\032\n", 8);
-    put<std::int16_t>(h, 12, std::int16_t(n.datatype), be);
-    for (std::size_t i = 0; i < n.dim.size(); ++i) put<std::int64_t>(h, 16 + 8 * i, n.dim[i], be);
-    put<double>(h, 104, double(n.pixdim0), be);
-    for (int i = 1; i < 4; ++i) put<double>(h, 104 + 8 * std::size_t(i), 0.5 * i, be);
-    put<std::int64_t>(h, 168, offset, be);
-    put<double>(h, 176, n.slope, be);
-    put<double>(h, 184, n.inter, be);
-  }
-  return h;
-}
-
 TEST(Loaders, NiftiVersionsByteOrdersScalingAndVolumes) {
   TempDir dir;
   std::vector<std::int16_t> values(3 * 2 * 2 * 2);
@@ -401,15 +377,66 @@ TEST(Loaders, NiftiVersionsByteOrdersScalingAndVolumes) {
   ASSERT_TRUE(s.ok()) << s.error().message;
   EXPECT_EQ(s->type(), VoxelType::Float32);
   EXPECT_EQ(s->value(1, 0, 0), 0.5 * values[1] + 10.0);
-  // qfac −1 reverses the slices.
-  NiftiSpec mirrored;
-  mirrored.dim = {3, 3, 2, 2};
-  mirrored.pixdim0 = -1.0f;
-  write_bytes(dir.file("q.nii"), nifti_header(mirrored) + raw_bytes(std::vector<std::int16_t>(values.begin(), values.begin() + 12)));
-  auto q = load_volume(dir.file("q.nii"));
-  ASSERT_TRUE(q.ok()) << q.error().message;
-  EXPECT_EQ(q->value(0, 0, 0), double(values[6]));
-  EXPECT_EQ(q->value(0, 0, 1), double(values[0]));
+}
+
+// Where a NIfTI grid lies: the sform when its code is set, else the qform (with qfac), else
+// pixdim alone in no patient frame.
+TEST(Loaders, NiftiQformAndSformPlaceTheGridInRas) {
+  TempDir dir;
+  std::vector<std::int16_t> values(3 * 2 * 2);
+  for (std::size_t i = 0; i < values.size(); ++i) values[i] = std::int16_t(i);
+  const auto load = [&](const NiftiSpec& spec) {
+    write_bytes(dir.file("o.nii"), nifti_header(spec) + raw_bytes(values));
+    auto v = load_volume(dir.file("o.nii"));
+    EXPECT_TRUE(v.ok()) << v.error().message;
+    return v.ok() ? std::move(v).value() : Volume{};
+  };
+  // No matrix: qfac means nothing (it belongs to the qform), the grid is pixdim from 0.
+  NiftiSpec plain;
+  plain.pixdim0 = -1.0f;
+  const Volume p = load(plain);
+  EXPECT_EQ(p.value(0, 0, 0), 0.0);
+  EXPECT_EQ(p.origin(), glm::dvec3(0.0));
+  EXPECT_FALSE(p.anatomy.has_value());
+
+  // The qform: identity rotation, qfac -1 mirrors the slice axis, the offset places voxel 0.
+  NiftiSpec q = plain;
+  q.qform_code = 1;
+  q.qoffset[0] = 10, q.qoffset[1] = 20, q.qoffset[2] = 30;
+  const Volume qv = load(q);
+  ASSERT_TRUE(qv.anatomy.has_value());
+  EXPECT_EQ(*qv.anatomy, AnatomicalFrame::ras());
+  EXPECT_EQ(qv.value(0, 0, 0), double(values[6]));  // the slices run backwards
+  EXPECT_EQ(qv.value(0, 0, 1), double(values[0]));
+  EXPECT_DOUBLE_EQ(qv.origin().z, 30.0 - 1.5);
+  EXPECT_DOUBLE_EQ(qv.origin().x, 10.0);
+  EXPECT_NE(qv.description.find("flipped z"), std::string::npos) << qv.description;
+
+  // A quarter turn about z in the qform: the file's i runs along world +y, its j along -x.
+  NiftiSpec turned = plain;
+  turned.pixdim0 = 1.0f;
+  turned.qform_code = 1;
+  turned.quatern[2] = std::sqrt(0.5);  // d = sin(45°)
+  const Volume t = load(turned);
+  EXPECT_EQ(t.dims(), glm::ivec3(2, 3, 2));
+  EXPECT_DOUBLE_EQ(t.spacing().x, 1.0);
+  EXPECT_DOUBLE_EQ(t.spacing().y, 0.5);
+  EXPECT_EQ(t.value(1, 0, 0), double(values[0]));  // world x runs against the file's j
+  EXPECT_EQ(t.value(0, 2, 0), double(values[2 + 3]));
+
+  // The sform wins over the qform; a negative x column is a left-to-right (LAS) file.
+  NiftiSpec s = turned;
+  s.sform_code = 2;
+  s.srow[0][0] = -3.0, s.srow[0][3] = 78.0;
+  s.srow[1][1] = 3.0, s.srow[1][3] = -112.0;
+  s.srow[2][2] = 3.0, s.srow[2][3] = -50.0;
+  const Volume sv = load(s);
+  EXPECT_EQ(sv.dims(), glm::ivec3(3, 2, 2));
+  EXPECT_EQ(sv.spacing(), glm::dvec3(3.0));
+  EXPECT_DOUBLE_EQ(sv.origin().x, 78.0 - 6.0);
+  EXPECT_DOUBLE_EQ(sv.origin().y, -112.0);
+  EXPECT_EQ(sv.value(0, 0, 0), double(values[2]));
+  EXPECT_EQ(*sv.anatomy, AnatomicalFrame::ras());
 }
 
 TEST(Loaders, NiftiHostileHeadersFailNamingTheFile) {

@@ -172,7 +172,7 @@ TEST(CameraSpec, ExplicitLookAtIsKeptVerbatim) {
   spec.ortho_height = 4.0;
   spec.near_plane = 0.25;
   spec.far_plane = 30.0;
-  const Camera c = spec.resolve(Box{}, 1.5);
+  const Camera c = spec.resolve(Box{}, 1.5).value();
   EXPECT_EQ(c.projection, Projection::Orthographic);
   EXPECT_EQ(c.position, *spec.position);
   EXPECT_EQ(c.target, *spec.target);
@@ -188,7 +188,7 @@ TEST(CameraSpec, ExplicitLookAtWithoutOrthoHeightUsesTheFittedOne) {
   CameraSpec spec;
   spec.projection = Projection::Orthographic;
   spec.position = glm::dvec3(1.0, 0.5, 20.0);  // target defaults to the box centre
-  const Camera c = spec.resolve(box, 1.0);
+  const Camera c = spec.resolve(box, 1.0).value();
   const Camera fitted = Camera::fit(box, glm::normalize(box.center() - *spec.position),
                                     Projection::Orthographic, 1.0, spec.fov_y_deg);
   EXPECT_EQ(c.target, box.center());
@@ -203,14 +203,14 @@ TEST(CameraSpec, FitModeLooksAlongTheDirectionAndAppliesOverrides) {
   spec.projection = Projection::Orthographic;
   spec.ortho_height = 7.0;
   spec.near_plane = 0.5;
-  const Camera c = spec.resolve(box, 2.0);
+  const Camera c = spec.resolve(box, 2.0).value();
   EXPECT_NEAR(glm::dot(c.view_dir(), glm::dvec3(0.0, 0.0, -1.0)), 1.0, 1e-12);
   EXPECT_EQ(c.ortho_height, 7.0);
   EXPECT_EQ(c.near_plane, 0.5);
   EXPECT_EQ(c.projection, Projection::Orthographic);
 
   spec.target = glm::dvec3(0.5, 0.0, 0.0);
-  const Camera aimed = spec.resolve(box, 2.0);
+  const Camera aimed = spec.resolve(box, 2.0).value();
   EXPECT_EQ(aimed.target, *spec.target);
   EXPECT_NEAR(glm::dot(aimed.view_dir(), glm::dvec3(0.0, 0.0, -1.0)), 1.0, 1e-12);
 }

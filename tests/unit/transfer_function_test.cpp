@@ -122,17 +122,6 @@ TEST(TransferTable, StepAndNormalizedAndEmpty) {
   for (const glm::vec4& e : empty.entries) EXPECT_EQ(e.a, 0.0f);
 }
 
-TEST(TransferFunction, DefaultIsValidAndTransparentAtTheLowEnd) {
-  const TransferFunction tf = TransferFunction::default_for(-5.0, 5.0, 0.25);
-  ASSERT_TRUE(tf.validate().ok());
-  EXPECT_EQ(tf.reference_length, 0.25);
-  const TransferTable t = tf.bake(-5.0, 5.0);
-  EXPECT_EQ(t.lookup(-5.0).a, 0.0);
-  EXPECT_EQ(t.lookup(-4.5).a, 0.0);
-  EXPECT_GT(t.lookup(5.0).a, 0.0);
-  EXPECT_GT(t.lookup(5.0).r, 0.9);
-}
-
 TEST(TransferFunction, ValidateNamesThePoint) {
   TransferFunction tf = three_points();
   tf.points[2].value = 12.0;

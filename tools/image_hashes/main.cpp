@@ -45,6 +45,13 @@ vkvol::Light default_light() {
   return light;
 }
 
+// CameraSpec::resolve returns a Camera before the first-use work and a Result<Camera> after it.
+vkvol::Camera camera_of(const vkvol::Camera& camera) { return camera; }
+template <class R>
+vkvol::Camera camera_of(const R& resolved) {
+  return resolved.value();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -63,10 +70,8 @@ int main(int argc, char** argv) {
       continue;
     }
     Case c{scene, std::move(v).value(), {}, s->camera, s->lights, s->render};
-    const glm::dvec3 sp = c.volume.spacing();
-    c.tf = s->transfer_function ? *s->transfer_function
-                                : vkvol::TransferFunction::default_for(c.volume.value_min(), c.volume.value_max(),
-                                                                       std::min({sp.x, sp.y, sp.z}));
+    // A fixed ramp where the scene has none: the default itself changed after the redesign.
+    c.tf = s->transfer_function ? *s->transfer_function : vkvol::test::ramp_tf();
     cases.push_back(std::move(c));
   }
   // The GPU tests' volumes, with their ramp and a light from above.
@@ -104,7 +109,7 @@ int main(int argc, char** argv) {
         vkvol::EngineTuning tuning;
         tuning.prune = prune;
         VKVOL_SET_TUNING(*engine, tuning);
-        const vkvol::Camera cam = c.camera.resolve(c.volume.bounds(), double(s.width) / s.height);
+        const vkvol::Camera cam = camera_of(c.camera.resolve(c.volume.bounds(), double(s.width) / s.height));
         auto image = engine->render(c.tf, cam, c.lights, s);
         if (!image.ok()) return std::fprintf(stderr, "%s: %s\n", c.name.c_str(), image.error().message.c_str()), 1;
         std::printf("%s %s %s %016llx\n", c.name.c_str(), vkvol::to_string(t), prune ? "pruned" : "full",

@@ -45,15 +45,12 @@ Result<void> parse_axis(std::string_view axis, std::string_view list, BenchOptio
 }  // namespace
 
 Command bench_command(BenchOptions& o) {
-  Command c;
-  c.name = "bench";
-  c.usage = "vkvol bench [SCENE.json ...] [options]";
-  c.summary =
+  Command c{"bench", "vkvol bench [SCENE.json ...] [options]",
       "Speed against error over a sweep of settings. For every point of a sweep over technique x slices x "
       "precision x light-buffer size, times frames (GPU timestamps, per pass, host clock) and measures the error "
       "against a converged CPU reference (cached). Writes bench.csv, bench.json, bench.md and one SVG plot per "
       "scene to --out; columns in docs/PERFORMANCE.md. Progress on stderr. Scenes default to the demo cloud at "
-      "256^3, as scenes/demo.json.";
+      "256^3, as scenes/demo.json."};
   c.max_operands = -1;
   c.groups.push_back(
       {"",

@@ -66,16 +66,11 @@ Result<SceneCase> load_case(const std::string& path, const BenchOptions& o) {
   if (o.volume) c.scene.volume = *o.volume;
   c.volume_spec = c.scene.volume;
   VKVOL_ASSIGN(c.volume, load_volume(c.scene.volume, c.scene.load));
-  if (c.scene.transfer_function) {
-    c.tf = *c.scene.transfer_function;
-  } else {
-    const glm::dvec3 sp = c.volume.spacing();
-    c.tf = TransferFunction::default_for(c.volume.value_min(), c.volume.value_max(), std::min({sp.x, sp.y, sp.z}));
-  }
-  VKVOL_TRY(c.tf.validate());
-  c.lights = c.scene.lights;
-  if (c.lights.empty()) c.lights.push_back(Light{});
-  c.lights.resize(1);  // half-angle takes one light
+  VKVOL_ASSIGN(const ResolvedScene resolved, resolve_scene(c.scene, c.volume));
+  c.tf = resolved.tf;
+  // Every lit point of the sweep needs one light, whatever technique the scene names.
+  c.lights = resolved.lights.empty() ? std::vector<Light>{camera_key_light()} : resolved.lights;
+  c.lights.resize(1);
   return c;
 }
 
@@ -160,8 +155,9 @@ Result<void> run_sweep(Engine& engine, std::vector<SceneCase>& cases, SweepPlan&
     RenderSettings base = c.scene.render;
     base.sample_distance_world = 0.0;
     const glm::ivec2 sz = o.size.value_or(glm::ivec2(base.width, base.height));
-    const Camera camera = c.scene.camera.resolve(box, double(sz.x) / sz.y);
-    const Camera error_camera = c.scene.camera.resolve(box, double(error_size.x) / error_size.y);
+    VKVOL_ASSIGN(const Camera camera, c.scene.camera.resolve(box, double(sz.x) / sz.y, c.volume.anatomy));
+    VKVOL_ASSIGN(const Camera error_camera,
+                 c.scene.camera.resolve(box, double(error_size.x) / error_size.y, c.volume.anatomy));
 
     // Throughput ceiling: view-aligned slices at the image size, 256 of them.
     if (!o.no_ceiling) {

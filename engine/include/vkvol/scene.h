@@ -18,32 +18,68 @@
 
 namespace vkvol {
 
-// Camera as written in a scene: either a view direction (fitted to the volume) or an explicit
-// look-at.
+// The six sides of the volume a camera can face: the patient's for an oriented volume
+// (Volume::anatomy), the box's along its axes for any. "anterior" is seen from the front, "+x"
+// from the +x side.
+enum class View { Anterior, Posterior, Left, Right, Superior, Inferior, PlusX, MinusX, PlusY, MinusY, PlusZ, MinusZ };
+Result<View> parse_view(std::string_view name);  // "anterior", ..., "+x", "-z"
+const char* to_string(View view);
+bool is_anatomical(View view);
+
+// Camera as written in a scene. What faces the volume, first given first: an explicit look-at
+// (`position`), a view direction (fitted to the box), a named view; with none, an oriented volume
+// is seen from the front (anterior) with superior up and any other along default_direction()
+// with +y up.
 struct CameraSpec {
   Projection projection = Projection::Perspective;
-  glm::dvec3 direction{-0.4, -0.5, -1.0};   // direction the camera looks along (fit mode)
-  std::optional<glm::dvec3> position;       // explicit look-at when set
+  std::optional<glm::dvec3> direction;  // the direction the camera looks along (fit mode)
+  std::optional<View> view;
+  std::optional<glm::dvec3> position;   // explicit look-at when set
   std::optional<glm::dvec3> target;
-  glm::dvec3 up{0.0, 1.0, 0.0};
+  // Unset: the view's own (superior for the patient's sides, anterior looking down or up at them;
+  // +z for the x and y sides of the box, +y for its z sides and the default direction).
+  std::optional<glm::dvec3> up;
   double fov_y_deg = 30.0;
   std::optional<double> ortho_height;
   double near_plane = 0.0, far_plane = 0.0;
 
-  // Resolves to a concrete camera for a volume box and image aspect.
-  Camera resolve(const Box& box, double aspect) const;
+  static glm::dvec3 default_direction() { return {-0.4, -0.5, -1.0}; }
+
+  // A concrete camera for a volume box, image aspect and patient frame. Fails for a patient view
+  // (anterior, ...) of a volume without a frame.
+  Result<Camera> resolve(const Box& box, double aspect,
+                         const std::optional<AnatomicalFrame>& anatomy = std::nullopt) const;
 };
+
+// The render settings of a scene that does not say: lit (half-angle, so shadows give depth) at
+// 32f, whose eye and light buffers cost as much as 16f's on lavapipe but add no rounding error.
+// RenderSettings{} itself stays the engine's plain default (view-aligned, 16f).
+RenderSettings scene_render_defaults();
 
 struct Scene {
   std::string volume = "demo:cloud";          // path or demo:NAME
   LoadOptions load;
-  std::optional<TransferFunction> transfer_function;  // none: the default for the data range
+  // The transfer function: this one, else the preset named, else the default for the data
+  // (vkvol/presets.h); then moved onto the window when one is given.
+  std::optional<TransferFunction> transfer_function;
+  std::string preset;
+  std::optional<glm::dvec2> window_level;     // (window, level)
   CameraSpec camera;
-  RenderSettings render;
+  RenderSettings render = scene_render_defaults();
   std::string output;                         // .png or .exr; empty: the CLI's -o is required
   bool exr_float = false;                     // EXR pixels as 32-bit float instead of half
-  std::vector<Light> lights;
+  std::vector<Light> lights;                  // none: a lit technique gets camera_key_light()
+  std::vector<std::string> warnings;          // from reading it (what an imported file asks for that vkvol ignores)
 };
+
+// A scene made concrete for its volume and image size.
+struct ResolvedScene {
+  TransferFunction tf;
+  std::string tf_source;  // what chose it: "the scene", "preset ct-bone", "default ct-bone: <why>"
+  Camera camera;
+  std::vector<Light> lights;  // as the scene gives them (camera-space lights stay so)
+};
+Result<ResolvedScene> resolve_scene(const Scene& scene, const Volume& volume);
 
 // Parses a scene. Relative paths inside it are resolved against `base_dir`. Unknown keys and bad
 // values are errors naming the key and `source`.

@@ -97,9 +97,18 @@ class TransferFunction {
 
   // Parses the JSON form (see docs/FORMATS.md). `source` names the file in error messages.
   static Result<TransferFunction> from_json(std::string_view text, std::string_view source);
-  static Result<TransferFunction> load(const std::string& path);
-  // A readable default over a data range: transparent at the low end, a warm ramp above.
-  static TransferFunction default_for(double value_min, double value_max, double reference_length);
+  // Reads a file in any form vkvol reads (docs/FORMATS.md): its own JSON, a ParaView
+  // colour/opacity preset (.json), a 3D Slicer volume property (.vp) or presets file (.xml); an
+  // entry of a file holding several is chosen as FILE#NAME. What the file asks for that vkvol does
+  // not apply is appended to `warnings`, one line each.
+  static Result<TransferFunction> load(const std::string& spec, std::vector<std::string>* warnings = nullptr);
+
+  // The same function with its value span moved linearly onto [level − window/2, level + window/2]
+  // (window/level, as CT and MR viewers use it). The span runs from the last transparent point
+  // before the first visible one to the last point, so the window is where the material appears.
+  // A normalised function is made absolute over [value_min, value_max] first. Fails for a window
+  // that is not finite and > 0, or a function without a visible span.
+  Result<TransferFunction> windowed(double window, double level, double value_min, double value_max) const;
 
   // Checks sortedness, ranges and finiteness; the message names the offending point.
   Result<void> validate() const;

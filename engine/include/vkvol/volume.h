@@ -11,9 +11,12 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "vkvol/histogram.h"
 #include "vkvol/result.h"
 
 namespace vkvol {
@@ -35,6 +38,17 @@ struct Box {
   glm::dvec3 corner(int i) const {
     return {(i & 1) ? max.x : min.x, (i & 2) ? max.y : min.y, (i & 4) ? max.z : min.z};
   }
+};
+
+// The patient's anatomical directions in world space, for data whose format carries them: unit
+// world vectors pointing to the patient's left, posterior and superior. The default is DICOM's
+// LPS patient space; NIfTI's is RAS.
+struct AnatomicalFrame {
+  glm::dvec3 left{1.0, 0.0, 0.0}, posterior{0.0, 1.0, 0.0}, superior{0.0, 0.0, 1.0};
+
+  static AnatomicalFrame lps() { return {}; }
+  static AnatomicalFrame ras() { return {{-1.0, 0.0, 0.0}, {0.0, -1.0, 0.0}, {0.0, 0.0, 1.0}}; }
+  bool operator==(const AnatomicalFrame&) const = default;
 };
 
 class Volume {
@@ -69,10 +83,32 @@ class Volume {
   // Minimum and maximum over all voxels; computed on first use and cached.
   double value_min() const;
   double value_max() const;
-  // Recomputes the cached range after the data was modified through data()/set_value().
+  // The distribution of the values; computed on first use and cached (copies share it).
+  const Histogram& histogram() const;
+  // Recomputes the cached range (and drops the histogram) after the data was modified through
+  // data(); set_value() does both itself.
   void update_range();
 
+  // Calls f(double) with every voxel's raw value, in memory order.
+  template <class F>
+  void for_each_value(F&& f) const {
+    const std::size_t n = voxel_count();
+    auto scan = [&](const auto* p) {
+      for (std::size_t i = 0; i < n; ++i) f(double(p[i]));
+    };
+    switch (type_) {
+      case VoxelType::UInt8: scan(reinterpret_cast<const std::uint8_t*>(data_.data())); break;
+      case VoxelType::UInt16: scan(reinterpret_cast<const std::uint16_t*>(data_.data())); break;
+      case VoxelType::Int16: scan(reinterpret_cast<const std::int16_t*>(data_.data())); break;
+      case VoxelType::Float32: scan(reinterpret_cast<const float*>(data_.data())); break;
+    }
+  }
+
   std::string description;  // where it came from, for `vkvol info` and error messages
+  // Set by the loaders of formats that say where the patient is (NIfTI with a qform or sform, NRRD
+  // in an anatomical space, MetaImage with an anatomical orientation, DICOM); the default view
+  // faces the patient's front with superior up.
+  std::optional<AnatomicalFrame> anatomy;
 
  private:
   void compute_range() const;
@@ -84,6 +120,7 @@ class Volume {
   std::vector<std::byte> data_;
   mutable bool range_valid_ = false;
   mutable double min_ = 0.0, max_ = 0.0;
+  mutable std::shared_ptr<const Histogram> histogram_;
 };
 
 }  // namespace vkvol

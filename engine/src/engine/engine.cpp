@@ -97,11 +97,12 @@ Result<RenderPlan> Engine::plan(const TransferFunction& tf, const Camera& camera
                                const RenderSettings& settings) {
   if (!impl_->volume) return make_error(ErrorCode::InvalidArgument, "Engine::plan called before set_volume");
   VKVOL_TRY(validate_frame(impl_->volume->desc().bounds, tf, camera, lights, settings));
+  const std::vector<Light> world_lights = lights_in_world(lights, camera);
   render::VolumeTexture& texture = impl_->volume->texture();
   const TransferTable table = tf.bake(texture.value_min(), texture.value_max());
   const CameraMatrices matrices =
       camera_matrices(camera, texture.bounds(), double(settings.width) / double(settings.height));
-  VKVOL_ASSIGN(plan::FramePlan plan, impl_->make_plan(tf, table, camera, matrices, lights, settings));
+  VKVOL_ASSIGN(plan::FramePlan plan, impl_->make_plan(tf, table, camera, matrices, world_lights, settings));
   return plan.report;
 }
 
@@ -134,8 +135,9 @@ Result<Image> Engine::render(const TransferFunction& tf, const Camera& camera, s
   if (!impl_->volume) return make_error(ErrorCode::InvalidArgument, "Engine::render called before set_volume");
   VKVOL_TRY(validate_frame(impl_->volume->desc().bounds, tf, camera, lights, settings));
   vk::Context& ctx = *impl_->ctx;
+  const std::vector<Light> world_lights = lights_in_world(lights, camera);
 
-  FrameReplay::Inputs inputs{tf, camera, {lights.begin(), lights.end()}, settings, impl_->tuning};
+  FrameReplay::Inputs inputs{tf, camera, world_lights, settings, impl_->tuning};
   FrameReplay& replay = impl_->replay;
   VKVOL_ASSIGN(render::PassTimer* timer, impl_->pass_timer());
   if (impl_->tuning.replay && replay.can_replay(inputs)) {
@@ -146,14 +148,16 @@ Result<Image> Engine::render(const TransferFunction& tf, const Camera& camera, s
   } else {
     const bool same = replay.same_as_last(inputs);
     replay.recording();
-    VKVOL_ASSIGN(const FrameReplay::Results results, impl_->record_frame(tf, camera, lights, settings, timer));
+    VKVOL_ASSIGN(const FrameReplay::Results results,
+                 impl_->record_frame(tf, camera, world_lights, settings, timer));
     replay.recorded(std::move(inputs), results, same);
   }
   const FrameReplay::Results& frame = replay.results();
   auto read = impl_->eye.read(ctx, settings.background);
-  if (!read.ok() && read.error().code == ErrorCode::InvalidArgument && !lights.empty() && is_lit(settings.technique)) {
+  if (!read.ok() && read.error().code == ErrorCode::InvalidArgument && !world_lights.empty() &&
+      is_lit(settings.technique)) {
     // Name the input most likely to blame: the light's radiance.
-    const Light& l = lights[0];
+    const Light& l = world_lights[0];
     return make_error(ErrorCode::InvalidArgument, read.error().message + " (lights[0].intensity is " +
                                                       std::to_string(l.intensity) + ", its colour peaks at " +
                                                       std::to_string(std::max({l.color.r, l.color.g, l.color.b})) + ")");

@@ -210,7 +210,8 @@ Result<vtkSmartPointer<vtkImageData>> run_reader(vtkAlgorithm* reader, const std
 // vtkDICOMImageReader on a directory orders slices and rows its own way and drops the image
 // position, so each file is read alone and the series is assembled here: slices sorted by image
 // position patient (z), rows kept in file order, pixel spacing taken as (row, column).
-Result<vtkSmartPointer<vtkImageData>> read_dicom_series(const std::string& dir) {
+// `oriented`: every slice gave its image orientation (the series is in DICOM's LPS patient space).
+Result<vtkSmartPointer<vtkImageData>> read_dicom_series(const std::string& dir, bool& oriented) {
   namespace fs = std::filesystem;
   std::vector<std::string> files;
   std::error_code ec;
@@ -229,6 +230,7 @@ Result<vtkSmartPointer<vtkImageData>> read_dicom_series(const std::string& dir) 
     glm::dvec3 position;
   };
   std::vector<Slice> slices;
+  oriented = true;
   for (const auto& file : files) {
     auto reader = vtkSmartPointer<vtkDICOMImageReader>::New();
     reader->SetFileName(file.c_str());
@@ -237,6 +239,7 @@ Result<vtkSmartPointer<vtkImageData>> read_dicom_series(const std::string& dir) 
     auto near = [&](int i, double v) { return std::fabs(double(o[i]) - v) < 1e-4; };
     const bool absent = near(0, 0) && near(1, 0) && near(2, 0) && near(3, 0) && near(4, 0) && near(5, 0);
     const bool identity = near(0, 1) && near(1, 0) && near(2, 0) && near(3, 0) && near(4, 1) && near(5, 0);
+    oriented = oriented && !absent;
     if (!absent && !identity)
       return make_error(ErrorCode::Unsupported,
                         file + ": oblique DICOM slices (image orientation patient is not 1\\0\\0\\0\\1\\0) "
@@ -287,7 +290,8 @@ Result<vtkSmartPointer<vtkImageData>> read_dicom_series(const std::string& dir) 
 
 Result<Volume> load_series(const std::string& path, int component) {
   auto parse_error = [&](const std::string& what) { return make_error(ErrorCode::Parse, path + ": " + what); };
-  VKVOL_ASSIGN(vtkSmartPointer<vtkImageData> image, read_dicom_series(path));
+  bool oriented = false;
+  VKVOL_ASSIGN(vtkSmartPointer<vtkImageData> image, read_dicom_series(path, oriented));
   vtkPointData* point_data = image->GetPointData();
   vtkDataArray* scalars = point_data ? point_data->GetScalars() : nullptr;
   if (!scalars && point_data && point_data->GetNumberOfArrays() > 0) scalars = point_data->GetArray(0);
@@ -315,6 +319,7 @@ Result<Volume> load_series(const std::string& path, int component) {
   if (vtkMatrix3x3* m = image->GetDirectionMatrix())
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) geometry.direction[r * 3 + c] = m->GetElement(r, c);
+  if (oriented) geometry.anatomy = AnatomicalFrame::lps();
 
   VKVOL_ASSIGN(const int chosen, choose_component(components, component, path));
   std::vector<std::string> notes;
@@ -334,7 +339,7 @@ Result<Volume> load_series(const std::string& path, int component) {
   volume.update_range();
   std::filesystem::path p(path);
   const std::string name = p.has_filename() ? p.filename().string() : p.parent_path().filename().string();
-  finish_volume(volume, placed, name + " (DICOM series)", std::move(notes));
+  VKVOL_TRY(finish_volume(volume, placed, name + " (DICOM series)", std::move(notes)));
   return volume;
 }
 

@@ -190,7 +190,7 @@ Result<Volume> load_legacy_vtk(const std::string& path, int component) {
   VKVOL_ASSIGN(Volume volume, read_payload(file, layout, placed.spacing, placed.origin));
   std::vector<std::string> notes;
   if (components > 1) notes.push_back("component " + std::to_string(chosen) + " of " + std::to_string(components));
-  finish_volume(volume, placed, std::filesystem::path(path).filename().string() + " (legacy VTK)", std::move(notes));
+  VKVOL_TRY(finish_volume(volume, placed, std::filesystem::path(path).filename().string() + " (legacy VTK)", std::move(notes)));
   return volume;
 }
 

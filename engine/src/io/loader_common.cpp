@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <sstream>
 
 namespace vkvol::io {
@@ -10,31 +11,71 @@ std::string dims_string(glm::ivec3 d) {
   return std::to_string(d.x) + "x" + std::to_string(d.y) + "x" + std::to_string(d.z);
 }
 
-Result<PlacedGeometry> place_axis_aligned(const SourceGeometry& s, const std::string& name) {
-  double scale = 0.0;
-  for (double e : s.direction) {
-    if (!std::isfinite(e)) return make_error(ErrorCode::Parse, name + ": direction matrix is not finite");
-    scale = std::max(scale, std::fabs(e));
+namespace {
+
+// Source axes onto world axes, with mirroring, in one copy (the flips alone are done in place).
+Result<Volume> reorder_axes(const Volume& source, const PlacedGeometry& p) {
+  VKVOL_ASSIGN(Volume out, Volume::create(p.dims, source.type(), p.spacing, p.origin));
+  const glm::ivec3 sd = source.dims();
+  const std::size_t size = voxel_size_bytes(source.type());
+  const std::size_t source_stride[3] = {1, std::size_t(sd.x), std::size_t(sd.x) * std::size_t(sd.y)};
+  std::size_t stride[3], start = 0;  // source offsets per step along each world axis
+  std::ptrdiff_t step[3];
+  for (int w = 0; w < 3; ++w) {
+    stride[w] = source_stride[p.source_axis[std::size_t(w)]];
+    step[w] = p.flip[std::size_t(w)] ? -std::ptrdiff_t(stride[w]) : std::ptrdiff_t(stride[w]);
+    if (p.flip[std::size_t(w)]) start += std::size_t(p.dims[w] - 1) * stride[w];
   }
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c)
-      if (r != c && std::fabs(s.direction[r * 3 + c]) > 1e-6 * scale)
-        return make_error(ErrorCode::Unsupported,
-                          name + ": rotated volumes are not supported (the direction matrix is not "
-                                 "diagonal); resample it to an axis-aligned grid");
-  PlacedGeometry p;
+  const std::byte* in = source.data();
+  std::byte* o = out.data();
+  for (int k = 0; k < p.dims.z; ++k)
+    for (int j = 0; j < p.dims.y; ++j) {
+      std::ptrdiff_t at = std::ptrdiff_t(start) + k * step[2] + j * step[1];
+      for (int i = 0; i < p.dims.x; ++i, at += step[0], o += size) std::memcpy(o, in + std::size_t(at) * size, size);
+    }
+  out.update_range();
+  return out;
+}
+
+}  // namespace
+
+Result<PlacedGeometry> place_axis_aligned(const SourceGeometry& s, const std::string& name) {
   static const char* kAxis[3] = {"x", "y", "z"};
-  for (int a = 0; a < 3; ++a) {
-    const double step = s.spacing[a] * s.direction[a * 3 + a];
-    if (!std::isfinite(step) || step == 0.0)
-      return make_error(ErrorCode::Parse, name + ": spacing along " + kAxis[a] +
-                                              " must be finite and non-zero");
-    if (!std::isfinite(s.origin[a]))
-      return make_error(ErrorCode::Parse, name + ": origin is not finite");
-    p.flip[a] = step < 0.0;
-    p.spacing[a] = std::fabs(step);
-    // Flipping moves the first sample to the far end, so the box keeps its place.
-    p.origin[a] = p.flip[a] ? s.origin[a] + double(s.dims[a] - 1) * step : s.origin[a];
+  for (double e : s.direction)
+    if (!std::isfinite(e)) return make_error(ErrorCode::Parse, name + ": direction matrix is not finite");
+  for (int a = 0; a < 3; ++a)
+    if (!std::isfinite(s.origin[a])) return make_error(ErrorCode::Parse, name + ": origin is not finite");
+  PlacedGeometry p;
+  p.anatomy = s.anatomy;
+  // Each source axis goes to the world axis its direction is nearest; the angle between the two
+  // is how far this grid is from the axis-aligned one it is shown on.
+  std::array<bool, 3> taken{false, false, false};
+  for (int c = 0; c < 3; ++c) {
+    const glm::dvec3 column(s.direction[c], s.direction[3 + c], s.direction[6 + c]);
+    const double length = glm::length(column);
+    const double step_length = std::fabs(s.spacing[c]) * length;
+    if (!std::isfinite(step_length) || step_length == 0.0)
+      return make_error(ErrorCode::Parse, name + ": spacing along " + kAxis[c] + " must be finite and non-zero");
+    int w = 0;
+    for (int r = 1; r < 3; ++r)
+      if (std::fabs(column[r]) > std::fabs(column[w])) w = r;
+    const double cosine = std::fabs(column[w]) / length;
+    const double degrees = glm::degrees(std::acos(std::clamp(cosine, 0.0, 1.0)));
+    if (taken[std::size_t(w)] || degrees > kMaxRotationDeg)
+      return make_error(ErrorCode::Unsupported,
+                        name + ": the grid is rotated " + std::to_string(int(std::lround(degrees))) +
+                            " degrees from the world axes (vkvol shows grids within " +
+                            std::to_string(int(kMaxRotationDeg)) + " degrees on the nearest axis-aligned "
+                            "one); resample it to an axis-aligned grid");
+    taken[std::size_t(w)] = true;
+    p.rotation_deg = std::max(p.rotation_deg, degrees);
+    const double step = std::copysign(step_length, s.spacing[c] * column[w]);
+    p.source_axis[std::size_t(w)] = c;
+    p.dims[w] = s.dims[c];
+    p.flip[std::size_t(w)] = step < 0.0;
+    p.spacing[w] = std::fabs(step);
+    // Mirroring moves the first sample to the far end, so the box keeps its place.
+    p.origin[w] = p.flip[std::size_t(w)] ? s.origin[w] + double(s.dims[c] - 1) * step : s.origin[w];
   }
   return p;
 }
@@ -59,17 +100,6 @@ void flip_axis(Volume& v, int axis) {
   v.update_range();
 }
 
-std::vector<std::string> apply_flips(Volume& v, const PlacedGeometry& p) {
-  std::string axes;
-  static const char* kAxis[3] = {"x", "y", "z"};
-  for (int a = 0; a < 3; ++a)
-    if (p.flip[a]) {
-      flip_axis(v, a);
-      axes += (axes.empty() ? "" : ",") + std::string(kAxis[a]);
-    }
-  if (axes.empty()) return {};
-  return {"flipped " + axes};
-}
 
 std::size_t replace_non_finite(Volume& v) {
   if (v.type() != VoxelType::Float32) return 0;
@@ -106,12 +136,33 @@ Result<int> choose_component(int components, int requested, const std::string& n
   return requested < 0 ? 0 : requested;
 }
 
-void finish_volume(Volume& volume, const PlacedGeometry& placed, const std::string& label,
-                   std::vector<std::string> notes) {
-  for (auto& n : apply_flips(volume, placed)) notes.push_back(n);
+Result<void> finish_volume(Volume& volume, const PlacedGeometry& placed, const std::string& label,
+                           std::vector<std::string> notes) {
+  static const char* kAxis[3] = {"x", "y", "z"};
+  std::string mirrored;
+  for (int w = 0; w < 3; ++w)
+    if (placed.flip[std::size_t(w)]) mirrored += (mirrored.empty() ? "" : ",") + std::string(kAxis[w]);
+  if (placed.permuted()) {
+    VKVOL_ASSIGN(volume, reorder_axes(volume, placed));
+    std::string order;
+    for (int w = 0; w < 3; ++w) order += (w ? "," : "") + std::string("ijk").substr(std::size_t(placed.source_axis[std::size_t(w)]), 1);
+    notes.push_back("file axes " + order + " along x,y,z");
+  } else {
+    for (int a = 0; a < 3; ++a)
+      if (placed.flip[std::size_t(a)]) flip_axis(volume, a);
+  }
+  if (!mirrored.empty()) notes.push_back("flipped " + mirrored);
+  if (placed.rotation_deg > 0.01) {
+    std::ostringstream angle;
+    angle.precision(2);
+    angle << placed.rotation_deg;
+    notes.push_back("rotated " + angle.str() + " degrees from the world axes, shown on the nearest axis-aligned grid");
+  }
   if (const std::size_t bad = replace_non_finite(volume))
     notes.push_back("replaced " + std::to_string(bad) + " non-finite voxels");
+  volume.anatomy = placed.anatomy;
   volume.description = make_description(label, notes);
+  return {};
 }
 
 std::string make_description(const std::string& base, const std::vector<std::string>& notes) {

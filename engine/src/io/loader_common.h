@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,31 +15,41 @@
 
 namespace vkvol::io {
 
-// A source grid as a file describes it: world(ijk) = origin + direction * (spacing ⊙ ijk).
+// A source grid as a file describes it: world(ijk) = origin + direction * (spacing ⊙ ijk), the
+// world being the file's physical space (its patient space for medical formats).
 struct SourceGeometry {
   glm::ivec3 dims{0};
   glm::dvec3 spacing{1.0};  // may be negative
   glm::dvec3 origin{0.0};
-  std::array<double, 9> direction{1, 0, 0, 0, 1, 0, 0, 0, 1};  // row-major 3x3
+  std::array<double, 9> direction{1, 0, 0, 0, 1, 0, 0, 0, 1};  // row-major 3x3: column c is source axis c
+  std::optional<AnatomicalFrame> anatomy;  // the patient's directions in that space, when the format says
 };
 
-// The same grid with positive spacing; `flip[a]` says the data must be mirrored on axis a so
-// that the world box is unchanged.
+// The same grid on the world axes with positive spacing. World axis w holds source axis
+// `source_axis[w]`, running against it when `flip[w]`; the world box is the source's.
 struct PlacedGeometry {
+  glm::ivec3 dims{1};  // per world axis
   glm::dvec3 spacing{1.0};
   glm::dvec3 origin{0.0};
+  std::array<int, 3> source_axis{0, 1, 2};
   std::array<bool, 3> flip{false, false, false};
-};
+  // How far the direction matrix is from the axis-aligned grid used, in degrees: rotated data up to
+  // kMaxRotationDeg is shown on the nearest axis-aligned grid (and says so in its description).
+  double rotation_deg = 0.0;
+  std::optional<AnatomicalFrame> anatomy;
 
-// Fails with Unsupported for a rotated (non-diagonal) direction matrix and with Parse for
-// zero or non-finite spacing/origin. `name` is the file, for messages.
+  bool permuted() const { return source_axis != std::array<int, 3>{0, 1, 2}; }
+};
+inline constexpr double kMaxRotationDeg = 30.0;
+
+// Places the grid on the world axes: each source axis goes to the world axis its direction is
+// nearest, flipped where it runs backwards. Fails with Unsupported for a grid rotated more than
+// kMaxRotationDeg from every axis-aligned one, with Parse for zero or non-finite spacing/origin.
+// `name` is the file, for messages.
 Result<PlacedGeometry> place_axis_aligned(const SourceGeometry& source, const std::string& name);
 
 // Mirrors the voxels of `volume` along `axis` (0 = x).
 void flip_axis(Volume& volume, int axis);
-
-// Applies the flips of `placed` and returns the notes ("flipped x,z") for the description.
-std::vector<std::string> apply_flips(Volume& volume, const PlacedGeometry& placed);
 
 // Replaces NaN/Inf voxels of a Float32 volume (see the rule at the definition) and returns how
 // many were replaced; other types have none.
@@ -66,9 +77,10 @@ std::string dims_string(glm::ivec3 dims);
 // fails when several exist and none was chosen, or the choice is out of range.
 Result<int> choose_component(int components, int requested, const std::string& name);
 
-// What every loader does last: mirror the flipped axes, apply the non-finite voxel rule and
+// What every loader does last, on the volume read in the source's axis order: put the axes on
+// the world's (reorder, mirror), apply the non-finite voxel rule, keep the anatomical frame and
 // describe the volume ("head.nrrd (NRRD), component 1 of 3, flipped y").
-void finish_volume(Volume& volume, const PlacedGeometry& placed, const std::string& label,
-                   std::vector<std::string> notes);
+Result<void> finish_volume(Volume& volume, const PlacedGeometry& placed, const std::string& label,
+                           std::vector<std::string> notes);
 
 }  // namespace vkvol::io

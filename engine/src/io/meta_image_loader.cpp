@@ -1,10 +1,12 @@
 #include "io/meta_image_loader.h"
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <vector>
 
 #include "io/loader_common.h"
@@ -108,6 +110,34 @@ class Header {
   std::map<std::string, std::string> fields_;
 };
 
+// The world (LPS) direction of each axis from an orientation code such as "RAI"; none for a code
+// that is not one ("???" from writers that do not know).
+std::optional<std::array<glm::dvec3, 3>> anatomical_axes(const std::string& code) {
+  std::array<glm::dvec3, 3> axes{};
+  std::array<bool, 3> used{false, false, false};
+  const std::string c = util::lower_ascii(code);
+  bool ok = c.size() == 3;
+  for (std::size_t a = 0; ok && a < 3; ++a) {
+    int w = -1;
+    double sign = 1.0;
+    switch (c[a]) {
+      case 'r': w = 0; break;  // from the right: towards the left, +x in LPS
+      case 'l': w = 0, sign = -1.0; break;
+      case 'a': w = 1; break;  // from anterior: towards posterior, +y
+      case 'p': w = 1, sign = -1.0; break;
+      case 'i': w = 2; break;  // from inferior: towards superior, +z
+      case 's': w = 2, sign = -1.0; break;
+      default: ok = false; continue;
+    }
+    ok = !used[std::size_t(w)];
+    used[std::size_t(w)] = true;
+    axes[a] = glm::dvec3(0.0);
+    axes[a][w] = sign;
+  }
+  if (!ok) return std::nullopt;
+  return axes;
+}
+
 }  // namespace
 
 Result<Volume> load_meta_image(const std::string& path, int component) {
@@ -170,10 +200,20 @@ Result<Volume> load_meta_image(const std::string& path, int component) {
     VKVOL_ASSIGN(const std::vector<double> origin, h.numbers(key, n));
     for (std::size_t a = 0; a < origin.size(); ++a) geometry.origin[int(a)] = origin[a];
   }
+  // MetaImage's physical space is ITK's: LPS. An AnatomicalOrientation ("RAI": each letter the
+  // side its axis comes from, so RAI is LPS itself) marks the data as a patient's; it gives the
+  // axes when no matrix does.
+  const std::string* code = h.find("AnatomicalOrientation");
+  if (const auto axes = code ? anatomical_axes(*code) : std::nullopt) {
+    geometry.anatomy = AnatomicalFrame::lps();
+    for (std::size_t c = 0; c < 3; ++c)
+      for (std::size_t r = 0; r < 3; ++r) geometry.direction[r * 3 + c] = (*axes)[c][int(r)];
+  }
+  // Row i of TransformMatrix is the direction of axis i (ITK's reading of the key).
   for (const char* key : {"TransformMatrix", "Rotation", "Orientation"}) {
     VKVOL_ASSIGN(const std::vector<double> m, h.numbers(key, n * n));
-    for (std::size_t r = 0; r < n && !m.empty(); ++r)
-      for (std::size_t c = 0; c < n; ++c) geometry.direction[r * 3 + c] = m[r * n + c];
+    for (std::size_t c = 0; c < n && !m.empty(); ++c)
+      for (std::size_t r = 0; r < n; ++r) geometry.direction[r * 3 + c] = m[c * n + r];
   }
   VKVOL_ASSIGN(const PlacedGeometry placed, place_axis_aligned(geometry, path));
 
@@ -223,7 +263,7 @@ Result<Volume> load_meta_image(const std::string& path, int component) {
   VKVOL_ASSIGN(Volume volume, read_payload(data, layout, placed.spacing, placed.origin));
   std::vector<std::string> notes;
   if (channels > 1) notes.push_back("component " + std::to_string(chosen) + " of " + std::to_string(channels));
-  finish_volume(volume, placed, std::filesystem::path(path).filename().string() + " (MetaImage)", std::move(notes));
+  VKVOL_TRY(finish_volume(volume, placed, std::filesystem::path(path).filename().string() + " (MetaImage)", std::move(notes)));
   return volume;
 }
 

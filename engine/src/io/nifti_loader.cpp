@@ -26,6 +26,9 @@ struct NiftiHeader {
   double pixdim[8] = {};
   std::int64_t vox_offset = 0;
   double scl_slope = 0.0, scl_inter = 0.0;
+  int qform_code = 0, sform_code = 0;
+  double quatern[3] = {}, qoffset[3] = {};  // b, c, d; x, y, z
+  double srow[3][4] = {};
 };
 
 template <class T>
@@ -90,6 +93,13 @@ Result<NiftiHeader> parse_header(std::span<const std::byte> h, const std::string
     n.vox_offset = std::int64_t(offset);
     n.scl_slope = field<float>(p, 112, n.swap);
     n.scl_inter = field<float>(p, 116, n.swap);
+    n.qform_code = field<std::int16_t>(p, 252, n.swap);
+    n.sform_code = field<std::int16_t>(p, 254, n.swap);
+    for (int i = 0; i < 3; ++i) {
+      n.quatern[i] = field<float>(p, 256 + 4 * std::size_t(i), n.swap);
+      n.qoffset[i] = field<float>(p, 268 + 4 * std::size_t(i), n.swap);
+      for (int c = 0; c < 4; ++c) n.srow[i][c] = field<float>(p, 280 + 16 * std::size_t(i) + 4 * std::size_t(c), n.swap);
+    }
   } else {
     if (std::memcmp(p + 4, "n+2\0", 4) != 0) return parse_error(path, "not a NIfTI-2 file (no n+2 magic)");
     n.datatype = field<std::int16_t>(p, 12, n.swap);
@@ -98,6 +108,13 @@ Result<NiftiHeader> parse_header(std::span<const std::byte> h, const std::string
     n.vox_offset = field<std::int64_t>(p, 168, n.swap);
     n.scl_slope = field<double>(p, 176, n.swap);
     n.scl_inter = field<double>(p, 184, n.swap);
+    n.qform_code = field<std::int32_t>(p, 344, n.swap);
+    n.sform_code = field<std::int32_t>(p, 348, n.swap);
+    for (int i = 0; i < 3; ++i) {
+      n.quatern[i] = field<double>(p, 352 + 8 * std::size_t(i), n.swap);
+      n.qoffset[i] = field<double>(p, 376 + 8 * std::size_t(i), n.swap);
+      for (int c = 0; c < 4; ++c) n.srow[i][c] = field<double>(p, 400 + 32 * std::size_t(i) + 8 * std::size_t(c), n.swap);
+    }
   }
   if (n.dim[0] < 1 || n.dim[0] > 7) return parse_error(path, "dim[0] must be in [1, 7], got " + std::to_string(n.dim[0]));
   for (int i = 1; i <= n.dim[0]; ++i)
@@ -106,6 +123,62 @@ Result<NiftiHeader> parse_header(std::span<const std::byte> h, const std::string
   if (n.vox_offset < std::int64_t(n.version == 1 ? kHeader1 : kHeader2))
     return parse_error(path, "vox_offset " + std::to_string(n.vox_offset) + " lies inside the header");
   return n;
+}
+
+// Where the grid lies in the scanner's RAS+ space: the sform when its code is set, else the qform
+// (quaternion, offset, pixdim and qfac), else pixdim alone with no anatomical frame (NIfTI's
+// "method 1"). A matrix that is not finite or has a zero column is ignored, with a note.
+SourceGeometry nifti_geometry(const NiftiHeader& h, glm::ivec3 dims, std::vector<std::string>& notes) {
+  SourceGeometry g;
+  g.dims = dims;
+  for (int a = 0; a < 3; ++a) {
+    const double s = std::fabs(h.pixdim[a + 1]);
+    g.spacing[a] = std::isfinite(s) && s > 0.0 ? s : 1.0;  // a missing pixdim means unit spacing
+  }
+  auto usable = [](const SourceGeometry& m) {
+    for (double e : m.direction)
+      if (!std::isfinite(e)) return false;
+    for (int c = 0; c < 3; ++c)
+      if (!(glm::length(glm::dvec3(m.direction[c], m.direction[3 + c], m.direction[6 + c])) > 0.0)) return false;
+    return std::isfinite(m.origin.x) && std::isfinite(m.origin.y) && std::isfinite(m.origin.z);
+  };
+  if (h.sform_code > 0) {
+    SourceGeometry m = g;
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) m.direction[std::size_t(r * 3 + c)] = h.srow[r][c];
+      m.origin[r] = h.srow[r][3];
+    }
+    // The columns carry the spacing: split it out so the direction is unit length.
+    for (int c = 0; c < 3; ++c) {
+      const double length = glm::length(glm::dvec3(m.direction[std::size_t(c)], m.direction[std::size_t(3 + c)],
+                                                   m.direction[std::size_t(6 + c)]));
+      m.spacing[c] = length;
+      for (int r = 0; r < 3 && length > 0.0; ++r) m.direction[std::size_t(r * 3 + c)] /= length;
+    }
+    if (usable(m)) {
+      m.anatomy = AnatomicalFrame::ras();
+      return m;
+    }
+    notes.push_back("sform ignored (not finite or degenerate)");
+  }
+  if (h.qform_code > 0) {
+    SourceGeometry m = g;
+    const double b = h.quatern[0], c = h.quatern[1], d = h.quatern[2];
+    const double a = std::sqrt(std::max(0.0, 1.0 - (b * b + c * c + d * d)));
+    const double rotation[9] = {a * a + b * b - c * c - d * d, 2 * (b * c - a * d), 2 * (b * d + a * c),
+                                2 * (b * c + a * d), a * a + c * c - b * b - d * d, 2 * (c * d - a * b),
+                                2 * (b * d - a * c), 2 * (c * d + a * b), a * a + d * d - c * c - b * b};
+    const double qfac = h.pixdim[0] < 0.0 ? -1.0 : 1.0;  // −1: the slice axis runs against the rotation
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) m.direction[std::size_t(r * 3 + k)] = rotation[r * 3 + k] * (k == 2 ? qfac : 1.0);
+    for (int r = 0; r < 3; ++r) m.origin[r] = h.qoffset[r];
+    if (usable(m)) {
+      m.anatomy = AnatomicalFrame::ras();
+      return m;
+    }
+    notes.push_back("qform ignored (not finite)");
+  }
+  return g;
 }
 
 Result<SampleType> sample_type(int datatype, const std::string& path) {
@@ -146,12 +219,8 @@ Result<Volume> load_nifti_volume(const std::string& path, int component) {
   if (volumes > (1 << 20)) return parse_error(path, "more than 2^20 volumes");
   VKVOL_ASSIGN(const int chosen, choose_component(int(volumes), component, path));
 
-  SourceGeometry geometry;
-  geometry.dims = dims;
-  for (int a = 0; a < 3; ++a) {
-    const double s = std::fabs(h.pixdim[a + 1]);
-    geometry.spacing[a] = std::isfinite(s) && s > 0.0 ? s : 1.0;  // a missing pixdim means unit spacing
-  }
+  std::vector<std::string> notes;
+  const SourceGeometry geometry = nifti_geometry(h, dims, notes);
   VKVOL_ASSIGN(const PlacedGeometry placed, place_axis_aligned(geometry, path));
 
   const std::uint64_t voxel_bytes = std::uint64_t(dims.x) * std::uint64_t(dims.y) * std::uint64_t(dims.z) *
@@ -190,7 +259,6 @@ Result<Volume> load_nifti_volume(const std::string& path, int component) {
       at += n;
     }
   }
-  std::vector<std::string> notes;
   if (volumes > 1) notes.push_back("volume " + std::to_string(chosen) + " of " + std::to_string(volumes));
   if (scaled) {
     float* f = reinterpret_cast<float*>(volume.data());
@@ -198,13 +266,7 @@ Result<Volume> load_nifti_volume(const std::string& path, int component) {
     notes.push_back("scaled by scl_slope " + std::to_string(h.scl_slope) + ", scl_inter " + std::to_string(h.scl_inter));
   }
   volume.update_range();
-  // qfac = pixdim[0] = −1 says the slice axis is mirrored against the qform's rotation; reading
-  // the slices in reverse keeps the grid right-handed in that frame (as VTK's reader does).
-  if (h.pixdim[0] < 0.0) {
-    flip_axis(volume, 2);
-    notes.push_back("slices reversed (qfac -1)");
-  }
-  finish_volume(volume, placed, std::filesystem::path(path).filename().string() + " (NIfTI)", std::move(notes));
+  VKVOL_TRY(finish_volume(volume, placed, std::filesystem::path(path).filename().string() + " (NIfTI)", std::move(notes)));
   return volume;
 }
 

@@ -169,8 +169,7 @@ Result<NrrdHeader> parse_nrrd_header(std::string_view text, const std::string& p
       if (!h.has_type)
         return make_error(ErrorCode::Unsupported, path + ": unsupported NRRD type '" + util::printable(value) + "'");
     } else if (field == "encoding") {
-      std::string e = value;
-      for (auto& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
+      const std::string e = util::lower_ascii(value);
       if (e == "raw") h.encoding = "raw";
       else if (e == "ascii" || e == "txt" || e == "text") h.encoding = "ascii";
       else if (e == "gzip" || e == "gz") h.encoding = "gzip";
@@ -188,6 +187,15 @@ Result<NrrdHeader> parse_nrrd_header(std::string_view text, const std::string& p
     } else if (field == "space") {
       if (value.find("time") != std::string::npos)
         return make_error(ErrorCode::Unsupported, path + ": NRRD spaces with time are not supported");
+      // The anatomical spaces; scanner-xyz and the 3D-handed ones say nothing of the patient.
+      const std::string space = util::lower_ascii(value);
+      if (space == "right-anterior-superior" || space == "ras") {
+        h.geometry.anatomy = AnatomicalFrame::ras();
+      } else if (space == "left-anterior-superior" || space == "las") {
+        h.geometry.anatomy = AnatomicalFrame{{1, 0, 0}, {0, -1, 0}, {0, 0, 1}};
+      } else if (space == "left-posterior-superior" || space == "lps") {
+        h.geometry.anatomy = AnatomicalFrame::lps();
+      }
     } else if (field == "space dimension") {
       if (value != "3") return make_error(ErrorCode::Unsupported, path + ": only a 3D NRRD space is supported");
     } else if (field == "space origin") {

@@ -68,7 +68,7 @@ Result<Volume> load_nrrd_volume(const std::string& path, int component) {
   VKVOL_ASSIGN(Volume volume, read_payload(data, layout, placed.spacing, placed.origin));
   std::vector<std::string> notes;
   if (h.components > 1) notes.push_back("component " + std::to_string(chosen) + " of " + std::to_string(h.components));
-  finish_volume(volume, placed, std::filesystem::path(path).filename().string() + " (NRRD)", std::move(notes));
+  VKVOL_TRY(finish_volume(volume, placed, std::filesystem::path(path).filename().string() + " (NRRD)", std::move(notes)));
   return volume;
 }
 

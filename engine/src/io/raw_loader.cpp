@@ -115,7 +115,7 @@ Result<Volume> parse_raw_volume(std::span<const std::byte> bytes, const RawLayou
   VKVOL_ASSIGN(const PlacedGeometry placed, place_raw(layout, name));
   VKVOL_ASSIGN(Volume volume,
                decode_payload_bytes(bytes, payload_layout(layout), placed.spacing, placed.origin, name));
-  finish_volume(volume, placed, label(name, layout), {});
+  VKVOL_TRY(finish_volume(volume, placed, label(name, layout), {}));
   return volume;
 }
 
@@ -126,7 +126,7 @@ Result<Volume> load_raw_volume(const std::string& path, const RawLayout& layout)
   if (file.size() != expected) return size_mismatch(path, file.size(), expected, layout);
   VKVOL_ASSIGN(const PlacedGeometry placed, place_raw(layout, path));
   VKVOL_ASSIGN(Volume volume, read_payload(file, payload_layout(layout), placed.spacing, placed.origin));
-  finish_volume(volume, placed, label(path, layout), {});
+  VKVOL_TRY(finish_volume(volume, placed, label(path, layout), {}));
   return volume;
 }
 

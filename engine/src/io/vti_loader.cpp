@@ -16,145 +16,15 @@
 #include "io/payload.h"
 #include "util/file_input.h"
 #include "util/text.h"
+#include "util/xml.h"
 
 namespace vkvol::io {
 namespace {
 
+using Element = util::XmlElement;
+
 // The XML before the appended data is the header; beyond this it is no image header.
 constexpr std::uint64_t kMaxXmlBytes = 256u << 20;
-
-// ---- A small XML reader: elements, attributes and text, no DTDs or namespaces ---------------------
-
-struct Element {
-  std::string name;
-  std::map<std::string, std::string> attributes;
-  std::string text;  // character data directly inside (data arrays)
-  std::vector<Element> children;
-
-  const std::string* attribute(const std::string& key) const {
-    const auto it = attributes.find(key);
-    return it == attributes.end() ? nullptr : &it->second;
-  }
-  const Element* child(const std::string& child_name) const {
-    for (const Element& c : children)
-      if (c.name == child_name) return &c;
-    return nullptr;
-  }
-};
-
-class XmlReader {
- public:
-  XmlReader(std::string_view text, std::string path) : text_(text), path_(std::move(path)) {}
-
-  // The document element, parsed up to (not into) an <AppendedData> element, whose raw contents
-  // are not XML; `appended_at` is then the offset of its '_' marker plus one.
-  Result<Element> document(std::optional<std::uint64_t>& appended_at, std::string& appended_encoding) {
-    skip_prolog();
-    Element root;
-    VKVOL_TRY(element(root, 0, appended_at, appended_encoding));
-    return root;
-  }
-
- private:
-  Error fail(const std::string& what) const {
-    return make_error(ErrorCode::Parse, util::printable(path_) + ": invalid VTK XML: " + what + " (at byte " +
-                                            std::to_string(at_) + ")");
-  }
-  bool starts(std::string_view s) const { return text_.substr(at_, s.size()) == s; }
-  void skip_space() {
-    while (at_ < text_.size() && (text_[at_] == ' ' || text_[at_] == '\t' || text_[at_] == '\n' || text_[at_] == '\r'))
-      ++at_;
-  }
-  // <?xml ...?>, comments and white space before the document element.
-  void skip_prolog() {
-    for (;;) {
-      skip_space();
-      if (starts("<?")) {
-        const std::size_t end = text_.find("?>", at_);
-        at_ = end == std::string_view::npos ? text_.size() : end + 2;
-      } else if (starts("<!--")) {
-        const std::size_t end = text_.find("-->", at_);
-        at_ = end == std::string_view::npos ? text_.size() : end + 3;
-      } else {
-        return;
-      }
-    }
-  }
-  std::string name() {
-    const std::size_t b = at_;
-    while (at_ < text_.size() && (std::isalnum(static_cast<unsigned char>(text_[at_])) || text_[at_] == '_' ||
-                                  text_[at_] == ':' || text_[at_] == '-' || text_[at_] == '.'))
-      ++at_;
-    return std::string(text_.substr(b, at_ - b));
-  }
-
-  Result<void> element(Element& e, int depth, std::optional<std::uint64_t>& appended_at, std::string& encoding) {
-    if (depth > 32) return fail("elements nested too deep");
-    if (!starts("<")) return fail("expected an element");
-    ++at_;
-    e.name = name();
-    if (e.name.empty()) return fail("an element without a name");
-    for (;;) {  // attributes
-      skip_space();
-      if (starts("/>")) {
-        at_ += 2;
-        return {};
-      }
-      if (starts(">")) {
-        ++at_;
-        break;
-      }
-      const std::string key = name();
-      skip_space();
-      if (key.empty() || !starts("=")) return fail("a malformed attribute in <" + util::printable(e.name) + ">");
-      ++at_;
-      skip_space();
-      if (at_ >= text_.size() || (text_[at_] != '"' && text_[at_] != '\'')) return fail("an unquoted attribute");
-      const char quote = text_[at_++];
-      const std::size_t end = text_.find(quote, at_);
-      if (end == std::string_view::npos) return fail("an unterminated attribute");
-      if (!e.attributes.emplace(key, std::string(text_.substr(at_, end - at_))).second)
-        return fail("attribute " + util::printable(key) + " given twice");
-      at_ = end + 1;
-    }
-    if (e.name == "AppendedData") {
-      // Raw bytes follow a '_'; the XML reading stops here.
-      const std::size_t underscore = text_.find('_', at_);
-      if (underscore == std::string_view::npos) return fail("appended data without its '_' marker");
-      appended_at = underscore + 1;
-      const std::string* enc = e.attribute("encoding");
-      encoding = enc ? *enc : "raw";
-      return {};
-    }
-    for (;;) {  // content
-      const std::size_t lt = text_.find('<', at_);
-      if (lt == std::string_view::npos) return fail("<" + util::printable(e.name) + "> is not closed");
-      e.text.append(text_.substr(at_, lt - at_));
-      at_ = lt;
-      if (starts("</")) {
-        at_ += 2;
-        if (name() != e.name) return fail("mismatched closing tag for <" + util::printable(e.name) + ">");
-        skip_space();
-        if (!starts(">")) return fail("a malformed closing tag");
-        ++at_;
-        return {};
-      }
-      if (starts("<!--")) {
-        const std::size_t end = text_.find("-->", at_);
-        if (end == std::string_view::npos) return fail("an unterminated comment");
-        at_ = end + 3;
-        continue;
-      }
-      e.children.emplace_back();
-      VKVOL_TRY(element(e.children.back(), depth + 1, appended_at, encoding));
-      if (appended_at) return {};
-    }
-  }
-
-  std::string_view text_;
-  std::string path_;
-  std::size_t at_ = 0;
-};
 
 // ---- Values --------------------------------------------------------------------------------------
 
@@ -303,10 +173,20 @@ Result<Volume> load_vti(const std::string& path, int component) {
   VKVOL_ASSIGN(const util::InputFile file, util::InputFile::open(path, "volume"));
   // The XML reaches the appended section's marker; the binary after it is read from the file.
   VKVOL_ASSIGN(const std::string head, file.read_text(0, kMaxXmlBytes));
+  // <AppendedData> holds raw bytes after a '_', not XML: the reading stops at its start tag.
+  std::optional<std::uint64_t> appended_tag_end;
+  VKVOL_ASSIGN(const Element root,
+               util::parse_xml(head, path, {.kind = "VTK XML", .stop_at = "AppendedData"}, &appended_tag_end));
   std::optional<std::uint64_t> appended_at;
   std::string appended_encoding;
-  XmlReader reader(head, path);
-  VKVOL_ASSIGN(const Element root, reader.document(appended_at, appended_encoding));
+  if (appended_tag_end) {
+    const std::size_t underscore = head.find('_', std::size_t(*appended_tag_end));
+    if (underscore == std::string::npos) return fail("appended data without its '_' marker");
+    appended_at = underscore + 1;
+    const Element* appended = root.child("AppendedData");
+    const std::string* encoding = appended ? appended->attribute("encoding") : nullptr;
+    appended_encoding = encoding ? *encoding : "raw";
+  }
 
   if (root.name != "VTKFile") return fail("not a VTK XML file");
   if (const std::string* type = root.attribute("type"); !type || *type != "ImageData")
@@ -501,7 +381,7 @@ Result<Volume> load_vti(const std::string& path, int component) {
   VKVOL_ASSIGN(Volume volume, std::move(read));
   std::vector<std::string> notes;
   if (components > 1) notes.push_back("component " + std::to_string(chosen) + " of " + std::to_string(components));
-  finish_volume(volume, placed, std::filesystem::path(path).filename().string() + " (VTK image data)", std::move(notes));
+  VKVOL_TRY(finish_volume(volume, placed, std::filesystem::path(path).filename().string() + " (VTK image data)", std::move(notes)));
   return volume;
 }
 

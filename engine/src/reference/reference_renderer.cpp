@@ -270,7 +270,7 @@ Result<DoubleImage> render_reference_double(const Volume& volume, const Transfer
                                             const Camera& camera, std::span<const Light> lights,
                                             const RenderSettings& settings, const ReferenceOptions& options) {
   try {
-    VKVOL_ASSIGN(const Setup s, prepare(volume, tf, camera, lights, settings, options));
+    VKVOL_ASSIGN(const Setup s, prepare(volume, tf, camera, lights_in_world(lights, camera), settings, options));
     DoubleImage image;
     image.width = settings.width;
     image.height = settings.height;
@@ -292,7 +292,7 @@ Result<Image> render_reference(const Volume& volume, const TransferFunction& tf,
                                const ReferenceOptions& options) {
   try {
     VKVOL_ASSIGN(const reference::Setup s,
-                 reference::prepare(volume, tf, camera, lights, settings, options));
+                 reference::prepare(volume, tf, camera, lights_in_world(lights, camera), settings, options));
     Image image(settings.width, settings.height);
     reference::for_each_pixel(
         volume, s, settings.width, settings.height,

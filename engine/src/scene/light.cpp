@@ -21,6 +21,7 @@ std::string text(double v) {
 Result<void> Light::validate() const {
   const auto bad = [](const std::string& m) { return make_error(ErrorCode::InvalidArgument, "light: " + m); };
   if (type != LightType::Directional && type != LightType::Point) return bad("type has an unknown value");
+  if (space != LightSpace::World && space != LightSpace::Camera) return bad("space has an unknown value");
   if (type == LightType::Directional && (!finite(direction) || !(glm::length(direction) > 0.0)))
     return bad("direction must be a finite, non-zero vector");
   if (type == LightType::Point && !finite(position)) return bad("position must be finite");
@@ -34,6 +35,36 @@ Result<void> Light::validate() const {
   if (!(intensity * std::max({color.r, color.g, color.b}) <= kMaxRadiance))
     return bad("intensity × color must be at most " + text(kMaxRadiance));
   return {};
+}
+
+Light light_in_world(const Light& light, const Camera& camera) {
+  if (light.space == LightSpace::World) return light;
+  // The camera's frame; a degenerate camera (caught by its own validation) leaves the light as is.
+  const glm::dvec3 forward = camera.target - camera.position;
+  const glm::dvec3 side = glm::cross(forward, camera.up);
+  if (!(glm::length(forward) > 0.0) || !(glm::length(side) > 0.0)) return light;
+  const glm::dvec3 back = -glm::normalize(forward), right = glm::normalize(side);
+  const glm::dvec3 up = glm::cross(back, right);
+  Light world = light;
+  world.space = LightSpace::World;
+  world.direction = right * light.direction.x + up * light.direction.y + back * light.direction.z;
+  world.position = camera.position + right * light.position.x + up * light.position.y + back * light.position.z;
+  return world;
+}
+
+std::vector<Light> lights_in_world(std::span<const Light> lights, const Camera& camera) {
+  std::vector<Light> world;
+  world.reserve(lights.size());
+  for (const Light& l : lights) world.push_back(light_in_world(l, camera));
+  return world;
+}
+
+Light camera_key_light() {
+  Light light;
+  light.space = LightSpace::Camera;
+  light.direction = glm::normalize(glm::dvec3(0.5, -0.6, -1.0));  // travelling right, down and into the view
+  light.intensity = 4.0 * 3.14159265358979323846;
+  return light;
 }
 
 }  // namespace vkvol

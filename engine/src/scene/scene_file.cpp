@@ -2,10 +2,12 @@
 #include <filesystem>
 #include <sstream>
 #include <string>
+#include <tuple>
 
 #include "scene/json_util.h"
 #include "scene/transfer_function_json.h"
 #include "util/file_input.h"
+#include "vkvol/presets.h"
 #include "vkvol/scene.h"
 #include "vkvol/volume_io.h"
 
@@ -122,7 +124,7 @@ Result<void> parse_volume(const Json& j, const Where& where, const std::string& 
 Result<void> parse_camera(const Json& j, const Where& where, CameraSpec& cam) {
   using namespace json_util;
   VKVOL_TRY(expect_object(j, where));
-  VKVOL_TRY(check_keys(j, where, {"projection", "direction", "position", "target", "up", "fov_deg",
+  VKVOL_TRY(check_keys(j, where, {"projection", "direction", "view", "position", "target", "up", "fov_deg",
                                   "ortho_height", "near", "far"}));
   if (auto it = j.find("projection"); it != j.end()) {
     const Where w = where.key("projection");
@@ -138,6 +140,13 @@ Result<void> parse_camera(const Json& j, const Where& where, CameraSpec& cam) {
   }
   if (auto it = j.find("direction"); it != j.end()) {
     VKVOL_ASSIGN(cam.direction, get_nonzero_vec3(*it, where.key("direction")));
+  }
+  if (auto it = j.find("view"); it != j.end()) {
+    const Where w = where.key("view");
+    VKVOL_ASSIGN(const std::string name, get_string(*it, w));
+    auto v = parse_view(name);
+    if (!v.ok()) return error_at(ErrorCode::InvalidArgument, w, v.error().message);
+    cam.view = *v;
   }
   if (auto it = j.find("position"); it != j.end()) {
     VKVOL_ASSIGN(cam.position, get_vec<3>(*it, where.key("position")));
@@ -181,7 +190,7 @@ Result<void> parse_lights(const Json& j, const Where& where, std::vector<Light>&
     const Json& lj = j[i];
     const Where w = where.index(i);
     VKVOL_TRY(expect_object(lj, w));
-    VKVOL_TRY(check_keys(lj, w, {"type", "direction", "position", "color", "intensity"}));
+    VKVOL_TRY(check_keys(lj, w, {"type", "space", "direction", "position", "color", "intensity"}));
     Light light;
     if (auto it = lj.find("type"); it != lj.end()) {
       VKVOL_ASSIGN(const std::string t, get_string(*it, w.key("type")));
@@ -192,6 +201,17 @@ Result<void> parse_lights(const Json& j, const Where& where, std::vector<Light>&
       } else {
         return error_at(ErrorCode::InvalidArgument, w.key("type"),
                         "must be \"directional\" or \"point\" (got \"" + t + "\")");
+      }
+    }
+    if (auto it = lj.find("space"); it != lj.end()) {
+      VKVOL_ASSIGN(const std::string space, get_string(*it, w.key("space")));
+      if (space == "world") {
+        light.space = LightSpace::World;
+      } else if (space == "camera") {
+        light.space = LightSpace::Camera;
+      } else {
+        return error_at(ErrorCode::InvalidArgument, w.key("space"),
+                        "must be \"world\" or \"camera\" (got \"" + space + "\")");
       }
     }
     if (auto it = lj.find("direction"); it != lj.end()) {
@@ -229,14 +249,75 @@ Result<void> parse_background(const Json& j, const Where& where, glm::dvec4& bac
 
 }  // namespace
 
-Camera CameraSpec::resolve(const Box& box, double aspect) const {
+namespace {
+
+struct ViewName {
+  View view;
+  const char* name;
+};
+constexpr ViewName kViews[] = {{View::Anterior, "anterior"}, {View::Posterior, "posterior"}, {View::Left, "left"},
+                               {View::Right, "right"},       {View::Superior, "superior"},   {View::Inferior, "inferior"},
+                               {View::PlusX, "+x"},          {View::MinusX, "-x"},           {View::PlusY, "+y"},
+                               {View::MinusY, "-y"},         {View::PlusZ, "+z"},            {View::MinusZ, "-z"}};
+
+// The direction a named view looks along and its up.
+std::pair<glm::dvec3, glm::dvec3> view_axes(View view, const AnatomicalFrame& a) {
+  const glm::dvec3 anterior = -a.posterior;
+  switch (view) {
+    case View::Anterior: return {a.posterior, a.superior};  // in front of the face, looking back
+    case View::Posterior: return {anterior, a.superior};
+    case View::Left: return {-a.left, a.superior};  // at the patient's left, looking right
+    case View::Right: return {a.left, a.superior};
+    case View::Superior: return {-a.superior, anterior};  // from above, the face up in the image
+    case View::Inferior: return {a.superior, anterior};
+    case View::PlusX: return {{-1, 0, 0}, {0, 0, 1}};
+    case View::MinusX: return {{1, 0, 0}, {0, 0, 1}};
+    case View::PlusY: return {{0, -1, 0}, {0, 0, 1}};
+    case View::MinusY: return {{0, 1, 0}, {0, 0, 1}};
+    case View::PlusZ: return {{0, 0, -1}, {0, 1, 0}};
+    case View::MinusZ: return {{0, 0, 1}, {0, 1, 0}};
+  }
+  return {CameraSpec::default_direction(), {0, 1, 0}};
+}
+
+}  // namespace
+
+Result<View> parse_view(std::string_view name) {
+  for (const ViewName& v : kViews)
+    if (name == v.name) return v.view;
+  std::string names;
+  for (const ViewName& v : kViews) names += (names.empty() ? "" : ", ") + std::string(v.name);
+  return make_error(ErrorCode::InvalidArgument, "unknown view '" + printable(name) + "' (views: " + names + ")");
+}
+
+const char* to_string(View view) {
+  for (const ViewName& v : kViews)
+    if (view == v.view) return v.name;
+  return "unknown";
+}
+
+bool is_anatomical(View view) { return int(view) <= int(View::Inferior); }
+
+Result<Camera> CameraSpec::resolve(const Box& box, double aspect, const std::optional<AnatomicalFrame>& anatomy) const {
   const bool explicit_view = position.has_value();
-  glm::dvec3 view_dir = direction;
+  glm::dvec3 view_dir = default_direction(), view_up{0.0, 1.0, 0.0};
+  // An oriented volume is seen from the front unless the scene says otherwise.
+  std::optional<View> named = view;
+  if (!named && !explicit_view && !direction && anatomy) named = View::Anterior;
   if (explicit_view) {
     const glm::dvec3 to_target = target.value_or(box.center()) - *position;
     if (glm::length(to_target) > 0.0) view_dir = to_target;
+  } else if (direction) {
+    view_dir = *direction;
+  } else if (named) {
+    if (is_anatomical(*named) && !anatomy)
+      return make_error(ErrorCode::InvalidArgument,
+                        std::string("view '") + to_string(*named) +
+                            "' needs an oriented volume, and this one's format gives no patient orientation; use "
+                            "+x, -x, +y, -y, +z or -z");
+    std::tie(view_dir, view_up) = view_axes(*named, anatomy.value_or(AnatomicalFrame{}));
   }
-  if (!(glm::length(view_dir) > 0.0)) view_dir = CameraSpec{}.direction;
+  if (!(glm::length(view_dir) > 0.0)) view_dir = default_direction();
 
   // Fitting gives the framing (distance, ortho height) even for an explicit look-at.
   Camera camera = Camera::fit(box, glm::normalize(view_dir), projection, aspect, fov_y_deg);
@@ -251,13 +332,47 @@ Camera CameraSpec::resolve(const Box& box, double aspect) const {
   }
   camera.projection = projection;
   camera.fov_y_deg = fov_y_deg;
-  // Keep the fitted up unless the requested one is more than ~1° away from the view axis.
+  // Keep the fitted up unless the wanted one is more than ~1° away from the view axis.
   const glm::dvec3 d = camera.target - camera.position;
-  if (glm::length(glm::cross(glm::normalize(up), glm::normalize(d))) > 0.0175) camera.up = up;
+  const glm::dvec3 wanted_up = up.value_or(view_up);
+  if (glm::length(glm::cross(glm::normalize(wanted_up), glm::normalize(d))) > 0.0175) camera.up = wanted_up;
   if (ortho_height) camera.ortho_height = *ortho_height;
   if (near_plane > 0.0) camera.near_plane = near_plane;
   if (far_plane > 0.0) camera.far_plane = far_plane;
   return camera;
+}
+
+RenderSettings scene_render_defaults() {
+  RenderSettings r;
+  r.technique = Technique::HalfAngle;
+  r.precision = Precision::Float32;
+  return r;
+}
+
+Result<ResolvedScene> resolve_scene(const Scene& scene, const Volume& volume) {
+  ResolvedScene r;
+  if (scene.transfer_function) {
+    r.tf = *scene.transfer_function;
+    r.tf_source = "the scene's transfer function";
+  } else if (!scene.preset.empty()) {
+    VKVOL_ASSIGN(r.tf, make_preset(scene.preset, volume));
+    r.tf_source = "preset " + scene.preset;
+  } else {
+    DefaultTransfer d = default_transfer_function(volume);
+    r.tf = std::move(d.tf);
+    r.tf_source = "default " + d.preset + ": " + d.reason;
+  }
+  if (scene.window_level) {
+    VKVOL_ASSIGN(r.tf, r.tf.windowed(scene.window_level->x, scene.window_level->y, volume.value_min(),
+                                     volume.value_max()));
+    r.tf_source += ", window " + number_text(scene.window_level->x) + " at level " + number_text(scene.window_level->y);
+  }
+  VKVOL_TRY(r.tf.validate());
+  const double aspect = double(scene.render.width) / double(scene.render.height);
+  VKVOL_ASSIGN(r.camera, scene.camera.resolve(volume.bounds(), aspect, volume.anatomy));
+  r.lights = scene.lights;
+  if (r.lights.empty() && is_lit(scene.render.technique)) r.lights.push_back(camera_key_light());
+  return r;
 }
 
 Result<Scene> parse_scene_json(std::string_view text, std::string_view source,
@@ -266,7 +381,7 @@ Result<Scene> parse_scene_json(std::string_view text, std::string_view source,
   VKVOL_ASSIGN(const Json j, parse_text(text, source));
   if (!j.is_object()) return make_error(ErrorCode::Parse, std::string(source) + ": a scene must be a JSON object");
   const Where root{source, ""};
-  VKVOL_TRY(check_keys(j, root, {"volume", "transfer_function", "camera", "lights", "technique", "slices",
+  VKVOL_TRY(check_keys(j, root, {"volume", "transfer_function", "window_level", "camera", "lights", "technique", "slices",
                                  "sample_distance", "image", "background", "precision", "output",
                                  "exr_pixel_type", "termination_opacity"}));
   Scene scene;
@@ -274,14 +389,26 @@ Result<Scene> parse_scene_json(std::string_view text, std::string_view source,
   if (auto it = j.find("transfer_function"); it != j.end()) {
     const Where w = root.key("transfer_function");
     if (it->is_string()) {
-      const std::string path = resolve_path(it->get<std::string>(), base_dir);
+      const std::string name = it->get<std::string>();
+      const std::string path = resolve_path(name, base_dir);
       if (path.empty()) return error_at(ErrorCode::InvalidArgument, w, "must not be empty");
-      VKVOL_ASSIGN(scene.transfer_function, TransferFunction::load(path));
+      std::error_code ec;
+      if (find_preset(name) && !std::filesystem::exists(path, ec)) {
+        scene.preset = name;
+      } else {
+        VKVOL_ASSIGN(scene.transfer_function, TransferFunction::load(path, &scene.warnings));
+      }
     } else if (it->is_object()) {
       VKVOL_ASSIGN(scene.transfer_function, transfer_function_from_json(*it, w));
     } else {
       return error_at(ErrorCode::Parse, w, "must be an object or a file path");
     }
+  }
+  if (auto it = j.find("window_level"); it != j.end()) {
+    const Where w = root.key("window_level");
+    VKVOL_ASSIGN(const glm::dvec2 wl, get_vec<2>(*it, w));
+    if (!(wl.x > 0.0)) return error_at(ErrorCode::InvalidArgument, w.index(0), "(the window) must be > 0");
+    scene.window_level = wl;
   }
   if (auto it = j.find("camera"); it != j.end()) VKVOL_TRY(parse_camera(*it, root.key("camera"), scene.camera));
   if (auto it = j.find("lights"); it != j.end()) VKVOL_TRY(parse_lights(*it, root.key("lights"), scene.lights));

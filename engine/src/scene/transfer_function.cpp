@@ -2,12 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 #include <string>
 
 #include "scene/json_util.h"
 #include "scene/transfer_function_json.h"
+#include "scene/transfer_import.h"
 #include "util/file_input.h"
+#include "util/text.h"
 
 namespace vkvol {
 
@@ -189,28 +192,68 @@ Result<TransferFunction> TransferFunction::from_json(std::string_view text, std:
   return transfer_function_from_json(j, json_util::Where{source, ""});
 }
 
-Result<TransferFunction> TransferFunction::load(const std::string& path) {
+Result<TransferFunction> TransferFunction::load(const std::string& spec, std::vector<std::string>* warnings) {
+  // FILE, or FILE#NAME for one entry of a presets file (a file named with a '#' is taken whole).
+  std::string path = spec, entry;
+  std::error_code ec;
+  if (const std::size_t hash = spec.rfind('#'); hash != std::string::npos && !std::filesystem::exists(spec, ec)) {
+    path = spec.substr(0, hash);
+    entry = spec.substr(hash + 1);
+  }
+  std::vector<std::string> ignored;
+  std::vector<std::string>& notes = warnings ? *warnings : ignored;
   VKVOL_ASSIGN(const std::string text, util::read_text_file(path, "transfer function"));
-  return from_json(text, path);
+  const std::string ext = util::lower_ascii(std::filesystem::path(path).extension().string());
+  Result<TransferFunction> tf = make_error(ErrorCode::Internal, "unreachable");
+  if (ext == ".vp") {
+    tf = transfer_import::from_slicer_vp(text, path, notes);
+  } else if (ext == ".xml" || ext == ".mrml") {
+    tf = transfer_import::from_slicer_presets(text, entry, path, notes);
+  } else {
+    VKVOL_ASSIGN(const json_util::Json j, json_util::parse_text(text, path));
+    if (transfer_import::is_paraview_preset(j)) {
+      tf = transfer_import::from_paraview(j, entry, path, notes);
+    } else if (!entry.empty()) {
+      return make_error(ErrorCode::InvalidArgument, util::printable(path) + ": #" + util::printable(entry) +
+                                                        " names an entry, but the file is a single vkvol transfer "
+                                                        "function, not a ParaView or Slicer presets file");
+    } else if (!j.is_object()) {
+      return make_error(ErrorCode::Parse, util::printable(path) + ": a transfer function must be a JSON object (vkvol's "
+                                                                  "form) or a ParaView preset");
+    } else {
+      tf = transfer_function_from_json(j, json_util::Where{path, ""});
+    }
+  }
+  if (!tf.ok()) return tf;
+  if (auto r = tf->validate(); !r.ok())
+    return make_error(r.error().code, util::printable(path) + ": " + r.error().message);
+  return tf;
 }
 
-TransferFunction TransferFunction::default_for(double value_min, double value_max,
-                                               double reference_length) {
-  // Normalized, so the same ramp reads well for any data range; the range is applied at bake().
-  (void)value_min;
-  (void)value_max;
-  TransferFunction tf;
-  tf.normalized = true;
-  tf.reference_length =
-      std::isfinite(reference_length) && reference_length > 0.0 ? reference_length : 1.0;
-  tf.points = {
-      {0.00, {0.00, 0.00, 0.00}, 0.00},
-      {0.10, {0.50, 0.08, 0.02}, 0.00},
-      {0.35, {0.90, 0.30, 0.05}, 0.01},
-      {0.65, {1.00, 0.70, 0.25}, 0.08},
-      {1.00, {1.00, 0.97, 0.90}, 0.50},
-  };
-  return tf;
+Result<TransferFunction> TransferFunction::windowed(double window, double level, double value_min,
+                                                    double value_max) const {
+  if (!std::isfinite(window) || !(window > 0.0) || !std::isfinite(level))
+    return make_error(ErrorCode::InvalidArgument, "window/level: the window must be finite and > 0 and the level "
+                                                  "finite (got " + number_text(window) + ", " + number_text(level) + ")");
+  TransferFunction out = *this;
+  if (normalized) {
+    const double lo = std::min(value_min, value_max), span = std::max(value_min, value_max) - lo;
+    for (ControlPoint& p : out.points) p.value = lo + p.value * span;
+    out.normalized = false;
+  }
+  // The span: from the last transparent point before the first visible one to the last point.
+  std::size_t first = 0;
+  while (first < out.points.size() && out.points[first].alpha <= 0.0) ++first;
+  if (first == out.points.size())
+    return make_error(ErrorCode::InvalidArgument, "window/level: the transfer function is transparent everywhere");
+  if (first > 0) --first;
+  const double from = out.points[first].value, to = out.points.back().value;
+  if (!(to > from))
+    return make_error(ErrorCode::InvalidArgument, "window/level: the transfer function's visible span is a single "
+                                                  "value");
+  const double low = level - 0.5 * window, scale = window / (to - from);
+  for (ControlPoint& p : out.points) p.value = low + (p.value - from) * scale;
+  return out;
 }
 
 Result<void> TransferFunction::validate() const {

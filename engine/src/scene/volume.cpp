@@ -96,6 +96,7 @@ void Volume::set_value(int i, int j, int k, double v) {
     case VoxelType::Float32: reinterpret_cast<float*>(data_.data())[n] = static_cast<float>(v); break;
   }
   range_valid_ = false;
+  histogram_.reset();
 }
 
 double Volume::sample_voxel(glm::dvec3 p) const {
@@ -120,24 +121,23 @@ double Volume::sample_voxel(glm::dvec3 p) const {
   return y0 + c[2] * (y1 - y0);
 }
 
-void Volume::update_range() { compute_range(); }
+void Volume::update_range() {
+  compute_range();
+  histogram_.reset();
+}
+
+const Histogram& Volume::histogram() const {
+  if (!histogram_) histogram_ = std::make_shared<const Histogram>(Histogram::of(*this));
+  return *histogram_;
+}
 
 void Volume::compute_range() const {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   const std::size_t n = voxel_count();
-  auto scan = [&](auto* p) {
-    for (std::size_t i = 0; i < n; ++i) {
-      const double v = double(p[i]);
-      if (v < lo) lo = v;
-      if (v > hi) hi = v;
-    }
-  };
-  switch (type_) {
-    case VoxelType::UInt8: scan(reinterpret_cast<const std::uint8_t*>(data_.data())); break;
-    case VoxelType::UInt16: scan(reinterpret_cast<const std::uint16_t*>(data_.data())); break;
-    case VoxelType::Int16: scan(reinterpret_cast<const std::int16_t*>(data_.data())); break;
-    case VoxelType::Float32: scan(reinterpret_cast<const float*>(data_.data())); break;
-  }
+  for_each_value([&](double v) {
+    if (v < lo) lo = v;
+    if (v > hi) hi = v;
+  });
   if (n == 0) lo = hi = 0.0;
   min_ = lo;
   max_ = hi;

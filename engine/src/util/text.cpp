@@ -54,3 +54,14 @@ std::string printable(std::string_view text) {
 }
 
 }  // namespace vkvol
+
+namespace vkvol::util {
+
+std::string lower_ascii(std::string_view text) {
+  std::string out(text);
+  for (char& c : out)
+    if (c >= 'A' && c <= 'Z') c = char(c - 'A' + 'a');
+  return out;
+}
+
+}  // namespace vkvol::util

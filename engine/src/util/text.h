@@ -3,11 +3,17 @@
 // neither move the cursor nor hide a terminal escape sequence.
 #pragma once
 
+#include <string>
+#include <string_view>
+
 #include "vkvol/result.h"
 
 namespace vkvol::util {
 
 // Defined with the public API (vkvol/result.h): valid UTF-8 outside the C0/C1 controls passes.
 using vkvol::printable;
+
+// ASCII letters lowered; other bytes unchanged (for case-insensitive keywords in headers).
+std::string lower_ascii(std::string_view text);
 
 }  // namespace vkvol::util
