@@ -1,5 +1,7 @@
 #include "info_command.h"
 
+#include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <sstream>
 #include <vector>
@@ -7,6 +9,7 @@
 #include "exit_status.h"
 #include "plan_report.h"
 #include "vkvol/engine.h"
+#include "vkvol/presets.h"
 #include "vkvol/volume_io.h"
 
 namespace vkvol::cli {
@@ -46,6 +49,32 @@ int list_devices() {
   return kExitOk;
 }
 
+// Percentiles, modes, a one-line log-count histogram and the transfer function a render would use.
+void print_distribution(const Volume& v) {
+  const Histogram& h = v.histogram();
+  std::cout << "mean, sd:     " << format_number(h.mean()) << ", " << format_number(h.stddev()) << "\n";
+  std::cout << "percentiles: ";
+  for (double p : {1.0, 5.0, 25.0, 50.0, 75.0, 95.0, 99.0}) std::cout << " " << p << "%: " << format_number(h.percentile(p));
+  std::cout << "\n";
+  for (const HistogramMode& m : h.modes()) {
+    std::cout << "mode:         " << format_number(m.value) << " (" << format_number(std::round(1000.0 * m.fraction) / 10.0)
+              << " % of voxels, " << format_number(m.low) << " .. " << format_number(m.high) << ")\n";
+  }
+  // 64 columns over the binned span, heights by log count.
+  constexpr int kColumns = 64;
+  const char* kLevels[] = {" ", "\u2581", "\u2582", "\u2583", "\u2584", "\u2585", "\u2586", "\u2587", "\u2588"};
+  std::vector<double> columns(kColumns, 0.0);
+  for (int b = 0; b < h.bins(); ++b) columns[std::size_t(std::min(kColumns - 1, b * kColumns / h.bins()))] += double(h.counts()[std::size_t(b)]);
+  double top = 0.0;
+  for (double& c : columns) top = std::max(top, c = std::log1p(c));
+  std::string line;
+  for (double c : columns) line += kLevels[top > 0.0 ? int(std::lround(8.0 * c / top)) : 0];
+  std::cout << "histogram:    |" << line << "| " << format_number(h.low()) << " .. " << format_number(h.high())
+            << " (log counts)\n";
+  const DefaultTransfer d = default_transfer_function(v);
+  std::cout << "default tf:   " << d.preset << ": " << d.reason << "\n";
+}
+
 int describe_volume(const InfoOptions& o) {
   LoadOptions load;
   o.volume_flags.apply_to(load);
@@ -68,6 +97,8 @@ int describe_volume(const InfoOptions& o) {
             << "GPU texture:  " << texture_bytes << " (" << bytes_text(texture_bytes) << ")\n"
             // One 2D array per axis, each holding every voxel once; built on first axis-aligned render.
             << "axis-aligned stacks: " << 3 * texture_bytes << " bytes (" << bytes_text(3 * texture_bytes) << ")\n";
+  if (v.anatomy) std::cout << "orientation:  patient frame (default view: anterior, superior up)\n";
+  print_distribution(v);
   return kExitOk;
 }
 
@@ -94,6 +125,23 @@ int run_info(std::span<const std::string> args) {
   if (o.list_devices) return list_devices();
   if (o.source.empty()) return fail("vkvol info: expected a volume (FILE or demo:NAME) or --devices", kExitUsage);
   return describe_volume(o);
+}
+
+Command presets_command() {
+  Command c{"presets", "vkvol presets", "Lists the named transfer functions --tf takes, one line each."};
+  c.max_operands = 0;
+  return c;
+}
+
+int run_presets(std::span<const std::string> args) {
+  const Command c = presets_command();
+  std::vector<std::string> operands;
+  if (const auto done = parse_or_exit(c, args, operands)) return *done;
+  std::size_t width = 0;
+  for (const Preset& p : presets()) width = std::max(width, p.name.size());
+  for (const Preset& p : presets())
+    std::cout << p.name << std::string(width - p.name.size() + 2, ' ') << p.summary << "\n";
+  return kExitOk;
 }
 
 }  // namespace vkvol::cli

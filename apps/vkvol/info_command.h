@@ -17,5 +17,8 @@ struct InfoOptions {
 
 Command info_command(InfoOptions& options);
 int run_info(std::span<const std::string> args);
+// `vkvol presets`: the named transfer functions, one line each.
+Command presets_command();
+int run_presets(std::span<const std::string> args);
 
 }  // namespace vkvol::cli

@@ -26,6 +26,7 @@ struct Entry {
 constexpr Entry kCommands[] = {
     {"render", run_render},
     {"info", run_info},
+    {"presets", run_presets},
     {"switching-report", run_switching_report},
     {"bench", run_bench},
 };
@@ -41,8 +42,12 @@ std::string overview() {
   for (std::string_view d : demo_volume_names()) demos += (demos.empty() ? "demo:" : ", demo:") + std::string(d);
   std::string text = "vkvol: slice-based volume rendering on Vulkan\n\nUsage:\n" + help_text(render_command(render)) +
                      "\n" + help_text(info_own) + "\n";
-  for (const Command& c : {switching_report_command(report), bench_command(bench)})
-    text += c.usage + "\n  " + c.summary.substr(0, c.summary.find(". ") + 1) + " See vkvol " + c.name + " --help.\n\n";
+  for (const Command& c : {presets_command(), switching_report_command(report), bench_command(bench)})
+  {
+    const std::size_t sentence = c.summary.find(". ");
+    const std::string first = sentence == std::string::npos ? c.summary : c.summary.substr(0, sentence + 1);
+    text += c.usage + "\n  " + first + " See vkvol " + c.name + " --help.\n\n";
+  }
   Command global;
   global.usage = "Global options:";
   global.groups.push_back({"", {{"-h, --help", "", "this help; after a command, that command's", "off", {}},

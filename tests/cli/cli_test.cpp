@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "test_support.h"
+#include "vkvol/presets.h"
 
 namespace vkvol {
 namespace {
@@ -221,6 +222,26 @@ TEST(Cli, ValidatedRenderSucceeds) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err.find("validation"), std::string::npos) << r.err;
   EXPECT_TRUE(fs::exists(out));
+}
+
+}  // namespace
+}  // namespace vkvol
+
+namespace vkvol {
+namespace {
+
+// `vkvol presets` lists every preset; `vkvol info` says how the values are distributed and which
+// transfer function a render would choose.
+TEST(Cli, PresetsAndTheDistributionOfAVolume) {
+  const auto p = test::run_vkvol({"presets"});
+  ASSERT_EQ(p.exit_code, 0) << p.err;
+  for (const Preset& preset : presets())
+    EXPECT_NE(p.out.find(std::string(preset.name) + " "), std::string::npos) << preset.name;
+  EXPECT_EQ(test::run_vkvol({"presets", "extra"}).exit_code, 2);
+  const auto i = test::run_vkvol({"info", "demo:shell?n=24"});
+  ASSERT_EQ(i.exit_code, 0) << i.err;
+  for (const char* line : {"percentiles:  1%:", "mode:", "histogram:    |", "default tf:   auto: "})
+    EXPECT_NE(i.out.find(line), std::string::npos) << line << " in\n" << i.out;
 }
 
 }  // namespace

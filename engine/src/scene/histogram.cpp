@@ -129,6 +129,8 @@ double Histogram::percentile(double percent) const {
   for (std::size_t i = 0; i < counts_.size(); ++i) {
     const double c = double(counts_[i]);
     if (c > 0.0 && seen + c >= rank) {
+      // One bin per integer value: the value itself, not a fraction inside its bin.
+      if (integer_ && width <= 1.0) return std::clamp(bin_center(int(i)), min_, max_);
       const double v = low_ + (double(i) + (rank - seen) / c) * width;
       return std::clamp(v, min_, max_);
     }
