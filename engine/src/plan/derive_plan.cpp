@@ -4,9 +4,12 @@
 
 #include "plan/frame_plan.h"
 #include "slicing/fragment_count.h"
+#include "util/text.h"
 
 namespace vkvol::plan {
 namespace {
+
+using util::short_number;
 
 ResourceNeed need(Resource role, std::string name, TexelFormat format, int w, int h = 1, int d = 1, int count = 1) {
   return {role, std::move(name), format, w, h, d, count};
@@ -16,13 +19,6 @@ int nonzero(const std::vector<std::uint32_t>& counts, std::size_t limit) {
   int n = 0;
   for (std::size_t i = 0; i < std::min(limit, counts.size()); ++i) n += counts[i] > 0 ? 1 : 0;
   return n;
-}
-
-std::string short_number(double v) {
-  std::ostringstream out;
-  out.precision(4);
-  out << v;
-  return out.str();
 }
 
 std::string percent(double fraction) {

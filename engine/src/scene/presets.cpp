@@ -5,8 +5,12 @@
 #include <cmath>
 #include <sstream>
 
+#include "util/text.h"
+
 namespace vkvol {
 namespace {
+
+std::string number(double v) { return util::short_number(v); }
 
 // Colours are authored as display (sRGB) values, which is how one judges them, and stored linear.
 double linear(double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); }
@@ -15,13 +19,6 @@ glm::dvec3 srgb(double r, double g, double b) { return {linear(r), linear(g), li
 double voxel_length(const Volume& v) {
   const glm::dvec3 s = v.spacing();
   return std::min({s.x, s.y, s.z});
-}
-
-std::string number(double v) {
-  std::ostringstream out;
-  out.precision(4);
-  out << v;
-  return out.str();
 }
 
 std::string percent(double fraction) {

@@ -1,6 +1,7 @@
 #include "util/text.h"
 
 #include <cstdint>
+#include <sstream>
 
 namespace vkvol {
 namespace {
@@ -56,6 +57,13 @@ std::string printable(std::string_view text) {
 }  // namespace vkvol
 
 namespace vkvol::util {
+
+std::string short_number(double v, int digits) {
+  std::ostringstream out;
+  out.precision(digits);
+  out << v;
+  return out.str();
+}
 
 std::string lower_ascii(std::string_view text) {
   std::string out(text);

@@ -13,6 +13,9 @@ namespace vkvol::util {
 // Defined with the public API (vkvol/result.h): valid UTF-8 outside the C0/C1 controls passes.
 using vkvol::printable;
 
+// `v` with `digits` significant digits, as messages print numbers ("0.02449", "1e+06").
+std::string short_number(double v, int digits = 4);
+
 // ASCII letters lowered; other bytes unchanged (for case-insensitive keywords in headers).
 std::string lower_ascii(std::string_view text);
 
