@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 #include <vector>
 
 #include "exit_status.h"
+#include "histogram_plot.h"
 #include "plan_report.h"
 #include "vkvol/engine.h"
 #include "vkvol/presets.h"
@@ -49,7 +51,7 @@ int list_devices() {
   return kExitOk;
 }
 
-// Percentiles, modes, a one-line log-count histogram and the transfer function a render would use.
+// Percentiles, modes and a one-line log-count histogram.
 void print_distribution(const Volume& v) {
   const Histogram& h = v.histogram();
   std::cout << "mean, sd:     " << format_number(h.mean()) << ", " << format_number(h.stddev()) << "\n";
@@ -71,8 +73,28 @@ void print_distribution(const Volume& v) {
   for (double c : columns) line += kLevels[top > 0.0 ? int(std::lround(8.0 * c / top)) : 0];
   std::cout << "histogram:    |" << line << "| " << format_number(h.low()) << " .. " << format_number(h.high())
             << " (log counts)\n";
-  const DefaultTransfer d = default_transfer_function(v);
-  std::cout << "default tf:   " << d.preset << ": " << d.reason << "\n";
+}
+
+// The transfer function a render with the same flags would use, and the plot of it over the
+// histogram when one is asked for.
+int describe_transfer_function(const InfoOptions& o, const Volume& v) {
+  Scene scene;
+  if (auto applied = o.transfer.apply_to(scene); !applied.ok()) return fail(applied.error());
+  auto resolved = resolve_scene(scene, v);
+  if (!resolved.ok()) return fail(resolved.error());
+  if (!o.transfer.tf && !o.transfer.window) {
+    const DefaultTransfer d = default_transfer_function(v);
+    std::cout << "default tf:   " << d.preset << ": " << d.reason << "\n";
+  } else {
+    std::cout << "tf:           " << resolved->tf_source << "\n";
+  }
+  if (o.histogram_plot.empty()) return kExitOk;
+  const std::string name = std::filesystem::path(o.source).filename().string();
+  const Chart chart = histogram_chart(v.histogram(), resolved->tf, "histogram and transfer function: " + name,
+                                      resolved->tf_source);
+  if (auto written = write_chart(o.histogram_plot, chart); !written.ok()) return fail(written.error());
+  std::cout << "histogram plot: " << o.histogram_plot << "\n";
+  return kExitOk;
 }
 
 int describe_volume(const InfoOptions& o) {
@@ -99,7 +121,7 @@ int describe_volume(const InfoOptions& o) {
             << "axis-aligned stacks: " << 3 * texture_bytes << " bytes (" << bytes_text(3 * texture_bytes) << ")\n";
   if (v.anatomy) std::cout << "orientation:  patient frame (default view: anterior, superior up)\n";
   print_distribution(v);
-  return kExitOk;
+  return describe_transfer_function(o, v);
 }
 
 }  // namespace
@@ -108,10 +130,19 @@ Command info_command(InfoOptions& o) {
   Command c;
   c.name = "info";
   c.usage = "vkvol info FILE|demo:NAME [options]\nvkvol info --devices";
-  c.summary = "Prints dims, spacing, box, type, value range and memory of a volume, or lists the Vulkan devices "
-              "(exit status 3 when there are none).";
+  c.summary = "Prints dims, spacing, box, type, value range and memory of a volume, its value distribution "
+              "(percentiles, modes, a log histogram) and the transfer function a render with the same transfer "
+              "function flags would use, or lists the Vulkan devices (exit status 3 when there are none).";
   c.groups.push_back({"",
-                      {flag::on("--devices", "list the Vulkan devices instead", o.list_devices)}});
+                      {flag::on("--devices", "list the Vulkan devices instead", o.list_devices),
+                       {"--histogram", "FILE.svg|FILE.png",
+                        "write a plot of the histogram with the transfer function over it", "none",
+                        [&o](std::string_view v) -> Result<void> {
+                          VKVOL_ASSIGN(o.histogram_plot, value::nonempty("--histogram", v));
+                          VKVOL_TRY(chart_format_of(o.histogram_plot));
+                          return {};
+                        }}}});
+  c.groups.push_back(transfer_flag_group(o.transfer));
   c.groups.push_back(volume_flag_group(o.volume_flags));
   return c;
 }

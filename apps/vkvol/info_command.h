@@ -5,6 +5,7 @@
 #include <string>
 
 #include "flags.h"
+#include "transfer_flags.h"
 #include "volume_flags.h"
 
 namespace vkvol::cli {
@@ -12,6 +13,8 @@ namespace vkvol::cli {
 struct InfoOptions {
   std::string source;  // FILE or demo:NAME
   bool list_devices = false;
+  std::string histogram_plot;  // .svg or .png; empty: none
+  TransferFlags transfer;
   VolumeFlags volume_flags;
 };
 

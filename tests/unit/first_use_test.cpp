@@ -203,6 +203,26 @@ TEST(DefaultView, OrientedVolumesFaceTheViewer) {
   ASSERT_EQ(resolved->lights.size(), 1u) << "lit by default, with the camera's key light";
   EXPECT_EQ(resolved->lights[0].space, LightSpace::Camera);
 
+  // NRRD in either anatomical space and MetaImage with an orientation (ITK's physical space is
+  // LPS whatever the code says) face the viewer the same way; the anterior view looks along the
+  // world's posterior axis.
+  std::vector<float> floats(64, 0.0f);
+  const std::string nrrd = "NRRD0004\ntype: float\ndimension: 3\nsizes: 4 4 4\nendian: little\nencoding: raw\n";
+  test::write_bytes(dir.file("ras.nrrd"), nrrd + "space: right-anterior-superior\n\n" + test::raw_bytes(floats));
+  test::write_bytes(dir.file("lps.nrrd"), nrrd + "space: left-posterior-superior\n\n" + test::raw_bytes(floats));
+  test::write_bytes(dir.file("rai.mha"), "ObjectType = Image\nNDims = 3\nDimSize = 4 4 4\nElementType = MET_FLOAT\n"
+                                         "AnatomicalOrientation = RAI\nElementDataFile = LOCAL\n" +
+                                             test::raw_bytes(floats));
+  for (const auto& [file, posterior] : {std::pair{"ras.nrrd", -1.0}, {"lps.nrrd", 1.0}, {"rai.mha", 1.0}}) {
+    auto oriented = load_volume(dir.file(file));
+    ASSERT_TRUE(oriented.ok()) << file << ": " << oriented.error().message;
+    ASSERT_TRUE(oriented->anatomy.has_value()) << file;
+    auto view = resolve_scene(Scene{}, *oriented);
+    ASSERT_TRUE(view.ok()) << view.error().message;
+    EXPECT_NEAR(view->camera.view_dir().y, posterior, 1e-9) << file;
+    EXPECT_NEAR(view->camera.up.z, 1.0, 1e-9) << file;
+  }
+
   // Unoriented data: patient views are refused, axis views are not.
   const Volume plain = test::smooth_blobs(8);
   scene.camera.view = View::Anterior;
