@@ -92,6 +92,27 @@ TEST(DefaultTransfer, BackgroundClearStructureVisible) {
   }
 }
 
+// A background mode of a few % with the rest spread over the range (the heart CT among mayavi2's
+// examples) would leave most of the box visible, as fog: the lower half of the values stays clear.
+TEST(DefaultTransfer, SmallBackgroundModeKeepsTheLowerHalfClear) {
+  auto v = Volume::create({32, 32, 32}, VoxelType::Float32);
+  ASSERT_TRUE(v.ok());
+  std::uint32_t state = 12345;
+  for (int k = 0; k < 32; ++k)
+    for (int j = 0; j < 32; ++j)
+      for (int i = 0; i < 32; ++i) {
+        state = state * 1664525u + 1013904223u;
+        const bool background = (state >> 8) % 100 < 8;  // 8 % at 0
+        v->set_value(i, j, k, background ? 0.0 : 1.0 + 254.0 * double(state >> 16) / 65536.0);
+      }
+  const DefaultTransfer d = default_transfer_function(*v);
+  const double median = v->histogram().percentile(50.0);
+  const TransferTable t = d.tf.bake(v->value_min(), v->value_max());
+  EXPECT_EQ(t.lookup(median - 1.0).a, 0.0f) << d.reason;
+  EXPECT_GT(t.lookup(0.5 * (median + 255.0)).a, 0.0f) << d.reason;
+  EXPECT_NE(d.reason.find("lower half"), std::string::npos) << d.reason;
+}
+
 TEST(DefaultTransfer, HounsfieldDataGetsTheBonePreset) {
   // Air at -1000 around a water-like head with a skull of 1000 HU.
   Volume v = ball_in_background(32, VoxelType::Int16, -1000.0, 40.0);
@@ -180,6 +201,32 @@ TEST(Import, ParaViewAndSlicerPresetsLoadToTheirTables) {
   ASSERT_TRUE(xml.ok()) << xml.error().message;
   EXPECT_TRUE(warnings.empty());
   EXPECT_NEAR(xml->bake(0.0, 100.0).lookup(100.0).b, 1.0, 1e-6);
+}
+
+// The default camera frames what the transfer function shows, not the whole box: a small bright
+// cube in one corner of a dark volume fills the picture as if it were the volume.
+TEST(DefaultView, FramesTheVisiblePart) {
+  auto v = Volume::create({32, 32, 32}, VoxelType::UInt8, glm::dvec3(0.5), glm::dvec3(-1.0));
+  ASSERT_TRUE(v.ok());
+  for (int k = 20; k < 28; ++k)
+    for (int j = 4; j < 12; ++j)
+      for (int i = 2; i < 10; ++i) v->set_value(i, j, k, 200.0);
+  const auto resolved = resolve_scene(Scene{}, *v);
+  ASSERT_TRUE(resolved.ok()) << resolved.error().message;
+  const Box visible = visible_bounds(*v, resolved->tf);
+  // Voxels 2..9, 4..11, 20..27 and one voxel around them, at origin -1 and spacing 0.5.
+  EXPECT_EQ(visible.min, glm::dvec3(-1.0 + 0.5 * 1, -1.0 + 0.5 * 3, -1.0 + 0.5 * 19));
+  EXPECT_EQ(visible.max, glm::dvec3(-1.0 + 0.5 * 10, -1.0 + 0.5 * 12, -1.0 + 0.5 * 28));
+  EXPECT_LT(glm::length(resolved->camera.target - visible.center()), 1e-12);
+  const Camera whole = CameraSpec{}.resolve(v->bounds(), 1.0).value();
+  EXPECT_LT(glm::length(resolved->camera.position - resolved->camera.target),
+            0.5 * glm::length(whole.position - whole.target));
+  // Nothing visible: the whole box.
+  TransferFunction clear;
+  clear.points = {{0.0, glm::dvec3(1.0), 0.0}, {255.0, glm::dvec3(1.0), 0.0}};
+  const Box all = visible_bounds(*v, clear);
+  EXPECT_EQ(all.min, v->bounds().min);
+  EXPECT_EQ(all.max, v->bounds().max);
 }
 
 // An oriented NIfTI is seen from the front with superior up; the +x view works for any volume.

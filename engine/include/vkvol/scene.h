@@ -79,7 +79,13 @@ struct ResolvedScene {
   Camera camera;
   std::vector<Light> lights;  // as the scene gives them (camera-space lights stay so)
 };
+// The camera frames visible_bounds(volume, tf), so what the transfer function hides (background,
+// air, a head rest below its threshold) takes no room in the picture.
 Result<ResolvedScene> resolve_scene(const Scene& scene, const Volume& volume);
+
+// The part of the volume's box that `tf` makes visible: the voxels with non-zero opacity, grown
+// by one voxel for interpolation; the whole box when none is. One pass over the voxels.
+Box visible_bounds(const Volume& volume, const TransferFunction& tf);
 
 // Parses a scene. Relative paths inside it are resolved against `base_dir`. Unknown keys and bad
 // values are errors naming the key and `source`.

@@ -50,17 +50,22 @@ StructureSpan structure_span(const Histogram& h) {
   } else if (background->high >= h.percentile(99.5)) {
     // The background is the top of the range (inverted data): the structure lies below it.
     span.below = true;
-    span.start = background->low;
+    // At least the upper half of the values stays transparent, as below.
+    span.start = std::min(background->low, h.percentile(50.0));
     const double below = h.fraction_below(span.start);
     span.top = h.percentile(100.0 * (0.005 * below));
     span.reason = "background at " + number(background->value) + " (" + percent(background->fraction) +
                   " of voxels) lies at the top of the range: values below " + number(span.start) + " shown";
   } else {
-    span.start = background->high;
+    // A small background mode (a few % of the voxels) leaves most of the box visible, which
+    // renders as fog: at least the lower half of the values stays transparent.
+    const double median = h.percentile(50.0);
+    span.start = std::max(background->high, median);
     const double above = 1.0 - h.fraction_below(span.start);
     span.top = h.percentile(100.0 * (1.0 - 0.005 * above));
     span.reason = "background at " + number(background->value) + " (" + percent(background->fraction) +
-                  " of voxels) transparent; ramp from " + number(span.start) + " to " + number(span.top) +
+                  " of voxels)" + (span.start > background->high ? " and the lower half of the values" : "") +
+                  " transparent; ramp from " + number(span.start) + " to " + number(span.top) +
                   " (99.5 % of the voxels above it)";
   }
   if (!(span.top != span.start)) {

@@ -369,7 +369,7 @@ Result<ResolvedScene> resolve_scene(const Scene& scene, const Volume& volume) {
   }
   VKVOL_TRY(r.tf.validate());
   const double aspect = double(scene.render.width) / double(scene.render.height);
-  VKVOL_ASSIGN(r.camera, scene.camera.resolve(volume.bounds(), aspect, volume.anatomy));
+  VKVOL_ASSIGN(r.camera, scene.camera.resolve(visible_bounds(volume, r.tf), aspect, volume.anatomy));
   r.lights = scene.lights;
   if (r.lights.empty() && is_lit(scene.render.technique)) r.lights.push_back(camera_key_light());
   return r;
