@@ -40,7 +40,9 @@ void main() {
   vec3 p = origin + t * dir;
 
   float direct = current.a;
-  if (all(greaterThanEqual(p, params.grown_box_min.xyz)) && all(lessThanEqual(p, params.grown_box_max.xyz))) {
+  bool kept = all(greaterThanEqual(p, params.grown_box_min.xyz)) && all(lessThanEqual(p, params.grown_box_max.xyz));
+  for (int i = 0; i < int(params.clip_count.x); ++i) kept = kept && dot(params.clip_planes[i].xyz, p) + params.clip_planes[i].w >= 0.0;
+  if (kept) {
     float u = table_coordinate(p);
     float sigma = texture(table_tex, u).a;
     vec3 tau_i = texture(indirect_tex, u).rgb;

@@ -106,6 +106,11 @@ void apply_flags(const RenderOptions& o, Scene& scene) {
   }
   if (o.phase_g) scene.render.phase_g = *o.phase_g;
   if (o.termination_opacity) scene.render.termination_opacity = *o.termination_opacity;
+  if (o.crop || o.crop_voxels) {
+    scene.render.crop = o.crop;
+    scene.crop_voxels = o.crop_voxels;
+  }
+  if (!o.clip_planes.empty()) scene.render.clip_planes = o.clip_planes;
   if (o.light_dir || o.light_camera_dir || o.light_pos || o.light_color || o.light_intensity) {
     Light light = scene.lights.empty() ? camera_key_light() : scene.lights.front();
     if (o.light_dir || o.light_camera_dir) {
@@ -200,6 +205,7 @@ int render(const RenderOptions& o) {
   scene.lights = resolved->lights;
   if (verbose) std::cerr << "vkvol: transfer function: " << resolved->tf_source << "\n";
 
+  scene.render = resolved->settings;  // a voxel crop now in world units
   RenderSettings& settings = scene.render;  // --error replaces slices, precision and light buffer
 
   Image image;
@@ -287,6 +293,17 @@ int render(const RenderOptions& o) {
     std::cerr << "vkvol: done in " << static_cast<long>(total.ms()) << " ms\n";
   }
   return kExitOk;
+}
+
+// X0,X1,Y0,Y1,Z0,Z1 with each min below its max.
+Result<CropBox> crop_box(std::string_view flag, std::string_view v) {
+  VKVOL_ASSIGN(const std::vector<double> n, value::numbers(flag, v, 6));
+  CropBox box{{n[0], n[2], n[4]}, {n[1], n[3], n[5]}};
+  for (int a = 0; a < 3; ++a)
+    if (!(box.min[a] < box.max[a]))
+      return value::usage(std::string(flag) + ": each range must run from low to high, got " + format_number(box.min[a]) +
+                          " .. " + format_number(box.max[a]) + " on " + "xyz"[a]);
+  return box;
 }
 
 Result<void> set_technique(RenderOptions& o, std::string_view v) {
@@ -418,6 +435,36 @@ Command render_command(RenderOptions& o) {
               return {};
             }},
            flag::on("--ortho", "orthographic projection", o.ortho, "off (perspective)"),
+       }});
+  c.groups.push_back(
+      {"Clipping (what lies outside neither shows nor casts shadows)",
+       {
+           {"--crop", "X0,X1,Y0,Y1,Z0,Z1", "keep only this box, in world units", "the scene's, else none",
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(o.crop, crop_box("--crop", v));
+              o.crop_voxels.reset();
+              return {};
+            }},
+           {"--crop-voxels", "I0,I1,J0,J1,K0,K1", "keep only this box, in voxel indices (inclusive)",
+            "the scene's, else none",
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(o.crop_voxels, crop_box("--crop-voxels", v));
+              o.crop.reset();
+              return {};
+            }},
+           {"--clip", "NX,NY,NZ,D",
+            "keep the half-space NX*x + NY*y + NZ*z + D >= 0 (world units); repeatable, up to " +
+                std::to_string(RenderSettings::kMaxClipPlanes),
+            "the scene's, else none",
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(const std::vector<double> p, value::numbers("--clip", v, 4));
+              if (!(glm::length(glm::dvec3(p[0], p[1], p[2])) > 0.0))
+                return value::usage("--clip: the normal NX,NY,NZ must not be zero");
+              if (o.clip_planes.size() >= std::size_t(RenderSettings::kMaxClipPlanes))
+                return value::usage("--clip: at most " + std::to_string(RenderSettings::kMaxClipPlanes) + " planes");
+              o.clip_planes.push_back({{p[0], p[1], p[2]}, p[3]});
+              return {};
+            }},
        }});
   c.groups.push_back(
       {"Lighting (half-angle and translucent)",

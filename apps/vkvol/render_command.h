@@ -39,6 +39,8 @@ struct RenderOptions {
   bool quiet = false;
   bool explain = false, explain_only = false, no_prune = false;
   std::optional<double> termination_opacity;
+  std::optional<CropBox> crop, crop_voxels;    // --crop (world), --crop-voxels
+  std::vector<ClipPlane> clip_planes;          // --clip, repeatable; replaces the scene's
   std::vector<std::string> outputs;            // -o, repeatable; empty: the scene's "output"
 
   // The light: any of these replaces the scene's first light (or the default one).

@@ -165,7 +165,7 @@ int run_switching_report(std::span<const std::string> args) {
   if (!engine.ok()) return fail(engine.error());
   if (auto r = engine->set_volume(volume); !r.ok()) return fail(r.error());
 
-  RenderSettings settings = scene.render;
+  RenderSettings settings = resolved->settings;
   settings.technique = Technique::ViewAligned;  // emission-absorption, as both slicings here and their reference
   settings.width = o.size.x;
   settings.height = o.size.y;

@@ -122,6 +122,17 @@ std::vector<ErrorCase> cases() {
       {"TerminationOpacityAboveOne", [](const fs::path&) { return Args{"render", "--volume", kDemo, "--termination-opacity", "1.5", "-o", "{out}"}; }, 2, "--termination-opacity"},
       {"TerminationOpacityNotANumber", [](const fs::path&) { return Args{"render", "--volume", kDemo, "--termination-opacity", "x", "-o", "{out}"}; }, 2, "--termination-opacity"},
       {"SceneTerminationOpacityAboveOne", [](const fs::path& d) { write_file(d / "s.json", R"({"volume": "demo:shell?n=16", "termination_opacity": 1.5})"); return Args{"render", (d / "s.json").string(), "-o", "{out}"}; }, 1, "termination_opacity"},
+      {"CropWrongCount", [](const fs::path&) { return Args{"render", "--volume", kDemo, "--crop", "0,1,0,1", "-o", "{out}"}; }, 2, "--crop"},
+      {"CropEmptyRange", [](const fs::path&) { return Args{"render", "--volume", kDemo, "--crop", "0,1,1,0,0,1", "-o", "{out}"}; }, 2, "low to high"},
+      {"CropVoxelsNotANumber", [](const fs::path&) { return Args{"render", "--volume", kDemo, "--crop-voxels", "0,1,0,1,0,x", "-o", "{out}"}; }, 2, "--crop-voxels"},
+      {"ClipZeroNormal", [](const fs::path&) { return Args{"render", "--volume", kDemo, "--clip", "0,0,0,1", "-o", "{out}"}; }, 2, "must not be zero"},
+      {"ClipSevenPlanes", [](const fs::path&) {
+         Args a{"render", "--volume", kDemo, "-o", "{out}"};
+         for (int i = 0; i < 7; ++i) a.insert(a.end(), {"--clip", "1,0,0," + std::to_string(i)});
+         return a; }, 2, "at most 6"},
+      {"SceneCropAndCropVoxels", [](const fs::path& d) { write_file(d / "s.json", R"({"volume": "demo:shell?n=16", "crop": [0, 1, 0, 1, 0, 1], "crop_voxels": [0, 4, 0, 4, 0, 4]})"); return Args{"render", (d / "s.json").string(), "-o", "{out}"}; }, 1, "one crop box"},
+      {"SceneClipPlaneZeroNormal", [](const fs::path& d) { write_file(d / "s.json", R"({"volume": "demo:shell?n=16", "clip_planes": [[0, 0, 0, 1]]})"); return Args{"render", (d / "s.json").string(), "-o", "{out}"}; }, 1, "'clip_planes[0]' needs a non-zero normal"},
+      {"SceneCropEmptyRange", [](const fs::path& d) { write_file(d / "s.json", R"({"volume": "demo:shell?n=16", "crop": [0, 1, 0, 1, 1, 1]})"); return Args{"render", (d / "s.json").string(), "-o", "{out}"}; }, 1, "min < max"},
       {"OutputBadExtension", [](const fs::path&) { return Args{"render", "--volume", kDemo, "-o", "{dir}/x.tiff"}; }, 2, "extension"},
       // Disk full: a 16 KiB file-size limit (ulimit -f counts 512-byte blocks in dash, 1 KiB in
       // bash; either is far below a 256x256 image).

@@ -2,6 +2,7 @@
 // left behind.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "test_support.h"
+#include "vkvol/image.h"
 #include "vkvol/presets.h"
 
 namespace vkvol {
@@ -242,6 +244,38 @@ TEST(Cli, PresetsAndTheDistributionOfAVolume) {
   ASSERT_EQ(i.exit_code, 0) << i.err;
   for (const char* line : {"percentiles:  1%:", "mode:", "histogram:    |", "default tf:   auto: "})
     EXPECT_NE(i.out.find(line), std::string::npos) << line << " in\n" << i.out;
+}
+
+// --crop-voxels and --clip reach the plan (--explain names them) and the image: the cropped
+// render covers fewer pixels.
+TEST(Cli, CropAndClipShapeTheImage) {
+  test::TempDir dir;
+  const std::string whole = dir.file("whole.exr"), cut = dir.file("cut.exr");
+  // A fixed camera (a fitted one would frame the cropped part) and a clear background.
+  const std::vector<std::string> base = {"render", "--quiet", "--volume", "demo:shell?n=24", "--size", "32x32",
+                                         "--slices", "32", "--camera-pos", "0,0,5", "--camera-target", "0,0,0",
+                                         "--background", "0,0,0,0"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> a = base;
+    a.insert(a.end(), extra.begin(), extra.end());
+    return test::run_vkvol(a);
+  };
+  ASSERT_EQ(with({"-o", whole}).exit_code, 0);
+  const auto r = with({"--crop-voxels", "0,11,0,23,0,23", "--clip", "0,1,0,0", "--explain", "-o", cut});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("term clipping: on (the crop box and 1 clip plane cut every slice polygon)"), std::string::npos)
+      << r.out;
+  auto covered = [](const Image& image) {
+    int n = 0;
+    for (int y = 0; y < image.height; ++y)
+      for (int x = 0; x < image.width; ++x) n += image.pixel(x, y).a > 0.05f;
+    return n;
+  };
+  const auto a = read_exr(whole), b = read_exr(cut);
+  ASSERT_TRUE(a.ok() && b.ok());
+  std::printf("[measured] covered pixels: %d whole, %d cropped and clipped\n", covered(*a), covered(*b));
+  EXPECT_LT(covered(*b), covered(*a) / 3) << "a quarter of the shell is kept";
+  EXPECT_GT(covered(*b), covered(*a) / 6);
 }
 
 }  // namespace

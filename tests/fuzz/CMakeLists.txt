@@ -20,7 +20,7 @@ target_link_libraries(vkvol_fuzz_parsers PUBLIC glm::glm nlohmann_json::nlohmann
 target_compile_options(vkvol_fuzz_parsers PUBLIC ${FUZZ_FLAGS})
 target_compile_definitions(vkvol_fuzz_parsers PRIVATE VKVOL_VERSION="${PROJECT_VERSION}")
 
-foreach(name scene_json tf_json raw_volume nrrd_header nrrd_volume meta_image vti legacy_vtk nifti)
+foreach(name scene_json tf_json tf_import raw_volume nrrd_header nrrd_volume meta_image vti legacy_vtk nifti)
   add_executable(vkvol_fuzz_${name} fuzz_${name}.cpp)
   target_link_libraries(vkvol_fuzz_${name} PRIVATE vkvol_fuzz_parsers)
   target_link_options(vkvol_fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)

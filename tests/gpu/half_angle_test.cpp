@@ -253,7 +253,7 @@ TEST_F(HalfAngle, ShadowEdgeLiesWhereGeometryPutsIt) {
   for (int row = settings_.height / 2; row < settings_.height - 1; ++row) {
     const float a = image->pixel(column, row).r, b = image->pixel(column, row + 1).r;
     if (a < half && b >= half) {
-      edge = world_z(row) + (half - a) / (b - a) * (world_z(row + 1) - world_z(row));
+      edge = world_z(row) + double((half - a) / (b - a)) * (world_z(row + 1) - world_z(row));
       break;
     }
   }

@@ -190,7 +190,8 @@ TEST_F(Translucent, WaxBlockShiftsHueWithDepth) {
   const glm::vec4 mid = wax.pixel(column, row_of(0.0));
   const glm::vec4 deep = wax.pixel(column, row_of(-0.25));
   std::printf("top (%.3f %.3f %.3f), middle (%.3f %.3f %.3f), deep (%.3f %.3f %.3f); shadows-only middle %.3f\n",
-              top.r, top.g, top.b, mid.r, mid.g, mid.b, deep.r, deep.g, deep.b, shadows.pixel(column, row_of(0.0)).r);
+              double(top.r), double(top.g), double(top.b), double(mid.r), double(mid.g), double(mid.b), double(deep.r),
+              double(deep.g), double(deep.b), double(shadows.pixel(column, row_of(0.0)).r));
   EXPECT_GT(mid.r, 3.0f * shadows.pixel(column, row_of(0.0)).r) << "light must penetrate deeper";
   EXPECT_GT(top.b / top.r, mid.b / mid.r);
   EXPECT_GT(mid.b / mid.r, deep.b / deep.r);

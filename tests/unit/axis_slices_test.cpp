@@ -94,13 +94,13 @@ TEST(AxisSlices, FlatAxisHasNoSlices) {
   const AxisSlicePlan plan = plan_axis_slices({{0, 0, 0}, {1, 1, 0}}, {8, 8, 1}, {0, 0, -1}, 64, 0.0);
   EXPECT_EQ(plan.axis, 2);
   EXPECT_TRUE(plan.slices.empty());
-  EXPECT_TRUE(triangulate_axis_slices({{0, 0, 0}, {1, 1, 0}}, plan).empty());
+  EXPECT_TRUE(triangulate_axis_slices({{0, 0, 0}, {1, 1, 0}}, plan).vertices.empty());
 }
 
 TEST(AxisSlices, RectanglesLieOnTheirPlanes) {
   const AxisSlicePlan plan = plan_axis_slices(kBox, {9, 9, 9}, {0.9, 0.2, -0.1}, 256, 0.0);
   ASSERT_EQ(plan.axis, 0);
-  const std::vector<glm::vec3> tris = triangulate_axis_slices(kBox, plan);
+  const std::vector<glm::vec3> tris = triangulate_axis_slices(kBox, plan).vertices;
   ASSERT_EQ(tris.size(), plan.slices.size() * 6);
   for (std::size_t i = 0; i < tris.size(); ++i) {
     EXPECT_FLOAT_EQ(tris[i].x, float(plan.slices[i / 6].position_world));

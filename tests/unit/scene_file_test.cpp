@@ -215,5 +215,35 @@ TEST(CameraSpec, FitModeLooksAlongTheDirectionAndAppliesOverrides) {
   EXPECT_NEAR(glm::dot(aimed.view_dir(), glm::dvec3(0.0, 0.0, -1.0)), 1.0, 1e-12);
 }
 
+// Crop and clip planes from a scene; a voxel crop becomes world units for the volume it is
+// resolved with, and the camera frames what the crop keeps.
+TEST(SceneFile, CropAndClipPlanes) {
+  auto s = parse(R"({"crop_voxels": [2, 10, 0, 15, 4, 8], "clip_planes": [[0, 0, 2, -1], [1, 0, 0, 0]]})");
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  ASSERT_EQ(s->render.clip_planes.size(), 2u);
+  EXPECT_EQ(s->render.clip_planes[0].normal, glm::dvec3(0, 0, 2));
+  EXPECT_EQ(s->render.clip_planes[0].offset, -1.0);
+  ASSERT_TRUE(s->crop_voxels.has_value());
+  EXPECT_FALSE(s->render.crop.has_value());
+  Volume v = Volume::create({16, 16, 16}, VoxelType::UInt8, glm::dvec3(0.5, 1.0, 2.0), glm::dvec3(-1.0)).value();
+  for (int k = 0; k < 16; ++k)
+    for (int j = 0; j < 16; ++j)
+      for (int i = 0; i < 16; ++i) v.set_value(i, j, k, 100.0);
+  auto r = resolve_scene(*s, v);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  ASSERT_TRUE(r->settings.crop.has_value());
+  EXPECT_EQ(r->settings.crop->min, glm::dvec3(-1.0 + 2 * 0.5, -1.0, -1.0 + 4 * 2.0));
+  EXPECT_EQ(r->settings.crop->max, glm::dvec3(-1.0 + 10 * 0.5, -1.0 + 15.0, -1.0 + 8 * 2.0));
+  EXPECT_LT(glm::length(r->camera.target - 0.5 * (r->settings.crop->min + r->settings.crop->max)), 1e-9)
+      << "the camera looks at what the crop keeps";
+  auto world = parse(R"({"crop": [0, 1, 0, 2, 0, 3]})");
+  ASSERT_TRUE(world.ok()) << world.error().message;
+  EXPECT_EQ(world->render.crop->max, glm::dvec3(1, 2, 3));
+  for (const char* bad : {R"({"crop": [0, 1, 0, 1]})", R"({"crop": [0, 1, 2, 1, 0, 1]})",
+                          R"({"clip_planes": [[1, 0, 0]]})", R"({"clip_planes": [[0, 0, 0, 1]]})",
+                          R"({"clip_planes": [[1,0,0,0],[1,0,0,0],[1,0,0,0],[1,0,0,0],[1,0,0,0],[1,0,0,0],[1,0,0,0]]})"})
+    EXPECT_FALSE(parse(bad).ok()) << bad;
+}
+
 }  // namespace
 }  // namespace vkvol

@@ -68,6 +68,7 @@ Result<SceneCase> load_case(const std::string& path, const BenchOptions& o) {
   VKVOL_ASSIGN(c.volume, load_volume(c.scene.volume, c.scene.load));
   VKVOL_ASSIGN(const ResolvedScene resolved, resolve_scene(c.scene, c.volume));
   c.tf = resolved.tf;
+  c.scene.render = resolved.settings;  // a voxel crop in world units
   // Every lit point of the sweep needs one light, whatever technique the scene names.
   c.lights = resolved.lights.empty() ? std::vector<Light>{camera_key_light()} : resolved.lights;
   c.lights.resize(1);

@@ -1,10 +1,13 @@
-// Settings that control one render, independent of the scene's content.
+// Settings that control one render: the technique and its parameters, and what of the volume
+// is cut away (crop box, clip planes).
 #pragma once
 
 #include <glm/glm.hpp>
 
+#include <optional>
 #include <span>
 #include <string_view>
+#include <vector>
 
 #include "vkvol/result.h"
 
@@ -27,6 +30,21 @@ const char* to_string(Precision p);
 Result<Technique> parse_technique(std::string_view name);
 Result<Precision> parse_precision(std::string_view name);  // "8", "16f", "32f"
 
+// A half-space that clipping keeps: the points p with dot(normal, p) + offset >= 0, the plane
+// equation of OpenGL's clip planes (world units; `normal` need not be unit length).
+struct ClipPlane {
+  glm::dvec3 normal{0.0, 0.0, 1.0};
+  double offset = 0.0;
+  double distance(glm::dvec3 p) const { return glm::dot(normal, p) + offset; }
+  bool operator==(const ClipPlane&) const = default;
+};
+
+// An axis-aligned box that clipping keeps (world units), as six half-spaces.
+struct CropBox {
+  glm::dvec3 min{0.0}, max{1.0};
+  bool operator==(const CropBox&) const = default;
+};
+
 struct RenderSettings {
   Technique technique = Technique::ViewAligned;
   int width = 512, height = 512;
@@ -45,6 +63,17 @@ struct RenderSettings {
   // 0.999 drops at most 1e-3 of the ray's weight. In (0, 1]; 1 turns termination off.
   double termination_opacity = 0.999;
 
+  // Clipping: only what lies inside the crop box and inside every clip plane's half-space is
+  // drawn or casts shadows. The slice polygons are cut before they are drawn (eye and light
+  // passes alike; translucency's full-screen light passes test each texel), and the CPU
+  // reference clips its rays and light paths the same way.
+  std::optional<CropBox> crop;
+  std::vector<ClipPlane> clip_planes;  // at most kMaxClipPlanes
+  // The crop box's faces (when set) and the clip planes, each normal scaled to unit length, so
+  // distance() is in world units: every half-space a sample must lie in.
+  std::vector<ClipPlane> clip_half_spaces() const;
+
+  static constexpr int kMaxClipPlanes = 6;
   static constexpr int kMaxSlices = 16384;
   static constexpr int kMaxImageSize = 16384;
   Result<void> validate() const;

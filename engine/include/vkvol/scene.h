@@ -69,6 +69,9 @@ struct Scene {
   std::string output;                         // .png or .exr; empty: the CLI's -o is required
   bool exr_float = false;                     // EXR pixels as 32-bit float instead of half
   std::vector<Light> lights;                  // none: a lit technique gets camera_key_light()
+  // A crop box in voxel indices (inclusive, fractions allowed), made world units for the volume
+  // by resolve_scene; render.crop is the world-unit form. At most one of the two is set.
+  std::optional<CropBox> crop_voxels;
   std::vector<std::string> warnings;          // from reading it (what an imported file asks for that vkvol ignores)
 };
 
@@ -78,9 +81,11 @@ struct ResolvedScene {
   std::string tf_source;  // what chose it: "the scene", "preset ct-bone", "default ct-bone: <why>"
   Camera camera;
   std::vector<Light> lights;  // as the scene gives them (camera-space lights stay so)
+  RenderSettings settings;    // the scene's, a voxel crop made world units
 };
-// The camera frames visible_bounds(volume, tf), so what the transfer function hides (background,
-// air, a head rest below its threshold) takes no room in the picture.
+// The camera frames visible_bounds(volume, tf) within the crop box, so what the transfer function
+// hides (background, air, a head rest below its threshold) or the crop removes takes no room in
+// the picture.
 Result<ResolvedScene> resolve_scene(const Scene& scene, const Volume& volume);
 
 // The part of the volume's box that `tf` makes visible: the voxels with non-zero opacity, grown

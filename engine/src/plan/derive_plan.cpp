@@ -138,6 +138,16 @@ void plan_storage_terms(const PlanInputs& in, FramePlan& plan) {
       b ? std::to_string(b->visible_bricks) + " of " + std::to_string(b->total_bricks) + " bricks of 16³ visible" : "";
   terms.push_back({"tight box", b != nullptr,
                    b ? "slices clipped to the visible bricks' box: " + bricks_seen : "tight bounds off"});
+  const std::size_t planes = in.settings.clip_planes.size();
+  const std::string planes_text = std::to_string(planes) + " clip plane" + (planes == 1 ? "" : "s");
+  terms.push_back({"clipping", !plan.clips.empty(),
+                   plan.clips.empty() ? "nothing clipped"
+                                      : (in.settings.crop ? (planes ? "the crop box and " + planes_text : "the crop box")
+                                                          : planes_text) +
+                                            " cut every slice polygon" +
+                                            (plan.technique == Technique::Translucent && plan.light_passes
+                                                 ? " and every light texel"
+                                                 : "")});
   terms.push_back({"brick skipping", !in.draw_region.bricks.empty(),
                    !b || !in.brick_skipping ? "brick skipping off"
                    : in.draw_region.bricks.empty()
@@ -193,9 +203,18 @@ double blur_variance_per_slice(const IndirectLight& indirect, double light_path)
   return indirect.blur_reference_distance * t * t * light_path;
 }
 
-Result<FramePlan> derive_plan(const PlanInputs& in) {
-  const RenderSettings& s = in.settings;
+Result<FramePlan> derive_plan(const PlanInputs& given) {
+  const RenderSettings& s = given.settings;
   FramePlan plan;
+  // Clipping: every polygon is cut to the crop box and clip planes, and the drawn box shrinks to
+  // the crop box, so the rest of the plan (termination footprint, light region) follows.
+  plan.clips = s.clip_half_spaces();
+  PlanInputs in = given;
+  in.draw_region.clips = plan.clips;
+  if (s.crop) {
+    const Box cut{glm::max(in.draw_region.box.min, s.crop->min), glm::min(in.draw_region.box.max, s.crop->max)};
+    if (glm::all(glm::lessThanEqual(cut.min, cut.max))) in.draw_region.box = cut;
+  }
   RenderPlan& r = plan.report;
   r.requested = plan.technique = s.technique;
   r.pruned = in.prune;
@@ -240,13 +259,9 @@ Result<FramePlan> derive_plan(const PlanInputs& in) {
     }
     case Technique::AxisAligned: {
       plan.axis = slicing::plan_axis_slices(box, in.volume.dims, in.camera.view_dir(), s.slices, s.sample_distance_world);
-      const std::vector<glm::vec3> triangles = slicing::triangulate_axis_slices(box, plan.axis);
-      for (std::size_t i = 0; i < plan.axis.slices.size(); ++i) {
-        plan.eye.first.push_back(std::uint32_t(6 * i));
-        plan.eye.count.push_back(6);
-      }
-      plan.eye.vertices = triangles;
-      plan.slices = r.slices_drawn = int(plan.axis.slices.size());  // drawn over the whole box
+      plan.eye = slicing::triangulate_axis_slices(box, plan.axis, plan.clips);
+      plan.slices = int(plan.axis.slices.size());  // drawn over the whole box, less what is clipped
+      r.slices_drawn = nonzero(plan.eye.count, plan.eye.count.size());
       plan.slice_spacing_world = plan.axis.spacing_world;
       r.eye_draws = plan.slices > 0 ? 1 : 0;
       break;

@@ -94,7 +94,8 @@ struct FramePlan {
   slicing::SliceTriangles eye, light;
   LightView light_view;
   std::optional<TerminationSchedule> termination;
-  Box draw_box;                   // the tight box the polygons are clipped to
+  Box draw_box;                   // the tight box the polygons are clipped to (and the crop box)
+  std::vector<ClipPlane> clips;   // RenderSettings::clip_half_spaces: what every pass keeps
   int slices = 0;                 // planned
   double slice_spacing_world = 0.0;
   double fragments = 0.0;         // estimated shaded fragments, eye and light passes together

@@ -19,14 +19,9 @@ double exit_distance(const Box& box, glm::dvec3 p, glm::dvec3 dir) {
   return std::isfinite(t) ? std::max(t, 0.0) : 0.0;
 }
 
-bool inside(const Box& box, glm::dvec3 p) {
-  return p.x >= box.min.x && p.y >= box.min.y && p.z >= box.min.z && p.x <= box.max.x && p.y <= box.max.y &&
-         p.z <= box.max.z;
-}
-
-// σ at a world point; nothing outside the box.
-double extinction(const Volume& volume, const TransferTable& table, const Box& box, glm::dvec3 p) {
-  return inside(box, p) ? table.lookup(volume.sample_voxel(volume.world_to_voxel(p))).a : 0.0;
+// σ at a world point; nothing outside the medium's region.
+double extinction(const Volume& volume, const TransferTable& table, const MediumRegion& region, glm::dvec3 p) {
+  return region.contains(p) ? table.lookup(volume.sample_voxel(volume.world_to_voxel(p))).a : 0.0;
 }
 
 void perpendicular_basis(glm::dvec3 n, glm::dvec3& e1, glm::dvec3& e2) {
@@ -37,11 +32,11 @@ void perpendicular_basis(glm::dvec3 n, glm::dvec3& e1, glm::dvec3& e2) {
 
 }  // namespace
 
-double optical_depth_to_light(const Volume& volume, const TransferTable& table, const Light& light, glm::dvec3 p,
-                              double h) {
+double optical_depth_to_light(const Volume& volume, const TransferTable& table, const MediumRegion& region,
+                              const Light& light, glm::dvec3 p, double h) {
   glm::dvec3 towards;
   double length;
-  const Box box = volume.bounds();
+  const Box& box = region.box;
   if (light.type == LightType::Directional) {
     towards = -glm::normalize(light.direction);
     length = exit_distance(box, p, towards);
@@ -55,16 +50,17 @@ double optical_depth_to_light(const Volume& volume, const TransferTable& table, 
   double tau = 0.0;
   for (double s = 0.0; s < length; s += h) {
     const double e = std::min(s + h, length);
-    tau += extinction(volume, table, box, p + towards * (0.5 * (s + e))) * (e - s);
+    tau += extinction(volume, table, region, p + towards * (0.5 * (s + e))) * (e - s);
   }
   return tau;
 }
 
-TransmittanceGrid TransmittanceGrid::build(const Volume& volume, const TransferTable& table, const Light& light,
-                                           int rays_per_side, double step_world, int threads) {
+TransmittanceGrid TransmittanceGrid::build(const Volume& volume, const TransferTable& table, const MediumRegion& region,
+                                           const Light& light, int rays_per_side, double step_world, int threads) {
   TransmittanceGrid g;
   g.volume_ = &volume;
   g.table_ = table;
+  g.region_ = region;
   g.light_ = light;
   g.step_ = step_world;
   const Box box = volume.bounds();
@@ -111,7 +107,7 @@ TransmittanceGrid TransmittanceGrid::build(const Volume& volume, const TransferT
         double tau = 0.0;
         out[0] = 1.0f;
         for (int k = 1; k < g.steps_; ++k) {
-          tau += extinction(volume, table, box, o + d * ((k - 0.5) * step_world)) * step_world;
+          tau += extinction(volume, table, region, o + d * ((k - 0.5) * step_world)) * step_world;
           out[k] = float(std::exp(-tau));
         }
       }
@@ -145,7 +141,7 @@ bool TransmittanceGrid::grid_coordinates(glm::dvec3 p, glm::dvec3& uvt) const {
 }
 
 double TransmittanceGrid::march(glm::dvec3 p) const {
-  return std::exp(-optical_depth_to_light(*volume_, table_, light_, p, step_));
+  return std::exp(-optical_depth_to_light(*volume_, table_, region_, light_, p, step_));
 }
 
 double TransmittanceGrid::at(glm::dvec3 p) const {

@@ -13,6 +13,7 @@
 
 #include <vector>
 
+#include "reference/medium_region.h"
 #include "vkvol/light.h"
 #include "vkvol/transfer_function.h"
 #include "vkvol/volume.h"
@@ -21,8 +22,8 @@ namespace vkvol::reference {
 
 class TransmittanceGrid {
  public:
-  static TransmittanceGrid build(const Volume& volume, const TransferTable& table, const Light& light,
-                                 int rays_per_side, double step_world, int threads);
+  static TransmittanceGrid build(const Volume& volume, const TransferTable& table, const MediumRegion& region,
+                                 const Light& light, int rays_per_side, double step_world, int threads);
   double at(glm::dvec3 world) const;
 
  private:
@@ -32,6 +33,7 @@ class TransmittanceGrid {
 
   const Volume* volume_ = nullptr;  // outlives the grid (the caller's)
   TransferTable table_;             // a copy: the grid outlives the setup that baked it
+  MediumRegion region_;
   Light light_;
   double step_ = 0.0;
   glm::dvec3 origin_{0.0};       // directional: corner of the ray plane; point: the light
@@ -41,8 +43,8 @@ class TransmittanceGrid {
   std::vector<float> values_;    // [v][u][k]
 };
 
-// Optical depth from `p` towards the light, by the midpoint rule with step `h`.
-double optical_depth_to_light(const Volume& volume, const TransferTable& table, const Light& light, glm::dvec3 p,
-                              double h);
+// Optical depth from `p` towards the light through the region, by the midpoint rule with step `h`.
+double optical_depth_to_light(const Volume& volume, const TransferTable& table, const MediumRegion& region,
+                              const Light& light, glm::dvec3 p, double h);
 
 }  // namespace vkvol::reference

@@ -26,7 +26,7 @@ constexpr double kMaxStepsPerRay = 1e7;
 constexpr double kOpaqueTransmittance = 1e-14;
 
 struct Setup {
-  Box box;
+  MediumRegion region;  // the box and the clip half-spaces
   CameraMatrices matrices;
   TransferTable table;
   double step_world = 0.0;
@@ -133,8 +133,8 @@ Result<Setup> prepare(const Volume& volume, const TransferFunction& tf, const Ca
     return make_error(ErrorCode::InvalidArgument,
                       "render_reference: step_world must be finite and >= 0 (0: automatic)");
   Setup s;
-  s.box = volume.bounds();
-  if (s.box.diagonal() / step > kMaxStepsPerRay)
+  s.region = {volume.bounds(), settings.clip_half_spaces()};
+  if (s.region.box.diagonal() / step > kMaxStepsPerRay)
     return make_error(ErrorCode::InvalidArgument,
                       "render_reference: step_world " + std::to_string(step) +
                           " needs more than 1e7 steps across the volume");
@@ -142,7 +142,7 @@ Result<Setup> prepare(const Volume& volume, const TransferFunction& tf, const Ca
     return make_error(ErrorCode::InvalidArgument, "render_reference: threads must be >= 0");
 
   s.step_world = step;
-  s.matrices = camera_matrices(camera, s.box, double(settings.width) / double(settings.height));
+  s.matrices = camera_matrices(camera, s.region.box, double(settings.width) / double(settings.height));
   s.table = tf.bake(volume.value_min(), volume.value_max());  // the call the GPU path makes
   if (s.table.entries.empty())
     return make_error(ErrorCode::Internal, "render_reference: the transfer table is empty");
@@ -158,12 +158,13 @@ Result<Setup> prepare(const Volume& volume, const TransferFunction& tf, const Ca
     const double light_step = options.light_step_world > 0.0 ? options.light_step_world : step;
     s.lighting = Setup::Lighting{light, light.color * light.intensity, settings.phase_g, {}, {}, tf.surface};
     if (settings.technique == Technique::HalfAngle) {
-      s.lighting->transmittance = TransmittanceGrid::build(volume, s.table, light, options.light_rays, light_step, s.threads);
+      s.lighting->transmittance = TransmittanceGrid::build(volume, s.table, s.region, light, options.light_rays, light_step,
+                                                           s.threads);
     } else {
       if (light.type != LightType::Directional)
         return make_error(ErrorCode::Unsupported, "render_reference: translucency is implemented for directional lights only");
       s.lighting->translucent =
-          TranslucentLightField::build(volume, s.table, tf.indirect, light, options.light_rays, light_step);
+          TranslucentLightField::build(volume, s.table, s.region, tf.indirect, light, options.light_rays, light_step);
     }
   }
   return s;
@@ -187,16 +188,28 @@ glm::dvec4 shade_pixel(const Volume& volume, const Setup& s, int x, int y, int w
   const glm::dvec3 dir = (p1 - p0) / length;
 
   double t0 = 0.0, t1 = length;
+  const Box& box = s.region.box;
   for (int a = 0; a < 3; ++a) {
     if (dir[a] == 0.0) {
-      if (p0[a] < s.box.min[a] || p0[a] > s.box.max[a]) return s.background;
+      if (p0[a] < box.min[a] || p0[a] > box.max[a]) return s.background;
       continue;
     }
-    double ta = (s.box.min[a] - p0[a]) / dir[a];
-    double tb = (s.box.max[a] - p0[a]) / dir[a];
+    double ta = (box.min[a] - p0[a]) / dir[a];
+    double tb = (box.max[a] - p0[a]) / dir[a];
     if (ta > tb) std::swap(ta, tb);
     t0 = std::max(t0, ta);
     t1 = std::min(t1, tb);
+  }
+  // The clip half-spaces cut the segment the same way: the kept part of a ray is one interval.
+  for (const ClipPlane& c : s.region.clips) {
+    const double d0 = c.distance(p0), slope = glm::dot(c.normal, dir);
+    if (slope == 0.0) {
+      if (d0 < 0.0) return s.background;
+    } else if (slope > 0.0) {
+      t0 = std::max(t0, -d0 / slope);
+    } else {
+      t1 = std::min(t1, -d0 / slope);
+    }
   }
   if (!(t0 < t1)) return s.background;
 

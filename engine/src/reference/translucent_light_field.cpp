@@ -6,10 +6,6 @@
 namespace vkvol::reference {
 namespace {
 
-bool inside(const Box& box, glm::dvec3 p) {
-  return p.x >= box.min.x && p.y >= box.min.y && p.z >= box.min.z && p.x <= box.max.x && p.y <= box.max.y &&
-         p.z <= box.max.z;
-}
 
 // Normalised 1D kernel with the given variance (in cells²): three taps while that is exact
 // (variance ≤ 1/2), a sampled Gaussian beyond.
@@ -45,10 +41,10 @@ void blur(std::vector<glm::dvec3>& field, int n, const std::vector<double>& kern
 }  // namespace
 
 TranslucentLightField TranslucentLightField::build(const Volume& volume, const TransferTable& table,
-                                                   const IndirectLight& indirect, const Light& light,
-                                                   int rays_per_side, double step_world) {
+                                                   const MediumRegion& region, const IndirectLight& indirect,
+                                                   const Light& light, int rays_per_side, double step_world) {
   TranslucentLightField f;
-  const Box box = volume.bounds();
+  const Box& box = region.box;
   const double r = std::max(0.5 * box.diagonal(), 1e-12);
   f.axis_ = glm::normalize(light.direction);
   const glm::dvec3 helper = std::abs(f.axis_.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
@@ -77,7 +73,7 @@ TranslucentLightField TranslucentLightField::build(const Volume& volume, const T
       for (int i = 0; i < n; ++i) {
         const glm::dvec3 p = f.origin_ + f.axis_ * depth + f.e1_ * (-r + cell * i) + f.e2_ * (-r + cell * j);
         const std::size_t idx = std::size_t(j) * n + i;
-        if (inside(box, p)) {
+        if (region.contains(p)) {
           const double value = volume.sample_voxel(volume.world_to_voxel(p));
           direct[idx] *= std::exp(-table.lookup(value).a * step_world);
           indirect_light[idx] *= glm::exp(-table.lookup_indirect(value) * step_world);

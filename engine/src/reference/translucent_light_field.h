@@ -13,6 +13,7 @@
 
 #include <vector>
 
+#include "reference/medium_region.h"
 #include "vkvol/light.h"
 #include "vkvol/transfer_function.h"
 #include "vkvol/volume.h"
@@ -21,8 +22,9 @@ namespace vkvol::reference {
 
 class TranslucentLightField {
  public:
-  static TranslucentLightField build(const Volume& volume, const TransferTable& table, const IndirectLight& blur,
-                                     const Light& light, int rays_per_side, double step_world);
+  static TranslucentLightField build(const Volume& volume, const TransferTable& table, const MediumRegion& region,
+                                     const IndirectLight& blur, const Light& light, int rays_per_side,
+                                     double step_world);
   // (T_i r, g, b, T_d) at a world point; (1,1,1,1) outside the field.
   glm::dvec4 at(glm::dvec3 world) const;
 

@@ -67,6 +67,12 @@ Result<void> Translucent::record(Frame& frame, const plan::FramePlan& plan) {
   params.surface = glm::vec4(float(tf.surface.weight), float(tf.surface.gradient_low), float(tf.surface.gradient_high),
                              float(tf.surface.shininess));
   params.surface_specular = glm::vec4(float(tf.surface.specular), 0.0f, 0.0f, 0.0f);
+  static_assert(VKVOL_MAX_CLIP_HALF_SPACES == 6 + RenderSettings::kMaxClipPlanes);
+  if (plan.clips.size() > VKVOL_MAX_CLIP_HALF_SPACES)
+    return make_error(ErrorCode::Internal, "translucent: more clip half-spaces than the light pass holds");
+  for (std::size_t i = 0; i < plan.clips.size(); ++i)
+    params.clip_planes[i] = glm::vec4(glm::vec3(plan.clips[i].normal), float(plan.clips[i].offset));
+  params.clip_count = glm::vec4(float(plan.clips.size()), 0.0f, 0.0f, 0.0f);
   VKVOL_TRY(bindings_.write_params(ctx, params));
   VKVOL_TRY(bindings_.write_vertices(ctx, slices.vertices));
 

@@ -62,6 +62,23 @@ Result<Precision> parse_precision(std::string_view name) {
                     "unknown precision '" + std::string(name) + "' (expected 8, 16f or 32f)");
 }
 
+std::vector<ClipPlane> RenderSettings::clip_half_spaces() const {
+  std::vector<ClipPlane> out;
+  if (crop) {
+    for (int a = 0; a < 3; ++a) {
+      glm::dvec3 n(0.0);
+      n[a] = 1.0;
+      out.push_back({n, -crop->min[a]});   // x >= min
+      out.push_back({-n, crop->max[a]});   // x <= max
+    }
+  }
+  for (const ClipPlane& c : clip_planes) {
+    const double n = glm::length(c.normal);
+    if (n > 0.0 && std::isfinite(n)) out.push_back({c.normal / n, c.offset / n});
+  }
+  return out;
+}
+
 Result<void> RenderSettings::validate() const {
   auto bad = [](const std::string& message) { return make_error(ErrorCode::InvalidArgument, message); };
   if (width < 1 || width > kMaxImageSize) {
@@ -84,6 +101,20 @@ Result<void> RenderSettings::validate() const {
     if (v < 0.0) return bad(name + " must be >= 0 (got " + number_text(v) + ")");
     if (v > kMaxRadiance) return bad(name + " must be at most " + number_text(kMaxRadiance) + " (got " + number_text(v) + ")");
     if (c == 3 && v > 1.0) return bad(name + " must be in [0, 1] (got " + number_text(v) + ")");
+  }
+  if (crop) {
+    for (int a = 0; a < 3; ++a)
+      if (!std::isfinite(crop->min[a]) || !std::isfinite(crop->max[a]) || !(crop->min[a] < crop->max[a]))
+        return bad(std::string("crop must be finite with min < max on every axis (axis ") + "xyz"[a] + ": " +
+                   number_text(crop->min[a]) + " .. " + number_text(crop->max[a]) + ")");
+  }
+  if (clip_planes.size() > std::size_t(kMaxClipPlanes))
+    return bad("at most " + std::to_string(kMaxClipPlanes) + " clip planes (got " + std::to_string(clip_planes.size()) + ")");
+  for (std::size_t i = 0; i < clip_planes.size(); ++i) {
+    const ClipPlane& c = clip_planes[i];
+    const double n = glm::length(c.normal);
+    if (!std::isfinite(n) || !(n > 0.0) || !std::isfinite(c.offset) || !std::isfinite(c.offset / n))
+      return bad("clip plane " + std::to_string(i + 1) + " needs a finite, non-zero normal and a finite offset");
   }
   switch (technique) {
     case Technique::ViewAligned:

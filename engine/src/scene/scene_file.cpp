@@ -368,12 +368,47 @@ Result<ResolvedScene> resolve_scene(const Scene& scene, const Volume& volume) {
     r.tf_source += ", window " + number_text(scene.window_level->x) + " at level " + number_text(scene.window_level->y);
   }
   VKVOL_TRY(r.tf.validate());
+  r.settings = scene.render;
+  if (scene.crop_voxels) {
+    if (scene.render.crop)
+      return make_error(ErrorCode::InvalidArgument, "give the crop box once: in world units or in voxels, not both");
+    const auto world = [&](glm::dvec3 index) { return volume.origin() + index * volume.spacing(); };
+    r.settings.crop = CropBox{world(scene.crop_voxels->min), world(scene.crop_voxels->max)};
+  }
+  VKVOL_TRY(r.settings.validate());
   const double aspect = double(scene.render.width) / double(scene.render.height);
-  VKVOL_ASSIGN(r.camera, scene.camera.resolve(visible_bounds(volume, r.tf), aspect, volume.anatomy));
+  // The camera frames what shows: the visible box, within the crop box when there is one (clip
+  // planes leave the framing alone, so moving one does not move the camera).
+  Box framed = visible_bounds(volume, r.tf);
+  if (r.settings.crop) {
+    const Box cut{glm::max(framed.min, r.settings.crop->min), glm::min(framed.max, r.settings.crop->max)};
+    if (glm::all(glm::lessThan(cut.min, cut.max))) framed = cut;
+  }
+  VKVOL_ASSIGN(r.camera, scene.camera.resolve(framed, aspect, volume.anatomy));
   r.lights = scene.lights;
   if (r.lights.empty() && is_lit(scene.render.technique)) r.lights.push_back(camera_key_light());
   return r;
 }
+
+namespace {
+
+// [x0, x1, y0, y1, z0, z1] with each min below its max.
+Result<CropBox> parse_crop(const json_util::Json& j, const json_util::Where& w) {
+  if (!j.is_array() || j.size() != 6) return json_util::error_at(ErrorCode::Parse, w, "must be [x0, x1, y0, y1, z0, z1]");
+  double v[6];
+  for (std::size_t i = 0; i < 6; ++i) {
+    VKVOL_ASSIGN(v[i], json_util::get_number(j[i], w.index(i)));
+  }
+  CropBox box{{v[0], v[2], v[4]}, {v[1], v[3], v[5]}};
+  for (int a = 0; a < 3; ++a)
+    if (!(box.min[a] < box.max[a]))
+      return json_util::error_at(ErrorCode::InvalidArgument, w,
+                                 std::string("needs min < max on every axis (") + "xyz"[a] + ": " +
+                                     number_text(box.min[a]) + " .. " + number_text(box.max[a]) + ")");
+  return box;
+}
+
+}  // namespace
 
 Result<Scene> parse_scene_json(std::string_view text, std::string_view source,
                                const std::string& base_dir) {
@@ -383,7 +418,7 @@ Result<Scene> parse_scene_json(std::string_view text, std::string_view source,
   const Where root{source, ""};
   VKVOL_TRY(check_keys(j, root, {"volume", "transfer_function", "window_level", "camera", "lights", "technique", "slices",
                                  "sample_distance", "image", "background", "precision", "output",
-                                 "exr_pixel_type", "termination_opacity"}));
+                                 "exr_pixel_type", "termination_opacity", "crop", "crop_voxels", "clip_planes"}));
   Scene scene;
   if (auto it = j.find("volume"); it != j.end()) VKVOL_TRY(parse_volume(*it, root.key("volume"), base_dir, scene));
   if (auto it = j.find("transfer_function"); it != j.end()) {
@@ -452,6 +487,28 @@ Result<Scene> parse_scene_json(std::string_view text, std::string_view source,
     VKVOL_ASSIGN(const double a, get_number(*it, w));
     if (!(a > 0.0 && a <= 1.0)) return error_at(ErrorCode::InvalidArgument, w, "must be in (0, 1] (got " + number_text(a) + ")");
     scene.render.termination_opacity = a;
+  }
+  for (const char* key : {"crop", "crop_voxels"}) {
+    if (auto it = j.find(key); it != j.end()) {
+      const Where w = root.key(key);
+      VKVOL_ASSIGN(const CropBox box, parse_crop(*it, w));
+      (std::string(key) == "crop" ? scene.render.crop : scene.crop_voxels) = box;
+    }
+  }
+  if (scene.render.crop && scene.crop_voxels)
+    return error_at(ErrorCode::InvalidArgument, root.key("crop_voxels"), "and \"crop\" are one crop box: give one");
+  if (auto it = j.find("clip_planes"); it != j.end()) {
+    const Where w = root.key("clip_planes");
+    if (!it->is_array()) return error_at(ErrorCode::Parse, w, "must be an array of [nx, ny, nz, d]");
+    if (it->size() > std::size_t(RenderSettings::kMaxClipPlanes))
+      return error_at(ErrorCode::InvalidArgument, w,
+                      "holds at most " + std::to_string(RenderSettings::kMaxClipPlanes) + " planes");
+    for (std::size_t i = 0; i < it->size(); ++i) {
+      VKVOL_ASSIGN(const glm::dvec4 p, get_vec<4>((*it)[i], w.index(i)));
+      if (!(glm::length(glm::dvec3(p)) > 0.0))
+        return error_at(ErrorCode::InvalidArgument, w.index(i), "needs a non-zero normal");
+      scene.render.clip_planes.push_back({glm::dvec3(p), p.w});
+    }
   }
   if (auto it = j.find("output"); it != j.end()) {
     VKVOL_ASSIGN(const std::string out, get_string(*it, root.key("output")));

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "slicing/clip.h"
 #include "slicing/slice_region.h"
 
 namespace vkvol::slicing {
@@ -54,21 +55,29 @@ AxisSlicePlan plan_axis_slices(const Box& box, glm::ivec3 dims, glm::dvec3 view_
   return plan;
 }
 
-std::vector<glm::vec3> triangulate_axis_slices(const Box& box, const AxisSlicePlan& plan) {
+SliceTriangles triangulate_axis_slices(const Box& box, const AxisSlicePlan& plan, std::span<const ClipPlane> clips) {
   count_slice_set_triangulated();
-  std::vector<glm::vec3> triangles;
+  SliceTriangles out;
+  std::vector<glm::vec3>& triangles = out.vertices;
   triangles.reserve(plan.slices.size() * 6);
   const int a = plan.axis, u = (a + 1) % 3, v = (a + 2) % 3;
   for (const AxisSlice& s : plan.slices) {
-    glm::dvec3 corner[4];
+    std::vector<glm::dvec3> corner(4);
     for (int c = 0; c < 4; ++c) {
-      corner[c][a] = s.position_world;
-      corner[c][u] = (c == 1 || c == 2) ? box.max[u] : box.min[u];
-      corner[c][v] = (c >= 2) ? box.max[v] : box.min[v];
+      corner[std::size_t(c)][a] = s.position_world;
+      corner[std::size_t(c)][u] = (c == 1 || c == 2) ? box.max[u] : box.min[u];
+      corner[std::size_t(c)][v] = (c >= 2) ? box.max[v] : box.min[v];
     }
-    for (int idx : {0, 1, 2, 0, 2, 3}) triangles.emplace_back(corner[idx]);
+    if (!clips.empty()) corner = clip_polygon(std::move(corner), clips, 1e-9 * box.diagonal());
+    out.first.push_back(std::uint32_t(triangles.size()));
+    for (std::size_t i = 1; i + 1 < corner.size(); ++i) {
+      triangles.emplace_back(corner[0]);
+      triangles.emplace_back(corner[i]);
+      triangles.emplace_back(corner[i + 1]);
+    }
+    out.count.push_back(std::uint32_t(triangles.size()) - out.first.back());
   }
-  return triangles;
+  return out;
 }
 
 }  // namespace vkvol::slicing

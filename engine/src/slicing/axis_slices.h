@@ -4,7 +4,11 @@
 
 #include <glm/glm.hpp>
 
+#include <span>
 #include <vector>
+
+#include "slicing/slice_region.h"
+#include "vkvol/render_settings.h"
 
 #include "vkvol/volume.h"
 
@@ -39,7 +43,8 @@ struct AxisSlicePlan {
 AxisSlicePlan plan_axis_slices(const Box& box, glm::ivec3 dims, glm::dvec3 view_dir, int slices,
                                double sample_distance_world);
 
-// Two triangles per slice (the box's cross-section on the plane), in the plan's order.
-std::vector<glm::vec3> triangulate_axis_slices(const Box& box, const AxisSlicePlan& plan);
+// Each slice's cross-section of the box, cut to the half-spaces `clips`, as a triangle fan (two
+// triangles when nothing is cut), in the plan's order.
+SliceTriangles triangulate_axis_slices(const Box& box, const AxisSlicePlan& plan, std::span<const ClipPlane> clips = {});
 
 }  // namespace vkvol::slicing

@@ -43,11 +43,6 @@ glm::dvec3 light_travel_direction(const Light& light, const Box& box);
 // A point light inside that sphere gets a 160° frustum (the part outside it is unshadowed).
 CameraMatrices light_matrices(const Light& light, const Box& box);
 
-// All slices' polygons as one triangle list, with each slice's range of vertices.
-struct SliceTriangles {
-  std::vector<glm::vec3> vertices;
-  std::vector<std::uint32_t> first, count;  // per slice, in plan order
-};
 SliceTriangles triangulate_planes(const SliceRegion& region, glm::dvec3 axis, const std::vector<double>& offsets);
 
 }  // namespace vkvol::slicing

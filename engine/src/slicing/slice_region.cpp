@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 
+#include "slicing/clip.h"
 #include "slicing/plane_box.h"
 
 namespace vkvol::slicing {
@@ -84,7 +85,10 @@ SliceRegion SliceRegion::grown(double margin) const {
 }
 
 PlaneSweep::PlaneSweep(const SliceRegion& region, glm::dvec3 normal)
-    : box_(grow_box(region.box, region.grow)), normal_(normal) {
+    : box_(grow_box(region.box, region.grow)),
+      normal_(normal),
+      clips_(region.clips),
+      tolerance_(1e-9 * box_.diagonal()) {
   // An interior brick grown by more than half a brick may reach past its neighbours' boxes, and
   // the hull bricks alone would no longer bound the visible set: draw the whole box then.
   narrow_ = !region.bricks.empty() && region.grow <= 0.5 * region.brick_size;
@@ -102,6 +106,11 @@ PlaneSweep::PlaneSweep(const SliceRegion& region, glm::dvec3 normal)
 }
 
 std::vector<glm::dvec3> PlaneSweep::polygon(double offset) const {
+  std::vector<glm::dvec3> cut = uncut_polygon(offset);
+  return clips_.empty() ? cut : clip_polygon(std::move(cut), clips_, tolerance_);
+}
+
+std::vector<glm::dvec3> PlaneSweep::uncut_polygon(double offset) const {
   if (!narrow_) return intersect_plane_box(box_, normal_, offset);
   const auto first = std::lower_bound(bricks_.begin(), bricks_.end(), offset - max_radius_,
                                       [](const Brick& b, double v) { return b.center < v; });

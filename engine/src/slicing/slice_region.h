@@ -10,6 +10,7 @@
 #include <span>
 #include <vector>
 
+#include "vkvol/render_settings.h"
 #include "vkvol/volume.h"
 
 namespace vkvol::slicing {
@@ -19,11 +20,20 @@ struct SliceRegion {
   std::span<const Box> bricks;  // the visible set's hull bricks; empty: the whole box
   double brick_size = 0.0;      // the smallest extent of a brick (DataBounds::brick_size_world)
   double grow = 0.0;            // world margin added around the box and every brick
+  // Half-spaces every polygon is cut to (RenderSettings::clip_half_spaces): not grown, so
+  // clipped material never reaches a pass.
+  std::span<const ClipPlane> clips;
 
   SliceRegion(const Box& b) : box(b) {}  // NOLINT: a plain box is a region
   SliceRegion(const Box& b, std::span<const Box> hull_bricks, double brick_size_world)
       : box(b), bricks(hull_bricks), brick_size(brick_size_world) {}
   SliceRegion grown(double margin) const;
+};
+
+// All slices' polygons as one triangle list, with each slice's range of vertices.
+struct SliceTriangles {
+  std::vector<glm::vec3> vertices;
+  std::vector<std::uint32_t> first, count;  // per slice, in plan order
 };
 
 // The polygons of many parallel planes through one region: bricks are sorted along the normal
@@ -36,12 +46,15 @@ class PlaneSweep {
   std::vector<glm::dvec3> polygon(double offset) const;
 
  private:
+  std::vector<glm::dvec3> uncut_polygon(double offset) const;
   struct Brick {
     double center, radius;  // along the normal
     Box box;
   };
   Box box_;
   glm::dvec3 normal_;
+  std::span<const ClipPlane> clips_;
+  double tolerance_ = 0.0;
   std::vector<Brick> bricks_;  // by increasing center
   double max_radius_ = 0.0;
   bool narrow_ = false;

@@ -1,0 +1,21 @@
+// Clipping slice polygons by half-spaces (crop box faces, clip planes): a convex polygon cut by
+// a half-space stays convex, so clipping before triangulation removes the clipped material
+// exactly and costs nothing per fragment.
+#pragma once
+
+#include <glm/glm.hpp>
+
+#include <span>
+#include <vector>
+
+#include "vkvol/render_settings.h"
+
+namespace vkvol::slicing {
+
+// The part of the convex `polygon` inside every half-space (Sutherland–Hodgman, one plane at a
+// time), its winding kept. Vertices within `tolerance` of a plane count as on it, so planes
+// through a polygon's corners or along its edges add no slivers; fewer than 3 vertices when
+// nothing is left.
+std::vector<glm::dvec3> clip_polygon(std::vector<glm::dvec3> polygon, std::span<const ClipPlane> keep, double tolerance);
+
+}  // namespace vkvol::slicing
