@@ -2,15 +2,20 @@
 
 #include <unistd.h>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <mutex>
+#include <optional>
 #include <sstream>
 
 #include "exit_status.h"
+#include "progress.h"
 #include "plan_report.h"
 #include "vkvol/diagnostics.h"
 #include "vkvol/engine.h"
@@ -71,6 +76,68 @@ Result<void> check_output_path(const std::string& path) {
   if (fs::exists(target) && !fs::is_regular_file(target))
     return make_error(ErrorCode::Io, "output '" + path + "' exists and is not a regular file");
   return {};
+}
+
+// `pattern` with its one printf-style integer conversion (%d, %3d, %03d) replaced by `frame`;
+// "%%" is a percent sign. Any other use of % is an error, so a typo does not overwrite one file
+// N times.
+Result<std::string> frame_path(const std::string& pattern, int frame) {
+  std::string out;
+  int conversions = 0;
+  for (std::size_t i = 0; i < pattern.size(); ++i) {
+    if (pattern[i] != '%') {
+      out += pattern[i];
+      continue;
+    }
+    if (i + 1 < pattern.size() && pattern[i + 1] == '%') {
+      out += '%';
+      ++i;
+      continue;
+    }
+    std::size_t j = i + 1;
+    const bool zero = j < pattern.size() && pattern[j] == '0';
+    if (zero) ++j;
+    int width = 0;
+    while (j < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[j])) && width < 100)
+      width = width * 10 + (pattern[j++] - '0');
+    if (j >= pattern.size() || pattern[j] != 'd')
+      return make_error(ErrorCode::InvalidArgument,
+                        "output '" + pattern + "': '%' must start %d, %03d or the like, or be written %%");
+    std::string digits = std::to_string(frame);
+    if (int(digits.size()) < width) digits.insert(0, std::size_t(width) - digits.size(), zero ? '0' : ' ');
+    out += digits;
+    ++conversions;
+    i = j;
+  }
+  if (conversions != 1)
+    return make_error(ErrorCode::InvalidArgument, "output '" + pattern + "': --orbit needs one frame number in each "
+                                                  "output name, e.g. frames/f_%03d.png");
+  return out;
+}
+
+glm::dmat3 rotation(glm::dvec3 axis, double degrees) {
+  return glm::dmat3(glm::rotate(glm::dmat4(1.0), glm::radians(degrees), glm::normalize(axis)));
+}
+
+// The camera turned by `degrees` about `axis` through its target; up turns with it.
+Camera orbit_camera(const Camera& c, glm::dvec3 axis, double degrees) {
+  const glm::dmat3 r = rotation(axis, degrees);
+  Camera out = c;
+  out.position = c.target + r * (c.position - c.target);
+  out.up = r * c.up;
+  return out;
+}
+
+// World-space lights turned the same way about the same centre, as if the volume turned on a
+// turntable under camera and lights; camera-space lights follow the camera by themselves.
+std::vector<Light> orbit_lights(std::vector<Light> lights, glm::dvec3 centre, glm::dvec3 axis, double degrees) {
+  const glm::dmat3 r = rotation(axis, degrees);
+  for (Light& l : lights) {
+    if (l.space != LightSpace::World) continue;
+    l.direction = r * l.direction;
+    l.position = centre + r * (l.position - centre);
+  }
+  return lights;
 }
 
 // Flags override the scene; a flag that changes how the camera is placed drops the scene's
@@ -177,7 +244,21 @@ int render(const RenderOptions& o) {
   if (auto r = scene.render.validate(); !r.ok()) return fail(r.error());
   if (o.camera_pos && o.camera_target && *o.camera_pos == *o.camera_target)
     return fail("--camera-pos and --camera-target must differ", kExitUsage);
-  for (const std::string& output : outputs) {
+  // With --orbit every output is a pattern: frame k's files, k = 0 .. N - 1.
+  const int frames = o.orbit.value_or(1);
+  std::vector<std::vector<std::string>> frame_outputs(static_cast<std::size_t>(frames));
+  for (int k = 0; k < frames; ++k) {
+    for (const std::string& output : outputs) {
+      if (!o.orbit) {
+        frame_outputs[std::size_t(k)].push_back(output);
+        continue;
+      }
+      auto path = frame_path(output, k);
+      if (!path.ok()) return fail(path.error(), o.outputs.empty() ? kExitFailure : kExitUsage);
+      frame_outputs[std::size_t(k)].push_back(*path);
+    }
+  }
+  for (const std::string& output : frame_outputs.front()) {
     if (auto r = check_output_path(output); !r.ok()) {
       // A bad -o is a usage error; a bad "output" in the scene file is the file's problem.
       const bool from_flag = !o.outputs.empty();
@@ -208,19 +289,42 @@ int render(const RenderOptions& o) {
   scene.render = resolved->settings;  // a voxel crop now in world units
   RenderSettings& settings = scene.render;  // --error replaces slices, precision and light buffer
 
-  Image image;
+  // Frame k of an orbit turns the camera by k/N of the orbit about the axis; a camera-space
+  // light turns with it (the engine places it for each frame's camera), a world one stays.
+  glm::dvec3 orbit_axis = camera.up;
+  if (o.orbit_axis == "x") orbit_axis = {1.0, 0.0, 0.0};
+  if (o.orbit_axis == "y") orbit_axis = {0.0, 1.0, 0.0};
+  if (o.orbit_axis == "z") orbit_axis = {0.0, 0.0, 1.0};
+  const auto camera_of = [&](int k) {
+    return o.orbit ? orbit_camera(camera, orbit_axis, o.orbit_degrees * double(k) / double(frames)) : camera;
+  };
+  const auto lights_of = [&](int k) {
+    return o.orbit && !o.orbit_fixed_lights
+               ? orbit_lights(scene.lights, camera.target, orbit_axis, o.orbit_degrees * double(k) / double(frames))
+               : scene.lights;
+  };
+
   const Stopwatch render_time;
   std::string where;
+  double gpu_ms = 0.0;
+  std::optional<Engine> engine;
+  std::atomic<std::uint64_t> messages{0};
+  std::mutex print_mutex;
+  std::function<Result<Image>(int)> render_frame;
   if (o.reference) {
-    ReferenceOptions ref;
-    ref.step_world = o.reference_step;
-    auto rendered = render_reference(volume, tf, camera, scene.lights, settings, ref);
-    if (!rendered.ok()) return fail(rendered.error());
-    image = std::move(rendered).value();
     where = "the CPU";
+    render_frame = [&](int k) -> Result<Image> {
+      // Rows as they finish; an orbit reports frames instead.
+      Progress rows("reference", double(settings.height),
+                    {.quiet = o.quiet || frames > 1, .delay_seconds = o.progress_now ? 0.0 : 0.5});
+      ReferenceOptions ref;
+      ref.step_world = o.reference_step;
+      ref.on_progress = [&](int done, int height) {
+        rows.update(double(done), std::to_string(done) + " of " + std::to_string(height) + " rows");
+      };
+      return render_reference(volume, tf, camera_of(k), lights_of(k), settings, ref);
+    };
   } else {
-    std::atomic<std::uint64_t> messages{0};
-    std::mutex print_mutex;
     EngineOptions engine_options;
     engine_options.device = o.device;
     engine_options.validate = o.validate;
@@ -229,8 +333,9 @@ int render(const RenderOptions& o) {
       const std::lock_guard<std::mutex> lock(print_mutex);
       std::cerr << "vkvol: validation: " << message << "\n";
     };
-    auto engine = Engine::create(engine_options);
-    if (!engine.ok()) return fail(engine.error());
+    auto created = Engine::create(engine_options);
+    if (!created.ok()) return fail(created.error());
+    engine.emplace(std::move(created).value());
     if (auto r = engine->set_volume(volume); !r.ok()) return fail(r.error());
     EngineTuning tuning;
     tuning.prune = !o.no_prune;
@@ -260,20 +365,28 @@ int render(const RenderOptions& o) {
       if (o.explain) print_plan(std::cout, *plan);
       if (o.explain_only) return kExitOk;
     }
-    RenderStats stats;
-    auto rendered = engine->render(tf, camera, scene.lights, settings, &stats);
-    if (!rendered.ok()) return fail(rendered.error());
-    image = std::move(rendered).value();
     where = engine->device().name;
-    if (o.explain)
-      std::cout << "  measured: gpu " << stats.gpu_ms << " ms, host " << stats.host_ms << " ms, device memory "
-                << bytes_text(stats.device_bytes) << " (" << stats.device_bytes << " B) allocated\n";
-    const std::uint64_t count = std::max<std::uint64_t>(messages.load(), engine->validation_message_count());
-    if (o.validate && count > 0)
-      return fail(std::to_string(count) + " validation message(s); no image written", kExitFailure);
+    render_frame = [&](int k) -> Result<Image> {
+      RenderStats stats;
+      VKVOL_ASSIGN(Image image, engine->render(tf, camera_of(k), lights_of(k), settings, &stats));
+      gpu_ms += stats.gpu_ms;
+      if (o.explain && k == 0)
+        std::cout << "  measured: gpu " << stats.gpu_ms << " ms, host " << stats.host_ms << " ms, device memory "
+                  << bytes_text(stats.device_bytes) << " (" << stats.device_bytes << " B) allocated\n";
+      // Checked before the frame's files are written, so a validation message leaves none.
+      const std::uint64_t count = std::max<std::uint64_t>(messages.load(), engine->validation_message_count());
+      if (o.validate && count > 0)
+        return make_error(ErrorCode::Internal, std::to_string(count) + " validation message(s); no image written");
+      return image;
+    };
   }
-  if (verbose) {
-    std::cerr << "vkvol: rendered " << settings.width << "x" << settings.height << ", ";
+
+  // All or nothing: every file (of every frame) is written before any replaces what was there.
+  const ExrPixelType exr_type = scene.exr_float ? ExrPixelType::Float : ExrPixelType::Half;
+  const auto say_rendered = [&] {
+    if (!verbose) return;
+    std::cerr << "vkvol: rendered " << (frames > 1 ? std::to_string(frames) + " frames of " : "") << settings.width
+              << "x" << settings.height << ", ";
     if (o.reference) {
       std::cerr << "step " << (o.reference_step > 0.0 ? std::to_string(o.reference_step) : "default");
     } else if (settings.sample_distance_world > 0.0) {
@@ -282,14 +395,41 @@ int render(const RenderOptions& o) {
       std::cerr << settings.slices << " slices";
     }
     std::cerr << ", " << (o.reference ? "reference" : to_string(settings.technique)) << " on " << where << " in "
-              << static_cast<long>(render_time.ms()) << " ms\n";
+              << static_cast<long>(render_time.ms()) << " ms";
+    if (frames > 1) {
+      std::cerr << " with writing (" << static_cast<long>(render_time.ms() / frames) << " ms a frame";
+      if (!o.reference) std::cerr << ", GPU " << static_cast<long>(gpu_ms / frames) << " ms";
+      std::cerr << ")";
+    }
+    std::cerr << "\n";
+  };
+  if (frames == 1) {
+    auto image = render_frame(0);
+    if (!image.ok()) return fail(image.error());
+    say_rendered();
+    if (auto r = write_images(frame_outputs.front(), *image, exr_type); !r.ok()) return fail(r.error());
+  } else {
+    // Each frame is rendered as its files come due, so one frame is in memory at a time.
+    Progress orbit_progress("orbit", double(frames), {.quiet = o.quiet, .delay_seconds = o.progress_now ? 0.0 : 0.5});
+    auto written = write_image_sequence(
+        frame_outputs,
+        [&](int k) -> Result<Image> {
+          VKVOL_ASSIGN(Image image, render_frame(k));
+          orbit_progress.update(double(k + 1), "frame " + std::to_string(k + 1) + " of " + std::to_string(frames));
+          return image;
+        },
+        exr_type);
+    orbit_progress.finish();
+    if (!written.ok()) return fail(written.error());
+    say_rendered();
   }
-
-  // All or nothing: every output is written before any replaces what was there.
-  const ExrPixelType exr_type = scene.exr_float ? ExrPixelType::Float : ExrPixelType::Half;
-  if (auto r = write_images(outputs, image, exr_type); !r.ok()) return fail(r.error());
   if (verbose) {
-    for (const std::string& out : outputs) std::cerr << "vkvol: wrote " << out << "\n";
+    if (frames > 1) {
+      std::cerr << "vkvol: wrote " << frames << " frames: " << frame_outputs.front().front() << " .. "
+                << frame_outputs.back().front() << "\n";
+    } else {
+      for (const std::string& out : frame_outputs.front()) std::cerr << "vkvol: wrote " << out << "\n";
+    }
     std::cerr << "vkvol: done in " << static_cast<long>(total.ms()) << " ms\n";
   }
   return kExitOk;
@@ -435,6 +575,33 @@ Command render_command(RenderOptions& o) {
               return {};
             }},
            flag::on("--ortho", "orthographic projection", o.ortho, "off (perspective)"),
+           {"--orbit", "N",
+            "a turntable: N frames, the camera turning about its target by --orbit-degrees in all (the volume loaded "
+            "and uploaded once); each -o names frame k with %d or %03d, e.g. frames/f_%03d.png",
+            "off (one frame)",
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(const std::int64_t n, value::integer("--orbit", v, 1, 3600));
+              o.orbit = int(n);
+              return {};
+            }},
+           {"--orbit-axis", "up|x|y|z", "what the orbit turns about: the camera's up, or a world axis", "up",
+            [&o](std::string_view v) -> Result<void> {
+              if (v != "up" && v != "x" && v != "y" && v != "z")
+                return value::usage("--orbit-axis: expected up, x, y or z, got '" + std::string(v) + "'");
+              o.orbit_axis = std::string(v);
+              return {};
+            }},
+           flag::on("--orbit-fixed-lights", "world-space lights stay where they are as the camera orbits",
+                    o.orbit_fixed_lights, "off (they turn with the camera, as on a turntable)"),
+           {"--orbit-degrees", "DEG", "the whole orbit's turn (360: frame N would repeat frame 0)", "360",
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(const double d, value::number("--orbit-degrees", v));
+              if (!(std::abs(d) > 0.0 && std::abs(d) <= 36000.0))
+                return value::usage("--orbit-degrees: must be non-zero and at most 36000 in size, got '" +
+                                    std::string(v) + "'");
+              o.orbit_degrees = d;
+              return {};
+            }},
        }});
   c.groups.push_back(
       {"Clipping (what lies outside neither shows nor casts shadows)",
@@ -534,6 +701,8 @@ Command render_command(RenderOptions& o) {
            flag::on("--reference", "render with the CPU reference instead of the GPU (no Vulkan needed)", o.reference),
            flag::reference_step("reference ray-march step, world units", "0 (a quarter voxel)", o.reference_step),
            flag::on("--quiet", "no progress lines on stderr (warnings and errors still print)", o.quiet),
+           flag::on("--progress", "report the progress of a reference render or an orbit from the start (by "
+                    "default it shows once the work has run half a second)", o.progress_now),
            flag::on("--explain",
                     "print the render plan (passes, terms and why, buffers, device memory) to stdout, then render",
                     o.explain),

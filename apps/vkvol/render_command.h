@@ -37,11 +37,17 @@ struct RenderOptions {
   bool reference = false;                      // the CPU renderer instead of the GPU
   double reference_step = 0.0;                 // 0: the reference's default
   bool quiet = false;
+  bool progress_now = false;                   // --progress: no half-second delay
   bool explain = false, explain_only = false, no_prune = false;
   std::optional<double> termination_opacity;
   std::optional<CropBox> crop, crop_voxels;    // --crop (world), --crop-voxels
   std::vector<ClipPlane> clip_planes;          // --clip, repeatable; replaces the scene's
   std::vector<std::string> outputs;            // -o, repeatable; empty: the scene's "output"
+  // --orbit N: N frames turning the camera about the target (a turntable), in one process.
+  std::optional<int> orbit;
+  std::string orbit_axis = "up";               // up (the camera's), x, y or z (world)
+  double orbit_degrees = 360.0;
+  bool orbit_fixed_lights = false;             // world-space lights stay (default: they turn too)
 
   // The light: any of these replaces the scene's first light (or the default one).
   std::optional<glm::dvec3> light_dir, light_camera_dir, light_pos, light_color;

@@ -107,7 +107,9 @@ TEST_F(Clipping, ClippedMaterialNeitherShowsNorCastsShadows) {
                 to_string(t), clip_error, crop_error, shadow);
     EXPECT_LT(clip_error, 1e-5) << to_string(t);
     EXPECT_LT(crop_error, 1e-5) << to_string(t);
-    if (is_lit(t)) EXPECT_GT(shadow, 0.02) << to_string(t) << ": the blocker must shadow the receiver";
+    if (is_lit(t)) {
+      EXPECT_GT(shadow, 0.02) << to_string(t) << ": the blocker must shadow the receiver";
+    }
   }
 }
 
@@ -148,7 +150,9 @@ TEST_F(Clipping, GpuMatchesTheReferenceWithPlanesThroughCornersEdgesAndFaces) {
         s.slices = slices;
         const double err = compare_images(render(volume, tf, s), *ref).relative_rmse;
         std::printf("  %d: %.2e", slices, err);
-        if (c < 2) EXPECT_LT(err, 0.7 * previous) << to_string(t) << ", case " << c << ", " << slices << " slices";
+        if (c < 2) {
+          EXPECT_LT(err, 0.7 * previous) << to_string(t) << ", case " << c << ", " << slices << " slices";
+        }
         previous = err;
       }
       std::printf("\n");

@@ -6,7 +6,7 @@
 #include <map>
 #include <optional>
 
-#include "bench/progress.h"
+#include "progress.h"
 #include "bench/reference_cache.h"
 #include "vkvol/error_target.h"
 #include "vkvol/image.h"
@@ -69,6 +69,7 @@ Result<SceneCase> load_case(const std::string& path, const BenchOptions& o) {
   VKVOL_ASSIGN(const ResolvedScene resolved, resolve_scene(c.scene, c.volume));
   c.tf = resolved.tf;
   c.scene.render = resolved.settings;  // a voxel crop in world units
+  c.scene.crop_voxels.reset();
   // Every lit point of the sweep needs one light, whatever technique the scene names.
   c.lights = resolved.lights.empty() ? std::vector<Light>{camera_key_light()} : resolved.lights;
   c.lights.resize(1);
@@ -149,16 +150,21 @@ Result<void> run_sweep(Engine& engine, std::vector<SceneCase>& cases, SweepPlan&
   std::vector<Point>& points = plan.points;
   std::size_t next = 0;
   double done_work = 0.0;
-  Progress progress(plan.total_work);
+  Progress progress("bench", plan.total_work, {.quiet = false, .delay_seconds = 0.0, .tty = -1, .line_per_step = true});
   for (SceneCase& c : cases) {
     VKVOL_TRY(engine.set_volume(c.volume));
-    const Box box = c.volume.bounds();
     RenderSettings base = c.scene.render;
     base.sample_distance_world = 0.0;
     const glm::ivec2 sz = o.size.value_or(glm::ivec2(base.width, base.height));
-    VKVOL_ASSIGN(const Camera camera, c.scene.camera.resolve(box, double(sz.x) / sz.y, c.volume.anatomy));
-    VKVOL_ASSIGN(const Camera error_camera,
-                 c.scene.camera.resolve(box, double(error_size.x) / error_size.y, c.volume.anatomy));
+    // Framed as `vkvol render` frames the scene, at both image sizes.
+    auto camera_at = [&](glm::ivec2 size) -> Result<Camera> {
+      Scene sized = c.scene;
+      sized.render.width = size.x, sized.render.height = size.y;
+      VKVOL_ASSIGN(const ResolvedScene r, resolve_scene(sized, c.volume));
+      return r.camera;
+    };
+    VKVOL_ASSIGN(const Camera camera, camera_at(sz));
+    VKVOL_ASSIGN(const Camera error_camera, camera_at(error_size));
 
     // Throughput ceiling: view-aligned slices at the image size, 256 of them.
     if (!o.no_ceiling) {

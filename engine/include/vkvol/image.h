@@ -4,6 +4,7 @@
 #include <glm/glm.hpp>
 
 #include <cstddef>
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
@@ -46,6 +47,13 @@ Result<void> write_image(const std::string& path, const Image& image,
 // remove_unfinished_writes (vkvol/output.h) cleans up after a signal.
 Result<void> write_images(std::span<const std::string> paths, const Image& image,
                           ExrPixelType exr_type = ExrPixelType::Half);
+// A sequence of frames (a turntable), all or nothing: frame i goes to every path of paths[i].
+// `render(i)` is called once per frame, in order, as its files come due, so one frame is held in
+// memory at a time; every file is complete before any replaces what was at its path, and a
+// failure at any frame (rendering or writing) leaves every path as it was.
+Result<void> write_image_sequence(std::span<const std::vector<std::string>> paths,
+                                  const std::function<Result<Image>(int frame)>& render,
+                                  ExrPixelType exr_type = ExrPixelType::Half);
 // Reads an .exr written by vkvol or another tool (for --reference images and tests).
 Result<Image> read_exr(const std::string& path);
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "vkvol/camera.h"
+#include <functional>
 #include <span>
 
 #include "vkvol/image.h"
@@ -23,6 +24,9 @@ struct ReferenceOptions {
   // step) — see reference/light_transmittance.h.
   double light_step_world = 0.0;
   int light_rays = 192;
+  // Called as image rows finish, with the rows done and the rows in all, from one worker thread
+  // at a time (the light's tables are built before the first row).
+  std::function<void(int rows_done, int rows)> on_progress;
 };
 
 // The optical model of `settings.technique`:

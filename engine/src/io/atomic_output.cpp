@@ -28,7 +28,9 @@ Error write_error(const std::string& path, const std::string& why) {
 // ---- Files this process created and has not finished: removed by a signal handler -----------
 
 // Fixed storage, so remove_unfinished_writes needs neither locks nor allocation.
-constexpr std::size_t kSlots = 64;
+// Enough for a long turntable written all or nothing (write_image_sequence); untouched slots
+// cost no memory.
+constexpr std::size_t kSlots = 4096;
 constexpr std::size_t kPathBytes = 4096;
 struct Slot {
   std::atomic<int> state{0};  // 0 free, 1 being filled, 2 holds a path to remove

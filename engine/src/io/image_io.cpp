@@ -3,6 +3,7 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <vector>
 
 #include "io/atomic_output.h"
@@ -38,9 +39,7 @@ std::string extension_of(const std::string& path) {
   return ext;
 }
 
-}  // namespace
-
-Result<void> write_images(std::span<const std::string> paths, const Image& image, ExrPixelType exr_type) {
+Result<void> check_extensions(std::span<const std::string> paths) {
   for (const std::string& path : paths) {
     const std::string ext = extension_of(path);
     if (ext != ".exr" && ext != ".png")
@@ -48,6 +47,42 @@ Result<void> write_images(std::span<const std::string> paths, const Image& image
                         util::printable(path) + ": unknown image format '" + util::printable(ext) +
                             "'; supported: .exr, .png");
   }
+  return {};
+}
+
+Result<void> write_file(const std::string& temporary, const std::string& path, const Image& image,
+                        ExrPixelType exr_type) {
+  return extension_of(path) == ".exr" ? io::write_exr_file(temporary, path, image, exr_type)
+                                      : io::write_png_file(temporary, path, image);
+}
+
+}  // namespace
+
+Result<void> write_image_sequence(std::span<const std::vector<std::string>> paths,
+                                  const std::function<Result<Image>(int frame)>& render, ExrPixelType exr_type) {
+  for (const std::vector<std::string>& frame_paths : paths) VKVOL_TRY(check_extensions(frame_paths));
+  // The frame whose files are being written; each is rendered when its first file is due.
+  int current = -1;
+  Image image;
+  std::vector<io::PendingOutput> outputs;
+  for (std::size_t f = 0; f < paths.size(); ++f)
+    for (const std::string& path : paths[f])
+      outputs.push_back({path, [&, f, path](const std::string& temporary) -> Result<void> {
+                           if (current != int(f)) {
+                             VKVOL_ASSIGN(image, render(int(f)));
+                             current = int(f);
+                             std::string why;
+                             if (!image_is_valid(image, why))
+                               return make_error(ErrorCode::Internal,
+                                                 "refusing to write " + util::printable(path) + ": " + why);
+                           }
+                           return write_file(temporary, path, image, exr_type);
+                         }});
+  return io::commit_outputs(outputs);
+}
+
+Result<void> write_images(std::span<const std::string> paths, const Image& image, ExrPixelType exr_type) {
+  VKVOL_TRY(check_extensions(paths));
   std::string why;
   // A NaN in a file outlives the bug that made it, so a bad image never reaches the disk.
   if (!image_is_valid(image, why))
@@ -57,8 +92,7 @@ Result<void> write_images(std::span<const std::string> paths, const Image& image
   std::vector<io::PendingOutput> outputs;
   for (const std::string& path : paths)
     outputs.push_back({path, [&image, exr_type, path](const std::string& temporary) {
-                         return extension_of(path) == ".exr" ? io::write_exr_file(temporary, path, image, exr_type)
-                                                             : io::write_png_file(temporary, path, image);
+                         return write_file(temporary, path, image, exr_type);
                        }});
   return io::commit_outputs(outputs);
 }

@@ -4,6 +4,8 @@
 #include <atomic>
 #include <cmath>
 #include <exception>
+#include <functional>
+#include <mutex>
 #include <new>
 #include <optional>
 #include <string>
@@ -259,11 +261,19 @@ glm::dvec4 shade_pixel(const Volume& volume, const Setup& s, int x, int y, int w
 // Runs `store(x, y, rgba)` for every pixel. Rows are handed out to the workers one at a time;
 // each pixel depends on nothing but its coordinates, so the result is the same for any count.
 template <class Store>
-void for_each_pixel(const Volume& volume, const Setup& s, int width, int height, Store store) {
+void for_each_pixel(const Volume& volume, const Setup& s, int width, int height,
+                    const std::function<void(int, int)>& on_progress, Store store) {
   std::atomic<int> next_row{0};
+  std::mutex progress_mutex;
+  int rows_done = 0;
   auto work = [&] {
-    for (int y = next_row++; y < height; y = next_row++)
+    for (int y = next_row++; y < height; y = next_row++) {
       for (int x = 0; x < width; ++x) store(x, y, shade_pixel(volume, s, x, y, width, height));
+      if (on_progress) {
+        const std::lock_guard<std::mutex> lock(progress_mutex);
+        on_progress(++rows_done, height);
+      }
+    }
   };
   std::vector<std::thread> pool;
   for (int i = 1; i < s.threads; ++i) {
@@ -289,7 +299,7 @@ Result<DoubleImage> render_reference_double(const Volume& volume, const Transfer
     image.height = settings.height;
     image.pixels.assign(std::size_t(settings.width) * std::size_t(settings.height),
                         glm::dvec4(0.0));
-    for_each_pixel(volume, s, settings.width, settings.height, [&](int x, int y, glm::dvec4 v) {
+    for_each_pixel(volume, s, settings.width, settings.height, options.on_progress, [&](int x, int y, glm::dvec4 v) {
       image.pixels[std::size_t(y) * std::size_t(settings.width) + x] = v;
     });
     return image;
@@ -307,9 +317,8 @@ Result<Image> render_reference(const Volume& volume, const TransferFunction& tf,
     VKVOL_ASSIGN(const reference::Setup s,
                  reference::prepare(volume, tf, camera, lights_in_world(lights, camera), settings, options));
     Image image(settings.width, settings.height);
-    reference::for_each_pixel(
-        volume, s, settings.width, settings.height,
-        [&](int x, int y, glm::dvec4 v) { image.set_pixel(x, y, glm::vec4(v)); });
+    reference::for_each_pixel(volume, s, settings.width, settings.height, options.on_progress,
+                              [&](int x, int y, glm::dvec4 v) { image.set_pixel(x, y, glm::vec4(v)); });
     return image;
   } catch (const std::bad_alloc&) {
     return make_error(ErrorCode::DeviceLimit, "render_reference: out of host memory for the image");
