@@ -26,7 +26,7 @@ if [ "$installed" -ne 2 ]; then
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends clang-14 libclang-rt-14-dev
 fi
 CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$root/build-fuzz" -G Ninja -DVKVOL_FUZZ=ON >/dev/null
-targets=(scene_json tf_json raw_volume nrrd_header nrrd_volume meta_image vti legacy_vtk nifti)
+targets=(scene_json tf_json tf_import raw_volume nrrd_header nrrd_volume meta_image vti legacy_vtk nifti)
 cmake --build "$root/build-fuzz" -j "$jobs" --target "${targets[@]/#/vkvol_fuzz_}"
 # Seeds for the loaders: small valid files of every encoding, from the test suite's own writers
 # (built in build/ by tools/test.sh).
