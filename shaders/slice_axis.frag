@@ -9,6 +9,8 @@
 layout(set = 0, binding = 0) uniform sampler2DArray stack_tex;
 layout(set = 0, binding = 1) uniform sampler1D table_tex;
 layout(set = 0, binding = 2, std140) uniform Params { AxisSliceParams params; };
+#define VKVOL_CLIP params.clip
+#include "clip.glsl"
 
 layout(location = 0) in vec3 world;
 layout(location = 0) out vec4 out_color;
@@ -30,6 +32,6 @@ void main() {
   vec3 ray = params.eye_perspective.w > 0.5 ? normalize(world - params.eye_perspective.xyz) : params.view_dir.xyz;
   float path = max(slab, 0.0) / max(abs(dot(ray, axis)), 1e-4);
 
-  float a = alpha_from_extinction(entry.a, path);
+  float a = alpha_from_extinction(entry.a, path * kept_fraction(world, ray, path));
   out_color = vec4(entry.rgb * a, a);
 }

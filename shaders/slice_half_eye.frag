@@ -21,13 +21,13 @@ void main() {
   vec4 entry = classify(world);
   float sigma = entry.a;
   vec3 eye_dir = params.eye_perspective.w > 0.5 ? normalize(world - params.eye_perspective.xyz) : params.view_axis.xyz;
-  float a = alpha_from_extinction(sigma, slab_path(eye_dir));
+  float a = alpha_from_extinction(sigma, kept_path(world, eye_dir));
 
   vec3 l = light_direction(world);
   vec4 light_clip = params.light_view_proj * vec4(world, 1.0);
   vec2 light_uv = light_clip.xy / light_clip.w * 0.5 + 0.5;
   float reached = 1.0 - texture(light_tex, light_uv).r;
-  float transmittance = clamp(reached, 0.0, 1.0) * exp(-0.5 * sigma * slab_path(l));
+  float transmittance = clamp(reached, 0.0, 1.0) * exp(-0.5 * sigma * kept_path(world, l));
 
   vec3 radiance = params.light_radiance_phase_g.rgb;
   if (params.light_vector.w > 0.5) {

@@ -9,5 +9,5 @@ layout(location = 0) out vec4 out_opacity;
 
 void main() {
   float sigma = classify(world).a;
-  out_opacity = vec4(alpha_from_extinction(sigma, slab_path(light_direction(world))));
+  out_opacity = vec4(alpha_from_extinction(sigma, kept_path(world, light_direction(world))));
 }

@@ -8,6 +8,8 @@
 layout(set = 0, binding = 0) uniform sampler3D volume_tex;
 layout(set = 0, binding = 1) uniform sampler1D table_tex;
 layout(set = 0, binding = 2, std140) uniform Params { SliceParams params; };
+#define VKVOL_CLIP params.clip
+#include "clip.glsl"
 
 layout(location = 0) in vec3 world;
 layout(location = 0) out vec4 out_color;
@@ -18,10 +20,9 @@ void main() {
   vec4 entry = texture(table_tex, s * params.table_map.x + params.table_map.y);  // (rgb, σ)
 
   // Under perspective the ray crosses the gap between two planes at an angle: d / cos θ.
-  float path = params.axis_spacing.w;
-  if (params.eye_perspective.w > 0.5)
-    path /= max(dot(normalize(world - params.eye_perspective.xyz), params.axis_spacing.xyz), 1e-4);
+  vec3 ray = params.eye_perspective.w > 0.5 ? normalize(world - params.eye_perspective.xyz) : params.axis_spacing.xyz;
+  float path = params.axis_spacing.w / max(dot(ray, params.axis_spacing.xyz), 1e-4);
 
-  float a = alpha_from_extinction(entry.a, path);
+  float a = alpha_from_extinction(entry.a, path * kept_fraction(world, ray, path));
   out_color = vec4(entry.rgb * a, a);
 }

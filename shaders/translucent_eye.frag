@@ -27,12 +27,12 @@ void main() {
   float sigma = entry.a;
   vec3 eye_dir = params.base.eye_perspective.w > 0.5 ? normalize(world - params.base.eye_perspective.xyz)
                                                      : params.base.view_axis.xyz;
-  float a = alpha_from_extinction(sigma, slab_path(eye_dir));
+  float a = alpha_from_extinction(sigma, kept_path(world, eye_dir));
 
   vec3 l = light_direction(world);
   vec4 light_clip = params.base.light_view_proj * vec4(world, 1.0);
   vec4 attenuation = texture(light_tex, light_clip.xy / light_clip.w * 0.5 + 0.5);  // 1 − T
-  float half_path = 0.5 * slab_path(l);
+  float half_path = 0.5 * kept_path(world, l);
   float direct = clamp(1.0 - attenuation.a, 0.0, 1.0) * exp(-sigma * half_path);
   vec3 indirect = clamp(1.0 - attenuation.rgb, 0.0, 1.0) * transmit(tau_i * half_path);
   vec3 radiance = params.base.light_radiance_phase_g.rgb * max(vec3(direct), indirect);

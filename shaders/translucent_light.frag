@@ -40,13 +40,11 @@ void main() {
   vec3 p = origin + t * dir;
 
   float direct = current.a;
-  bool kept = all(greaterThanEqual(p, params.grown_box_min.xyz)) && all(lessThanEqual(p, params.grown_box_max.xyz));
-  for (int i = 0; i < int(params.clip_count.x); ++i) kept = kept && dot(params.clip_planes[i].xyz, p) + params.clip_planes[i].w >= 0.0;
-  if (kept) {
+  if (all(greaterThanEqual(p, params.grown_box_min.xyz)) && all(lessThanEqual(p, params.grown_box_max.xyz))) {
     float u = table_coordinate(p);
     float sigma = texture(table_tex, u).a;
     vec3 tau_i = texture(indirect_tex, u).rgb;
-    float path = slab_path(dir);
+    float path = kept_path(p, dir);  // the light pass is full-screen: clipping happens here
     direct += (1.0 - direct) * alpha_from_extinction(sigma, path);
     indirect += (1.0 - indirect) * vec3(alpha_from_extinction(tau_i.r, path), alpha_from_extinction(tau_i.g, path),
                                         alpha_from_extinction(tau_i.b, path));

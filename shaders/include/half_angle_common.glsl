@@ -7,6 +7,8 @@
 layout(set = 0, binding = 0) uniform sampler3D volume_tex;
 layout(set = 0, binding = 1) uniform sampler1D table_tex;
 layout(set = 0, binding = 2, std140) uniform Params { HalfAngleParams params; };
+#define VKVOL_CLIP params.clip
+#include "clip.glsl"
 layout(set = 0, binding = 3) uniform sampler2D light_tex;  // eye pass only
 
 // (rgb reflective colour, σ extinction per world unit) at a world position.
@@ -24,6 +26,12 @@ vec3 light_direction(vec3 world) {
 // Path length of a ray along `dir` between two slice planes d apart: d / |h·dir|.
 float slab_path(vec3 dir) {
   return params.half_axis_spacing.w / max(abs(dot(params.half_axis_spacing.xyz, dir)), 1e-4);
+}
+
+// The part of that path inside the clip half-spaces, as a length (clip.glsl).
+float kept_path(vec3 world, vec3 dir) {
+  float path = slab_path(dir);
+  return path * kept_fraction(world, dir, path);
 }
 
 #endif

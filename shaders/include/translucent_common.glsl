@@ -7,6 +7,8 @@
 layout(set = 0, binding = 0) uniform sampler3D volume_tex;
 layout(set = 0, binding = 1) uniform sampler1D table_tex;      // (rgb, σ)
 layout(set = 0, binding = 2, std140) uniform Params { TranslucentParams params; };
+#define VKVOL_CLIP params.base.clip
+#include "clip.glsl"
 layout(set = 0, binding = 3) uniform sampler2D light_tex;      // current light buffer: 1 − (T_i rgb, T_d)
 layout(set = 0, binding = 4) uniform sampler1D indirect_tex;   // (τ_i rgb, 0)
 layout(set = 0, binding = 5) uniform sampler3D gradient_tex;   // (∇f, |∇f|); bound only with surfaces
@@ -22,6 +24,12 @@ vec3 light_direction(vec3 world) {
 
 float slab_path(vec3 dir) {
   return params.base.half_axis_spacing.w / max(abs(dot(params.base.half_axis_spacing.xyz, dir)), 1e-4);
+}
+
+// The part of that path inside the clip half-spaces, as a length (clip.glsl).
+float kept_path(vec3 world, vec3 dir) {
+  float path = slab_path(dir);
+  return path * kept_fraction(world, dir, path);
 }
 
 // exp(−x) for each channel of an optical depth.

@@ -3,7 +3,7 @@
 // one shader serves all three stacks.
 #ifndef VKVOL_AXIS_SLICE_PARAMS_H
 #define VKVOL_AXIS_SLICE_PARAMS_H
-#include "host_device.h"
+#include "clip_params.h"
 
 VKVOL_GPU_NAMESPACE_BEGIN
 
@@ -16,11 +16,12 @@ struct AxisSliceParams {
   vec4 u_map;              // texture u = dot(world, xyz) + w
   vec4 v_map;              // texture v = dot(world, xyz) + w
   vec4 table_map;          // x, y: transfer-table coordinate = sample · x + y
+  ClipParams clip;
 };
 
 VKVOL_GPU_NAMESPACE_END
 
 #ifdef __cplusplus
-static_assert(sizeof(vkvol::gpu::AxisSliceParams) == 64 + 7 * 16);
+static_assert(sizeof(vkvol::gpu::AxisSliceParams) == 64 + 7 * 16 + sizeof(vkvol::gpu::ClipParams));
 #endif
 #endif

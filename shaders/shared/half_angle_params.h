@@ -1,7 +1,7 @@
 // Per-frame parameters of half-angle slicing, shared by host and shaders (std140: vec4s only).
 #ifndef VKVOL_HALF_ANGLE_PARAMS_H
 #define VKVOL_HALF_ANGLE_PARAMS_H
-#include "host_device.h"
+#include "clip_params.h"
 
 VKVOL_GPU_NAMESPACE_BEGIN
 
@@ -16,11 +16,12 @@ struct HalfAngleParams {
   vec4 world_to_texel_scale;   // xyz: volume texture coordinate = world · scale + offset
   vec4 world_to_texel_offset;
   vec4 table_map;              // x, y: transfer-table coordinate = sample · x + y
+  ClipParams clip;
 };
 
 VKVOL_GPU_NAMESPACE_END
 
 #ifdef __cplusplus
-static_assert(sizeof(vkvol::gpu::HalfAngleParams) == 2 * 64 + 8 * 16);
+static_assert(sizeof(vkvol::gpu::HalfAngleParams) == 2 * 64 + 8 * 16 + sizeof(vkvol::gpu::ClipParams));
 #endif
 #endif

@@ -141,22 +141,22 @@ TEST_F(Clipping, GpuMatchesTheReferenceWithPlanesThroughCornersEdgesAndFaces) {
       options.light_rays = 192;
       auto ref = render_reference(volume, tf, camera_, {&light_, 1}, s, options);
       ASSERT_TRUE(ref.ok()) << ref.error().message;
-      // A plane through dense material ends the ray inside a slab, which slicing counts whole:
-      // an error of first order in the slice spacing (as at a box face through material), so it
-      // must halve as the slices double. Planes that cut nothing leave the unclipped bound.
+      // A plane through dense material ends the ray inside a slab; the shaders count the part of
+      // the slab it keeps, so the cut converges as the unclipped frame does (second order until the
+      // light buffer's floor): cutting planes (cases 0, 1) must fall by 2x from 128 to 256 slices
+      // and all cases reach the unclipped bound.
       std::printf("[measured] %-12s clip case %zu, relative RMSE against the reference:", to_string(t), c);
-      double previous = 1.0;
+      std::vector<double> errors;
       for (int slices : c < 2 ? std::vector<int>{128, 256, 512} : std::vector<int>{512}) {
         s.slices = slices;
-        const double err = compare_images(render(volume, tf, s), *ref).relative_rmse;
-        std::printf("  %d: %.2e", slices, err);
-        if (c < 2) {
-          EXPECT_LT(err, 0.7 * previous) << to_string(t) << ", case " << c << ", " << slices << " slices";
-        }
-        previous = err;
+        errors.push_back(compare_images(render(volume, tf, s), *ref).relative_rmse);
+        std::printf("  %d: %.2e", slices, errors.back());
       }
       std::printf("\n");
-      EXPECT_LT(previous, c < 2 ? 2.5e-3 : 1e-3) << to_string(t) << ", case " << c;
+      if (c < 2) {
+        EXPECT_LT(errors[1], 0.5 * errors[0]) << to_string(t) << ", case " << c;
+      }
+      EXPECT_LT(errors.back(), 2.5e-4) << to_string(t) << ", case " << c;
     }
   }
 }

@@ -206,15 +206,24 @@ double blur_variance_per_slice(const IndirectLight& indirect, double light_path)
 Result<FramePlan> derive_plan(const PlanInputs& given) {
   const RenderSettings& s = given.settings;
   FramePlan plan;
-  // Clipping: every polygon is cut to the crop box and clip planes, and the drawn box shrinks to
-  // the crop box, so the rest of the plan (termination footprint, light region) follows.
+  // Clipping: the shaders weight each sample by the part of its slab inside the half-spaces
+  // (shaders/include/clip.glsl), so the polygons are cut a slice spacing outside them, where
+  // that part falls to zero, and the drawn box shrinks to the crop box grown as much; the rest of
+  // the plan (termination footprint, light region) follows.
   plan.clips = s.clip_half_spaces();
   PlanInputs in = given;
-  in.draw_region.clips = plan.clips;
-  if (s.crop) {
-    const Box cut{glm::max(in.draw_region.box.min, s.crop->min), glm::min(in.draw_region.box.max, s.crop->max)};
-    if (glm::all(glm::lessThanEqual(cut.min, cut.max))) in.draw_region.box = cut;
-  }
+  std::vector<ClipPlane> polygon_clips;
+  const auto clip_region = [&](double spacing) {
+    polygon_clips = plan.clips;
+    for (ClipPlane& c : polygon_clips) c.offset += spacing;
+    in.draw_region.clips = polygon_clips;
+    if (s.crop) {
+      const Box cut{glm::max(in.draw_region.box.min, s.crop->min - spacing),
+                    glm::min(in.draw_region.box.max, s.crop->max + spacing)};
+      if (glm::all(glm::lessThanEqual(cut.min, cut.max))) in.draw_region.box = cut;
+    }
+    plan.draw_box = in.draw_region.box;
+  };
   RenderPlan& r = plan.report;
   r.requested = plan.technique = s.technique;
   r.pruned = in.prune;
@@ -225,9 +234,6 @@ Result<FramePlan> derive_plan(const PlanInputs& given) {
                                                       std::to_string(in.lights.size()) + ")");
   const Box box = in.volume.bounds;
   plan.draw_box = in.draw_region.box;
-  const glm::dvec3 full = box.size(), drawn = glm::max(in.draw_region.box.size(), glm::dvec3(0.0));
-  const double full_volume = full.x * full.y * full.z;
-  r.drawn_box_fraction = full_volume > 0.0 ? drawn.x * drawn.y * drawn.z / full_volume : 1.0;
 
   // Terms. Without pruning every term of the requested technique is on (the full model).
   plan_terms(in, plan);
@@ -244,6 +250,7 @@ Result<FramePlan> derive_plan(const PlanInputs& given) {
   switch (plan.technique) {
     case Technique::ViewAligned: {
       plan.view = slicing::plan_view_slices(box, in.camera, in.matrices.clip, s.slices, s.sample_distance_world);
+      clip_region(plan.view.spacing_world);
       // Planes placed in the whole box, polygons cut to the visible data's region (outside it σ = 0).
       std::vector<double> offsets;
       for (double d : plan.view.depths) offsets.push_back(d + glm::dot(plan.view.eye, plan.view.axis));
@@ -259,7 +266,8 @@ Result<FramePlan> derive_plan(const PlanInputs& given) {
     }
     case Technique::AxisAligned: {
       plan.axis = slicing::plan_axis_slices(box, in.volume.dims, in.camera.view_dir(), s.slices, s.sample_distance_world);
-      plan.eye = slicing::triangulate_axis_slices(box, plan.axis, plan.clips);
+      clip_region(plan.axis.spacing_world);
+      plan.eye = slicing::triangulate_axis_slices(box, plan.axis, polygon_clips);
       plan.slices = int(plan.axis.slices.size());  // drawn over the whole box, less what is clipped
       r.slices_drawn = nonzero(plan.eye.count, plan.eye.count.size());
       plan.slice_spacing_world = plan.axis.spacing_world;
@@ -276,6 +284,7 @@ Result<FramePlan> derive_plan(const PlanInputs& given) {
       plan.half_angle =
           slicing::plan_half_angle_slices(box, in.camera.view_dir(), lv.direction, s.slices, s.sample_distance_world);
       const slicing::HalfAngleSlicing& hp = plan.half_angle;
+      clip_region(hp.spacing_world);
       plan.eye = slicing::triangulate_planes(in.draw_region, hp.axis, hp.offsets);
       plan.slices = int(hp.offsets.size());
       plan.slice_spacing_world = hp.spacing_world;
@@ -312,6 +321,9 @@ Result<FramePlan> derive_plan(const PlanInputs& given) {
       break;
     }
   }
+  const glm::dvec3 full = box.size(), drawn = glm::max(plan.draw_box.size(), glm::dvec3(0.0));
+  const double full_volume = full.x * full.y * full.z;
+  r.drawn_box_fraction = full_volume > 0.0 ? drawn.x * drawn.y * drawn.z / full_volume : 1.0;
   r.slices = plan.slices;
   r.light_passes_per_slice = r.light_draws > 0 ? 1 : 0;
   plan_termination(in, eye_front_to_back, eye_axis, plan.slice_spacing_world, plan);

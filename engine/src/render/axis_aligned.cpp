@@ -25,6 +25,9 @@ Result<void> AxisAligned::record(Frame& frame, const plan::FramePlan& plan) {
   desc.layout = bindings_.layout.get();
   desc.color_format = target.image().format();
   desc.blend = vk::Blend::Over;
+  const FragmentConstants constants(plan);
+  const VkSpecializationInfo specialization = constants.info();
+  desc.fragment_specialization = &specialization;
   VKVOL_ASSIGN(VkPipeline pipeline, frame.pipelines.slice(ctx, desc));
 
   // Under perspective the stack follows the central view axis; per-fragment rays may lean
@@ -51,6 +54,7 @@ Result<void> AxisAligned::record(Frame& frame, const plan::FramePlan& plan) {
   params.u_map = glm::vec4(e_u, float(offset[u]));
   params.v_map = glm::vec4(e_v, float(offset[v]));
   params.table_map = table_map(frame);
+  VKVOL_ASSIGN(params.clip, clip_params(plan));
   VKVOL_TRY(bindings_.write_params(ctx, params));
   VKVOL_TRY(bindings_.write_vertices(ctx, triangles, "axis slice vertices"));
 

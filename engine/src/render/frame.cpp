@@ -8,4 +8,21 @@ glm::vec4 table_map(const Frame& frame) {
                    float(frame.volume.sample_bias() * to_table.x + to_table.y), 0.0f, 0.0f);
 }
 
+Result<gpu::ClipParams> clip_params(const plan::FramePlan& plan) {
+  static_assert(VKVOL_MAX_CLIP_HALF_SPACES == 6 + RenderSettings::kMaxClipPlanes);
+  gpu::ClipParams clip{};
+  if (plan.clips.size() > VKVOL_MAX_CLIP_HALF_SPACES)
+    return make_error(ErrorCode::Internal, "more clip half-spaces than the shaders hold");
+  for (std::size_t i = 0; i < plan.clips.size(); ++i)
+    clip.planes[i] = glm::vec4(glm::vec3(plan.clips[i].normal), float(plan.clips[i].offset));
+  return clip;
+}
+
+FragmentConstants::FragmentConstants(const plan::FramePlan& plan, bool own_switch)
+    : data_{own_switch ? VK_TRUE : VK_FALSE, std::int32_t(plan.clips.size())} {}
+
+VkSpecializationInfo FragmentConstants::info() const {
+  return {std::uint32_t(entries_.size()), entries_.data(), sizeof(Data), &data_};
+}
+
 }  // namespace vkvol::render

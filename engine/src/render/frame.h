@@ -2,8 +2,13 @@
 // buffer, the shared GPU resources (prepared from the plan before recording) and the view.
 #pragma once
 
+#include <array>
+#include <cstddef>
+#include <cstdint>
 #include <span>
 
+#include "clip_params.h"
+#include "plan/frame_plan.h"
 #include "render/eye_target.h"
 #include "render/gpu_timer.h"
 #include "render/gradient_volume.h"
@@ -44,5 +49,27 @@ struct Frame {
 // Texture-coordinate map shared by the slice shaders: sampled value → transfer-table coordinate
 // (texel value → data value → table, folded in double).
 glm::vec4 table_map(const Frame& frame);
+
+// The plan's clip half-spaces as the slice shaders read them (shaders/include/clip.glsl).
+Result<gpu::ClipParams> clip_params(const plan::FramePlan& plan);
+
+// The slice fragment shaders' specialization constants: 0, a technique's own switch
+// (translucency's surface shading); 1, how many clip half-spaces apply, so a frame without
+// clipping compiles none of it. info() points into this object, which must outlive its use.
+class FragmentConstants {
+ public:
+  explicit FragmentConstants(const plan::FramePlan& plan, bool own_switch = false);
+  FragmentConstants(const FragmentConstants&) = delete;
+  FragmentConstants& operator=(const FragmentConstants&) = delete;
+  VkSpecializationInfo info() const;
+
+ private:
+  struct Data {
+    VkBool32 own;
+    std::int32_t clip_half_spaces;
+  } data_;
+  std::array<VkSpecializationMapEntry, 2> entries_{{{0, offsetof(Data, own), sizeof(VkBool32)},
+                                                    {1, offsetof(Data, clip_half_spaces), sizeof(std::int32_t)}}};
+};
 
 }  // namespace vkvol::render

@@ -9,7 +9,7 @@
 
 namespace vkvol::render {
 
-gpu::HalfAngleParams half_angle_params(const Frame& frame, const plan::FramePlan& plan) {
+Result<gpu::HalfAngleParams> half_angle_params(const Frame& frame, const plan::FramePlan& plan) {
   const Light& light = frame.lights[0];
   const plan::LightView& lv = plan.light_view;
   gpu::HalfAngleParams params{};
@@ -25,6 +25,7 @@ gpu::HalfAngleParams half_angle_params(const Frame& frame, const plan::FramePlan
   params.world_to_texel_scale = glm::vec4(glm::vec3(frame.volume.world_to_texel_scale()), 0.0f);
   params.world_to_texel_offset = glm::vec4(glm::vec3(frame.volume.world_to_texel_offset()), 0.0f);
   params.table_map = table_map(frame);
+  VKVOL_ASSIGN(params.clip, clip_params(plan));
   return params;
 }
 
@@ -54,6 +55,9 @@ Result<void> HalfAngle::record(Frame& frame, const plan::FramePlan& plan) {
   eye_desc.color_format = frame.eye.image().format();
   eye_desc.blend = plan.half_angle.eye_front_to_back ? vk::Blend::Under : vk::Blend::Over;
   eye_desc.stencil_format = termination.mask_format();
+  const FragmentConstants constants(plan);
+  const VkSpecializationInfo specialization = constants.info();
+  eye_desc.fragment_specialization = &specialization;
   VKVOL_ASSIGN(VkPipeline eye, frame.pipelines.slice(ctx, eye_desc));
   vk::SlicePipelineDesc light_desc;
   light_desc.vertex_spirv = shaders::slice_light_vert();
@@ -61,9 +65,11 @@ Result<void> HalfAngle::record(Frame& frame, const plan::FramePlan& plan) {
   light_desc.layout = layout;
   light_desc.color_format = light_.format();
   light_desc.blend = vk::Blend::AccumulateOpacity;
+  light_desc.fragment_specialization = &specialization;
   VKVOL_ASSIGN(VkPipeline light_pass, frame.pipelines.slice(ctx, light_desc));
 
-  VKVOL_TRY(bindings_.write_params(ctx, half_angle_params(frame, plan)));
+  VKVOL_ASSIGN(const gpu::HalfAngleParams params, half_angle_params(frame, plan));
+  VKVOL_TRY(bindings_.write_params(ctx, params));
   // Eye polygons first, the grown light polygons after them, in one buffer.
   const std::size_t eye_vertices = slices.vertices.size();
   std::vector<glm::vec3> vertices = slices.vertices;

@@ -12,7 +12,7 @@ namespace vkvol::render {
 
 // The per-frame parameters half-angle slicing and translucency share (the eye and light views,
 // the slice axis, the light, the texture maps).
-gpu::HalfAngleParams half_angle_params(const Frame& frame, const plan::FramePlan& plan);
+Result<gpu::HalfAngleParams> half_angle_params(const Frame& frame, const plan::FramePlan& plan);
 
 class HalfAngle {
  public:

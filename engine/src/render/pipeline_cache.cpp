@@ -52,10 +52,18 @@ Result<VkPipeline> PipelineCache::slice(vk::Context& ctx, const vk::SlicePipelin
 
 Result<VkPipeline> PipelineCache::fullscreen(vk::Context& ctx, std::span<const std::uint32_t> vertex_spirv,
                                              std::span<const std::uint32_t> fragment_spirv, VkPipelineLayout layout,
-                                             VkFormat color_format) {
-  std::string key = Key().add('f').add(vertex_spirv).add(fragment_spirv).add(layout).add(color_format).take();
+                                             VkFormat color_format, const VkSpecializationInfo* fragment_specialization) {
+  std::string key = Key()
+                        .add('f')
+                        .add(vertex_spirv)
+                        .add(fragment_spirv)
+                        .add(layout)
+                        .add(color_format)
+                        .add(fragment_specialization)
+                        .take();
   if (auto it = pipelines_.find(key); it != pipelines_.end()) return it->second.get();
-  VKVOL_ASSIGN(auto pipeline, vk::create_fullscreen_pipeline(ctx, vertex_spirv, fragment_spirv, layout, color_format));
+  VKVOL_ASSIGN(auto pipeline, vk::create_fullscreen_pipeline(ctx, vertex_spirv, fragment_spirv, layout, color_format,
+                                                             fragment_specialization));
   const VkPipeline handle = pipeline.get();
   pipelines_.emplace(std::move(key), std::move(pipeline));
   return handle;

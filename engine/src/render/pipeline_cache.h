@@ -17,7 +17,7 @@ class PipelineCache {
   // A full-viewport triangle without blending (translucency's light pass).
   Result<VkPipeline> fullscreen(vk::Context& ctx, std::span<const std::uint32_t> vertex_spirv,
                                 std::span<const std::uint32_t> fragment_spirv, VkPipelineLayout layout,
-                                VkFormat color_format);
+                                VkFormat color_format, const VkSpecializationInfo* fragment_specialization = nullptr);
   std::size_t size() const { return pipelines_.size(); }
 
  private:

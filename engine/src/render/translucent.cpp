@@ -41,9 +41,8 @@ Result<void> Translucent::record(Frame& frame, const plan::FramePlan& plan) {
   const bool surface = gradient != nullptr;
   VKVOL_ASSIGN(EarlyTermination termination, EarlyTermination::start(frame, plan));
   const VkPipelineLayout layout = bindings_.layout.get();
-  const VkBool32 surface_on = surface ? VK_TRUE : VK_FALSE;
-  const VkSpecializationMapEntry entry{0, 0, sizeof(VkBool32)};
-  const VkSpecializationInfo specialization{1, &entry, sizeof(VkBool32), &surface_on};
+  const FragmentConstants constants(plan, surface);  // surface shading, clip half-spaces
+  const VkSpecializationInfo specialization = constants.info();
   vk::SlicePipelineDesc eye_desc;
   eye_desc.vertex_spirv = shaders::slice_half_eye_vert();
   eye_desc.fragment_spirv = shaders::translucent_eye_frag();
@@ -55,10 +54,10 @@ Result<void> Translucent::record(Frame& frame, const plan::FramePlan& plan) {
   VKVOL_ASSIGN(VkPipeline eye, frame.pipelines.slice(ctx, eye_desc));
   VKVOL_ASSIGN(VkPipeline light_pass, frame.pipelines.fullscreen(ctx, shaders::fullscreen_vert(),
                                                                   shaders::translucent_light_frag(), layout,
-                                                                  light_[0].format()));
+                                                                  light_[0].format(), &specialization));
 
   gpu::TranslucentParams params{};
-  params.base = half_angle_params(frame, plan);
+  VKVOL_ASSIGN(params.base, half_angle_params(frame, plan));
   params.inv_light_view_proj = glm::mat4(lv.matrices.inv_view_proj);
   // Grown by a light texel so silhouette texels are attenuated (see half_angle.cpp).
   params.grown_box_min = glm::vec4(glm::vec3(draw_box.min - glm::dvec3(1.5 * lv.texel_world)), 0.0f);
@@ -67,12 +66,6 @@ Result<void> Translucent::record(Frame& frame, const plan::FramePlan& plan) {
   params.surface = glm::vec4(float(tf.surface.weight), float(tf.surface.gradient_low), float(tf.surface.gradient_high),
                              float(tf.surface.shininess));
   params.surface_specular = glm::vec4(float(tf.surface.specular), 0.0f, 0.0f, 0.0f);
-  static_assert(VKVOL_MAX_CLIP_HALF_SPACES == 6 + RenderSettings::kMaxClipPlanes);
-  if (plan.clips.size() > VKVOL_MAX_CLIP_HALF_SPACES)
-    return make_error(ErrorCode::Internal, "translucent: more clip half-spaces than the light pass holds");
-  for (std::size_t i = 0; i < plan.clips.size(); ++i)
-    params.clip_planes[i] = glm::vec4(glm::vec3(plan.clips[i].normal), float(plan.clips[i].offset));
-  params.clip_count = glm::vec4(float(plan.clips.size()), 0.0f, 0.0f, 0.0f);
   VKVOL_TRY(bindings_.write_params(ctx, params));
   VKVOL_TRY(bindings_.write_vertices(ctx, slices.vertices));
 

@@ -52,6 +52,9 @@ Result<void> ViewAligned::record(Frame& frame, const plan::FramePlan& plan, Shad
   desc.color_format = target.image().format();
   desc.blend = termination.active() ? vk::Blend::Under : vk::Blend::Over;
   desc.stencil_format = termination.mask_format();
+  const FragmentConstants constants(plan);
+  const VkSpecializationInfo specialization = constants.info();
+  desc.fragment_specialization = &specialization;
   VKVOL_ASSIGN(VkPipeline pipeline, frame.pipelines.slice(ctx, desc));
 
   // Terminating, the same polygons front to back, each slice's vertex range kept for the chunks.
@@ -67,6 +70,7 @@ Result<void> ViewAligned::record(Frame& frame, const plan::FramePlan& plan, Shad
   params.world_to_texel_scale = glm::vec4(glm::vec3(volume.world_to_texel_scale()), 0.0f);
   params.world_to_texel_offset = glm::vec4(glm::vec3(volume.world_to_texel_offset()), 0.0f);
   params.table_map = table_map(frame);
+  VKVOL_ASSIGN(params.clip, clip_params(plan));
   VKVOL_TRY(bindings_.write_params(ctx, params));
   VKVOL_TRY(bindings_.write_vertices(ctx, slices.vertices));
   const VkDescriptorSet set = bindings_.set();

@@ -1,6 +1,7 @@
 // Clipping slice polygons by half-spaces (crop box faces, clip planes): a convex polygon cut by
-// a half-space stays convex, so clipping before triangulation removes the clipped material
-// exactly and costs nothing per fragment.
+// a half-space stays convex, so cutting before triangulation keeps clipped material from being
+// drawn at all. (The plan cuts a slice spacing outside the half-spaces; the shaders weight the
+// samples in that margin by the part of their slab that is kept: docs/MODEL.md.)
 #pragma once
 
 #include <glm/glm.hpp>

@@ -20,8 +20,8 @@ struct SliceRegion {
   std::span<const Box> bricks;  // the visible set's hull bricks; empty: the whole box
   double brick_size = 0.0;      // the smallest extent of a brick (DataBounds::brick_size_world)
   double grow = 0.0;            // world margin added around the box and every brick
-  // Half-spaces every polygon is cut to (RenderSettings::clip_half_spaces): not grown, so
-  // clipped material never reaches a pass.
+  // Half-spaces every polygon is cut to (the plan's, a slice spacing outside the clip
+  // half-spaces): unchanged by grown(), so the light passes stop where the eye passes do.
   std::span<const ClipPlane> clips;
 
   SliceRegion(const Box& b) : box(b) {}  // NOLINT: a plain box is a region

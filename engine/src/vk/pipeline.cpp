@@ -65,12 +65,14 @@ Result<Unique<VkPipeline>> create_saturation_pipeline(Context& ctx, std::span<co
 
 Result<Unique<VkPipeline>> create_fullscreen_pipeline(Context& ctx, std::span<const std::uint32_t> vertex_spirv,
                                                       std::span<const std::uint32_t> fragment_spirv,
-                                                      VkPipelineLayout layout, VkFormat color_format) {
+                                                      VkPipelineLayout layout, VkFormat color_format,
+                                                      const VkSpecializationInfo* fragment_specialization) {
   SlicePipelineDesc desc;
   desc.vertex_spirv = vertex_spirv;
   desc.fragment_spirv = fragment_spirv;
   desc.layout = layout;
   desc.color_format = color_format;
+  desc.fragment_specialization = fragment_specialization;
   return create_graphics_pipeline(ctx, {desc, false, false});
 }
 

@@ -54,7 +54,8 @@ Result<Unique<VkPipeline>> create_saturation_pipeline(Context& ctx, std::span<co
 // blending, each fragment computing its texel's new value explicitly.
 Result<Unique<VkPipeline>> create_fullscreen_pipeline(Context& ctx, std::span<const std::uint32_t> vertex_spirv,
                                                       std::span<const std::uint32_t> fragment_spirv,
-                                                      VkPipelineLayout layout, VkFormat color_format);
+                                                      VkPipelineLayout layout, VkFormat color_format,
+                                                      const VkSpecializationInfo* fragment_specialization = nullptr);
 
 Result<Unique<VkPipeline>> create_compute_pipeline(Context& ctx, std::span<const std::uint32_t> spirv,
                                                    VkPipelineLayout layout);
