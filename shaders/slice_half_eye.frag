@@ -1,10 +1,15 @@
 #version 460
 // Eye pass of half-angle slicing: single scattering of the light that reached this slice.
 //   colour = α_eye · c · p(θ) · L · T_light,   α_eye = 1 − exp(−σ·d/|h·v|)
+// With surface shading (the transfer function's surface weight > 0), p(θ) becomes the mix
+// (1 − S)·p(θ) + S·f_s of surface.glsl.
 // T_light is read from the light buffer (the slices before this one) times half of this slice's
 // own attenuation, so each slice is lit at its midpoint (second-order in d).
 #extension GL_GOOGLE_include_directive : require
 #include "half_angle_common.glsl"
+#include "surface.glsl"
+
+layout(constant_id = 0) const bool kSurface = false;  // off: no gradient fetch, S = 0
 
 layout(location = 0) in vec3 world;
 layout(location = 0) out vec4 out_color;
@@ -34,6 +39,10 @@ void main() {
     vec3 to_light = params.light_vector.xyz - world;
     radiance /= max(dot(to_light, to_light), 1e-12);  // intensity / r²
   }
-  float p = phase(dot(l, -eye_dir), params.light_radiance_phase_g.w);
-  out_color = vec4(a * entry.rgb * p * radiance * transmittance, a);
+  float shading = phase(dot(l, -eye_dir), params.light_radiance_phase_g.w);
+  if (kSurface) {
+    vec3 tex = world * params.world_to_texel_scale.xyz + params.world_to_texel_offset.xyz;
+    shading = surface_shading(shading, texture(gradient_tex, tex), l, eye_dir, params.surface, params.surface_specular.x);
+  }
+  out_color = vec4(a * entry.rgb * shading * radiance * transmittance, a);
 }

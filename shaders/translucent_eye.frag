@@ -6,13 +6,13 @@
 // max() keeps L ≤ L0 (no energy from nowhere) and reduces to the shadow term when τ_i = τ.
 #extension GL_GOOGLE_include_directive : require
 #include "translucent_common.glsl"
+#include "surface.glsl"
 
 layout(constant_id = 0) const bool kSurface = false;  // off: no gradient fetch, S = 0
 
 layout(location = 0) in vec3 world;
 layout(location = 0) out vec4 out_color;
 
-const float kInvPi = 0.3183098861837907;
 const float kInvFourPi = 0.07957747154594767;
 
 float phase(float cos_theta, float g) {
@@ -44,18 +44,8 @@ void main() {
   float shading = phase(dot(l, -eye_dir), params.base.light_radiance_phase_g.w);
   if (kSurface) {
     vec3 tex = world * params.base.world_to_texel_scale.xyz + params.base.world_to_texel_offset.xyz;
-    vec4 gradient = texture(gradient_tex, tex);
-    float ramp = params.surface.z > params.surface.y ? smoothstep(params.surface.y, params.surface.z, gradient.w)
-                                                     : step(params.surface.y, gradient.w);
-    float s = params.surface.x * ramp;
-    vec3 n = gradient.w > 0.0 ? gradient.xyz / gradient.w : vec3(0.0);
-    vec3 to_light = -l, to_eye = -eye_dir;
-    // Normalised Blinn–Phong, two-sided (a volume's gradient has no preferred side).
-    float diffuse = kInvPi * abs(dot(n, to_light));
-    float shininess = params.surface.w;
-    float specular = params.surface_specular.x * (shininess + 8.0) / (8.0 * 3.14159265358979) *
-                     pow(abs(dot(n, normalize(to_light + to_eye))), shininess);
-    shading = (1.0 - s) * shading + s * (diffuse + specular);
+    shading = surface_shading(shading, texture(gradient_tex, tex), l, eye_dir, params.base.surface,
+                              params.base.surface_specular.x);
   }
   out_color = vec4(a * entry.rgb * shading * radiance, a);
 }

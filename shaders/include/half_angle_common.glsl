@@ -10,6 +10,7 @@ layout(set = 0, binding = 2, std140) uniform Params { HalfAngleParams params; };
 #define VKVOL_CLIP params.clip
 #include "clip.glsl"
 layout(set = 0, binding = 3) uniform sampler2D light_tex;  // eye pass only
+layout(set = 0, binding = 4) uniform sampler3D gradient_tex;  // (∇f, |∇f|); eye pass, bound only with surfaces
 
 // (rgb reflective colour, σ extinction per world unit) at a world position.
 vec4 classify(vec3 world) {

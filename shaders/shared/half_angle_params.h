@@ -16,12 +16,14 @@ struct HalfAngleParams {
   vec4 world_to_texel_scale;   // xyz: volume texture coordinate = world · scale + offset
   vec4 world_to_texel_offset;
   vec4 table_map;              // x, y: transfer-table coordinate = sample · x + y
+  vec4 surface;                // x: surface weight, y: gradient low, z: gradient high, w: shininess
+  vec4 surface_specular;       // x: specular coefficient
   ClipParams clip;
 };
 
 VKVOL_GPU_NAMESPACE_END
 
 #ifdef __cplusplus
-static_assert(sizeof(vkvol::gpu::HalfAngleParams) == 2 * 64 + 8 * 16 + sizeof(vkvol::gpu::ClipParams));
+static_assert(sizeof(vkvol::gpu::HalfAngleParams) == 2 * 64 + 10 * 16 + sizeof(vkvol::gpu::ClipParams));
 #endif
 #endif

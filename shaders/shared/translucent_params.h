@@ -12,8 +12,6 @@ struct TranslucentParams {
   vec4 grown_box_min;         // xyz: the box grown by a light texel (see half_angle.cpp); w: unused
   vec4 grown_box_max;
   vec4 light_texel;           // xy: 1/light buffer size; z: per-slice blur variance (light texels², per axis)
-  vec4 surface;               // x: weight, y: gradient low, z: gradient high, w: shininess
-  vec4 surface_specular;      // x: specular coefficient
 };
 
 // The light pass's slice plane, per slice: dot(normal, p) = offset.
@@ -24,7 +22,7 @@ struct LightSlicePush {
 VKVOL_GPU_NAMESPACE_END
 
 #ifdef __cplusplus
-static_assert(sizeof(vkvol::gpu::TranslucentParams) == sizeof(vkvol::gpu::HalfAngleParams) + 64 + 5 * 16);
+static_assert(sizeof(vkvol::gpu::TranslucentParams) == sizeof(vkvol::gpu::HalfAngleParams) + 64 + 3 * 16);
 static_assert(sizeof(vkvol::gpu::LightSlicePush) == 16);
 #endif
 #endif

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <vector>
 
 #include "test_support.h"
 #include "test_volumes.h"
@@ -261,6 +263,38 @@ TEST_F(HalfAngle, ShadowEdgeLiesWhereGeometryPutsIt) {
   std::printf("shadow half-width %.4f, geometric %.4f, light texel %.4f\n", edge, radius, light_texel);
   EXPECT_NEAR(edge, radius, light_texel);
   ASSERT_TRUE(engine().set_volume(volume_).ok());
+}
+
+}  // namespace
+}  // namespace vkvol
+
+namespace vkvol {
+namespace {
+
+// Surface shading in half-angle (Kniss's mix (1 − S)·phase + S·Blinn–Phong, S from the gradient
+// magnitude): the GPU converges to the reference that shades the same way, and the term changes
+// the image.
+TEST_F(HalfAngle, SurfaceShadingMatchesTheReference) {
+  TransferFunction tf = tf_;
+  tf.surface.weight = 0.8;
+  tf.surface.gradient_low = 0.2;
+  tf.surface.gradient_high = 1.5;
+  const Light light = light_at(view_, 50.0);
+  const Image ref = reference(light, tf);
+  std::printf("[measured] half-angle with surface shading against the reference:");
+  std::vector<double> errors;
+  for (int slices : {64, 128, 256}) {
+    settings_.slices = slices;
+    errors.push_back(compare_images(render(light, tf), ref).relative_rmse);
+    std::printf("  %d: %.2e", slices, errors.back());
+  }
+  std::printf("\n");
+  EXPECT_LT(errors[1], errors[0]);
+  EXPECT_LT(errors[2], errors[1]);
+  EXPECT_LT(errors[2], 1.5e-3);
+  const double shading_changes = compare_images(render(light, tf), render(light, tf_)).relative_rmse;
+  std::printf("[measured] surface shading changes the image by %.3f relative RMSE\n", shading_changes);
+  EXPECT_GT(shading_changes, 0.05);
 }
 
 }  // namespace

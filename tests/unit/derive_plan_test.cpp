@@ -167,14 +167,24 @@ TEST_F(DerivePlan, SurfaceShadingOnlyWithSurfaceWeight) {
   EXPECT_TRUE(surface.surface_shading);
   EXPECT_TRUE(plan_has_buffer(surface, "gradient volume"));
   EXPECT_EQ(surface.technique, Technique::Translucent);
-  // The half-angle path has no surface term: equal indirect light alone does not switch to it.
+  // The half-angle eye pass shades surfaces too: without indirect light, surfaces run there.
   TransferFunction plain = wax_tf(std::nullopt, 0.0);
   plain.surface.weight = 0.5;
-  const RenderPlan kept = report(plain);
-  EXPECT_FALSE(kept.indirect_light);
-  EXPECT_TRUE(kept.surface_shading);
-  EXPECT_EQ(kept.technique, Technique::Translucent);
-  EXPECT_NE(plan_term(kept, "translucent path")->reason.find("surface shading"), std::string::npos);
+  const RenderPlan moved = report(plain);
+  EXPECT_FALSE(moved.indirect_light);
+  EXPECT_TRUE(moved.surface_shading);
+  EXPECT_EQ(moved.technique, Technique::HalfAngle);
+  EXPECT_TRUE(plan_has_buffer(moved, "gradient volume"));
+  // Half-angle itself: the surface term and its gradient volume only with a surface weight.
+  scene_.settings.technique = Technique::HalfAngle;
+  const RenderPlan shaded = report(plain);
+  EXPECT_TRUE(shaded.surface_shading);
+  EXPECT_TRUE(plan_has_buffer(shaded, "gradient volume"));
+  plain.surface.weight = 0.0;
+  const RenderPlan unshaded = report(plain);
+  EXPECT_FALSE(unshaded.surface_shading);
+  EXPECT_FALSE(plan_has_buffer(unshaded, "gradient volume"));
+  EXPECT_NE(plan_term(unshaded, "surface shading")->reason.find("surface weight is 0"), std::string::npos);
 }
 
 // Rule (c): a dark light has no light passes, no surface term, no indirect light.

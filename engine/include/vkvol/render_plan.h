@@ -30,7 +30,7 @@ struct RenderPlan {
   Technique requested = Technique::ViewAligned;  // RenderSettings::technique
   Technique technique = Technique::ViewAligned;  // the path that records (translucent may run as half-angle)
   bool pruned = true;                            // pruning on (EngineTuning::prune)
-  bool surface_shading = false;  // translucent: the gradient volume and the S term
+  bool surface_shading = false;  // lit techniques: the gradient volume and the S term
   bool indirect_light = false;   // translucent: chromatic/blurred indirect light, two light buffers
   bool light_passes = false;     // lit techniques: a light pass after every eye pass but the last
   bool early_termination = false;  // eye passes front to back, saturated pixels stencilled out

@@ -89,7 +89,7 @@ class TransferFunction {
   std::vector<ControlPoint> points;  // sorted by value
   double reference_length = 1.0;     // Δ0, world units
   bool normalized = false;           // point values are fractions of the data range
-  SurfaceShading surface;            // translucent technique only
+  SurfaceShading surface;            // the lit techniques (half-angle, translucent)
   IndirectLight indirect;            // translucent technique only
 
   bool has_transport() const;

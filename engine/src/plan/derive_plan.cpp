@@ -40,7 +40,6 @@ void plan_terms(const PlanInputs& in, FramePlan& plan) {
                    !in.prune ? "pruning off"
                    : dark    ? "the light has zero intensity or colour: eye samples only attenuate"
                              : "the light carries energy"});
-  if (s.technique != Technique::Translucent) return;
   const bool weight = tf.surface.weight > 0.0;
   plan.surface_shading = !in.prune || (weight && !dark);
   terms.push_back({"surface shading", plan.surface_shading,
@@ -48,6 +47,7 @@ void plan_terms(const PlanInputs& in, FramePlan& plan) {
                    : !weight ? "surface weight is 0: S = 0 everywhere, no gradient volume"
                    : dark    ? "the light is dark: shading multiplies zero radiance"
                              : "surface weight > 0"});
+  if (s.technique != Technique::Translucent) return;
   const bool transport = !indirect_equals_direct(in.table);
   const bool blur = tf.indirect.blur_angle_deg > 0.0;
   plan.indirect_light = !in.prune || ((transport || blur) && !dark);
@@ -62,12 +62,11 @@ void plan_terms(const PlanInputs& in, FramePlan& plan) {
   // full-screen pass computing in 32-bit and storing the buffer's format): on the wax scene ~3e-6
   // relative at 32f but ~3e-5 at 16f, so only 32f switches, and a dark light, whose buffer no
   // sample's colour depends on.
-  const bool same_model = !plan.indirect_light && !plan.surface_shading;
+  const bool same_model = !plan.indirect_light;  // both eye shaders shade surfaces alike
   if (same_model && (s.precision == Precision::Float32 || dark)) plan.technique = Technique::HalfAngle;
   terms.push_back({"translucent path", plan.technique == Technique::Translucent,
-                   plan.technique == Technique::HalfAngle ? "no indirect light and no surface shading: runs as half-angle"
+                   plan.technique == Technique::HalfAngle ? "no indirect light: runs as half-angle"
                    : plan.indirect_light                  ? "the indirect light needs its ping-pong buffers"
-                   : plan.surface_shading                 ? "surface shading needs the translucent eye shader"
                                                           : "below 32f the half-angle light pass would round differently"});
 }
 
@@ -349,9 +348,9 @@ Result<FramePlan> derive_plan(const PlanInputs& given) {
     res.push_back(need(Resource::TranslucencyLightBuffers, "translucency light buffers",
                        translucent_light_format(s.precision), light_w, light_h, 1, 2));
     res.push_back(need(Resource::IndirectTable, "indirect extinction table", TexelFormat::Rgba32Float, table_size));
-    if (plan.surface_shading)
-      res.push_back(need(Resource::GradientVolume, "gradient volume", TexelFormat::Rgba32Float, d.x, d.y, d.z));
   }
+  if (plan.surface_shading)
+    res.push_back(need(Resource::GradientVolume, "gradient volume", TexelFormat::Rgba32Float, d.x, d.y, d.z));
   const std::size_t vertices = plan.eye.vertices.size() + plan.light.vertices.size();
   res.push_back(need(Resource::SliceVertices, "slice vertices", TexelFormat::Rgb32Float, int(vertices)));
   for (const ResourceNeed& n : res) {

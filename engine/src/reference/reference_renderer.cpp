@@ -245,9 +245,9 @@ glm::dvec4 shade_pixel(const Volume& volume, const Setup& s, int x, int y, int w
       } else {
         const glm::dvec4 field = s.lighting->translucent->at(p);
         radiance *= glm::max(glm::dvec3(field.a), glm::dvec3(field));  // docs/MODEL.md: L = L0·max(T_d, T_i)
-        const SurfaceShading& surface = s.lighting->surface;
-        if (surface.weight > 0.0) shading = surface_shading(volume, surface, p, l, dir, shading);
       }
+      const SurfaceShading& surface = s.lighting->surface;
+      if (surface.weight > 0.0) shading = surface_shading(volume, surface, p, l, dir, shading);
       emitted *= shading * radiance;
     }
     color += transmittance * alpha * emitted;

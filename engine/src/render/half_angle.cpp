@@ -25,14 +25,18 @@ Result<gpu::HalfAngleParams> half_angle_params(const Frame& frame, const plan::F
   params.world_to_texel_scale = glm::vec4(glm::vec3(frame.volume.world_to_texel_scale()), 0.0f);
   params.world_to_texel_offset = glm::vec4(glm::vec3(frame.volume.world_to_texel_offset()), 0.0f);
   params.table_map = table_map(frame);
+  const SurfaceShading& surface = frame.tf->surface;
+  params.surface = glm::vec4(float(surface.weight), float(surface.gradient_low), float(surface.gradient_high),
+                             float(surface.shininess));
+  params.surface_specular = glm::vec4(float(surface.specular), 0.0f, 0.0f, 0.0f);
   VKVOL_ASSIGN(params.clip, clip_params(plan));
   return params;
 }
 
 Result<HalfAngle> HalfAngle::create(vk::Context& ctx) {
   HalfAngle t;
-  // Binding 3: the light buffer.
-  VKVOL_ASSIGN(t.bindings_, TechniqueBindings::create(ctx, {.extra_textures = 1,
+  // Bindings 3 and 4: the light buffer, the gradient volume (read only with surface shading).
+  VKVOL_ASSIGN(t.bindings_, TechniqueBindings::create(ctx, {.extra_textures = 2,
                                                             .params_bytes = sizeof(gpu::HalfAngleParams),
                                                             .params_name = "half-angle parameters"}));
   return t;
@@ -55,7 +59,9 @@ Result<void> HalfAngle::record(Frame& frame, const plan::FramePlan& plan) {
   eye_desc.color_format = frame.eye.image().format();
   eye_desc.blend = plan.half_angle.eye_front_to_back ? vk::Blend::Under : vk::Blend::Over;
   eye_desc.stencil_format = termination.mask_format();
-  const FragmentConstants constants(plan);
+  GradientVolume* gradient = plan.surface_shading ? frame.gradient : nullptr;
+  if (plan.surface_shading && !gradient) return make_error(ErrorCode::Internal, "half-angle: the gradient volume is missing");
+  const FragmentConstants constants(plan, gradient != nullptr);  // surface shading, clip half-spaces
   const VkSpecializationInfo specialization = constants.info();
   eye_desc.fragment_specialization = &specialization;
   VKVOL_ASSIGN(VkPipeline eye, frame.pipelines.slice(ctx, eye_desc));
@@ -82,6 +88,8 @@ Result<void> HalfAngle::record(Frame& frame, const plan::FramePlan& plan) {
       .sampled_image(1, sampler, frame.table.image().view())
       .uniform_buffer(2, bindings_.params_buffer.get(), sizeof(gpu::HalfAngleParams))
       .sampled_image(3, sampler, light_.view())
+      // Without surfaces the gradient binding is unused; the volume fills it so the set is complete.
+      .sampled_image(4, sampler, gradient ? gradient->image().view() : frame.volume.image().view())
       .update(ctx.device(), set);
   const VkBuffer vb = bindings_.vertices.get();
 
@@ -92,6 +100,7 @@ Result<void> HalfAngle::record(Frame& frame, const plan::FramePlan& plan) {
   if (termination.active()) start.transition_discarding(frame.eye.termination_mask(), vk::ImageUse::StencilAttachment);
   start.transition(frame.volume.image(), vk::ImageUse::SampledFragment);
   start.transition(frame.table.image(), vk::ImageUse::SampledFragment);
+  if (gradient) start.transition(gradient->image(), vk::ImageUse::SampledFragment);
   start.record(cmd);
   begin_scope(cmd, light_, VK_ATTACHMENT_LOAD_OP_CLEAR);
   end_scope(cmd);

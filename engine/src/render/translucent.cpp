@@ -25,7 +25,6 @@ Result<Translucent> Translucent::create(vk::Context& ctx) {
 Result<void> Translucent::record(Frame& frame, const plan::FramePlan& plan) {
   vk::Context& ctx = frame.ctx;
   const VkCommandBuffer cmd = frame.cmd;
-  const TransferFunction& tf = *frame.tf;
   const Box& draw_box = plan.draw_box;  // polygons are clipped to the visible data (tight proxy geometry)
   const slicing::HalfAngleSlicing& hp = plan.half_angle;
   const slicing::SliceTriangles& slices = plan.eye;
@@ -63,9 +62,6 @@ Result<void> Translucent::record(Frame& frame, const plan::FramePlan& plan) {
   params.grown_box_min = glm::vec4(glm::vec3(draw_box.min - glm::dvec3(1.5 * lv.texel_world)), 0.0f);
   params.grown_box_max = glm::vec4(glm::vec3(draw_box.max + glm::dvec3(1.5 * lv.texel_world)), 0.0f);
   params.light_texel = glm::vec4(1.0f / float(lv.width), 1.0f / float(lv.height), float(lv.blur_variance_texels), 0.0f);
-  params.surface = glm::vec4(float(tf.surface.weight), float(tf.surface.gradient_low), float(tf.surface.gradient_high),
-                             float(tf.surface.shininess));
-  params.surface_specular = glm::vec4(float(tf.surface.specular), 0.0f, 0.0f, 0.0f);
   VKVOL_TRY(bindings_.write_params(ctx, params));
   VKVOL_TRY(bindings_.write_vertices(ctx, slices.vertices));
 
