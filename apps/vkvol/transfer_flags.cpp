@@ -33,6 +33,7 @@ Result<void> TransferFlags::apply_to(Scene& scene) const {
   if (window.has_value() != level.has_value())
     return value::usage("--window and --level go together: give both (e.g. --window 2000 --level 500 for bone)");
   if (window) scene.window_level = glm::dvec2(*window, *level);
+  if (surface) scene.surface = *surface;
   return {};
 }
 
@@ -60,6 +61,25 @@ FlagGroup transfer_flag_group(TransferFlags& o) {
               {"--level", "L", "window centre, in the data's units (HU for CT)", "none",
                [&o](std::string_view v) -> Result<void> {
                  VKVOL_ASSIGN(o.level, value::number("--level", v));
+                 return {};
+               }},
+              {"--surface", "W[,LOW,HIGH]",
+               "surface shading for the lit techniques: weight W in [0, 1] of Blinn-Phong against volume "
+               "scattering, reached where the gradient magnitude (data units per world unit) rises from LOW to "
+               "HIGH (default 0,0: everywhere); builds a gradient volume (16 bytes a voxel)",
+               "the transfer function's (none for presets and the default)",
+               [&o](std::string_view v) -> Result<void> {
+                 VKVOL_ASSIGN(const std::vector<double> n, value::numbers("--surface", v, 0));
+                 if (n.size() != 1 && n.size() != 3)
+                   return value::usage("--surface: expected W or W,LOW,HIGH, got '" + std::string(v) + "'");
+                 SurfaceShading s;
+                 s.weight = n[0];
+                 if (n.size() == 3) s.gradient_low = n[1], s.gradient_high = n[2];
+                 if (!(s.weight >= 0.0 && s.weight <= 1.0))
+                   return value::usage("--surface: the weight must be in [0, 1], got " + format_number(s.weight));
+                 if (!(s.gradient_low >= 0.0 && s.gradient_high >= s.gradient_low))
+                   return value::usage("--surface: needs 0 <= LOW <= HIGH");
+                 o.surface = s;
                  return {};
                }},
           }};

@@ -133,6 +133,9 @@ std::vector<ErrorCase> cases() {
       {"SceneCropAndCropVoxels", [](const fs::path& d) { write_file(d / "s.json", R"({"volume": "demo:shell?n=16", "crop": [0, 1, 0, 1, 0, 1], "crop_voxels": [0, 4, 0, 4, 0, 4]})"); return Args{"render", (d / "s.json").string(), "-o", "{out}"}; }, 1, "one crop box"},
       {"SceneClipPlaneZeroNormal", [](const fs::path& d) { write_file(d / "s.json", R"({"volume": "demo:shell?n=16", "clip_planes": [[0, 0, 0, 1]]})"); return Args{"render", (d / "s.json").string(), "-o", "{out}"}; }, 1, "'clip_planes[0]' needs a non-zero normal"},
       {"SceneCropEmptyRange", [](const fs::path& d) { write_file(d / "s.json", R"({"volume": "demo:shell?n=16", "crop": [0, 1, 0, 1, 1, 1]})"); return Args{"render", (d / "s.json").string(), "-o", "{out}"}; }, 1, "min < max"},
+      {"SurfaceWeightAboveOne", [](const fs::path&) { return Args{"render", "--volume", kDemo, "--surface", "2", "-o", "{out}"}; }, 2, "--surface"},
+      {"SurfaceTwoNumbers", [](const fs::path&) { return Args{"render", "--volume", kDemo, "--surface", "0.5,1", "-o", "{out}"}; }, 2, "W,LOW,HIGH"},
+      {"SurfaceRampBackwards", [](const fs::path&) { return Args{"render", "--volume", kDemo, "--surface", "0.5,2,1", "-o", "{out}"}; }, 2, "LOW <= HIGH"},
       {"OutputBadExtension", [](const fs::path&) { return Args{"render", "--volume", kDemo, "-o", "{dir}/x.tiff"}; }, 2, "extension"},
       // Disk full: a 16 KiB file-size limit (ulimit -f counts 512-byte blocks in dash, 1 KiB in
       // bash; either is far below a 256x256 image).

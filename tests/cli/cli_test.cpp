@@ -278,5 +278,24 @@ TEST(Cli, CropAndClipShapeTheImage) {
   EXPECT_GT(covered(*b), covered(*a) / 6);
 }
 
+// --surface gives a preset or the default surfaces: the plan keeps the term and its gradient
+// volume only then.
+TEST(Cli, SurfaceFlagTurnsOnSurfaceShading) {
+  const std::vector<std::string> base = {"render", "--volume", "demo:shell?n=24", "--size", "32x32", "--explain-only"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> a = base;
+    a.insert(a.end(), extra.begin(), extra.end());
+    return test::run_vkvol(a);
+  };
+  const auto plain = with({});
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  EXPECT_NE(plain.out.find("term surface shading: off"), std::string::npos) << plain.out;
+  EXPECT_EQ(plain.out.find("buffer gradient volume"), std::string::npos);
+  const auto shaded = with({"--surface", "0.6,0.1,2"});
+  ASSERT_EQ(shaded.exit_code, 0) << shaded.err;
+  EXPECT_NE(shaded.out.find("term surface shading: on"), std::string::npos) << shaded.out;
+  EXPECT_NE(shaded.out.find("buffer gradient volume"), std::string::npos) << shaded.out;
+}
+
 }  // namespace
 }  // namespace vkvol

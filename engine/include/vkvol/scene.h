@@ -64,6 +64,9 @@ struct Scene {
   std::optional<TransferFunction> transfer_function;
   std::string preset;
   std::optional<glm::dvec2> window_level;     // (window, level)
+  // Replaces the chosen transfer function's surface shading (weight, gradient ramp) when set:
+  // how a preset or the default gets surfaces (`--surface`).
+  std::optional<SurfaceShading> surface;
   CameraSpec camera;
   RenderSettings render = scene_render_defaults();
   std::string output;                         // .png or .exr; empty: the CLI's -o is required

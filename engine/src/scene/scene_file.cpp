@@ -367,6 +367,10 @@ Result<ResolvedScene> resolve_scene(const Scene& scene, const Volume& volume) {
                                      volume.value_max()));
     r.tf_source += ", window " + number_text(scene.window_level->x) + " at level " + number_text(scene.window_level->y);
   }
+  if (scene.surface) {
+    r.tf.surface = *scene.surface;
+    r.tf_source += ", surface weight " + util::short_number(scene.surface->weight);
+  }
   VKVOL_TRY(r.tf.validate());
   r.settings = scene.render;
   if (scene.crop_voxels) {
