@@ -29,7 +29,7 @@ std::string hex(std::uint64_t v) {
 
 std::string reference_key(const SceneCase& c, const Camera& camera, const RenderSettings& s, const ReferenceOptions& ro) {
   Hasher h;
-  h.text("vkvol-reference-v2");
+  h.text("vkvol-reference-v3");  // v3: clipping, and surfaces in half-angle
   h.bytes(c.volume.data(), c.volume.size_bytes());
   const glm::ivec3 d = c.volume.dims();
   h.num(d.x), h.num(d.y), h.num(d.z), h.vec(c.volume.spacing()), h.vec(c.volume.origin());
@@ -43,14 +43,16 @@ std::string reference_key(const SceneCase& c, const Camera& camera, const Render
   h.num(s.width), h.num(s.height), h.num(s.background.r), h.num(s.background.g), h.num(s.background.b);
   h.num(s.background.a);
   h.num(double(reference_model(s.technique)));
+  for (const ClipPlane& p : s.clip_half_spaces()) h.vec(p.normal), h.num(p.offset);
   if (reference_model(s.technique) == 2) {
     h.bytes(table.indirect.data(), table.indirect.size() * sizeof(glm::vec4));
-    h.num(c.tf.surface.weight), h.num(c.tf.surface.gradient_low), h.num(c.tf.surface.gradient_high);
-    h.num(c.tf.surface.specular), h.num(c.tf.surface.shininess);
     h.num(c.tf.indirect.blur_angle_deg), h.num(c.tf.indirect.blur_reference_distance);
     h.num(double(int(c.tf.indirect.rule)));
   }
   if (lit(s.technique)) {
+    // Both lit models shade surfaces.
+    h.num(c.tf.surface.weight), h.num(c.tf.surface.gradient_low), h.num(c.tf.surface.gradient_high);
+    h.num(c.tf.surface.specular), h.num(c.tf.surface.shininess);
     h.num(s.phase_g);
     for (const Light& l : lights_in_world(c.lights, camera))  // camera-space lights as this view places them
       h.num(double(int(l.type))), h.vec(l.direction), h.vec(l.position), h.vec(l.color), h.num(l.intensity);
