@@ -289,8 +289,9 @@ int render(const RenderOptions& o) {
   scene.render = resolved->settings;  // a voxel crop now in world units
   RenderSettings& settings = scene.render;  // --error replaces slices, precision and light buffer
 
-  // Frame k of an orbit turns the camera by k/N of the orbit about the axis; a camera-space
-  // light turns with it (the engine places it for each frame's camera), a world one stays.
+  // Frame k of an orbit turns the camera by k/N of the orbit about the axis. World lights turn
+  // with it unless --orbit-fixed-lights (a turntable turns the volume under them); camera-space
+  // lights follow the camera anyway, the engine placing them for each frame's camera.
   glm::dvec3 orbit_axis = camera.up;
   if (o.orbit_axis == "x") orbit_axis = {1.0, 0.0, 0.0};
   if (o.orbit_axis == "y") orbit_axis = {0.0, 1.0, 0.0};

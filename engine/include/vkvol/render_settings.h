@@ -64,9 +64,9 @@ struct RenderSettings {
   double termination_opacity = 0.999;
 
   // Clipping: only what lies inside the crop box and inside every clip plane's half-space is
-  // drawn or casts shadows. The slice polygons are cut before they are drawn (eye and light
-  // passes alike; translucency's full-screen light passes test each texel), and the CPU
-  // reference clips its rays and light paths the same way.
+  // drawn or casts shadows, for eye and light passes alike (slice polygons cut, each sample
+  // weighted by the part of its slab that is kept: docs/MODEL.md); the CPU reference clips its
+  // rays and light paths the same way.
   std::optional<CropBox> crop;
   std::vector<ClipPlane> clip_planes;  // at most kMaxClipPlanes
   // The crop box's faces (when set) and the clip planes, each normal scaled to unit length, so

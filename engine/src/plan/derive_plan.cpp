@@ -270,7 +270,7 @@ Result<FramePlan> derive_plan(const PlanInputs& given) {
       plan.slices = int(plan.axis.slices.size());  // drawn over the whole box, less what is clipped
       r.slices_drawn = nonzero(plan.eye.count, plan.eye.count.size());
       plan.slice_spacing_world = plan.axis.spacing_world;
-      r.eye_draws = plan.slices > 0 ? 1 : 0;
+      r.eye_draws = r.slices_drawn > 0 ? 1 : 0;
       break;
     }
     case Technique::HalfAngle:
