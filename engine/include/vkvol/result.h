@@ -36,6 +36,11 @@ inline Error make_error(ErrorCode code, std::string message) { return Error{code
 // already pass what they quote through it.
 std::string printable(std::string_view text);
 
+// A broken contract of the API (value() of an error, error() of a success, a voxel index out of
+// range): the message goes to stderr and the process aborts, in every build type. No exception
+// crosses the API.
+[[noreturn]] void contract_violation(std::string_view what);
+
 template <class T>
 class [[nodiscard]] Result {
  public:
@@ -45,17 +50,24 @@ class [[nodiscard]] Result {
   bool ok() const { return v_.index() == 0; }
   explicit operator bool() const { return ok(); }
 
-  T& value() & { assert(ok()); return std::get<0>(v_); }
-  const T& value() const& { assert(ok()); return std::get<0>(v_); }
-  T&& value() && { assert(ok()); return std::get<0>(std::move(v_)); }
+  // On an error these are a contract violation (check ok() first): they abort with its message.
+  T& value() & { check(); return std::get<0>(v_); }
+  const T& value() const& { check(); return std::get<0>(v_); }
+  T&& value() && { check(); return std::get<0>(std::move(v_)); }
   T* operator->() { return &value(); }
   const T* operator->() const { return &value(); }
   T& operator*() & { return value(); }
   const T& operator*() const& { return value(); }
 
-  const Error& error() const { assert(!ok()); return std::get<1>(v_); }
+  const Error& error() const {
+    if (ok()) contract_violation("Result::error() called on a success");
+    return std::get<1>(v_);
+  }
 
  private:
+  void check() const {
+    if (!ok()) contract_violation("Result::value() called on an error: " + std::get<1>(v_).message);
+  }
   std::variant<T, Error> v_;
 };
 
@@ -66,7 +78,10 @@ class [[nodiscard]] Result<void> {
   Result(Error error) : error_(std::move(error)), ok_(false) {}
   bool ok() const { return ok_; }
   explicit operator bool() const { return ok_; }
-  const Error& error() const { assert(!ok_); return error_; }
+  const Error& error() const {
+    if (ok_) contract_violation("Result::error() called on a success");
+    return error_;
+  }
 
  private:
   Error error_;

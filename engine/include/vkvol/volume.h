@@ -72,7 +72,9 @@ class Volume {
   const std::byte* data() const { return data_.data(); }
   std::byte* data() { return data_.data(); }
 
-  double value(int i, int j, int k) const;  // raw value (no normalisation) at a voxel
+  // Raw value (no normalisation) at a voxel. An index outside dims() is a contract violation
+  // (vkvol/result.h): the process aborts with a message instead of touching other memory.
+  double value(int i, int j, int k) const;
   void set_value(int i, int j, int k, double v);
 
   // Trilinear reconstruction at a continuous voxel coordinate (0..dims-1 on each axis), clamped

@@ -70,11 +70,32 @@ Result<Engine> Engine::create(const EngineOptions& options) {
 
 Result<std::vector<DeviceInfo>> Engine::list_devices() { return vk::Context::enumerate_devices(); }
 
-const DeviceInfo& Engine::device() const { return impl_->ctx->info(); }
+namespace {
+Error moved_from(const char* what) {
+  return make_error(ErrorCode::InvalidArgument, std::string("Engine::") + what + ": this Engine was moved from");
+}
+}  // namespace
 
-std::uint64_t Engine::validation_message_count() const { return impl_->ctx->validation_message_count(); }
+const DeviceInfo& Engine::device() const {
+  static const DeviceInfo none{};
+  return impl_ ? impl_->ctx->info() : none;
+}
+
+std::uint64_t Engine::validation_message_count() const { return impl_ ? impl_->ctx->validation_message_count() : 0; }
 
 Result<void> Engine::set_volume(const Volume& volume) {
+  if (!impl_) return moved_from("set_volume");
+  // What can be checked without uploading comes first: a volume refused here keeps the current one.
+  const glm::ivec3 d = volume.dims();
+  if (d.x < 1 || d.y < 1 || d.z < 1 || volume.voxel_count() == 0 ||
+      volume.size_bytes() != volume.voxel_count() * voxel_size_bytes(volume.type()))
+    return make_error(ErrorCode::InvalidArgument,
+                      "Engine::set_volume: the volume holds no voxels (make one with Volume::create or load_volume)");
+  const std::uint32_t limit = impl_->ctx->info().max_image_dimension_3d;
+  if (std::uint32_t(std::max({d.x, d.y, d.z})) > limit)
+    return make_error(ErrorCode::DeviceLimit, "Engine::set_volume: volume " + std::to_string(d.x) + "x" +
+                                                  std::to_string(d.y) + "x" + std::to_string(d.z) +
+                                                  " exceeds the device's 3D image limit of " + std::to_string(limit));
   impl_->replay.forget();
   impl_->volume.reset();  // free the old textures first: two large volumes may not fit together
   VKVOL_ASSIGN(auto state, VolumeState::upload(*impl_->ctx, impl_->commands, volume));
@@ -95,6 +116,7 @@ Result<plan::FramePlan> Engine::Impl::make_plan(const TransferFunction& tf, cons
 
 Result<RenderPlan> Engine::plan(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
                                const RenderSettings& settings) {
+  if (!impl_) return moved_from("plan");
   if (!impl_->volume) return make_error(ErrorCode::InvalidArgument, "Engine::plan called before set_volume");
   VKVOL_TRY(validate_frame(impl_->volume->desc().bounds, tf, camera, lights, settings));
   const std::vector<Light> world_lights = lights_in_world(lights, camera);
@@ -132,6 +154,7 @@ Result<render::PassTimer*> Engine::Impl::pass_timer() {
 Result<Image> Engine::render(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
                              const RenderSettings& settings, RenderStats* stats) {
   const auto host_start = std::chrono::steady_clock::now();
+  if (!impl_) return moved_from("render");
   if (!impl_->volume) return make_error(ErrorCode::InvalidArgument, "Engine::render called before set_volume");
   VKVOL_TRY(validate_frame(impl_->volume->desc().bounds, tf, camera, lights, settings));
   vk::Context& ctx = *impl_->ctx;

@@ -63,6 +63,10 @@ Box Volume::bounds() const {
 
 namespace {
 std::size_t linear_index(glm::ivec3 d, int i, int j, int k) {
+  if (i < 0 || j < 0 || k < 0 || i >= d.x || j >= d.y || k >= d.z)
+    contract_violation("Volume voxel (" + std::to_string(i) + ", " + std::to_string(j) + ", " + std::to_string(k) +
+                       ") outside dims " + std::to_string(d.x) + "x" + std::to_string(d.y) + "x" +
+                       std::to_string(d.z));
   return (static_cast<std::size_t>(k) * d.y + j) * d.x + i;
 }
 }  // namespace

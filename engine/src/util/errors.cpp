@@ -1,3 +1,7 @@
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
 #include "vkvol/result.h"
 #include "vkvol/version.h"
 
@@ -18,5 +22,11 @@ const char* to_string(ErrorCode code) {
 }
 
 const char* version_string() { return VKVOL_VERSION; }
+
+void contract_violation(std::string_view what) {
+  const std::string line = "vkvol: contract violation: " + printable(what) + "\n";
+  std::fputs(line.c_str(), stderr);
+  std::abort();
+}
 
 }  // namespace vkvol
