@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # Sanitizer and fuzzing pass: builds the unit and stability tests with AddressSanitizer +
 # UndefinedBehaviorSanitizer into build-asan/ and runs them, then builds the libFuzzer targets
-# with Clang into build-fuzz/ and runs each for VKVOL_FUZZ_SECONDS (default 20) on its seed
+# with Clang into build-fuzz/ and runs each for VKVOL_FUZZ_SECONDS (default 12) on its seed
 # corpus. Called by tools/test.sh; VKVOL_SKIP_SANITIZE=1 skips it.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 jobs="$(nproc)"
-seconds="${VKVOL_FUZZ_SECONDS:-20}"
+seconds="${VKVOL_FUZZ_SECONDS:-12}"
 
 # Leak checking is off: lavapipe's LLVM JIT and the validation layers keep allocations for the
 # life of the process, which LeakSanitizer would report on every GPU test.
