@@ -100,7 +100,9 @@ std::string hex(glm::dvec3 c) {
   return s;
 }
 
-std::string escaped(const std::string& text) {
+}  // namespace
+
+std::string svg_escaped(const std::string& text) {
   std::string out;
   for (char c : text) {
     if (c == '<') out += "&lt;";
@@ -111,6 +113,8 @@ std::string escaped(const std::string& text) {
   }
   return out;
 }
+
+namespace {
 
 double srgb_decode(double v) { return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4); }
 
@@ -171,7 +175,7 @@ std::string Chart::svg() const {
       const Text& t = texts_[shape.index];
       const char* anchor = t.anchor == TextAnchor::Start ? "start" : t.anchor == TextAnchor::Middle ? "middle" : "end";
       s << "<text x=\"" << number(t.x) << "\" y=\"" << number(t.y) << "\" font-size=\"" << number(t.size)
-        << "\" fill=\"" << hex(t.colour) << "\" text-anchor=\"" << anchor << "\">" << escaped(t.text) << "</text>\n";
+        << "\" fill=\"" << hex(t.colour) << "\" text-anchor=\"" << anchor << "\">" << svg_escaped(t.text) << "</text>\n";
     }
   }
   s << "</svg>\n";

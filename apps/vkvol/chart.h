@@ -14,6 +14,9 @@ namespace vkvol::cli {
 
 enum class TextAnchor { Start, Middle, End };
 
+// Text made safe inside SVG markup (<, >, &, ").
+std::string svg_escaped(const std::string& text);
+
 class Chart {
  public:
   Chart(double width, double height) : width_(width), height_(height) {}

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "chart.h"
+
 namespace vkvol::cli {
 namespace {
 
@@ -13,18 +15,6 @@ std::string fmt(double v, int precision = 4) {
   s.precision(precision);
   s << v;
   return s.str();
-}
-
-// Text inside SVG markup.
-std::string escaped(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else out += c;
-  }
-  return out;
 }
 
 }  // namespace
@@ -59,8 +49,8 @@ std::string svg_text(const std::vector<Point>& all, const std::string& scene, co
   std::ostringstream s;
   s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H
     << "\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-    << "<text x=\"" << L << "\" y=\"22\" font-size=\"15\">" << escaped(scene) << ": speed against error</text>\n"
-    << "<text x=\"" << L << "\" y=\"38\" fill=\"#555\">" << escaped(subtitle) << "</text>\n";
+    << "<text x=\"" << L << "\" y=\"22\" font-size=\"15\">" << svg_escaped(scene) << ": speed against error</text>\n"
+    << "<text x=\"" << L << "\" y=\"38\" fill=\"#555\">" << svg_escaped(subtitle) << "</text>\n";
   // Decade and half-decade grid lines with labels.
   for (double e = std::ceil(x0 * 2) / 2; e <= x1; e += 0.5) {
     const double x = L + (e - x0) / (x1 - x0) * (W - L - R);
