@@ -7,6 +7,9 @@
 # (a directory of links made here), so an upward include — slicing/ including render/, say — is a
 # compile error, not a convention. VTK is linked into io only; Vulkan into vk and above.
 set(VKVOL_LAYER_ROOTS ${CMAKE_CURRENT_BINARY_DIR}/layers)
+# Public headers made at configure time (vkvol/version.h), installed beside the others.
+set(VKVOL_GENERATED_INCLUDE ${CMAKE_CURRENT_BINARY_DIR}/include CACHE INTERNAL "")
+configure_file(include/vkvol/version.h.in ${VKVOL_GENERATED_INCLUDE}/vkvol/version.h @ONLY)
 
 # vkvol_layer(NAME [DEPENDS layer...] [LIBRARIES target...])
 function(vkvol_layer name)
@@ -29,10 +32,9 @@ function(vkvol_layer name)
     endif()
   endforeach()
   set_target_properties(vkvol_layer_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON VKVOL_VISIBLE_LAYERS "${visible}")
-  target_include_directories(vkvol_layer_${name} PRIVATE ${root} ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_include_directories(vkvol_layer_${name} PRIVATE ${root} ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                                    ${VKVOL_GENERATED_INCLUDE})
   target_compile_features(vkvol_layer_${name} PRIVATE cxx_std_20)
-  target_compile_definitions(vkvol_layer_${name} PRIVATE GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS
-                                                    VKVOL_VERSION="${PROJECT_VERSION}")
   target_link_libraries(vkvol_layer_${name} PRIVATE vkvol_warnings glm::glm ${L_LIBRARIES})
   set(VKVOL_ENGINE_OBJECTS ${VKVOL_ENGINE_OBJECTS} $<TARGET_OBJECTS:vkvol_layer_${name}> PARENT_SCOPE)
 endfunction()
@@ -61,9 +63,8 @@ set_target_properties(vkvol_engine PROPERTIES
   SOVERSION ${PROJECT_VERSION_MAJOR})
 target_compile_features(vkvol_engine PUBLIC cxx_std_20)
 target_include_directories(vkvol_engine
-  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${VKVOL_GENERATED_INCLUDE}>
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_compile_definitions(vkvol_engine PUBLIC GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS)
 target_link_libraries(vkvol_engine
   PUBLIC glm::glm
   PRIVATE vkvol_shaders Vulkan::Vulkan nlohmann_json::nlohmann_json OpenEXR::OpenEXR PNG::PNG ZLIB::ZLIB

@@ -7,8 +7,18 @@
 #include <cmath>
 #include <cstdio>
 
+// Including vkvol configures nothing for the application (its own glm::perspective keeps GLM's
+// default depth range), and the headers say which version they are.
+#if defined(GLM_FORCE_DEPTH_ZERO_TO_ONE) || defined(GLM_FORCE_RADIANS)
+#error "vkvol's package must not define GLM configuration macros for its users"
+#endif
+static_assert(VKVOL_VERSION_NUMBER >= 100, "vkvol/version.h gives the version at compile time");
+
 int main(int argc, char** argv) {
   const char* output = argc > 1 ? argv[1] : "embedded.png";
+  const vkvol::Version loaded = vkvol::version();
+  if (loaded.major != VKVOL_VERSION_MAJOR || loaded.minor < VKVOL_VERSION_MINOR)
+    return std::fprintf(stderr, "built against vkvol %s, loaded %s\n", VKVOL_VERSION_STRING, vkvol::version_string()), 1;
 
   // A 48³ torus, filled in place.
   const int n = 48;

@@ -4,8 +4,7 @@
 // of the picture and `up` points up in it.
 #pragma once
 
-#include <glm/glm.hpp>
-
+#include "vkvol/math.h"
 #include "vkvol/result.h"
 #include "vkvol/volume.h"
 

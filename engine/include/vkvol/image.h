@@ -1,14 +1,13 @@
 // Image: linear, premultiplied RGBA in float, row 0 at the top.
 #pragma once
 
-#include <glm/glm.hpp>
-
 #include <cstddef>
 #include <functional>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "vkvol/math.h"
 #include "vkvol/result.h"
 
 namespace vkvol {

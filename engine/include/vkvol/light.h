@@ -7,13 +7,12 @@
 // Intensities above 1 are normal (HDR).
 #pragma once
 
-#include <glm/glm.hpp>
-
 #include <span>
 #include <vector>
 
 #include "vkvol/camera.h"
 #include "vkvol/limits.h"
+#include "vkvol/math.h"
 #include "vkvol/result.h"
 
 namespace vkvol {

@@ -2,13 +2,12 @@
 // is cut away (crop box, clip planes).
 #pragma once
 
-#include <glm/glm.hpp>
-
 #include <optional>
 #include <span>
 #include <string_view>
 #include <vector>
 
+#include "vkvol/math.h"
 #include "vkvol/result.h"
 
 namespace vkvol {

@@ -1,8 +1,6 @@
 // Scene file: everything one render needs, as JSON. CLI flags override its values.
 #pragma once
 
-#include <glm/glm.hpp>
-
 #include <optional>
 #include <string>
 #include <string_view>
@@ -11,6 +9,7 @@
 #include "vkvol/camera.h"
 #include "vkvol/image.h"
 #include "vkvol/light.h"
+#include "vkvol/math.h"
 #include "vkvol/render_settings.h"
 #include "vkvol/result.h"
 #include "vkvol/transfer_function.h"

@@ -6,13 +6,12 @@
 // log1p/expm1 so α near 0 or 1 and thousands of slices lose no precision.
 #pragma once
 
-#include <glm/glm.hpp>
-
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "vkvol/math.h"
 #include "vkvol/result.h"
 
 namespace vkvol {

@@ -7,8 +7,6 @@
 // reference use the same convention.
 #pragma once
 
-#include <glm/glm.hpp>
-
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -17,6 +15,7 @@
 #include <vector>
 
 #include "vkvol/histogram.h"
+#include "vkvol/math.h"
 #include "vkvol/result.h"
 
 namespace vkvol {

@@ -2,14 +2,13 @@
 // bricks and built-in procedural volumes.
 #pragma once
 
-#include <glm/glm.hpp>
-
 #include <cstdint>
 #include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "vkvol/math.h"
 #include "vkvol/result.h"
 #include "vkvol/volume.h"
 

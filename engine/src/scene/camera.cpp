@@ -96,13 +96,15 @@ Result<void> Camera::validate(const Box& box) const {
 
 glm::dmat4 Camera::view_matrix() const { return glm::lookAt(position, target, up); }
 
+// The depth-0..1 forms by name, so the library does not depend on how GLM is configured (and does
+// not configure it for the application).
 glm::dmat4 Camera::projection_matrix(double aspect, double near_p, double far_p) const {
   glm::dmat4 p;
   if (projection == Projection::Perspective) {
-    p = glm::perspective(radians(fov_y_deg), aspect, near_p, far_p);
+    p = glm::perspectiveRH_ZO(radians(fov_y_deg), aspect, near_p, far_p);
   } else {
     const double h = 0.5 * ortho_height, w = h * aspect;
-    p = glm::ortho(-w, w, -h, h, near_p, far_p);
+    p = glm::orthoRH_ZO(-w, w, -h, h, near_p, far_p);
   }
   p[1][1] = -p[1][1];  // Vulkan's y points down: row 0 of the image is the top
   return p;

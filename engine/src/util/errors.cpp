@@ -3,7 +3,6 @@
 #include <string>
 
 #include "vkvol/result.h"
-#include "vkvol/version.h"
 
 namespace vkvol {
 
@@ -20,8 +19,6 @@ const char* to_string(ErrorCode code) {
   }
   return "error";
 }
-
-const char* version_string() { return VKVOL_VERSION; }
 
 void contract_violation(std::string_view what) {
   const std::string line = "vkvol: contract violation: " + printable(what) + "\n";

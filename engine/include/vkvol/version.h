@@ -1,4 +1,0 @@
-#pragma once
-namespace vkvol {
-const char* version_string();
-}
