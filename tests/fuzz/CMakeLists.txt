@@ -10,7 +10,7 @@ add_library(vkvol_fuzz_parsers STATIC
   ${ENGINE_SRC}/util/errors.cpp ${ENGINE_SRC}/util/version.cpp ${ENGINE_SRC}/util/file_input.cpp ${ENGINE_SRC}/util/text.cpp ${ENGINE_SRC}/util/xml.cpp
   ${ENGINE_SRC}/scene/histogram.cpp ${ENGINE_SRC}/scene/presets.cpp ${ENGINE_SRC}/scene/transfer_import.cpp
   ${ENGINE_SRC}/scene/scene_file.cpp ${ENGINE_SRC}/scene/transfer_function.cpp ${ENGINE_SRC}/scene/visible_bounds.cpp
-  ${ENGINE_SRC}/scene/render_settings.cpp ${ENGINE_SRC}/scene/camera.cpp ${ENGINE_SRC}/scene/volume.cpp
+  ${ENGINE_SRC}/scene/render_settings.cpp ${ENGINE_SRC}/scene/camera.cpp ${ENGINE_SRC}/scene/volume.cpp ${ENGINE_SRC}/scene/volume_view.cpp
   ${ENGINE_SRC}/scene/demo_volumes.cpp ${ENGINE_SRC}/scene/light.cpp
   ${ENGINE_SRC}/io/raw_loader.cpp ${ENGINE_SRC}/io/loader_common.cpp ${ENGINE_SRC}/io/nrrd_header.cpp
   ${ENGINE_SRC}/io/payload.cpp ${ENGINE_SRC}/io/nrrd_loader.cpp ${ENGINE_SRC}/io/meta_image_loader.cpp

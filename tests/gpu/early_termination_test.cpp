@@ -261,9 +261,9 @@ TEST(TerminationEstimate, CoarseMatchesFullResolutionAndIsCheap) {
   const double needed_depth = -std::log1p(-0.999);
 
   const auto start = std::chrono::steady_clock::now();
-  const plan::CoarseVolume coarse = plan::CoarseVolume::average(*cloud);
+  const plan::CoarseVolume coarse = plan::CoarseVolume::average(VoxelRows(*cloud));
   const double average_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  const plan::CoarseVolume full = plan::CoarseVolume::average(*cloud, n);
+  const plan::CoarseVolume full = plan::CoarseVolume::average(VoxelRows(*cloud), n);
   double estimate_ms = 1e30;
   plan::TerminationEstimate e;
   for (int i = 0; i < 5; ++i) {  // the fastest of five: others share this machine

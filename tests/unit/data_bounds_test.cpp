@@ -25,7 +25,7 @@ TEST(DataBounds, CoversABlobAndLittleMore) {
     for (int j = 5; j <= 9; ++j)
       for (int i = 20; i <= 22; ++i) v.set_value(i, j, k, 1.0);
   v.update_range();
-  const DataBounds b = tight_data_bounds(compute_brick_ranges(v), step_table(0.5));
+  const DataBounds b = tight_data_bounds(compute_brick_ranges(VoxelRows(v)), step_table(0.5));
   ASSERT_TRUE(b.has_data);
   // Every cell touching a set voxel is inside: cells span voxel i−1..i+1 around it.
   EXPECT_LE(b.box.min.x, 19.0);
@@ -46,7 +46,7 @@ TEST(DataBounds, VoxelOnBrickBoundaryMarksBothBricks) {
   Volume v = zeros(49);
   v.set_value(16, 16, 16, 1.0);  // a corner shared by bricks 0 and 1 on every axis
   v.update_range();
-  const DataBounds b = tight_data_bounds(compute_brick_ranges(v), step_table(0.5));
+  const DataBounds b = tight_data_bounds(compute_brick_ranges(VoxelRows(v)), step_table(0.5));
   ASSERT_TRUE(b.has_data);
   EXPECT_EQ(b.visible_bricks, 8u);
   EXPECT_LE(b.box.min.x, 15.0);
@@ -61,7 +61,7 @@ TEST(DataBounds, InterpolatedValuesBetweenVoxelsCount) {
   v.update_range();
   TransferTable t = step_table(2.0);  // nothing visible ...
   t.entries[512].a = 1.0f;            // ... except around 0.5
-  const DataBounds b = tight_data_bounds(compute_brick_ranges(v), t);
+  const DataBounds b = tight_data_bounds(compute_brick_ranges(VoxelRows(v)), t);
   ASSERT_TRUE(b.has_data);
   EXPECT_LE(b.box.min.x, 7.0);
   EXPECT_GE(b.box.max.x, 9.0);
@@ -71,7 +71,7 @@ TEST(DataBounds, TransparentEverywhereHasNoData) {
   Volume v = zeros(17);
   v.set_value(3, 3, 3, 1.0);
   v.update_range();
-  const DataBounds b = tight_data_bounds(compute_brick_ranges(v), step_table(2.0));
+  const DataBounds b = tight_data_bounds(compute_brick_ranges(VoxelRows(v)), step_table(2.0));
   EXPECT_FALSE(b.has_data);
   EXPECT_EQ(b.visible_bricks, 0u);
   EXPECT_DOUBLE_EQ(glm::length(b.box.size()), 0.0);
@@ -81,7 +81,7 @@ TEST(DataBounds, VisibleZeroKeepsTheWholeBox) {
   Volume v = zeros(40);  // 39 cells: bricks of 16, 16 and 7
   v.set_value(39, 39, 39, 1.0);
   v.update_range();
-  const DataBounds b = tight_data_bounds(compute_brick_ranges(v), step_table(0.0));
+  const DataBounds b = tight_data_bounds(compute_brick_ranges(VoxelRows(v)), step_table(0.0));
   ASSERT_TRUE(b.has_data);
   EXPECT_EQ(b.visible_bricks, b.total_bricks);
   EXPECT_EQ(b.total_bricks, 27u);
@@ -93,7 +93,7 @@ TEST(DataBounds, FlatVolumeKeepsItsDegenerateAxis) {
   Volume v = Volume::create({20, 20, 1}, VoxelType::Float32).value();
   v.set_value(10, 10, 0, 1.0);
   v.update_range();
-  const DataBounds b = tight_data_bounds(compute_brick_ranges(v), step_table(0.5));
+  const DataBounds b = tight_data_bounds(compute_brick_ranges(VoxelRows(v)), step_table(0.5));
   ASSERT_TRUE(b.has_data);
   EXPECT_DOUBLE_EQ(b.box.min.z, 0.0);
   EXPECT_DOUBLE_EQ(b.box.max.z, 0.0);

@@ -43,14 +43,14 @@ struct PlanScene {
     const TransferTable table = tf.bake(volume.value_min(), volume.value_max());
     const CameraMatrices matrices =
         camera_matrices(camera, volume.bounds(), double(settings.width) / double(settings.height));
-    const slicing::BrickRanges bricks = slicing::compute_brick_ranges(volume);
+    const slicing::BrickRanges bricks = slicing::compute_brick_ranges(VoxelRows(volume));
     const slicing::DataBounds bounds = slicing::tight_data_bounds(bricks, table);
     slicing::SliceRegion region = volume.bounds();
     if (tight_bounds) {
       region = bounds.box;
       if (brick_skipping && bounds.has_data) region = {bounds.box, bounds.hull_bricks, bounds.brick_size_world};
     }
-    const plan::CoarseVolume coarse = plan::CoarseVolume::average(volume);
+    const plan::CoarseVolume coarse = plan::CoarseVolume::average(VoxelRows(volume));
     return plan::derive_plan({tf, table, lights, settings, camera, matrices, plan::describe(volume), region,
                               tight_bounds ? &bounds : nullptr, brick_skipping, prune, early_termination,
                               termination_mask, estimate ? &coarse : nullptr, force_early_termination});

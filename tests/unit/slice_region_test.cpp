@@ -44,11 +44,11 @@ bool inside(const std::vector<glm::dvec3>& poly, glm::dvec3 normal, glm::dvec3 p
 
 TEST(SliceRegion, HullContainsEveryVisibleBrickCut) {
   const Volume v = scattered(80, 12, 7);
-  const DataBounds bounds = tight_data_bounds(compute_brick_ranges(v), step_table());
+  const DataBounds bounds = tight_data_bounds(compute_brick_ranges(VoxelRows(v)), step_table());
   ASSERT_TRUE(bounds.has_data);
   // Every visible brick, interior ones included, as the reference set.
   std::vector<Box> visible;
-  const BrickRanges ranges = compute_brick_ranges(v);
+  const BrickRanges ranges = compute_brick_ranges(VoxelRows(v));
   for (int bz = 0; bz < ranges.dims.z; ++bz)
     for (int by = 0; by < ranges.dims.y; ++by)
       for (int bx = 0; bx < ranges.dims.x; ++bx) {
@@ -93,7 +93,7 @@ TEST(SliceRegion, InteriorBricksAreNotNeededForTheHull) {
     for (int j = 0; j < 81; ++j)
       for (int i = 0; i < 81; ++i) v.set_value(i, j, k, 1.0);
   v.update_range();
-  const DataBounds bounds = tight_data_bounds(compute_brick_ranges(v), step_table());
+  const DataBounds bounds = tight_data_bounds(compute_brick_ranges(VoxelRows(v)), step_table());
   EXPECT_EQ(bounds.visible_bricks, 125u);
   EXPECT_EQ(bounds.hull_bricks.size(), 125u - 27u);
   // The hull of the shell's cut is the box's cut.
@@ -106,7 +106,7 @@ TEST(SliceRegion, InteriorBricksAreNotNeededForTheHull) {
 
 TEST(SliceRegion, LargeMarginFallsBackToTheGrownBox) {
   const Volume v = scattered(64, 3, 11);
-  const DataBounds bounds = tight_data_bounds(compute_brick_ranges(v), step_table());
+  const DataBounds bounds = tight_data_bounds(compute_brick_ranges(VoxelRows(v)), step_table());
   const SliceRegion region = SliceRegion(bounds.box, bounds.hull_bricks, bounds.brick_size_world).grown(20.0);
   const glm::dvec3 n(0.0, 0.0, 1.0);
   const double z = bounds.box.center().z;
@@ -116,7 +116,7 @@ TEST(SliceRegion, LargeMarginFallsBackToTheGrownBox) {
 
 TEST(SliceRegion, PlanesThroughBrickFacesAndCornersAreFinite) {
   const Volume v = scattered(49, 20, 5);
-  const DataBounds bounds = tight_data_bounds(compute_brick_ranges(v), step_table());
+  const DataBounds bounds = tight_data_bounds(compute_brick_ranges(VoxelRows(v)), step_table());
   const SliceRegion region(bounds.box, bounds.hull_bricks, bounds.brick_size_world);
   // Axis planes exactly on brick faces and diagonal planes through brick corners.
   for (double o : {15.5, 16.0, 16.5, 32.0, 32.5, 48.0}) {

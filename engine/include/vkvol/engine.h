@@ -21,6 +21,7 @@
 #include "vkvol/result.h"
 #include "vkvol/transfer_function.h"
 #include "vkvol/volume.h"
+#include "vkvol/volume_view.h"
 
 namespace vkvol {
 
@@ -67,9 +68,12 @@ class Engine {
   // Validation messages seen so far (0 unless validation is on).
   std::uint64_t validation_message_count() const;
 
-  // Uploads a volume as a 3D texture of its own type; replaces the previous one. Fails with
-  // DeviceLimit when it exceeds the 3D image limit or memory.
-  Result<void> set_volume(const Volume& volume);
+  // Uploads a volume (a Volume, or a VolumeView of the application's memory, read during this call
+  // only and never copied whole on the host) as a 3D texture of its type's format
+  // (vkvol/volume_view.h); replaces the previous one. Fails with InvalidArgument for an invalid
+  // view and DeviceLimit when it exceeds the 3D image limit or memory. Strong guarantee: a
+  // volume refused before upload (invalid, over the image limit) keeps the current one rendering.
+  Result<void> set_volume(const VolumeView& volume);
   // Renders the current volume. The image is linear premultiplied RGBA composited over the
   // background. `lights` is used by the lit techniques (half-angle needs exactly one) and
   // ignored by the emission–absorption ones.

@@ -12,4 +12,5 @@
 #include "vkvol/transfer_function.h"
 #include "vkvol/volume.h"
 #include "vkvol/volume_io.h"
+#include "vkvol/volume_view.h"
 #include "vkvol/version.h"

@@ -83,14 +83,12 @@ const DeviceInfo& Engine::device() const {
 
 std::uint64_t Engine::validation_message_count() const { return impl_ ? impl_->ctx->validation_message_count() : 0; }
 
-Result<void> Engine::set_volume(const Volume& volume) {
+Result<void> Engine::set_volume(const VolumeView& volume) {
   if (!impl_) return moved_from("set_volume");
   // What can be checked without uploading comes first: a volume refused here keeps the current one.
-  const glm::ivec3 d = volume.dims();
-  if (d.x < 1 || d.y < 1 || d.z < 1 || volume.voxel_count() == 0 ||
-      volume.size_bytes() != volume.voxel_count() * voxel_size_bytes(volume.type()))
-    return make_error(ErrorCode::InvalidArgument,
-                      "Engine::set_volume: the volume holds no voxels (make one with Volume::create or load_volume)");
+  if (auto valid = volume.validate(); !valid.ok())
+    return make_error(valid.error().code, "Engine::set_volume: " + valid.error().message);
+  const glm::ivec3 d = volume.dims;
   const std::uint32_t limit = impl_->ctx->info().max_image_dimension_3d;
   if (std::uint32_t(std::max({d.x, d.y, d.z})) > limit)
     return make_error(ErrorCode::DeviceLimit, "Engine::set_volume: volume " + std::to_string(d.x) + "x" +

@@ -1,13 +1,18 @@
 #include "engine/volume_state.h"
 
+#include "render/formats.h"
+
 namespace vkvol {
 
-Result<VolumeState> VolumeState::upload(vk::Context& ctx, vk::Commands& commands, const Volume& volume) {
+Result<VolumeState> VolumeState::upload(vk::Context& ctx, vk::Commands& commands, const VolumeView& volume) {
   VolumeState s;
-  VKVOL_ASSIGN(s.texture_, render::VolumeTexture::upload(ctx, commands, volume));
+  const VoxelRows rows(volume);
+  VKVOL_ASSIGN(s.texture_, render::VolumeTexture::upload(ctx, commands, rows));
   s.desc_ = plan::describe(volume);
-  s.bricks_ = slicing::compute_brick_ranges(volume);
-  s.coarse_ = plan::CoarseVolume::average(volume);
+  // The format the device took (it may have fallen back to float), for the plan's account.
+  if (auto format = render::texel_format(s.texture_.image().format())) s.desc_.format = *format;
+  s.bricks_ = slicing::compute_brick_ranges(rows);
+  s.coarse_ = plan::CoarseVolume::average(rows);
   return s;
 }
 

@@ -13,12 +13,14 @@
 #include "render/volume_texture.h"
 #include "slicing/data_bounds.h"
 #include "vkvol/diagnostics.h"
+#include "vkvol/volume_view.h"
 
 namespace vkvol {
 
 class VolumeState {
  public:
-  static Result<VolumeState> upload(vk::Context& ctx, vk::Commands& commands, const Volume& volume);
+  // Reads `volume` only during this call.
+  static Result<VolumeState> upload(vk::Context& ctx, vk::Commands& commands, const VolumeView& volume);
 
   render::VolumeTexture& texture() { return texture_; }
   const plan::VolumeDesc& desc() const { return desc_; }

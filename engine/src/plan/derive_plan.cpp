@@ -157,7 +157,7 @@ void plan_storage_terms(const PlanInputs& in, FramePlan& plan) {
 
 }  // namespace
 
-VolumeDesc describe(const Volume& volume) { return {volume.bounds(), volume.dims(), volume_format(volume.type())}; }
+VolumeDesc describe(const VolumeView& volume) { return {volume.bounds(), volume.dims, volume_format(volume.type)}; }
 
 std::uint64_t ResourceNeed::bytes() const {
   return std::uint64_t(width) * std::uint64_t(height) * std::uint64_t(depth) * texel_bytes(format) *

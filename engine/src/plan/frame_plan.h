@@ -41,7 +41,8 @@ struct VolumeDesc {
   glm::ivec3 dims{0};
   TexelFormat format = TexelFormat::R32Float;
 };
-VolumeDesc describe(const Volume& volume);
+// With the texture format the view's type prefers (the device may fall back: VolumeTexture).
+VolumeDesc describe(const VolumeView& volume);
 
 // The device resources a frame uses. Each role appears at most once in FramePlan::resources.
 enum class Resource {

@@ -59,23 +59,26 @@ std::pair<double, double> clip_to_box(const Ray& r, const Box& box) {
 
 }  // namespace
 
-CoarseVolume CoarseVolume::average(const Volume& volume, int max_cells) {
+CoarseVolume CoarseVolume::average(const VoxelRows& volume, int max_cells) {
   CoarseVolume c;
   const glm::ivec3 n = volume.dims();
   if (n.x <= 0 || n.y <= 0 || n.z <= 0) return c;
   glm::ivec3 block;
   for (int a = 0; a < 3; ++a) block[a] = (n[a] + max_cells - 1) / max_cells;
   c.dims_ = (n + block - 1) / block;
-  c.cell_ = glm::dvec3(block) * glm::abs(volume.spacing());
+  const VolumeView& view = volume.view();
+  c.cell_ = glm::dvec3(block) * glm::abs(view.spacing);
   // Block b covers voxels [b·block, (b + 1)·block): its centre sits (block − 1)/2 voxels in.
-  c.first_centre_ = volume.origin() + volume.spacing() * (glm::dvec3(block) - 1.0) * 0.5;
+  c.first_centre_ = view.origin + view.spacing * (glm::dvec3(block) - 1.0) * 0.5;
+  std::vector<double> values(std::size_t(n.x));
   std::vector<double> sums(std::size_t(c.dims_.x) * c.dims_.y * c.dims_.z, 0.0);
   std::vector<int> counts(sums.size(), 0);
   for (int k = 0; k < n.z; ++k)
     for (int j = 0; j < n.y; ++j) {
+      volume.read(j, k, values.data());
       const std::size_t row = (std::size_t(k / block.z) * c.dims_.y + j / block.y) * c.dims_.x;
       for (int i = 0; i < n.x; ++i) {
-        sums[row + i / block.x] += volume.value(i, j, k);
+        sums[row + i / block.x] += values[std::size_t(i)];
         ++counts[row + i / block.x];
       }
     }

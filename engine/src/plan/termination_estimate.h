@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <vector>
 
+#include "scene/voxel_rows.h"
 #include "vkvol/camera.h"
 #include "vkvol/transfer_function.h"
 #include "vkvol/volume.h"
@@ -22,7 +23,7 @@ namespace vkvol::plan {
 class CoarseVolume {
  public:
   static constexpr int kMaxCells = 48;
-  static CoarseVolume average(const Volume& volume, int max_cells = kMaxCells);
+  static CoarseVolume average(const VoxelRows& volume, int max_cells = kMaxCells);
 
   bool empty() const { return means_.empty(); }
   // Trilinear between block centres, clamped at the edges; raw data values like Volume::value.

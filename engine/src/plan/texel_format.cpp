@@ -36,12 +36,17 @@ std::uint32_t texel_bytes(TexelFormat format) {
   return 0;
 }
 
-TexelFormat volume_format(VoxelType type) {
+TexelFormat volume_format(ElementType type) {
   switch (type) {
-    case VoxelType::UInt8: return TexelFormat::R8Unorm;
-    case VoxelType::UInt16:
-    case VoxelType::Int16: return TexelFormat::R16Unorm;
-    case VoxelType::Float32: return TexelFormat::R32Float;
+    case ElementType::Int8:
+    case ElementType::UInt8: return TexelFormat::R8Unorm;
+    case ElementType::Int16:
+    case ElementType::UInt16: return TexelFormat::R16Unorm;
+    case ElementType::Float16: return TexelFormat::R16Float;
+    case ElementType::Int32:
+    case ElementType::UInt32:
+    case ElementType::Float32:
+    case ElementType::Float64: return TexelFormat::R32Float;
   }
   return TexelFormat::R32Float;
 }

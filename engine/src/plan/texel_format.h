@@ -5,7 +5,7 @@
 #include <cstdint>
 
 #include "vkvol/render_settings.h"
-#include "vkvol/volume.h"
+#include "vkvol/volume_view.h"
 
 namespace vkvol::plan {
 
@@ -20,10 +20,11 @@ enum class TexelFormat {
 const char* format_name(TexelFormat format);
 std::uint32_t texel_bytes(TexelFormat format);
 
-// The volume keeps the precision it was stored in: 8/16-bit integers as 8/16-bit unorm (int16
-// offset by 32768), floats as 32-bit float (narrowing is not exact, and on lavapipe unorm
-// fetches are slower than float ones: docs/PERFORMANCE.md).
-TexelFormat volume_format(VoxelType type);
+// The volume keeps the precision it was stored in: 8/16-bit integers as 8/16-bit unorm (signed
+// ones offset by 128 or 32768), half as half, other floats and 32-bit integers as 32-bit float
+// (narrowing is not exact, and on lavapipe unorm fetches are slower than float ones:
+// docs/PERFORMANCE.md). vkvol/volume_view.h states the rule for users.
+TexelFormat volume_format(ElementType type);
 TexelFormat eye_format(Precision precision);
 TexelFormat light_format(Precision precision);              // half-angle: attenuation, one channel
 TexelFormat translucent_light_format(Precision precision);  // translucency: (indirect rgb, direct)

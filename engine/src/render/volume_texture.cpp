@@ -7,76 +7,71 @@
 #include <limits>
 #include <vector>
 
+#include <glm/gtc/packing.hpp>
+
+#include "render/formats.h"
 #include "vk/check.h"
 #include "vk/upload.h"
 
 namespace vkvol::render {
 
-Result<VolumeTexture> VolumeTexture::upload(vk::Context& ctx, vk::Commands& commands, const Volume& volume) {
-  VolumeTexture t;
-  VkFormat format = VK_FORMAT_R32_SFLOAT;
-  std::vector<std::byte> shifted;  // int16 offset, or float32 with non-finite voxels replaced
-  double finite_min = volume.value_min(), finite_max = volume.value_max();
-  std::span<const std::byte> texels(volume.data(), volume.size_bytes());
-  switch (volume.type()) {
-    case VoxelType::UInt8:
-      format = VK_FORMAT_R8_UNORM;
-      t.sample_scale_ = 255.0;
-      break;
-    case VoxelType::UInt16:
-      format = VK_FORMAT_R16_UNORM;
-      t.sample_scale_ = 65535.0;
-      break;
-    case VoxelType::Int16: {
-      // SNORM would merge −32768 and −32767; an offset to UNORM keeps every value distinct.
-      format = VK_FORMAT_R16_UNORM;
-      t.sample_scale_ = 65535.0;
-      t.sample_bias_ = -32768.0;
-      shifted.resize(volume.size_bytes());
-      const auto* src = reinterpret_cast<const std::int16_t*>(volume.data());
-      auto* dst = reinterpret_cast<std::uint16_t*>(shifted.data());
-      for (std::size_t i = 0; i < volume.voxel_count(); ++i)
-        dst[i] = static_cast<std::uint16_t>(static_cast<std::int32_t>(src[i]) + 32768);
-      texels = shifted;
-      break;
-    }
-    case VoxelType::Float32: {
-      format = VK_FORMAT_R32_SFLOAT;
-      // The loaders' rule for volumes built in memory: NaN and -Inf become the finite minimum,
-      // +Inf the finite maximum (all 0 when nothing is finite), so no sample or table lookup
-      // can turn an image NaN.
-      const auto* src = reinterpret_cast<const float*>(volume.data());
-      const std::size_t n = volume.voxel_count();
-      float lo = std::numeric_limits<float>::infinity(), hi = -lo;
-      bool any_bad = false;
-      for (std::size_t i = 0; i < n; ++i) {
-        if (std::isfinite(src[i])) {
-          lo = std::min(lo, src[i]);
-          hi = std::max(hi, src[i]);
-        } else {
-          any_bad = true;
-        }
-      }
-      if (!any_bad) break;
-      if (lo > hi) lo = hi = 0.0f;
-      shifted.resize(volume.size_bytes());
-      auto* dst = reinterpret_cast<float*>(shifted.data());
-      for (std::size_t i = 0; i < n; ++i)
-        dst[i] = std::isfinite(src[i]) ? src[i] : src[i] == std::numeric_limits<float>::infinity() ? hi : lo;
-      texels = shifted;
-      finite_min = lo;
-      finite_max = hi;
-      break;
-    }
-  }
+namespace {
 
+bool filters_linearly(vk::Context& ctx, VkFormat format) {
   VkFormatProperties fp;
   vkGetPhysicalDeviceFormatProperties(ctx.physical_device(), format, &fp);
-  if (!(fp.optimalTilingFeatures & VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT))
-    return make_error(ErrorCode::Unsupported, std::string("device cannot filter ") + to_string(volume.type()) +
-                                                  " 3D textures linearly");
+  return (fp.optimalTilingFeatures & VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT) != 0;
+}
 
-  const glm::ivec3 d = volume.dims();
+// One row of data values as texels of `format`: value = texel · scale + bias for the unorm formats.
+void encode_row(VkFormat format, double bias, const double* values, int n, std::byte* out) {
+  switch (format) {
+    case VK_FORMAT_R8_UNORM:
+      for (int i = 0; i < n; ++i) out[i] = std::byte(std::uint8_t(values[i] - bias));
+      return;
+    case VK_FORMAT_R16_UNORM:
+      for (int i = 0; i < n; ++i) {
+        const auto t = std::uint16_t(values[i] - bias);
+        std::memcpy(out + 2 * i, &t, 2);
+      }
+      return;
+    case VK_FORMAT_R16_SFLOAT:
+      for (int i = 0; i < n; ++i) {
+        const std::uint16_t t = glm::packHalf1x16(float(values[i]));
+        std::memcpy(out + 2 * i, &t, 2);
+      }
+      return;
+    default: {
+      constexpr double kMax = std::numeric_limits<float>::max();
+      for (int i = 0; i < n; ++i) {
+        const auto t = float(std::clamp(values[i], -kMax, kMax));
+        std::memcpy(out + 4 * i, &t, 4);
+      }
+      return;
+    }
+  }
+}
+
+}  // namespace
+
+Result<VolumeTexture> VolumeTexture::upload(vk::Context& ctx, vk::Commands& commands, const VoxelRows& volume) {
+  VolumeTexture t;
+  const VolumeView& view = volume.view();
+  VkFormat format = vk_format(plan::volume_format(view.type));
+  if (!filters_linearly(ctx, format)) format = VK_FORMAT_R32_SFLOAT;  // exact for every 8- and 16-bit type
+  if (!filters_linearly(ctx, format))
+    return make_error(ErrorCode::Unsupported, std::string("device cannot filter ") + to_string(view.type) +
+                                                  " volumes linearly (not even as 32-bit float)");
+  if (format == VK_FORMAT_R8_UNORM) {
+    t.sample_scale_ = 255.0;
+    // Signed types are offset to unorm (SNORM would merge the two most negative values).
+    t.sample_bias_ = view.type == ElementType::Int8 ? -128.0 : 0.0;
+  } else if (format == VK_FORMAT_R16_UNORM) {
+    t.sample_scale_ = 65535.0;
+    t.sample_bias_ = view.type == ElementType::Int16 ? -32768.0 : 0.0;
+  }
+
+  const glm::ivec3 d = view.dims;
   vk::ImageDesc desc;
   desc.type = VK_IMAGE_TYPE_3D;
   desc.format = format;
@@ -84,18 +79,29 @@ Result<VolumeTexture> VolumeTexture::upload(vk::Context& ctx, vk::Commands& comm
   // TransferSrc: the axis-aligned slice stacks are built from this texture.
   desc.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
   const std::string what = "volume " + std::to_string(d.x) + "x" + std::to_string(d.y) + "x" + std::to_string(d.z) +
-                           " " + to_string(volume.type());
+                           " " + to_string(view.type);
   desc.what = what.c_str();
   VKVOL_ASSIGN(t.image_, vk::Image::create(ctx, desc));
-  VKVOL_TRY(vk::upload_image(ctx, commands, t.image_, texels, vk::ImageUse::SampledFragment));
+  // Encoded a slab at a time straight from the caller's memory: no whole-volume copy on the host.
+  const std::size_t row_bytes = std::size_t(d.x) * vk::texel_bytes(format);
+  std::vector<double> values(std::size_t(d.x));
+  auto fill = [&](int z0, int z1, std::span<std::byte> dst) {
+    std::byte* out = dst.data();
+    for (int k = z0; k < z1; ++k)
+      for (int j = 0; j < d.y; ++j, out += row_bytes) {
+        volume.read(j, k, values.data());
+        encode_row(format, t.sample_bias_, values.data(), d.x, out);
+      }
+  };
+  VKVOL_TRY(vk::upload_image_slabs(ctx, commands, t.image_, fill, vk::ImageUse::SampledFragment));
 
-  t.bounds_ = volume.bounds();
-  t.value_min_ = finite_min;
-  t.value_max_ = finite_max;
+  t.bounds_ = view.bounds();
+  t.value_min_ = volume.range().min;
+  t.value_max_ = volume.range().max;
   const glm::dvec3 dims(d);
-  t.texel_scale_ = 1.0 / (volume.spacing() * dims);
-  t.texel_offset_ = (0.5 - volume.origin() / volume.spacing()) / dims;
-  t.inverse_spacing_ = 1.0 / volume.spacing();
+  t.texel_scale_ = 1.0 / (view.spacing * dims);
+  t.texel_offset_ = (0.5 - view.origin / view.spacing) / dims;
+  t.inverse_spacing_ = 1.0 / view.spacing;
   return t;
 }
 

@@ -6,15 +6,17 @@
 
 #include "vk/commands.h"
 #include "vk/image.h"
+#include "scene/voxel_rows.h"
 #include "vkvol/volume.h"
 
 namespace vkvol::render {
 
 class VolumeTexture {
  public:
-  // 8-bit → R8_UNORM, 16-bit → R16_UNORM (int16 shifted by 32768 so the full range is exact),
-  // float → R32_SFLOAT. Leaves the image in SampledFragment use.
-  static Result<VolumeTexture> upload(vk::Context& ctx, vk::Commands& commands, const Volume& volume);
+  // In the format vkvol/volume_view.h states for the view's type (R32_SFLOAT where the device
+  // cannot filter that one), encoded slab by slab from the caller's memory. Leaves the image in
+  // SampledFragment use.
+  static Result<VolumeTexture> upload(vk::Context& ctx, vk::Commands& commands, const VoxelRows& volume);
 
   vk::Image& image() { return image_; }
   const Box& bounds() const { return bounds_; }

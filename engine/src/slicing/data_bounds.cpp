@@ -6,13 +6,14 @@
 
 namespace vkvol::slicing {
 
-BrickRanges compute_brick_ranges(const Volume& volume) {
+BrickRanges compute_brick_ranges(const VoxelRows& volume) {
   BrickRanges r;
   const glm::ivec3 d = volume.dims();
   if (d.x <= 0 || d.y <= 0 || d.z <= 0) return r;
   constexpr int B = BrickRanges::kBrick;
   r.voxels = d;
-  r.bounds = volume.bounds();
+  r.bounds = volume.view().bounds();
+  std::vector<double> row(std::size_t(d.x));
   // Cells span voxel i..i+1; an axis with one voxel has one degenerate brick.
   auto bricks = [](int n) { return std::max(1, (n - 1 + B - 1) / B); };
   r.dims = {bricks(d.x), bricks(d.y), bricks(d.z)};
@@ -23,10 +24,11 @@ BrickRanges compute_brick_ranges(const Volume& volume) {
   for (int k = 0; k < d.z; ++k) {
     const int bz0 = std::min(k / B, r.dims.z - 1), bz1 = (k % B == 0 && k > 0) ? k / B - 1 : bz0;
     for (int j = 0; j < d.y; ++j) {
+      volume.read(j, k, row.data());
       const int by0 = std::min(j / B, r.dims.y - 1), by1 = (j % B == 0 && j > 0) ? j / B - 1 : by0;
       for (int i = 0; i < d.x; ++i) {
         const int bx0 = std::min(i / B, r.dims.x - 1), bx1 = (i % B == 0 && i > 0) ? i / B - 1 : bx0;
-        const float v = float(volume.value(i, j, k));
+        const float v = float(row[std::size_t(i)]);
         for (int bz = std::min(bz0, bz1); bz <= std::max(bz0, bz1); ++bz)
           for (int by = std::min(by0, by1); by <= std::max(by0, by1); ++by)
             for (int bx = std::min(bx0, bx1); bx <= std::max(bx0, bx1); ++bx) {

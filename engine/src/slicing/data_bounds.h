@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "scene/voxel_rows.h"
 #include "vkvol/transfer_function.h"
 #include "vkvol/volume.h"
 
@@ -28,7 +29,7 @@ struct BrickRanges {
   bool empty() const { return min.empty(); }
 };
 
-BrickRanges compute_brick_ranges(const Volume& volume);
+BrickRanges compute_brick_ranges(const VoxelRows& volume);
 
 // The box (inside `ranges.bounds`) around every brick whose value range meets a table entry with
 // σ > 0, grown by half a voxel to cover the GPU's coordinate rounding. `has_data` is false (and
