@@ -83,6 +83,11 @@ class Engine {
                        RenderStats* stats = nullptr) {
     return render(tf, camera, {}, settings, stats);
   }
+  // The same image written into the application's memory (float RGBA or 8-bit sRGB, its own row
+  // stride; vkvol/image.h), with no image allocated per frame. The buffer must be the settings'
+  // width x height. On an error nothing is written.
+  Result<void> render(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
+                      const RenderSettings& settings, const PixelBuffer& out, RenderStats* stats = nullptr);
 
   // The plan `render` with the same arguments follows (the current volume and tuning).
   Result<RenderPlan> plan(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,

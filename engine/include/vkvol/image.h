@@ -33,6 +33,29 @@ struct ImageError {
 };
 ImageError compare_images(const Image& test, const Image& reference);
 
+// Memory the application owns that a render writes into (Engine::render with a PixelBuffer), or
+// an Image is copied into (copy_pixels): `height` rows of `width` pixels, row 0 at the top, each
+// row `row_stride_bytes` after the previous one.
+enum class PixelFormat {
+  RgbaFloat32,  // 4 floats: linear, premultiplied, as Image holds them
+  Rgba8Srgb,    // 4 bytes: sRGB-encoded colour with straight alpha, exactly as the PNG writer
+                // encodes (a fully transparent pixel is black)
+};
+std::size_t pixel_size_bytes(PixelFormat format);
+
+struct PixelBuffer {
+  void* data = nullptr;
+  PixelFormat format = PixelFormat::RgbaFloat32;
+  int width = 0, height = 0;
+  std::size_t row_stride_bytes = 0;  // 0: packed rows (width · pixel size); else at least that
+  // Non-null data, positive size, a known format and a stride that holds a row.
+  Result<void> validate() const;
+};
+
+// Writes `image` into `out` in out's format. Fails, writing nothing, when the buffer is invalid,
+// its size differs from the image's, or the image holds a value that is not finite.
+Result<void> copy_pixels(const Image& image, const PixelBuffer& out);
+
 enum class ExrPixelType { Half, Float };
 
 // Writes by extension: .exr (linear premultiplied RGBA, half or float) or .png (8-bit sRGB,

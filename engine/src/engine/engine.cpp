@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <optional>
 
 #include "engine/frame_replay.h"
@@ -43,6 +44,10 @@ struct Engine::Impl {
   // Builds every derived resource the plan lists and the frame does not have yet.
   Result<void> prepare(const TransferTable& baked, const plan::FramePlan& plan);
   Result<render::PassTimer*> pass_timer();
+  // Renders one frame into the eye target and hands it to `read`, which copies it out.
+  using EyeRead = std::function<Result<void>(const render::EyeTarget&)>;
+  Result<void> render(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
+                      const RenderSettings& settings, RenderStats* stats, const EyeRead& read);
   // Plans, prepares, records and submits one frame; returns what it reports.
   Result<FrameReplay::Results> record_frame(const TransferFunction& tf, const Camera& camera,
                                             std::span<const Light> lights, const RenderSettings& settings,
@@ -151,61 +156,83 @@ Result<render::PassTimer*> Engine::Impl::pass_timer() {
 
 Result<Image> Engine::render(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
                              const RenderSettings& settings, RenderStats* stats) {
-  const auto host_start = std::chrono::steady_clock::now();
   if (!impl_) return moved_from("render");
-  if (!impl_->volume) return make_error(ErrorCode::InvalidArgument, "Engine::render called before set_volume");
-  VKVOL_TRY(validate_frame(impl_->volume->desc().bounds, tf, camera, lights, settings));
-  vk::Context& ctx = *impl_->ctx;
+  Image image;
+  VKVOL_TRY(impl_->render(tf, camera, lights, settings, stats, [&](const render::EyeTarget& eye) -> Result<void> {
+    VKVOL_ASSIGN(image, eye.read(*impl_->ctx, settings.background));
+    return {};
+  }));
+  return image;
+}
+
+Result<void> Engine::render(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
+                            const RenderSettings& settings, const PixelBuffer& out, RenderStats* stats) {
+  if (!impl_) return moved_from("render");
+  VKVOL_TRY(out.validate());
+  if (out.width != settings.width || out.height != settings.height)
+    return make_error(ErrorCode::InvalidArgument, "Engine::render: the pixel buffer is " + std::to_string(out.width) +
+                                                      "x" + std::to_string(out.height) + " but the settings ask for " +
+                                                      std::to_string(settings.width) + "x" +
+                                                      std::to_string(settings.height));
+  return impl_->render(tf, camera, lights, settings, stats, [&](const render::EyeTarget& eye) {
+    return eye.read(*impl_->ctx, settings.background, out);
+  });
+}
+
+Result<void> Engine::Impl::render(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
+                                  const RenderSettings& settings, RenderStats* stats, const EyeRead& read) {
+  const auto host_start = std::chrono::steady_clock::now();
+  if (!volume) return make_error(ErrorCode::InvalidArgument, "Engine::render called before set_volume");
+  VKVOL_TRY(validate_frame(volume->desc().bounds, tf, camera, lights, settings));
   const std::vector<Light> world_lights = lights_in_world(lights, camera);
 
-  FrameReplay::Inputs inputs{tf, camera, world_lights, settings, impl_->tuning};
-  FrameReplay& replay = impl_->replay;
-  VKVOL_ASSIGN(render::PassTimer* timer, impl_->pass_timer());
-  if (impl_->tuning.replay && replay.can_replay(inputs)) {
+  FrameReplay::Inputs inputs{tf, camera, world_lights, settings, tuning};
+  VKVOL_ASSIGN(render::PassTimer* timer, pass_timer());
+  if (tuning.replay && replay.can_replay(inputs)) {
     // Nothing the recording depends on changed, and the images start where the last frame left
     // them: submit the same commands again.
-    VKVOL_TRY(impl_->frame_commands.submit_again_and_wait());
+    VKVOL_TRY(frame_commands.submit_again_and_wait());
     replay.replayed();
   } else {
     const bool same = replay.same_as_last(inputs);
     replay.recording();
-    VKVOL_ASSIGN(const FrameReplay::Results results,
-                 impl_->record_frame(tf, camera, world_lights, settings, timer));
+    VKVOL_ASSIGN(const FrameReplay::Results results, record_frame(tf, camera, world_lights, settings, timer));
     replay.recorded(std::move(inputs), results, same);
   }
   const FrameReplay::Results& frame = replay.results();
-  auto read = impl_->eye.read(ctx, settings.background);
-  if (!read.ok() && read.error().code == ErrorCode::InvalidArgument && !world_lights.empty() &&
-      is_lit(settings.technique)) {
-    // Name the input most likely to blame: the light's radiance.
-    const Light& l = world_lights[0];
-    return make_error(ErrorCode::InvalidArgument, read.error().message + " (lights[0].intensity is " +
-                                                      std::to_string(l.intensity) + ", its colour peaks at " +
-                                                      std::to_string(std::max({l.color.r, l.color.g, l.color.b})) + ")");
+  if (auto r = read(eye); !r.ok()) {
+    if (r.error().code == ErrorCode::InvalidArgument && !world_lights.empty() && is_lit(settings.technique)) {
+      // Name the input most likely to blame: the light's radiance.
+      const Light& l = world_lights[0];
+      return make_error(ErrorCode::InvalidArgument, r.error().message + " (lights[0].intensity is " +
+                                                        std::to_string(l.intensity) + ", its colour peaks at " +
+                                                        std::to_string(std::max({l.color.r, l.color.g, l.color.b})) +
+                                                        ")");
+    }
+    return r.error();
   }
-  VKVOL_ASSIGN(Image image, std::move(read));
   render::PassTimes passes;
   if (timer) {
-    VKVOL_ASSIGN(passes, timer->resolve(ctx));
+    VKVOL_ASSIGN(passes, timer->resolve(*ctx));
   }
 
   if (stats) {
     stats->slices = frame.slices;
     stats->sample_distance_world = frame.slice_spacing_world;
-    stats->gpu_ms = impl_->frame_commands.gpu_ms();
+    stats->gpu_ms = frame_commands.gpu_ms();
     stats->host_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - host_start).count();
-    stats->device_bytes = ctx.allocated_bytes();
+    stats->device_bytes = ctx->allocated_bytes();
     stats->gpu_eye_ms = passes.eye_ms;
     stats->gpu_light_ms = passes.light_ms;
     stats->fragments = frame.fragments;
     stats->technique = frame.technique;
     stats->light_passes = frame.light_passes_drawn;
     stats->replayed = replay.replaying();
-    const glm::dvec3 full = impl_->volume->desc().bounds.size(), drawn = glm::max(frame.draw_box.size(), glm::dvec3(0.0));
+    const glm::dvec3 full = volume->desc().bounds.size(), drawn = glm::max(frame.draw_box.size(), glm::dvec3(0.0));
     const double full_volume = full.x * full.y * full.z;
     stats->drawn_box_fraction = full_volume > 0.0 ? drawn.x * drawn.y * drawn.z / full_volume : 1.0;
   }
-  return image;
+  return {};
 }
 
 Result<FrameReplay::Results> Engine::Impl::record_frame(const TransferFunction& tf, const Camera& camera,

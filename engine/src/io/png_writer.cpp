@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "io/image_writers.h"
+#include "scene/pixel_encoding.h"
 
 namespace vkvol::io {
 namespace {
@@ -52,28 +53,12 @@ bool write_rows(std::FILE* file, int width, int height, png_bytep* rows, PngErro
   return true;
 }
 
-// IEC 61966-2-1 encoding, not a 2.2 power.
-double srgb_encode(double linear) {
-  return linear <= 0.0031308 ? 12.92 * linear : 1.055 * std::pow(linear, 1.0 / 2.4) - 0.055;
-}
-
-std::uint8_t to_byte(double v) { return std::uint8_t(std::lround(std::clamp(v, 0.0, 1.0) * 255.0)); }
-
 }  // namespace
 
 Result<void> write_png_file(const std::string& path, const std::string& display_path, const Image& image) {
   const std::size_t w = std::size_t(image.width), h = std::size_t(image.height);
   std::vector<png_byte> pixels(w * h * 4);
-  for (std::size_t i = 0; i < w * h; ++i) {
-    const float* p = &image.rgba[i * 4];
-    const double a = std::clamp(double(p[3]), 0.0, 1.0);
-    for (int c = 0; c < 3; ++c) {
-      // Premultiplied in, straight out; a fully transparent pixel has no colour.
-      const double straight = a > 0.0 ? double(p[c]) / a : 0.0;
-      pixels[i * 4 + std::size_t(c)] = to_byte(srgb_encode(std::clamp(straight, 0.0, 1.0)));
-    }
-    pixels[i * 4 + 3] = to_byte(a);
-  }
+  for (std::size_t i = 0; i < w * h; ++i) std::memcpy(&pixels[i * 4], encode_srgb8(&image.rgba[i * 4]).data(), 4);
   std::vector<png_bytep> rows(h);
   for (std::size_t y = 0; y < h; ++y) rows[y] = pixels.data() + y * w * 4;
 

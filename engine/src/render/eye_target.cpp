@@ -4,8 +4,10 @@
 
 #include <cmath>
 #include <cstring>
+#include <vector>
 
 #include "render/rendering_scope.h"
+#include "scene/pixel_encoding.h"
 #include "vk/check.h"
 #include "vk/pipeline.h"
 #include "vkvol_shaders.h"
@@ -72,32 +74,63 @@ Image texels_to_image(const void* texels, VkFormat format, int width, int height
   return out;
 }
 
-Result<Image> EyeTarget::read(vk::Context& ctx, glm::dvec4 background) const {
-  VKVOL_TRY(readback_.invalidate(ctx));
-  Image out = texels_to_image(readback_.mapped(), image_.format(), width_, height_);
-  const std::size_t n = out.rgba.size();
+void EyeTarget::composited_row(int y, glm::vec4 bg, float* out) const {
+  const std::size_t n = std::size_t(width_) * 4, first = std::size_t(y) * n;
+  switch (image_.format()) {
+    case VK_FORMAT_R8G8B8A8_UNORM: {
+      const auto* src = static_cast<const std::uint8_t*>(readback_.mapped()) + first;
+      for (std::size_t i = 0; i < n; ++i) out[i] = float(src[i]) / 255.0f;
+      break;
+    }
+    case VK_FORMAT_R16G16B16A16_SFLOAT: {
+      const auto* src = static_cast<const std::uint16_t*>(readback_.mapped()) + first;
+      for (std::size_t i = 0; i < n; ++i) out[i] = glm::unpackHalf1x16(src[i]);
+      break;
+    }
+    default: std::memcpy(out, static_cast<const float*>(readback_.mapped()) + first, n * sizeof(float)); break;
+  }
   // The techniques composite onto transparent black; the background goes under, in float, so
   // it costs no precision of the eye buffer and one rule serves front-to-back and back-to-front.
-  const glm::vec4 bg(glm::dvec3(background) * background.a, background.a);
   if (bg != glm::vec4(0.0f))
     for (std::size_t i = 0; i < n; i += 4) {
-      const float t = 1.0f - out.rgba[i + 3];
-      for (int c = 0; c < 4; ++c) out.rgba[i + c] += t * bg[c];
+      const float t = 1.0f - out[i + 3];
+      for (int c = 0; c < 4; ++c) out[i + c] += t * bg[c];
     }
-  for (float v : out.rgba) {
-    if (std::isinf(v)) {
-      // Inputs are bounded (kMaxRadiance), but their products can still exceed the buffer's range.
-      const bool half = image_.format() == VK_FORMAT_R16G16B16A16_SFLOAT;
-      return make_error(ErrorCode::InvalidArgument,
-                        std::string("the image overflowed the ") + (half ? "16f" : "32f") +
-                            " eye buffer (largest value " + (half ? "65504" : "3.4e38") +
-                            "): the scene is too bright for it; lower the light intensity or the background" +
-                            (half ? ", or render with precision 32f" : ""));
+}
+
+Result<void> EyeTarget::read(vk::Context& ctx, glm::dvec4 background, const PixelBuffer& out) const {
+  VKVOL_TRY(readback_.invalidate(ctx));
+  const glm::vec4 bg(glm::dvec3(background) * background.a, background.a);
+  std::vector<float> row(std::size_t(width_) * 4);
+  // Every value is checked before any is written, so a refused image leaves the caller's memory
+  // as it was.
+  for (int y = 0; y < height_; ++y) {
+    composited_row(y, bg, row.data());
+    for (float v : row) {
+      if (std::isinf(v)) {
+        // Inputs are bounded (kMaxRadiance), but their products can still exceed the buffer's range.
+        const bool half = image_.format() == VK_FORMAT_R16G16B16A16_SFLOAT;
+        return make_error(ErrorCode::InvalidArgument,
+                          std::string("the image overflowed the ") + (half ? "16f" : "32f") +
+                              " eye buffer (largest value " + (half ? "65504" : "3.4e38") +
+                              "): the scene is too bright for it; lower the light intensity or the background" +
+                              (half ? ", or render with precision 32f" : ""));
+      }
+      if (std::isnan(v)) return make_error(ErrorCode::Internal, "the rendered image contains NaN; refusing to return it");
     }
-    if (std::isnan(v))
-      return make_error(ErrorCode::Internal, "the rendered image contains NaN; refusing to return it");
   }
-  return out;
+  for (int y = 0; y < height_; ++y) {
+    composited_row(y, bg, row.data());
+    write_pixel_row(out, y, row.data());
+  }
+  return {};
+}
+
+Result<Image> EyeTarget::read(vk::Context& ctx, glm::dvec4 background) const {
+  Image image(width_, height_);
+  PixelBuffer out{image.rgba.data(), PixelFormat::RgbaFloat32, width_, height_, 0};
+  VKVOL_TRY(read(ctx, background, out));
+  return image;
 }
 
 }  // namespace vkvol::render

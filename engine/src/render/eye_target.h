@@ -33,6 +33,9 @@ class EyeTarget {
   // over `background` (straight RGBA) in float: out = C + (1 − A)·bg·bg.a. Fails if any value is
   // not finite (a NaN must never reach an output).
   Result<Image> read(vk::Context& ctx, glm::dvec4 background) const;
+  // The same into the caller's memory (valid, of this target's size), in its format; on an error
+  // nothing is written.
+  Result<void> read(vk::Context& ctx, glm::dvec4 background, const PixelBuffer& out) const;
 
   // Creates the termination mask and the saturation pass (once per eye buffer). Fails with
   // Unsupported when the device has no stencil format.
@@ -44,6 +47,9 @@ class EyeTarget {
   void record_saturation(VkCommandBuffer cmd, float threshold, VkRect2D rect);
 
  private:
+  // Row y of the readback as premultiplied float RGBA over `bg` (premultiplied).
+  void composited_row(int y, glm::vec4 bg, float* out) const;
+
   vk::Image image_;
   vk::Buffer readback_;
   int width_ = 0, height_ = 0;

@@ -3,9 +3,76 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <string>
+
+#include "scene/pixel_encoding.h"
 
 namespace vkvol {
+
+std::size_t pixel_size_bytes(PixelFormat format) {
+  switch (format) {
+    case PixelFormat::RgbaFloat32: return 4 * sizeof(float);
+    case PixelFormat::Rgba8Srgb: return 4;
+  }
+  return 0;
+}
+
+Result<void> PixelBuffer::validate() const {
+  auto bad = [](const std::string& what) { return make_error(ErrorCode::InvalidArgument, "pixel buffer: " + what); };
+  const std::size_t pixel = pixel_size_bytes(format);
+  if (pixel == 0) return bad("format " + std::to_string(int(format)) + " is not a PixelFormat");
+  if (!data) return bad("data is null");
+  if (width < 1 || height < 1)
+    return bad("size must be positive, got " + std::to_string(width) + "x" + std::to_string(height));
+  if (row_stride_bytes != 0 && row_stride_bytes < std::size_t(width) * pixel)
+    return bad("row_stride_bytes " + std::to_string(row_stride_bytes) + " is less than a row of " +
+               std::to_string(width) + " pixels (" + std::to_string(std::size_t(width) * pixel) + " bytes)");
+  return {};
+}
+
+namespace {
+// IEC 61966-2-1 encoding, not a 2.2 power.
+double srgb_encode(double linear) {
+  return linear <= 0.0031308 ? 12.92 * linear : 1.055 * std::pow(linear, 1.0 / 2.4) - 0.055;
+}
+std::uint8_t to_byte(double v) { return std::uint8_t(std::lround(std::clamp(v, 0.0, 1.0) * 255.0)); }
+}  // namespace
+
+std::array<std::uint8_t, 4> encode_srgb8(const float* p) {
+  std::array<std::uint8_t, 4> out;
+  const double a = std::clamp(double(p[3]), 0.0, 1.0);
+  for (int c = 0; c < 3; ++c) {
+    // Premultiplied in, straight out; a fully transparent pixel has no colour.
+    const double straight = a > 0.0 ? double(p[c]) / a : 0.0;
+    out[std::size_t(c)] = to_byte(srgb_encode(std::clamp(straight, 0.0, 1.0)));
+  }
+  out[3] = to_byte(a);
+  return out;
+}
+
+void write_pixel_row(const PixelBuffer& out, int y, const float* rgba) {
+  const std::size_t pixel = pixel_size_bytes(out.format);
+  const std::size_t stride = out.row_stride_bytes ? out.row_stride_bytes : std::size_t(out.width) * pixel;
+  auto* row = static_cast<std::byte*>(out.data) + std::size_t(y) * stride;
+  if (out.format == PixelFormat::RgbaFloat32) {
+    std::memcpy(row, rgba, std::size_t(out.width) * pixel);
+    return;
+  }
+  for (int x = 0; x < out.width; ++x) std::memcpy(row + std::size_t(x) * 4, encode_srgb8(rgba + 4 * x).data(), 4);
+}
+
+Result<void> copy_pixels(const Image& image, const PixelBuffer& out) {
+  VKVOL_TRY(out.validate());
+  if (out.width != image.width || out.height != image.height)
+    return make_error(ErrorCode::InvalidArgument, "pixel buffer: size " + std::to_string(out.width) + "x" +
+                                                      std::to_string(out.height) + " differs from the image's " +
+                                                      std::to_string(image.width) + "x" + std::to_string(image.height));
+  if (!image.all_finite()) return make_error(ErrorCode::InvalidArgument, "copy_pixels: the image holds a non-finite value");
+  for (int y = 0; y < image.height; ++y) write_pixel_row(out, y, image.rgba.data() + std::size_t(y) * image.width * 4);
+  return {};
+}
 
 namespace {
 // PSNR of identical images is infinite; outputs (JSON, logs) get a finite cap (±) instead.
