@@ -54,6 +54,16 @@ struct RenderStats {
   bool replayed = false;
 };
 
+// Threading and lifetimes:
+// - Every method may be called from any thread. Calls on one Engine are serialised by a lock it
+//   holds (a second caller waits for the first), so sharing one Engine between threads is safe
+//   but renders one frame at a time; separate Engines on separate threads render concurrently.
+// - EngineOptions::on_validation_message runs on the thread whose call produced the message.
+// - The arguments of a call are read during the call only: nothing (volume memory, transfer
+//   function, lights, pixel buffer) is referenced after it returns.
+// - A moved-from Engine is empty: its methods return an InvalidArgument error, device() is an
+//   empty DeviceInfo. Moving or destroying an Engine while another thread is inside one of its
+//   methods is undefined, as for any object.
 class Engine {
  public:
   static Result<Engine> create(const EngineOptions& options = {});

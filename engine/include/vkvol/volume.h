@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -50,6 +51,9 @@ struct AnatomicalFrame {
   bool operator==(const AnatomicalFrame&) const = default;
 };
 
+// Threading: const methods may be called from any number of threads at once; a non-const one
+// (set_value, data(), update_range) must not run while any other method does. Copies are
+// independent volumes (they share only the immutable histogram).
 class Volume {
  public:
   Volume() = default;
@@ -81,7 +85,8 @@ class Volume {
   double sample_voxel(glm::dvec3 voxel_coord) const;
   glm::dvec3 world_to_voxel(glm::dvec3 p) const { return (p - origin_) / spacing_; }
 
-  // Minimum and maximum over all voxels; computed on first use and cached.
+  // Minimum and maximum over all voxels; computed on first use and cached. Like every const
+  // method, safe to call from several threads at once (the caches are locked).
   double value_min() const;
   double value_max() const;
   // The distribution of the values; computed on first use and cached (copies share it).
@@ -112,6 +117,21 @@ class Volume {
   std::optional<AnatomicalFrame> anatomy;
 
  private:
+  // The range and histogram computed on first use, behind a lock of their own so const methods
+  // may run concurrently; a copy takes the values, not the lock.
+  struct Cache {
+    mutable std::mutex mutex;
+    bool range_valid = false;
+    double min = 0.0, max = 0.0;
+    std::shared_ptr<const Histogram> histogram;
+    Cache() = default;
+    Cache(const Cache& other);
+    Cache& operator=(const Cache& other);
+    // Moving is a non-const operation on the source, so no other thread may be reading it.
+    Cache(Cache&& other) noexcept;
+    Cache& operator=(Cache&& other) noexcept;
+    void invalidate();
+  };
   void compute_range() const;
 
   glm::ivec3 dims_{0};
@@ -119,9 +139,7 @@ class Volume {
   glm::dvec3 origin_{0.0};
   VoxelType type_ = VoxelType::Float32;
   std::vector<std::byte> data_;
-  mutable bool range_valid_ = false;
-  mutable double min_ = 0.0, max_ = 0.0;
-  mutable std::shared_ptr<const Histogram> histogram_;
+  mutable Cache cache_;
 };
 
 }  // namespace vkvol

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <functional>
+#include <mutex>
 #include <optional>
 
 #include "engine/frame_replay.h"
@@ -26,6 +27,8 @@ namespace vkvol {
 
 // Members are destroyed in reverse order: the context, declared first, outlives every resource.
 struct Engine::Impl {
+  // Held by every public call, so calls on one Engine from several threads run one at a time.
+  std::mutex mutex;
   std::unique_ptr<vk::Context> ctx;
   vk::Commands commands;        // uploads and derived resources, submitted before a frame
   vk::Commands frame_commands;  // the frame's own buffer, kept for replay
@@ -90,6 +93,7 @@ std::uint64_t Engine::validation_message_count() const { return impl_ ? impl_->c
 
 Result<void> Engine::set_volume(const VolumeView& volume) {
   if (!impl_) return moved_from("set_volume");
+  std::lock_guard lock(impl_->mutex);
   // What can be checked without uploading comes first: a volume refused here keeps the current one.
   if (auto valid = volume.validate(); !valid.ok())
     return make_error(valid.error().code, "Engine::set_volume: " + valid.error().message);
@@ -120,6 +124,7 @@ Result<plan::FramePlan> Engine::Impl::make_plan(const TransferFunction& tf, cons
 Result<RenderPlan> Engine::plan(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
                                const RenderSettings& settings) {
   if (!impl_) return moved_from("plan");
+  std::lock_guard lock(impl_->mutex);
   if (!impl_->volume) return make_error(ErrorCode::InvalidArgument, "Engine::plan called before set_volume");
   VKVOL_TRY(validate_frame(impl_->volume->desc().bounds, tf, camera, lights, settings));
   const std::vector<Light> world_lights = lights_in_world(lights, camera);
@@ -157,6 +162,7 @@ Result<render::PassTimer*> Engine::Impl::pass_timer() {
 Result<Image> Engine::render(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
                              const RenderSettings& settings, RenderStats* stats) {
   if (!impl_) return moved_from("render");
+  std::lock_guard lock(impl_->mutex);
   Image image;
   VKVOL_TRY(impl_->render(tf, camera, lights, settings, stats, [&](const render::EyeTarget& eye) -> Result<void> {
     VKVOL_ASSIGN(image, eye.read(*impl_->ctx, settings.background));
@@ -169,6 +175,7 @@ Result<void> Engine::render(const TransferFunction& tf, const Camera& camera, st
                             const RenderSettings& settings, const PixelBuffer& out, RenderStats* stats) {
   if (!impl_) return moved_from("render");
   VKVOL_TRY(out.validate());
+  std::lock_guard lock(impl_->mutex);
   if (out.width != settings.width || out.height != settings.height)
     return make_error(ErrorCode::InvalidArgument, "Engine::render: the pixel buffer is " + std::to_string(out.width) +
                                                       "x" + std::to_string(out.height) + " but the settings ask for " +
@@ -267,12 +274,16 @@ Result<FrameReplay::Results> Engine::Impl::record_frame(const TransferFunction& 
 
 // ---- vkvol/diagnostics.h ------------------------------------------------------------------------
 
-void set_tuning(Engine& engine, const EngineTuning& tuning) { engine_impl(engine).tuning = tuning; }
+void set_tuning(Engine& engine, const EngineTuning& tuning) {
+  std::lock_guard lock(engine_impl(engine).mutex);
+  engine_impl(engine).tuning = tuning;
+}
 
 const EngineTuning& tuning(const Engine& engine) { return engine_impl(const_cast<Engine&>(engine)).tuning; }
 
 Result<Image> read_light_buffer(Engine& engine) {
   Engine::Impl& impl = engine_impl(engine);
+  std::lock_guard lock(impl.mutex);
   render::Translucent* translucent = impl.techniques.translucent();
   if (!translucent) return make_error(ErrorCode::InvalidArgument, "read_light_buffer: no translucent render yet");
   impl.replay.forget();  // the readback moves the light buffer out of the state frames leave it in
@@ -282,6 +293,7 @@ Result<Image> read_light_buffer(Engine& engine) {
 Result<RenderStats> render_probe(Engine& engine, ProbeShader shader, const Camera& camera,
                                  const RenderSettings& settings) {
   Engine::Impl& impl = engine_impl(engine);
+  std::lock_guard lock(impl.mutex);
   if (!impl.volume) return make_error(ErrorCode::InvalidArgument, "render_probe called before set_volume");
   VKVOL_TRY(validate_frame(impl.volume->desc().bounds, TransferFunction{}, camera, {}, settings));
   vk::Context& ctx = *impl.ctx;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <mutex>
 
 namespace vkvol {
 
@@ -99,8 +100,7 @@ void Volume::set_value(int i, int j, int k, double v) {
       break;
     case VoxelType::Float32: reinterpret_cast<float*>(data_.data())[n] = static_cast<float>(v); break;
   }
-  range_valid_ = false;
-  histogram_.reset();
+  cache_.invalidate();
 }
 
 double Volume::sample_voxel(glm::dvec3 p) const {
@@ -125,14 +125,50 @@ double Volume::sample_voxel(glm::dvec3 p) const {
   return y0 + c[2] * (y1 - y0);
 }
 
+Volume::Cache::Cache(const Cache& other) { *this = other; }
+
+Volume::Cache& Volume::Cache::operator=(const Cache& other) {
+  if (this == &other) return *this;
+  std::scoped_lock lock(mutex, other.mutex);
+  range_valid = other.range_valid;
+  min = other.min;
+  max = other.max;
+  histogram = other.histogram;
+  return *this;
+}
+
+Volume::Cache::Cache(Cache&& other) noexcept { *this = std::move(other); }
+
+Volume::Cache& Volume::Cache::operator=(Cache&& other) noexcept {
+  range_valid = other.range_valid;
+  min = other.min;
+  max = other.max;
+  histogram = std::move(other.histogram);
+  return *this;
+}
+
+void Volume::Cache::invalidate() {
+  std::lock_guard lock(mutex);
+  range_valid = false;
+  histogram.reset();
+}
+
 void Volume::update_range() {
+  cache_.invalidate();
   compute_range();
-  histogram_.reset();
 }
 
 const Histogram& Volume::histogram() const {
-  if (!histogram_) histogram_ = std::make_shared<const Histogram>(Histogram::of(*this));
-  return *histogram_;
+  {
+    std::lock_guard lock(cache_.mutex);
+    if (cache_.histogram) return *cache_.histogram;
+  }
+  // Built outside the lock (it reads the range, which takes it); a racing thread may build its
+  // own, and the first one stored is kept.
+  auto built = std::make_shared<const Histogram>(Histogram::of(*this));
+  std::lock_guard lock(cache_.mutex);
+  if (!cache_.histogram) cache_.histogram = std::move(built);
+  return *cache_.histogram;
 }
 
 void Volume::compute_range() const {
@@ -143,19 +179,30 @@ void Volume::compute_range() const {
     if (v > hi) hi = v;
   });
   if (n == 0) lo = hi = 0.0;
-  min_ = lo;
-  max_ = hi;
-  range_valid_ = true;
+  std::lock_guard lock(cache_.mutex);
+  cache_.min = lo;
+  cache_.max = hi;
+  cache_.range_valid = true;
 }
 
 double Volume::value_min() const {
-  if (!range_valid_) compute_range();
-  return min_;
+  {
+    std::lock_guard lock(cache_.mutex);
+    if (cache_.range_valid) return cache_.min;
+  }
+  compute_range();
+  std::lock_guard lock(cache_.mutex);
+  return cache_.min;
 }
 
 double Volume::value_max() const {
-  if (!range_valid_) compute_range();
-  return max_;
+  {
+    std::lock_guard lock(cache_.mutex);
+    if (cache_.range_valid) return cache_.max;
+  }
+  compute_range();
+  std::lock_guard lock(cache_.mutex);
+  return cache_.max;
 }
 
 }  // namespace vkvol
