@@ -72,8 +72,8 @@ TEST_F(PixelBuffers, Srgb8PixelsAreThePngEncodingOfTheImage) {
       const std::uint8_t* q = &got[(std::size_t(y) * 40 + x) * 4];
       ASSERT_GT(p.a, 0.0f);  // the background is half opaque everywhere
       for (int c = 0; c < 3; ++c)
-        EXPECT_NEAR(double(q[c]), 255.0 * srgb(std::clamp(double(p[c]) / p.a, 0.0, 1.0)), 0.5 + 1e-6) << x << "," << y;
-      EXPECT_NEAR(double(q[3]), 255.0 * p.a, 0.5 + 1e-6);
+        EXPECT_NEAR(double(q[c]), 255.0 * srgb(std::clamp(double(p[c]) / double(p.a), 0.0, 1.0)), 0.5 + 1e-6) << x << "," << y;
+      EXPECT_NEAR(double(q[3]), 255.0 * double(p.a), 0.5 + 1e-6);
       ++checked;
     }
   EXPECT_GT(checked, 20);

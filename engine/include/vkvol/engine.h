@@ -54,6 +54,17 @@ struct RenderStats {
   bool replayed = false;
 };
 
+class RenderTask;
+
+struct AsyncRenderOptions {
+  // Command buffers the frame is split into, between slices (1..256): the steps of progress and
+  // how soon a cancel takes effect. Axis-aligned frames are always one chunk.
+  int chunks = 16;
+  // Called on the render's own thread after each chunk the device finished, with the fraction
+  // done (0..1]; keep it short, the next chunk waits for it.
+  std::function<void(double progress)> on_progress;
+};
+
 // Threading and lifetimes:
 // - Every method may be called from any thread. Calls on one Engine are serialised by a lock it
 //   holds (a second caller waits for the first), so sharing one Engine between threads is safe
@@ -99,6 +110,12 @@ class Engine {
   Result<void> render(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
                       const RenderSettings& settings, const PixelBuffer& out, RenderStats* stats = nullptr);
 
+  // The same render on a thread of its own, returned at once: progress by chunk, cancel, wait.
+  // The arguments are copied. The Engine must outlive the task (or its wait()); calls on the
+  // Engine made meanwhile wait for the render, as calls from two threads do.
+  Result<RenderTask> render_async(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
+                                  const RenderSettings& settings, AsyncRenderOptions options = {});
+
   // The plan `render` with the same arguments follows (the current volume and tuning).
   Result<RenderPlan> plan(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
                           const RenderSettings& settings);
@@ -110,6 +127,34 @@ class Engine {
   // vkvol/diagnostics.h reaches inside.
   friend Impl& engine_impl(Engine& engine);
   std::unique_ptr<Impl> impl_;
+};
+
+// A render running on a thread of its own (Engine::render_async). Its methods may be called from
+// any thread.
+class RenderTask {
+ public:
+  RenderTask() = default;  // empty: wait() returns an error
+  RenderTask(RenderTask&&) noexcept;
+  RenderTask& operator=(RenderTask&&) noexcept;
+  ~RenderTask();  // cancels a render still running and waits for it to stop
+
+  // The fraction of the frame the device has finished, by chunk: 0 to 1.
+  double progress() const;
+  bool done() const;
+  // Asks the render to stop after the chunk the device is running: wait() then returns a
+  // Cancelled error (or the image, if it had already finished). The engine stays usable and its
+  // next frame is rendered afresh.
+  void cancel();
+  // Blocks until the render ends; the image, or the error that stopped it. Once: later calls
+  // return an InvalidArgument error.
+  Result<Image> wait();
+
+  struct State;
+
+ private:
+  explicit RenderTask(std::shared_ptr<State> state) : state_(std::move(state)) {}
+  friend class Engine;
+  std::shared_ptr<State> state_;
 };
 
 }  // namespace vkvol

@@ -19,6 +19,7 @@ enum class ErrorCode {
   Vulkan,           // a Vulkan call failed; Error::vk_result holds its VkResult
   NoDevice,         // no Vulkan driver, or no device that can run vkvol
   Internal,         // a broken invariant inside vkvol
+  Cancelled,        // the caller cancelled the call (RenderTask::cancel)
 };
 
 const char* to_string(ErrorCode code);

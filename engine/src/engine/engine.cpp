@@ -4,10 +4,12 @@
 #include "vkvol/engine.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <functional>
 #include <mutex>
 #include <optional>
+#include <thread>
 
 #include "engine/frame_replay.h"
 #include "engine/techniques.h"
@@ -47,14 +49,23 @@ struct Engine::Impl {
   // Builds every derived resource the plan lists and the frame does not have yet.
   Result<void> prepare(const TransferTable& baked, const plan::FramePlan& plan);
   Result<render::PassTimer*> pass_timer();
+  // A frame split into `chunks` command buffers, submitted one by one with `after_chunk` called
+  // between them (render_async's progress and cancel).
+  struct Chunking {
+    std::size_t chunks = 1;
+    vk::Commands::AfterChunk after_chunk;
+  };
   // Renders one frame into the eye target and hands it to `read`, which copies it out.
   using EyeRead = std::function<Result<void>(const render::EyeTarget&)>;
   Result<void> render(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
-                      const RenderSettings& settings, RenderStats* stats, const EyeRead& read);
+                      const RenderSettings& settings, RenderStats* stats, const EyeRead& read,
+                      const Chunking* chunking = nullptr);
   // Plans, prepares, records and submits one frame; returns what it reports.
   Result<FrameReplay::Results> record_frame(const TransferFunction& tf, const Camera& camera,
                                             std::span<const Light> lights, const RenderSettings& settings,
-                                            render::PassTimer* timer);
+                                            render::PassTimer* timer, const Chunking* chunking);
+  // Submits the recorded (or replayed) frame whole, or chunk by chunk.
+  Result<void> submit_frame(bool again, const Chunking* chunking);
 };
 
 Engine::Impl& engine_impl(Engine& engine) { return *engine.impl_; }
@@ -186,25 +197,129 @@ Result<void> Engine::render(const TransferFunction& tf, const Camera& camera, st
   });
 }
 
+// ---- render_async ----------------------------------------------------------------------------
+
+struct RenderTask::State {
+  // The inputs, copied: the caller's may be gone before the render starts.
+  TransferFunction tf;
+  Camera camera;
+  std::vector<Light> lights;
+  RenderSettings settings;
+  AsyncRenderOptions options;
+
+  std::atomic<double> progress{0.0};
+  std::atomic<bool> cancelled{false}, finished{false};
+  std::optional<Result<Image>> result;  // written by the render thread before `finished`
+  bool taken = false;
+  std::thread thread;
+};
+
+Result<RenderTask> Engine::render_async(const TransferFunction& tf, const Camera& camera,
+                                        std::span<const Light> lights, const RenderSettings& settings,
+                                        AsyncRenderOptions options) {
+  if (!impl_) return moved_from("render_async");
+  if (options.chunks < 1 || options.chunks > 256)
+    return make_error(ErrorCode::InvalidArgument,
+                      "Engine::render_async: chunks must be in 1..256, got " + std::to_string(options.chunks));
+  auto state = std::make_shared<RenderTask::State>();
+  state->tf = tf;
+  state->camera = camera;
+  state->lights.assign(lights.begin(), lights.end());
+  state->settings = settings;
+  state->options = std::move(options);
+  Impl* impl = impl_.get();
+  // The thread holds the state, not the task: a task moved or destroyed early finds it intact.
+  state->thread = std::thread([impl, s = state.get()] {
+    Impl::Chunking chunking;
+    chunking.chunks = std::size_t(s->options.chunks);
+    chunking.after_chunk = [s](std::size_t done, std::size_t count) {
+      const double p = double(done) / double(count);
+      s->progress = p;
+      if (s->options.on_progress) s->options.on_progress(p);
+      return !s->cancelled.load();
+    };
+    Image image;
+    Result<void> r = [&]() -> Result<void> {
+      std::lock_guard lock(impl->mutex);
+      if (s->cancelled) return make_error(ErrorCode::Cancelled, "the render was cancelled before it started");
+      return impl->render(s->tf, s->camera, s->lights, s->settings, nullptr, [&](const render::EyeTarget& eye) -> Result<void> {
+        VKVOL_ASSIGN(image, eye.read(*impl->ctx, s->settings.background));
+        return {};
+      }, &chunking);
+    }();
+    if (r.ok()) {
+      s->progress = 1.0;
+      s->result.emplace(std::move(image));
+    } else {
+      s->result.emplace(r.error());
+    }
+    s->finished = true;
+  });
+  return RenderTask(std::move(state));
+}
+
+RenderTask::RenderTask(RenderTask&&) noexcept = default;
+
+RenderTask& RenderTask::operator=(RenderTask&& other) noexcept {
+  if (this != &other) {
+    if (state_) {
+      cancel();
+      if (state_->thread.joinable()) state_->thread.join();
+    }
+    state_ = std::move(other.state_);
+  }
+  return *this;
+}
+
+RenderTask::~RenderTask() {
+  if (!state_) return;
+  cancel();
+  if (state_->thread.joinable()) state_->thread.join();
+}
+
+double RenderTask::progress() const { return state_ ? state_->progress.load() : 0.0; }
+bool RenderTask::done() const { return state_ && state_->finished.load(); }
+void RenderTask::cancel() {
+  if (state_) state_->cancelled = true;
+}
+
+Result<Image> RenderTask::wait() {
+  if (!state_) return make_error(ErrorCode::InvalidArgument, "RenderTask::wait: this task holds no render");
+  if (state_->thread.joinable()) state_->thread.join();
+  if (state_->taken) return make_error(ErrorCode::InvalidArgument, "RenderTask::wait: the result was already taken");
+  state_->taken = true;
+  return std::move(*state_->result);
+}
+
 Result<void> Engine::Impl::render(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
-                                  const RenderSettings& settings, RenderStats* stats, const EyeRead& read) {
+                                  const RenderSettings& settings, RenderStats* stats, const EyeRead& read,
+                                  const Chunking* chunking) {
   const auto host_start = std::chrono::steady_clock::now();
   if (!volume) return make_error(ErrorCode::InvalidArgument, "Engine::render called before set_volume");
   VKVOL_TRY(validate_frame(volume->desc().bounds, tf, camera, lights, settings));
   const std::vector<Light> world_lights = lights_in_world(lights, camera);
 
   FrameReplay::Inputs inputs{tf, camera, world_lights, settings, tuning};
-  VKVOL_ASSIGN(render::PassTimer* timer, pass_timer());
-  if (tuning.replay && replay.can_replay(inputs)) {
+  VKVOL_ASSIGN(render::PassTimer* frame_timer, pass_timer());
+  // A recording in fewer chunks than asked for is recorded again, so progress has its steps.
+  const bool chunks_suffice = !chunking || frame_commands.chunk_count() >= chunking->chunks;
+  if (tuning.replay && chunks_suffice && replay.can_replay(inputs)) {
     // Nothing the recording depends on changed, and the images start where the last frame left
     // them: submit the same commands again.
-    VKVOL_TRY(frame_commands.submit_again_and_wait());
+    if (auto r = submit_frame(true, chunking); !r.ok()) {
+      replay.forget();  // a cancelled frame leaves the images part way
+      return r.error();
+    }
     replay.replayed();
   } else {
     const bool same = replay.same_as_last(inputs);
     replay.recording();
-    VKVOL_ASSIGN(const FrameReplay::Results results, record_frame(tf, camera, world_lights, settings, timer));
-    replay.recorded(std::move(inputs), results, same);
+    auto results = record_frame(tf, camera, world_lights, settings, frame_timer, chunking);
+    if (!results.ok()) {
+      replay.forget();
+      return results.error();
+    }
+    replay.recorded(std::move(inputs), *results, same);
   }
   const FrameReplay::Results& frame = replay.results();
   if (auto r = read(eye); !r.ok()) {
@@ -219,8 +334,8 @@ Result<void> Engine::Impl::render(const TransferFunction& tf, const Camera& came
     return r.error();
   }
   render::PassTimes passes;
-  if (timer) {
-    VKVOL_ASSIGN(passes, timer->resolve(*ctx));
+  if (frame_timer) {
+    VKVOL_ASSIGN(passes, frame_timer->resolve(*ctx));
   }
 
   if (stats) {
@@ -244,7 +359,7 @@ Result<void> Engine::Impl::render(const TransferFunction& tf, const Camera& came
 
 Result<FrameReplay::Results> Engine::Impl::record_frame(const TransferFunction& tf, const Camera& camera,
                                                         std::span<const Light> lights, const RenderSettings& settings,
-                                                        render::PassTimer* pass_timer) {
+                                                        render::PassTimer* pass_timer, const Chunking* chunking) {
   render::VolumeTexture& texture = volume->texture();
   const TransferTable baked = tf.bake(texture.value_min(), texture.value_max());
   VKVOL_TRY(table.update(*ctx, commands, baked));
@@ -262,14 +377,24 @@ Result<FrameReplay::Results> Engine::Impl::record_frame(const TransferFunction& 
   frame.gradient = volume->gradient();
   frame.stacks = volume->stacks();
   frame.timer = pass_timer;
+  if (chunking) {
+    frame.chunked = &frame_commands;
+    frame.chunks = chunking->chunks;
+  }
   if (pass_timer) pass_timer->reset(cmd);
   frame_commands.write_start_timestamp();
   VKVOL_TRY(techniques.record(*ctx, frame, plan));
-  eye.record_readback(cmd);
+  eye.record_readback(frame.cmd);
   frame_commands.write_end_timestamp();
-  VKVOL_TRY(frame_commands.submit_and_wait());
+  VKVOL_TRY(submit_frame(false, chunking));
   return FrameReplay::Results{plan.slices,   plan.slice_spacing_world, plan.fragments, frame.light_passes_drawn,
                               plan.draw_box, plan.technique};
+}
+
+Result<void> Engine::Impl::submit_frame(bool again, const Chunking* chunking) {
+  if (!chunking) return again ? frame_commands.submit_again_and_wait() : frame_commands.submit_and_wait();
+  return again ? frame_commands.submit_chunks_again_and_wait(chunking->after_chunk)
+               : frame_commands.submit_chunks_and_wait(chunking->after_chunk);
 }
 
 // ---- vkvol/diagnostics.h ------------------------------------------------------------------------

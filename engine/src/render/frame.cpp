@@ -25,4 +25,15 @@ VkSpecializationInfo FragmentConstants::info() const {
   return {std::uint32_t(entries_.size()), entries_.data(), sizeof(Data), &data_};
 }
 
+Result<void> Frame::slice_done(std::size_t done, std::size_t total) {
+  if (!chunked || chunks <= 1 || done == 0 || done >= total) return {};
+  // Chunks hold equal shares of the slices: a boundary lies wherever done·chunks/total steps up,
+  // so callers that report every few slices still split where one passed.
+  const std::size_t before = chunk_mark;
+  chunk_mark = done;
+  if (done * chunks / total == before * chunks / total) return {};
+  VKVOL_ASSIGN(cmd, chunked->next_chunk());
+  return {};
+}
+
 }  // namespace vkvol::render

@@ -16,6 +16,7 @@
 #include "render/slice_stacks.h"
 #include "render/transfer_texture.h"
 #include "render/volume_texture.h"
+#include "vk/commands.h"
 #include "vkvol/camera.h"
 #include "vkvol/light.h"
 #include "vkvol/render_settings.h"
@@ -25,7 +26,7 @@ namespace vkvol::render {
 
 struct Frame {
   vk::Context& ctx;
-  VkCommandBuffer cmd;
+  VkCommandBuffer cmd;  // the buffer being recorded; slice_done() may move it to the next chunk
   PipelineCache& pipelines;
   EyeTarget& eye;            // cleared by the technique; background added on read
   VolumeTexture& volume;
@@ -42,8 +43,17 @@ struct Frame {
   GradientVolume* gradient = nullptr;
   SliceStacks* stacks = nullptr;
   PassTimer* timer = nullptr;  // when set, brackets every eye and light pass with timestamps
+  // When set, the frame is recorded as up to `chunks` command buffers split between slices, so
+  // it can be submitted chunk by chunk (progress, cancel); null: one buffer.
+  vk::Commands* chunked = nullptr;
+  std::size_t chunks = 1;
 
   int light_passes_drawn = 0;  // filled in by the technique, for RenderStats
+
+  // Called by a technique between slices, after `done` of `total` (no pass scope open): at a
+  // chunk boundary, ends `cmd` and begins the next chunk in it.
+  Result<void> slice_done(std::size_t done, std::size_t total);
+  std::size_t chunk_mark = 0;  // slice_done's own: `done` at its previous call
 };
 
 // Texture-coordinate map shared by the slice shaders: sampled value → transfer-table coordinate

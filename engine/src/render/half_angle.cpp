@@ -44,7 +44,7 @@ Result<HalfAngle> HalfAngle::create(vk::Context& ctx) {
 
 Result<void> HalfAngle::record(Frame& frame, const plan::FramePlan& plan) {
   vk::Context& ctx = frame.ctx;
-  const VkCommandBuffer cmd = frame.cmd;
+  VkCommandBuffer cmd = frame.cmd;
   const slicing::SliceTriangles& slices = plan.eye;        // cut to the visible data's region
   const slicing::SliceTriangles& light_slices = plan.light;  // grown by a light texel; none without light passes
   VKVOL_TRY(ensure_image(ctx, *plan.resource(plan::Resource::LightBuffer),
@@ -110,6 +110,8 @@ Result<void> HalfAngle::record(Frame& frame, const plan::FramePlan& plan) {
   PassTimer* timer = frame.timer;
   const std::size_t n = plan.half_angle.offsets.size();
   for (std::size_t i = 0; i < n; ++i) {
+    VKVOL_TRY(frame.slice_done(i, n));
+    cmd = frame.cmd;
     // Eye pass: slice i lit by the light that passed slices 0..i−1. A slice that misses the tight
     // box has nothing to draw: its scope and barriers are skipped.
     if (slices.count[i] > 0) {

@@ -24,7 +24,7 @@ Result<Translucent> Translucent::create(vk::Context& ctx) {
 
 Result<void> Translucent::record(Frame& frame, const plan::FramePlan& plan) {
   vk::Context& ctx = frame.ctx;
-  const VkCommandBuffer cmd = frame.cmd;
+  VkCommandBuffer cmd = frame.cmd;
   const Box& draw_box = plan.draw_box;  // polygons are clipped to the visible data (tight proxy geometry)
   const slicing::HalfAngleSlicing& hp = plan.half_angle;
   const slicing::SliceTriangles& slices = plan.eye;
@@ -104,6 +104,8 @@ Result<void> Translucent::record(Frame& frame, const plan::FramePlan& plan) {
   int cur = 0;
   const std::size_t n = hp.offsets.size();
   for (std::size_t i = 0; i < n; ++i) {
+    VKVOL_TRY(frame.slice_done(i, n));
+    cmd = frame.cmd;
     // Eye pass: slice i lit by the light in `cur` (what passed slices 0..i−1).
     vk::BarrierBatch to_eye;
     to_eye.transition(light_[cur], vk::ImageUse::SampledFragment);

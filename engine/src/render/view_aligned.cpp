@@ -41,7 +41,7 @@ Result<ViewAligned> ViewAligned::create(vk::Context& ctx) {
 
 Result<void> ViewAligned::record(Frame& frame, const plan::FramePlan& plan, Shader shader) {
   vk::Context& ctx = frame.ctx;
-  const VkCommandBuffer cmd = frame.cmd;
+  VkCommandBuffer cmd = frame.cmd;
   EyeTarget& target = frame.eye;
   VolumeTexture& volume = frame.volume;
   VKVOL_ASSIGN(EarlyTermination termination, EarlyTermination::start(frame, plan));
@@ -92,7 +92,7 @@ Result<void> ViewAligned::record(Frame& frame, const plan::FramePlan& plan, Shad
 
   const VkBuffer vb = bindings_.vertices.get();
   const VkPipelineLayout layout = bindings_.layout.get();
-  if (!termination.active()) {
+  if (!termination.active() && (!frame.chunked || frame.chunks <= 1)) {
     if (frame.timer) frame.timer->begin(cmd, PassKind::Eye);
     begin_scope(cmd, target.image(), VK_ATTACHMENT_LOAD_OP_CLEAR);
     // One draw for all slices: primitives blend in submission order, so back-to-front holds.
@@ -100,6 +100,32 @@ Result<void> ViewAligned::record(Frame& frame, const plan::FramePlan& plan, Shad
       record_draw(cmd, {pipeline, layout, set, vb, 0, std::uint32_t(slices.vertices.size())});
     end_scope(cmd);
     if (frame.timer) frame.timer->end(cmd);
+    return {};
+  }
+  if (!termination.active()) {
+    // Chunked back to front: one draw per chunk of slices, each in a scope of its own that loads
+    // what the previous chunk blended (the same primitives in the same order as one draw).
+    const std::size_t n = slices.count.size();
+    begin_scope(cmd, target.image(), VK_ATTACHMENT_LOAD_OP_CLEAR);
+    end_scope(cmd);
+    for (std::size_t i = 0; i < n;) {
+      const std::uint32_t chunk_first = slices.first[i];
+      std::uint32_t chunk_end = chunk_first;
+      do {
+        chunk_end = slices.first[i] + slices.count[i];  // slices are consecutive in the vertex buffer
+        ++i;
+      } while (i < n && (i * frame.chunks / n == (i - 1) * frame.chunks / n));
+      if (chunk_end > chunk_first) {
+        vk::BarrierBatch order;
+        order.transition(target.image(), vk::ImageUse::ColorAttachment);  // orders blends across scopes
+        order.record(cmd);
+        if (frame.timer) frame.timer->begin(cmd, PassKind::Eye);
+        draw_in_scope(cmd, target.image(), {pipeline, layout, set, vb, chunk_first, chunk_end - chunk_first});
+        if (frame.timer) frame.timer->end(cmd);
+      }
+      VKVOL_TRY(frame.slice_done(i, n));
+      cmd = frame.cmd;
+    }
     return {};
   }
 
@@ -115,6 +141,10 @@ Result<void> ViewAligned::record(Frame& frame, const plan::FramePlan& plan, Shad
   };
   skip_empty();
   while (i < count.size()) {
+    if (i > 0) {
+      VKVOL_TRY(frame.slice_done(i, count.size()));
+      cmd = frame.cmd;
+    }
     const std::uint32_t chunk_first = first[i];
     std::uint32_t chunk_end = chunk_first;
     for (int drawn = 0; i < count.size() && drawn < termination.interval(); skip_empty()) {

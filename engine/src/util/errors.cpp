@@ -16,6 +16,7 @@ const char* to_string(ErrorCode code) {
     case ErrorCode::Vulkan: return "Vulkan error";
     case ErrorCode::NoDevice: return "no Vulkan device";
     case ErrorCode::Internal: return "internal error";
+    case ErrorCode::Cancelled: return "cancelled";
   }
   return "error";
 }
