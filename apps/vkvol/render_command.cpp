@@ -369,7 +369,18 @@ int render(const RenderOptions& o) {
     where = engine->device().name;
     render_frame = [&](int k) -> Result<Image> {
       RenderStats stats;
-      VKVOL_ASSIGN(Image image, engine->render(tf, camera_of(k), lights_of(k), settings, &stats));
+      Image image;
+      if (frames == 1 && !o.quiet) {
+        // One frame: rendered in chunks so a long one shows its progress (an orbit reports frames).
+        Progress chunks("render", 1.0, {.delay_seconds = o.progress_now ? 0.0 : 0.5});
+        AsyncRenderOptions async;
+        async.on_progress = [&](double done) { chunks.update(done); };
+        VKVOL_ASSIGN(RenderTask task, engine->render_async(tf, camera_of(k), lights_of(k), settings, async));
+        VKVOL_ASSIGN(image, task.wait());
+        stats = task.stats();
+      } else {
+        VKVOL_ASSIGN(image, engine->render(tf, camera_of(k), lights_of(k), settings, &stats));
+      }
       gpu_ms += stats.gpu_ms;
       if (o.explain && k == 0)
         std::cout << "  measured: gpu " << stats.gpu_ms << " ms, host " << stats.host_ms << " ms, device memory "
@@ -702,7 +713,7 @@ Command render_command(RenderOptions& o) {
            flag::on("--reference", "render with the CPU reference instead of the GPU (no Vulkan needed)", o.reference),
            flag::reference_step("reference ray-march step, world units", "0 (a quarter voxel)", o.reference_step),
            flag::on("--quiet", "no progress lines on stderr (warnings and errors still print)", o.quiet),
-           flag::on("--progress", "report the progress of a reference render or an orbit from the start (by "
+           flag::on("--progress", "report the progress of a render, a reference render or an orbit from the start (by "
                     "default it shows once the work has run half a second)", o.progress_now),
            flag::on("--explain",
                     "print the render plan (passes, terms and why, buffers, device memory) to stdout, then render",

@@ -119,5 +119,29 @@ TEST(Progress, ReferenceRenderReportsOnATerminalAndThroughAPipe) {
   EXPECT_EQ(q.err, "");
 }
 
+// A GPU render reports its chunks (Engine::render_async) the same way, and writes the image the
+// quiet (blocking) render writes.
+TEST(Progress, GpuRenderReportsItsChunks) {
+  test::TempDir dir;
+  const std::vector<std::string> args = {"render", "--volume", "demo:cloud?n=48", "--size", "96x96",
+                                         "--technique", "half-angle", "--progress", "-o", dir.file("p.exr")};
+  const std::string tty = stderr_on_a_terminal(args);
+  EXPECT_NE(tty.find("vkvol: render ["), std::string::npos) << tty;
+  EXPECT_NE(tty.find('\r'), std::string::npos) << tty;
+  const auto piped = test::run_vkvol(args);
+  ASSERT_EQ(piped.exit_code, 0) << piped.err;
+  EXPECT_NE(piped.err.find("vkvol: render 100%"), std::string::npos) << piped.err;
+  EXPECT_NE(piped.err.find("vkvol: render  50%"), std::string::npos) << "a line per tenth: " << piped.err;
+  std::vector<std::string> quiet = args;
+  quiet.back() = dir.file("q.exr");
+  quiet.push_back("--quiet");
+  const auto q = test::run_vkvol(quiet);
+  ASSERT_EQ(q.exit_code, 0) << q.err;
+  EXPECT_EQ(q.err, "");
+  const auto a = read_exr(dir.file("p.exr")), b = read_exr(dir.file("q.exr"));
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(compare_images(*a, *b).rmse, 0.0);
+}
+
 }  // namespace
 }  // namespace vkvol

@@ -148,6 +148,8 @@ class RenderTask {
   // Blocks until the render ends; the image, or the error that stopped it. Once: later calls
   // return an InvalidArgument error.
   Result<Image> wait();
+  // What the render measured (RenderStats), once wait() returned its image.
+  RenderStats stats() const;
 
   struct State;
 

@@ -210,6 +210,7 @@ struct RenderTask::State {
   std::atomic<double> progress{0.0};
   std::atomic<bool> cancelled{false}, finished{false};
   std::optional<Result<Image>> result;  // written by the render thread before `finished`
+  RenderStats stats;
   bool taken = false;
   std::thread thread;
 };
@@ -242,7 +243,7 @@ Result<RenderTask> Engine::render_async(const TransferFunction& tf, const Camera
     Result<void> r = [&]() -> Result<void> {
       std::lock_guard lock(impl->mutex);
       if (s->cancelled) return make_error(ErrorCode::Cancelled, "the render was cancelled before it started");
-      return impl->render(s->tf, s->camera, s->lights, s->settings, nullptr, [&](const render::EyeTarget& eye) -> Result<void> {
+      return impl->render(s->tf, s->camera, s->lights, s->settings, &s->stats, [&](const render::EyeTarget& eye) -> Result<void> {
         VKVOL_ASSIGN(image, eye.read(*impl->ctx, s->settings.background));
         return {};
       }, &chunking);
@@ -276,6 +277,8 @@ RenderTask::~RenderTask() {
   cancel();
   if (state_->thread.joinable()) state_->thread.join();
 }
+
+RenderStats RenderTask::stats() const { return state_ && state_->finished ? state_->stats : RenderStats{}; }
 
 double RenderTask::progress() const { return state_ ? state_->progress.load() : 0.0; }
 bool RenderTask::done() const { return state_ && state_->finished.load(); }
