@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Sanitizer and fuzzing pass: builds the unit and stability tests with AddressSanitizer +
-# UndefinedBehaviorSanitizer into build-asan/ and runs them, then builds the libFuzzer targets
+# UndefinedBehaviorSanitizer into build-asan/ and runs them and the API fuzzer, then builds the libFuzzer targets
 # with Clang into build-fuzz/ and runs each for VKVOL_FUZZ_SECONDS (default 12) on its seed
 # corpus. Called by tools/test.sh; VKVOL_SKIP_SANITIZE=1 skips it.
 set -euo pipefail
@@ -14,8 +14,12 @@ export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=0:abort_on_error=1:strict_stri
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 
 cmake -S "$root" -B "$root/build-asan" -G Ninja -DVKVOL_SANITIZE=address,undefined >/dev/null
-cmake --build "$root/build-asan" -j "$jobs" --target vkvol_unit_tests vkvol_stability_tests
+cmake --build "$root/build-asan" -j "$jobs" --target vkvol_unit_tests vkvol_stability_tests vkvol_fuzz_api
 ctest --test-dir "$root/build-asan" --output-on-failure -j "$jobs" --timeout 900 -L 'unit|stability'
+# The public API with random values through set_volume, plan and render, on the engine built
+# with the sanitizers and validation on (a seeded random driver: GCC has no libFuzzer).
+echo "vkvol sanitize: driving the API with random values for ${seconds}s" >&2
+VKVOL_FUZZ_REPORT=1 "$root/build-asan/tests/vkvol_fuzz_api" -seconds="$seconds" -seed="${VKVOL_FUZZ_SEED:-1}" >&2
 
 installed="$(dpkg-query -W -f='${Status}\n' clang-14 libclang-rt-14-dev 2>/dev/null | grep -c "install ok installed" || true)"
 if [ "$installed" -ne 2 ]; then
