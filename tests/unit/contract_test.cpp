@@ -3,6 +3,7 @@
 // (Volume::set_value out of range).
 #include <gtest/gtest.h>
 
+#include "vkvol/image.h"
 #include "vkvol/result.h"
 #include "vkvol/volume.h"
 
@@ -28,6 +29,16 @@ TEST(ContractDeathTest, VoxelIndexOutOfRangeAborts) {
   EXPECT_DEATH((void)v.value(0, -1, 0), "outside dims");
   const Volume empty;
   EXPECT_DEATH((void)empty.value(0, 0, 0), "outside dims 0x0x0");
+}
+
+TEST(ContractDeathTest, PixelOutOfRangeAborts) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  Image image(3, 2);
+  EXPECT_DEATH((void)image.pixel(3, 0), "pixel \\(3, 0\\) outside 3x2");
+  EXPECT_DEATH(image.set_pixel(0, -1, glm::vec4(0.0f)), "outside 3x2");
+  Image inconsistent;
+  inconsistent.width = 4;  // sized without its pixels
+  EXPECT_DEATH((void)inconsistent.pixel(0, 0), "outside 4x0");
 }
 
 }  // namespace

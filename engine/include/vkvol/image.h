@@ -18,6 +18,7 @@ struct Image {
 
   Image() = default;
   Image(int w, int h) : width(w), height(h), rgba(static_cast<std::size_t>(w) * h * 4, 0.0f) {}
+  // A pixel outside width x height is a contract violation (vkvol/result.h): the process aborts.
   glm::vec4 pixel(int x, int y) const;
   void set_pixel(int x, int y, glm::vec4 v);
   bool all_finite() const;

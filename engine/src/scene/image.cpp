@@ -79,15 +79,23 @@ namespace {
 constexpr double kMaxPsnrDb = 999.0;
 }  // namespace
 
+namespace {
+std::size_t pixel_index(const Image& image, int x, int y) {
+  if (x < 0 || y < 0 || x >= image.width || y >= image.height ||
+      image.rgba.size() != std::size_t(image.width) * std::size_t(image.height) * 4)
+    contract_violation("Image pixel (" + std::to_string(x) + ", " + std::to_string(y) + ") outside " +
+                       std::to_string(image.width) + "x" + std::to_string(image.height));
+  return (std::size_t(y) * std::size_t(image.width) + std::size_t(x)) * 4;
+}
+}  // namespace
+
 glm::vec4 Image::pixel(int x, int y) const {
-  assert(x >= 0 && x < width && y >= 0 && y < height);
-  const float* p = &rgba[(std::size_t(y) * width + x) * 4];
+  const float* p = &rgba[pixel_index(*this, x, y)];
   return {p[0], p[1], p[2], p[3]};
 }
 
 void Image::set_pixel(int x, int y, glm::vec4 v) {
-  assert(x >= 0 && x < width && y >= 0 && y < height);
-  float* p = &rgba[(std::size_t(y) * width + x) * 4];
+  float* p = &rgba[pixel_index(*this, x, y)];
   p[0] = v.r;
   p[1] = v.g;
   p[2] = v.b;
