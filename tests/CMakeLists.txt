@@ -19,7 +19,8 @@ gtest_discover_tests(vkvol_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 6
 # Vulkan tests on the default device (lavapipe in CI), validation on.
 file(GLOB GPU_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gpu/*.cpp)
 add_executable(vkvol_gpu_tests ${GPU_SOURCES})
-target_link_libraries(vkvol_gpu_tests PRIVATE vkvol_test_support GTest::gtest_main)
+# Vulkan itself: the interop test is an application with its own instance and device.
+target_link_libraries(vkvol_gpu_tests PRIVATE vkvol_test_support GTest::gtest_main Vulkan::Vulkan)
 gtest_discover_tests(vkvol_gpu_tests PROPERTIES LABELS gpu DISCOVERY_TIMEOUT 60)
 
 # Hard cases (degenerate geometry, extreme opacity, hostile data) on the default device, validation on.

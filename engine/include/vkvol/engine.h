@@ -55,6 +55,8 @@ struct RenderStats {
 };
 
 class RenderTask;
+struct VulkanDevice;  // vkvol/vulkan_interop.h
+struct VulkanImageTarget;
 
 struct AsyncRenderOptions {
   // Command buffers the frame is split into, between slices (1..256): the steps of progress and
@@ -126,6 +128,10 @@ class Engine {
   explicit Engine(std::unique_ptr<Impl> impl);
   // vkvol/diagnostics.h reaches inside.
   friend Impl& engine_impl(Engine& engine);
+  friend Result<Engine> create_engine(const VulkanDevice& shared);
+  friend Result<void> render_to_image(Engine& engine, const TransferFunction& tf, const Camera& camera,
+                                      std::span<const Light> lights, const RenderSettings& settings,
+                                      const VulkanImageTarget& target, RenderStats* stats);
   std::unique_ptr<Impl> impl_;
 };
 

@@ -17,6 +17,7 @@
 #include "plan/frame_plan.h"
 #include "render/eye_target.h"
 #include "render/formats.h"
+#include "render/image_output.h"
 #include "render/frame.h"
 #include "render/gpu_timer.h"
 #include "render/transfer_texture.h"
@@ -24,6 +25,7 @@
 #include "vk/commands.h"
 #include "vk/context.h"
 #include "vkvol/diagnostics.h"
+#include "vkvol/vulkan_interop.h"
 
 namespace vkvol {
 
@@ -41,6 +43,7 @@ struct Engine::Impl {
   Techniques techniques;
   EngineTuning tuning;
   std::optional<render::PassTimer> timer;  // created when pass timing is first asked for
+  render::ImageOutput image_output;         // render_to_image
   FrameReplay replay;
 
   Result<plan::FramePlan> make_plan(const TransferFunction& tf, const TransferTable& baked, const Camera& camera,
@@ -87,13 +90,40 @@ Result<Engine> Engine::create(const EngineOptions& options) {
   return Engine(std::move(impl));
 }
 
-Result<std::vector<DeviceInfo>> Engine::list_devices() { return vk::Context::enumerate_devices(); }
-
 namespace {
 Error moved_from(const char* what) {
   return make_error(ErrorCode::InvalidArgument, std::string("Engine::") + what + ": this Engine was moved from");
 }
 }  // namespace
+
+Result<Engine> create_engine(const VulkanDevice& shared) {
+  auto impl = std::make_unique<Engine::Impl>();
+  VKVOL_ASSIGN(impl->ctx, vk::Context::adopt(shared.instance, shared.physical_device, shared.device, shared.queue,
+                                             shared.queue_family));
+  VKVOL_ASSIGN(impl->commands, vk::Commands::create(*impl->ctx));
+  VKVOL_ASSIGN(impl->frame_commands, vk::Commands::create(*impl->ctx));
+  return Engine(std::move(impl));
+}
+
+Result<void> render_to_image(Engine& engine, const TransferFunction& tf, const Camera& camera,
+                             std::span<const Light> lights, const RenderSettings& settings,
+                             const VulkanImageTarget& target, RenderStats* stats) {
+  Engine::Impl* impl = engine.impl_.get();
+  if (!impl) return moved_from("render_to_image");
+  std::lock_guard lock(impl->mutex);
+  // The target is checked against the settings' size before anything renders.
+  if (target.width != settings.width || target.height != settings.height)
+    return make_error(ErrorCode::InvalidArgument, "VulkanImageTarget: image is " + std::to_string(target.width) + "x" +
+                                                      std::to_string(target.height) + " but the settings ask for " +
+                                                      std::to_string(settings.width) + "x" +
+                                                      std::to_string(settings.height));
+  return impl->render(tf, camera, lights, settings, stats, [&](const render::EyeTarget&) {
+    return impl->image_output.write(*impl->ctx, impl->commands, impl->techniques.pipelines(), impl->eye,
+                                    settings.background, target);
+  });
+}
+
+Result<std::vector<DeviceInfo>> Engine::list_devices() { return vk::Context::enumerate_devices(); }
 
 const DeviceInfo& Engine::device() const {
   static const DeviceInfo none{};

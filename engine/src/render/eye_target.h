@@ -26,6 +26,7 @@ class EyeTarget {
   // (Re)creates the attachment and readback buffer when size or format change.
   Result<void> ensure(vk::Context& ctx, int width, int height, VkFormat format);
   vk::Image& image() { return image_; }
+  VkExtent3D extent() const { return image_.extent(); }
 
   // Copies the attachment to the readback buffer. Enters: ColorAttachment; leaves: TransferSrc.
   void record_readback(VkCommandBuffer cmd);

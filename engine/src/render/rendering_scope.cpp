@@ -13,13 +13,14 @@ VkRenderingAttachmentInfo stencil_attachment(const vk::Image& stencil, VkAttachm
   return info;
 }
 
+}  // namespace
+
 void set_viewport_and_scissor(VkCommandBuffer cmd, VkExtent3D extent) {
   const VkViewport viewport{0.0f, 0.0f, float(extent.width), float(extent.height), 0.0f, 1.0f};
   const VkRect2D scissor{{0, 0}, {extent.width, extent.height}};
   vkCmdSetViewport(cmd, 0, 1, &viewport);
   vkCmdSetScissor(cmd, 0, 1, &scissor);
 }
-}  // namespace
 
 void begin_stencil_scope(VkCommandBuffer cmd, const vk::Image& stencil) {
   const VkExtent3D extent = stencil.extent();

@@ -14,6 +14,8 @@ void begin_scope(VkCommandBuffer cmd, const vk::Image& image, VkAttachmentLoadOp
 // A scope with only a stencil attachment (loaded), for the saturation pass.
 void begin_stencil_scope(VkCommandBuffer cmd, const vk::Image& stencil);
 inline void end_scope(VkCommandBuffer cmd) { vkCmdEndRendering(cmd); }
+// Viewport and scissor covering `extent` (every pipeline here keeps both dynamic).
+void set_viewport_and_scissor(VkCommandBuffer cmd, VkExtent3D extent);
 
 // One slice pass: `count` vertices from `first` with one pipeline and descriptor set.
 struct SliceDraw {

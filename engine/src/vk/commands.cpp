@@ -98,6 +98,11 @@ Result<void> Commands::submit_and_wait() {
   return submit(0, used_);
 }
 
+Result<void> Commands::submit_and_wait(VkSemaphore wait, VkPipelineStageFlags2 wait_stage, VkSemaphore signal) {
+  VKVOL_TRY(end());
+  return submit(0, used_, wait, wait_stage, signal);
+}
+
 Result<void> Commands::submit_again_and_wait() {
   if (!ended_ || !reusable_)
     return make_error(ErrorCode::Internal, "command buffer submitted again without being recorded as reusable");
@@ -125,7 +130,8 @@ Result<void> Commands::submit_each(const AfterChunk& after_chunk) {
   return {};
 }
 
-Result<void> Commands::submit(std::size_t first, std::size_t last) {
+Result<void> Commands::submit(std::size_t first, std::size_t last, VkSemaphore wait, VkPipelineStageFlags2 wait_stage,
+                              VkSemaphore signal) {
   std::vector<VkCommandBufferSubmitInfo> infos;
   for (std::size_t i = first; i < last; ++i) {
     VkCommandBufferSubmitInfo info{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
@@ -135,6 +141,19 @@ Result<void> Commands::submit(std::size_t first, std::size_t last) {
   VkSubmitInfo2 submit{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
   submit.commandBufferInfoCount = std::uint32_t(infos.size());
   submit.pCommandBufferInfos = infos.data();
+  VkSemaphoreSubmitInfo waits{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO}, signals{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
+  if (wait) {
+    waits.semaphore = wait;
+    waits.stageMask = wait_stage;
+    submit.waitSemaphoreInfoCount = 1;
+    submit.pWaitSemaphoreInfos = &waits;
+  }
+  if (signal) {
+    signals.semaphore = signal;
+    signals.stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+    submit.signalSemaphoreInfoCount = 1;
+    submit.pSignalSemaphoreInfos = &signals;
+  }
   VKVOL_VK_CHECK(vkQueueSubmit2(ctx_->queue(), 1, &submit, fence_.get()));
   VkFence fence = fence_.get();
   VKVOL_VK_CHECK(vkWaitForFences(ctx_->device(), 1, &fence, VK_TRUE, std::numeric_limits<std::uint64_t>::max()));

@@ -29,6 +29,9 @@ class Commands {
 
   // Ends, submits every chunk at once, and waits for completion.
   Result<void> submit_and_wait();
+  // The same, waiting for `wait` (before `wait_stage`) and signalling `signal` (binary
+  // semaphores; either may be null).
+  Result<void> submit_and_wait(VkSemaphore wait, VkPipelineStageFlags2 wait_stage, VkSemaphore signal);
   // Submits the last recorded (reusable) buffer again, unchanged, and waits for completion.
   Result<void> submit_again_and_wait();
   // As the two above, one chunk at a time: after chunk i completes, after_chunk(i + 1, count) is
@@ -46,7 +49,8 @@ class Commands {
   Result<void> begin_buffer(VkCommandBuffer cmd);
   Result<void> end();
   // Submits chunks [first, last) and waits; reads the timestamps once the last chunk ran.
-  Result<void> submit(std::size_t first, std::size_t last);
+  Result<void> submit(std::size_t first, std::size_t last, VkSemaphore wait = VK_NULL_HANDLE,
+                      VkPipelineStageFlags2 wait_stage = 0, VkSemaphore signal = VK_NULL_HANDLE);
   Result<void> submit_each(const AfterChunk& after_chunk);
 
   Context* ctx_ = nullptr;

@@ -270,7 +270,40 @@ Result<std::unique_ptr<Context>> Context::create(const ContextOptions& options) 
   return ctx;
 }
 
+Result<std::unique_ptr<Context>> Context::adopt(VkInstance instance, VkPhysicalDevice physical_device,
+                                                VkDevice device, VkQueue queue, std::uint32_t queue_family) {
+  if (!instance || !physical_device || !device || !queue)
+    return make_error(ErrorCode::InvalidArgument, "VulkanDevice: instance, physical_device, device and queue must be set");
+  std::unique_ptr<Context> ctx(new Context());
+  ctx->adopted_ = true;
+  VKVOL_ASSIGN(auto all, candidates(instance));
+  const auto it = std::find_if(all.begin(), all.end(), [&](const Candidate& c) { return c.handle == physical_device; });
+  if (it == all.end())
+    return make_error(ErrorCode::InvalidArgument, "VulkanDevice: physical_device is not one of the instance's devices");
+  if (!it->usable) return make_error(ErrorCode::Unsupported, "VulkanDevice: device '" + it->info.name + "' " + it->why_not);
+  std::uint32_t qcount = 0;
+  vkGetPhysicalDeviceQueueFamilyProperties(physical_device, &qcount, nullptr);
+  std::vector<VkQueueFamilyProperties> families(qcount);
+  vkGetPhysicalDeviceQueueFamilyProperties(physical_device, &qcount, families.data());
+  if (queue_family >= qcount || !(families[queue_family].queueFlags & VK_QUEUE_GRAPHICS_BIT) ||
+      !(families[queue_family].queueFlags & VK_QUEUE_COMPUTE_BIT))
+    return make_error(ErrorCode::InvalidArgument, "VulkanDevice: queue family " + std::to_string(queue_family) +
+                                                      " does not exist or lacks graphics and compute");
+  ctx->instance_ = instance;
+  ctx->physical_device_ = physical_device;
+  ctx->device_ = device;
+  ctx->queue_ = queue;
+  ctx->queue_family_ = queue_family;
+  ctx->info_ = it->info;
+  vkGetPhysicalDeviceProperties(physical_device, &ctx->properties_);
+  vkGetPhysicalDeviceMemoryProperties(physical_device, &ctx->memory_properties_);
+  ctx->timestamps_supported_ =
+      families[queue_family].timestampValidBits > 0 && ctx->properties_.limits.timestampComputeAndGraphics;
+  return ctx;
+}
+
 Context::~Context() {
+  if (adopted_) return;  // the application's to destroy; every vkvol submission was waited for
   if (device_) {
     vkDeviceWaitIdle(device_);
     vkDestroyDevice(device_, nullptr);

@@ -24,6 +24,10 @@ struct ContextOptions {
 class Context {
  public:
   static Result<std::unique_ptr<Context>> create(const ContextOptions& options);
+  // A context on the application's objects, which it keeps owning (vkvol/vulkan_interop.h):
+  // checks the device and queue family, destroys nothing of theirs.
+  static Result<std::unique_ptr<Context>> adopt(VkInstance instance, VkPhysicalDevice physical_device,
+                                                VkDevice device, VkQueue queue, std::uint32_t queue_family);
   // Lists devices without creating a logical device.
   static Result<std::vector<DeviceInfo>> enumerate_devices();
   ~Context();
@@ -65,6 +69,7 @@ class Context {
   VkPhysicalDeviceMemoryProperties memory_properties_{};
   DeviceInfo info_;
   bool timestamps_supported_ = false;
+  bool adopted_ = false;  // the instance and device are the application's
   std::function<void(const std::string&)> on_message_;
   std::atomic<std::uint64_t> messages_{0};
   std::atomic<std::uint64_t> allocated_bytes_{0};
