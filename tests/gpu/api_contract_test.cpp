@@ -81,6 +81,16 @@ TEST_F(ApiContract, DegenerateCamerasAndLightsAreErrors) {
   c.fov_y_deg = 180.0;
   expect_error(c, light, "fov");
   c = camera_;
+  c.fov_y_deg = 0.0;
+  expect_error(c, light, "fov");
+  c = camera_;
+  c.position.y = std::nan("");
+  expect_error(c, light, "position");
+  c = camera_;
+  c.projection = Projection::Orthographic;
+  c.ortho_height = 0.0;
+  expect_error(c, light, "ortho");
+  c = camera_;
   c.near_plane = 5.0, c.far_plane = 1.0;
   expect_error(c, light, "far");
   Light bad = light;
