@@ -135,8 +135,8 @@ class Engine {
   std::unique_ptr<Impl> impl_;
 };
 
-// A render running on a thread of its own (Engine::render_async). Its methods may be called from
-// any thread.
+// A render running on a thread of its own (Engine::render_async). progress(), done() and cancel()
+// may be called from any thread at any time; wait() (and stats()) from one thread at a time.
 class RenderTask {
  public:
   RenderTask() = default;  // empty: wait() returns an error

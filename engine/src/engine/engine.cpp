@@ -111,12 +111,8 @@ Result<void> render_to_image(Engine& engine, const TransferFunction& tf, const C
   Engine::Impl* impl = engine.impl_.get();
   if (!impl) return moved_from("render_to_image");
   std::lock_guard lock(impl->mutex);
-  // The target is checked against the settings' size before anything renders.
-  if (target.width != settings.width || target.height != settings.height)
-    return make_error(ErrorCode::InvalidArgument, "VulkanImageTarget: image is " + std::to_string(target.width) + "x" +
-                                                      std::to_string(target.height) + " but the settings ask for " +
-                                                      std::to_string(settings.width) + "x" +
-                                                      std::to_string(settings.height));
+  // The target is checked before anything renders.
+  VKVOL_TRY(render::ImageOutput::check(*impl->ctx, settings.width, settings.height, target));
   return impl->render(tf, camera, lights, settings, stats, [&](const render::EyeTarget&) {
     return impl->image_output.write(*impl->ctx, impl->commands, impl->techniques.pipelines(), impl->eye,
                                     settings.background, target);

@@ -11,13 +11,12 @@
 
 namespace vkvol::render {
 
-Result<void> ImageOutput::check(vk::Context& ctx, const EyeTarget& eye, const VulkanImageTarget& target) {
+Result<void> ImageOutput::check(vk::Context& ctx, int width, int height, const VulkanImageTarget& target) {
   auto bad = [](const std::string& what) { return make_error(ErrorCode::InvalidArgument, "VulkanImageTarget: " + what); };
   if (!target.image) return bad("image is null");
-  const VkExtent3D e = eye.extent();
-  if (target.width != int(e.width) || target.height != int(e.height))
+  if (target.width != width || target.height != height)
     return bad("image is " + std::to_string(target.width) + "x" + std::to_string(target.height) +
-               " but the settings ask for " + std::to_string(e.width) + "x" + std::to_string(e.height));
+               " but the settings ask for " + std::to_string(width) + "x" + std::to_string(height));
   if (target.new_layout == VK_IMAGE_LAYOUT_UNDEFINED || target.new_layout == VK_IMAGE_LAYOUT_PREINITIALIZED)
     return bad("new_layout must be a layout an image can be left in (not UNDEFINED or PREINITIALIZED)");
   VkFormatProperties fp{};
@@ -30,7 +29,8 @@ Result<void> ImageOutput::check(vk::Context& ctx, const EyeTarget& eye, const Vu
 
 Result<void> ImageOutput::write(vk::Context& ctx, vk::Commands& commands, PipelineCache& pipelines, EyeTarget& eye,
                                 glm::dvec4 background, const VulkanImageTarget& target) {
-  VKVOL_TRY(check(ctx, eye, target));
+  const VkExtent3D e = eye.extent();
+  VKVOL_TRY(check(ctx, int(e.width), int(e.height), target));
   if (!layout_.get()) {
     VKVOL_ASSIGN(sampler_, vk::create_linear_clamp_sampler(ctx));
     const VkDescriptorSetLayoutBinding binding{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
@@ -80,7 +80,6 @@ Result<void> ImageOutput::write(vk::Context& ctx, vk::Commands& commands, Pipeli
   color.loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
   color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
   VkRenderingInfo rendering{VK_STRUCTURE_TYPE_RENDERING_INFO};
-  const VkExtent3D e = eye.extent();
   rendering.renderArea = {{0, 0}, {e.width, e.height}};
   rendering.layerCount = 1;
   rendering.colorAttachmentCount = 1;

@@ -14,9 +14,9 @@ namespace vkvol::render {
 
 class ImageOutput {
  public:
-  // Checks `target` against the eye buffer's size and the device's formats; nothing is recorded
-  // or submitted when it fails.
-  static Result<void> check(vk::Context& ctx, const EyeTarget& eye, const VulkanImageTarget& target);
+  // Checks `target` against the frame's size and the device's formats, so a render can refuse it
+  // before drawing anything.
+  static Result<void> check(vk::Context& ctx, int width, int height, const VulkanImageTarget& target);
   // After a frame left the eye buffer in TransferSrc use: writes `target` and waits for it. The
   // eye buffer is left in TransferSrc again, where a replayed frame expects it.
   Result<void> write(vk::Context& ctx, vk::Commands& commands, PipelineCache& pipelines, EyeTarget& eye,
