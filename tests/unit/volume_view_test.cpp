@@ -47,7 +47,10 @@ TEST(VolumeView, ReadsEveryElementTypeExactly) {
                ElementType::Float16, d),
         {-2.5, 0.0, 1024.0});
   check(packed(std::vector<float>{-1.5f, 0.25f, 3e38f}, ElementType::Float32, d), {-1.5, 0.25, double(3e38f)});
-  check(packed(std::vector<double>{-1e300, 0.1, 1e300}, ElementType::Float64, d), {-1e300, 0.1, 1e300});
+  check(packed(std::vector<double>{-1e30, 0.1, 1e30}, ElementType::Float64, d), {-1e30, 0.1, 1e30});
+  // Beyond the float range (the texture's): ±FLT_MAX.
+  const double fmax = std::numeric_limits<float>::max();
+  check(packed(std::vector<double>{-1e300, 0.1, 1e300}, ElementType::Float64, d), {-fmax, 0.1, fmax});
 }
 
 // Strides in bytes, any sign: a transposed view, and one flipped along y, read the same voxels as

@@ -300,9 +300,11 @@ TransferTable TransferFunction::bake(double value_min, double value_max, int siz
     table.domain_max = points.back().value;
   }
   if (!(table.domain_max > table.domain_min)) {
-    // A constant volume (or a single point): widen so to_unit() stays defined.
-    table.domain_min -= 0.5;
-    table.domain_max += 0.5;
+    // A constant volume (or a single point): widen so to_unit() stays defined, by at least what
+    // the value's magnitude can resolve (0.5 is lost on 1e20).
+    const double pad = std::max(0.5, std::abs(table.domain_min) * 1e-6);
+    table.domain_min -= pad;
+    table.domain_max += pad;
   }
 
   // Point values in the table's coordinate: data values, or fractions of [value_min, value_max].

@@ -137,7 +137,15 @@ void read_raw_row(const VolumeView& view, const std::array<std::int64_t, 3>& str
     case ElementType::UInt32: return read_elements<std::uint32_t>(row, strides[0], n, out);
     case ElementType::Float16: return read_elements<std::uint16_t>(row, strides[0], n, out);
     case ElementType::Float32: return read_elements<float>(row, strides[0], n, out);
-    case ElementType::Float64: return read_elements<double>(row, strides[0], n, out);
+    case ElementType::Float64: {
+      // The texture holds floats: doubles beyond their range read as ±FLT_MAX, so the range the
+      // engine computes is the one the texture has.
+      read_elements<double>(row, strides[0], n, out);
+      constexpr double kMax = std::numeric_limits<float>::max();
+      for (int i = 0; i < n; ++i)
+        if (std::isfinite(out[i])) out[i] = std::clamp(out[i], -kMax, kMax);
+      return;
+    }
   }
 }
 

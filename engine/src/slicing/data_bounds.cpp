@@ -53,9 +53,12 @@ DataBounds tight_data_bounds(const BrickRanges& ranges, const TransferTable& tab
   for (int i = 0; i < n; ++i) visible_upto[i + 1] = visible_upto[i] + (table.entries[i].a > 0.0f ? 1 : 0);
   const double scale = double(n - 1);
   auto reaches_visible = [&](double lo, double hi) {
+    const double u_lo = table.to_unit(lo), u_hi = table.to_unit(hi);
+    // A coordinate the table cannot place (a domain wider than double can divide): keep the brick.
+    if (std::isnan(u_lo) || std::isnan(u_hi)) return true;
     // One extra entry each side: the GPU maps values to table coordinates in float.
-    const double a = std::floor(std::clamp(table.to_unit(lo), 0.0, 1.0) * scale) - 1.0;
-    const double b = std::ceil(std::clamp(table.to_unit(hi), 0.0, 1.0) * scale) + 1.0;
+    const double a = std::floor(std::clamp(u_lo, 0.0, 1.0) * scale) - 1.0;
+    const double b = std::ceil(std::clamp(u_hi, 0.0, 1.0) * scale) + 1.0;
     const int i0 = int(std::clamp(a, 0.0, scale)), i1 = int(std::clamp(b, 0.0, scale));
     return visible_upto[i1 + 1] - visible_upto[i0] > 0;
   };
