@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -88,7 +89,9 @@ TEST_F(AsyncRender, CancelAtTenPercentStopsWithinAChunkAndTheNextFrameIsRight) {
   ASSERT_TRUE(started.ok()) << started.error().message;
   RenderTask task = std::move(started).value();
   while (task.progress() < 0.1 && !task.done()) std::this_thread::sleep_for(std::chrono::microseconds(200));
-  const int at_cancel = chunks_seen.load();
+  // Chunks finished when cancelled, from progress (published before on_progress runs, so a count
+  // of on_progress calls read here could lag it by one).
+  const int at_cancel = int(std::lround(task.progress() * kChunks));
   const auto cancel_time = std::chrono::steady_clock::now();
   task.cancel();
   const auto result = task.wait();

@@ -258,13 +258,18 @@ TEST(VulkanInterop, RendersIntoTheApplicationsImageOnItsOwnDevice) {
     auto expected = engine.render(tf, camera, {&light, 1}, settings);
     ASSERT_TRUE(expected.ok()) << expected.error().message;
 
+    // Into an image of the application's, left ready for its copy to the host.
+    auto to_image = [&](VkImage image, VkFormat format, int width, VkSemaphore wait, VkSemaphore signal) {
+      return render_to_image(engine, tf, camera, {&light, 1}, settings,
+                             {image, format, width, 30, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                              wait, signal});
+    };
+
     // A float image, after an "acquire" semaphore, signalling when written.
     const VkImage float_image = app.image(VK_FORMAT_R32G32B32A32_SFLOAT, 40, 30);
     const VkSemaphore acquired = app.semaphore(), rendered = app.semaphore();
     app.signal(acquired);
-    const auto r = render_to_image(engine, tf, camera, {&light, 1}, settings,
-                                   {float_image, VK_FORMAT_R32G32B32A32_SFLOAT, 40, 30, VK_IMAGE_LAYOUT_UNDEFINED,
-                                    VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, acquired, rendered});
+    const auto r = to_image(float_image, VK_FORMAT_R32G32B32A32_SFLOAT, 40, acquired, rendered);
     ASSERT_TRUE(r.ok()) << r.error().message;
     const auto floats = app.read(float_image, 40, 30, 16, rendered);
     double max_diff = 0.0;
@@ -278,9 +283,7 @@ TEST(VulkanInterop, RendersIntoTheApplicationsImageOnItsOwnDevice) {
 
     // An 8-bit unorm image without semaphores: the frame quantised.
     const VkImage bytes_image = app.image(VK_FORMAT_R8G8B8A8_UNORM, 40, 30);
-    const auto r8 = render_to_image(engine, tf, camera, {&light, 1}, settings,
-                                    {bytes_image, VK_FORMAT_R8G8B8A8_UNORM, 40, 30, VK_IMAGE_LAYOUT_UNDEFINED,
-                                     VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_NULL_HANDLE, VK_NULL_HANDLE});
+    const auto r8 = to_image(bytes_image, VK_FORMAT_R8G8B8A8_UNORM, 40, VK_NULL_HANDLE, VK_NULL_HANDLE);
     ASSERT_TRUE(r8.ok()) << r8.error().message;
     const auto bytes = app.read(bytes_image, 40, 30, 4, VK_NULL_HANDLE);
     int worst = 0;
@@ -298,9 +301,7 @@ TEST(VulkanInterop, RendersIntoTheApplicationsImageOnItsOwnDevice) {
     EXPECT_EQ(compare_images(*again, *expected).rmse, 0.0);
 
     // A target of the wrong size is refused before anything is submitted.
-    const auto wrong = render_to_image(engine, tf, camera, {&light, 1}, settings,
-                                       {bytes_image, VK_FORMAT_R8G8B8A8_UNORM, 41, 30, VK_IMAGE_LAYOUT_UNDEFINED,
-                                        VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_NULL_HANDLE, VK_NULL_HANDLE});
+    const auto wrong = to_image(bytes_image, VK_FORMAT_R8G8B8A8_UNORM, 41, VK_NULL_HANDLE, VK_NULL_HANDLE);
     ASSERT_FALSE(wrong.ok());
     EXPECT_NE(wrong.error().message.find("settings ask for 40x30"), std::string::npos) << wrong.error().message;
   }  // the engine goes first: it destroys only its own objects, on the application's device

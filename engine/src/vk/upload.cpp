@@ -9,39 +9,27 @@ namespace vkvol::vk {
 
 Result<void> upload_image(Context& ctx, Commands& commands, Image& image, std::span<const std::byte> texels,
                           ImageUse final_use) {
-  VKVOL_ASSIGN(Buffer staging, Buffer::create(ctx, texels.size(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
-                                              BufferKind::Staging, "staging buffer"));
-  std::memcpy(staging.mapped(), texels.data(), texels.size());
-  VKVOL_TRY(staging.flush(ctx));
-
-  VKVOL_ASSIGN(VkCommandBuffer cmd, commands.begin());
-  BarrierBatch to_dst;
-  image.set_use(ImageUse::Undefined);  // the whole image is overwritten
-  to_dst.transition(image, ImageUse::TransferDst);
-  to_dst.record(cmd);
-
-  VkBufferImageCopy region{};
-  region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, image.layers()};
-  region.imageExtent = image.extent();
-  vkCmdCopyBufferToImage(cmd, staging.get(), image.get(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
-
-  BarrierBatch to_final;
-  to_final.transition(image, final_use);
-  to_final.record(cmd);
-  return commands.submit_and_wait();
+  // One slab holding every slice: a single copy from one staging buffer.
+  const auto copy = [&](int z0, int z1, std::span<std::byte> dst) {
+    const std::size_t slice_bytes = dst.size() / std::size_t(z1 - z0);
+    std::memcpy(dst.data(), texels.data() + std::size_t(z0) * slice_bytes, dst.size());
+  };
+  return upload_image_slabs(ctx, commands, image, copy, final_use, texels.size());
 }
 
 Result<void> upload_image_slabs(Context& ctx, Commands& commands, Image& image, const SlabFill& fill,
                                 ImageUse final_use, std::size_t staging_bytes) {
   const VkExtent3D e = image.extent();
   const std::size_t slice_bytes = std::size_t(e.width) * e.height * texel_bytes(image.format());
-  const int depth = int(e.depth);
-  const int slab = std::clamp(int(staging_bytes / std::max<std::size_t>(slice_bytes, 1)), 1, depth);
+  // Slices are depth slices of a 3D image or the layers of an array (one of the two is 1).
+  const bool layered = e.depth == 1;
+  const int slices = layered ? int(image.layers()) : int(e.depth);
+  const int slab = std::clamp(int(staging_bytes / std::max<std::size_t>(slice_bytes, 1)), 1, slices);
   VKVOL_ASSIGN(Buffer staging, Buffer::create(ctx, slice_bytes * std::size_t(slab), VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
                                               BufferKind::Staging, "staging buffer"));
   image.set_use(ImageUse::Undefined);  // the whole image is overwritten
-  for (int z0 = 0; z0 < depth; z0 += slab) {
-    const int z1 = std::min(depth, z0 + slab);
+  for (int z0 = 0; z0 < slices; z0 += slab) {
+    const int z1 = std::min(slices, z0 + slab);
     // The previous slab's copy has completed (submit_and_wait), so the buffer is free to refill.
     fill(z0, z1, {static_cast<std::byte*>(staging.mapped()), slice_bytes * std::size_t(z1 - z0)});
     VKVOL_TRY(staging.flush(ctx));
@@ -50,11 +38,12 @@ Result<void> upload_image_slabs(Context& ctx, Commands& commands, Image& image, 
     to_dst.transition(image, ImageUse::TransferDst);
     to_dst.record(cmd);
     VkBufferImageCopy region{};
-    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-    region.imageOffset = {0, 0, z0};
-    region.imageExtent = {e.width, e.height, std::uint32_t(z1 - z0)};
+    const std::uint32_t count = std::uint32_t(z1 - z0);
+    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, layered ? std::uint32_t(z0) : 0u, layered ? count : 1u};
+    region.imageOffset = {0, 0, layered ? 0 : z0};
+    region.imageExtent = {e.width, e.height, layered ? 1u : count};
     vkCmdCopyBufferToImage(cmd, staging.get(), image.get(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
-    if (z1 == depth) {
+    if (z1 == slices) {
       BarrierBatch to_final;
       to_final.transition(image, final_use);
       to_final.record(cmd);

@@ -16,10 +16,10 @@ namespace vkvol::vk {
 Result<void> upload_image(Context& ctx, Commands& commands, Image& image, std::span<const std::byte> texels,
                           ImageUse final_use);
 
-// Fills the whole of a one-layer `image` a slab of depth slices at a time through one staging
-// buffer of at most about `staging_bytes` (one slice at least), so the host holds one slab however
-// large the image: fill(z0, z1, dst) writes slices z0..z1−1, tightly packed, into dst. Enters: any
-// use; leaves: final_use. Waits for completion.
+// Fills the whole of `image` a slab of slices (the depth slices of a 3D image, or its layers) at a
+// time through one staging buffer of at most about `staging_bytes` (one slice at least), so the
+// host holds one slab however large the image: fill(z0, z1, dst) writes slices z0..z1−1, tightly
+// packed, into dst. Enters: any use; leaves: final_use. Waits for completion.
 using SlabFill = std::function<void(int z0, int z1, std::span<std::byte> dst)>;
 Result<void> upload_image_slabs(Context& ctx, Commands& commands, Image& image, const SlabFill& fill,
                                 ImageUse final_use, std::size_t staging_bytes = std::size_t(16) << 20);
