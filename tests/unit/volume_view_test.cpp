@@ -10,6 +10,9 @@
 #include <vector>
 
 #include "scene/voxel_rows.h"
+#include "vkvol/histogram.h"
+#include "vkvol/scene.h"
+#include "vkvol/volume_io.h"
 #include "vkvol/volume_view.h"
 
 namespace vkvol {
@@ -157,6 +160,69 @@ TEST(VolumeView, OwnerLivesAsLongAsACopyOfTheView) {
   EXPECT_FALSE(watch.expired()) << "the copy keeps the owner";
   copy = VolumeView{};
   EXPECT_TRUE(watch.expired()) << "the last copy releases it";
+}
+
+// What resolving a scene needs of a volume, from a view of the application's memory (the Python
+// binding's path) and from a Volume (the CLI's), must agree: same histogram, same framing, same
+// transfer function, so the two render the same pixels.
+TEST(VolumeView, ResolvesAScenesDefaultsAsItsVolumeDoes) {
+  for (const char* demo : {"demo:cloud?n=24", "demo:shell?n=20"}) {
+    const Volume volume = make_demo_volume(demo).value();
+    // The same values laid out z-flipped in memory the application owns.
+    const glm::ivec3 d = volume.dims();
+    std::vector<float> flipped(volume.voxel_count());
+    const auto* src = reinterpret_cast<const float*>(volume.data());
+    const std::size_t plane = std::size_t(d.x) * std::size_t(d.y);
+    for (int k = 0; k < d.z; ++k)
+      std::memcpy(&flipped[std::size_t(d.z - 1 - k) * plane], src + std::size_t(k) * plane, plane * sizeof(float));
+    VolumeView view;
+    view.data = &flipped[std::size_t(d.z - 1) * plane];
+    view.dims = d;
+    view.strides = {4, 4 * d.x, -4 * std::int64_t(plane)};
+    view.spacing = volume.spacing();
+    view.origin = volume.origin();
+
+    const Histogram a = Histogram::of(volume), b = Histogram::of(view);
+    EXPECT_EQ(a.counts(), b.counts()) << demo;
+    EXPECT_EQ(a.value_min(), b.value_min());
+    EXPECT_EQ(a.value_max(), b.value_max());
+    EXPECT_EQ(a.integer_valued(), b.integer_valued());
+
+    Scene scene;
+    scene.camera.direction = glm::dvec3(0.3, -0.4, -1.0);
+    const ResolvedScene from_volume = resolve_scene(scene, volume).value();
+    const ResolvedScene from_view = resolve_scene(scene, view, b).value();
+    EXPECT_EQ(from_volume.tf, from_view.tf) << demo;
+    EXPECT_EQ(from_volume.tf_source, from_view.tf_source);
+    EXPECT_EQ(from_volume.camera, from_view.camera);
+    scene.preset = "density";
+    scene.window_level = glm::dvec2(0.5, 0.4);
+    EXPECT_EQ(resolve_scene(scene, volume).value().tf, resolve_scene(scene, view, b).value().tf);
+  }
+}
+
+TEST(VolumeView, HistogramAndFramingTakeNonFiniteValuesAsTheTextureDoes) {
+  // A visible cube in a NaN fog: NaN renders as the smallest value (transparent), so the framing
+  // is the cube's, and the histogram counts the NaNs at the minimum.
+  const glm::ivec3 d(12, 10, 8);
+  std::vector<float> v(std::size_t(d.x * d.y * d.z), std::numeric_limits<float>::quiet_NaN());
+  for (int k = 2; k < 5; ++k)
+    for (int j = 3; j < 6; ++j)
+      for (int i = 4; i < 7; ++i) v[std::size_t((k * d.y + j) * d.x + i)] = 1.0f;
+  v[0] = 0.0f;
+  VolumeView view;
+  view.data = v.data();
+  view.dims = d;
+  const Histogram h = Histogram::of(view);
+  EXPECT_EQ(h.total(), v.size());
+  EXPECT_EQ(h.value_min(), 0.0);
+  EXPECT_EQ(h.value_max(), 1.0);
+  TransferFunction tf;
+  tf.normalized = true;
+  tf.points = {{0.0, glm::dvec3(1.0), 0.0}, {0.5, glm::dvec3(1.0), 0.0}, {1.0, glm::dvec3(1.0), 0.5}};
+  const Box framed = visible_bounds(view, tf);
+  EXPECT_EQ(framed.min, glm::dvec3(3.0, 2.0, 1.0));
+  EXPECT_EQ(framed.max, glm::dvec3(7.0, 6.0, 5.0));
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 namespace vkvol {
 
 class Volume;
+struct VolumeView;
 
 // A peak of the distribution: air in CT, background in MRI, solvent in a cryo-EM map, bulk in a
 // density.
@@ -29,6 +30,10 @@ class Histogram {
   // One pass over the voxels, and up to three more while outliers squeeze the central 99.9 %
   // into fewer than 64 bins. Non-finite voxels are not counted.
   static Histogram of(const Volume& volume);
+  // The same of an application's memory, of the values as the texture holds them (the rule for
+  // non-finite values in vkvol/volume_view.h: they count as the extremes). An invalid view gives
+  // an empty histogram.
+  static Histogram of(const VolumeView& view);
 
   double value_min() const { return min_; }
   double value_max() const { return max_; }
@@ -55,6 +60,9 @@ class Histogram {
   std::vector<HistogramMode> modes(std::size_t max_modes = 4) const;
 
  private:
+  template <class ForEachValue>
+  static Histogram build(bool integer, const ForEachValue& for_each_value);
+
   double min_ = 0.0, max_ = 0.0, mean_ = 0.0, stddev_ = 0.0;
   double low_ = 0.0, high_ = 1.0;
   bool integer_ = false;

@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "vkvol/histogram.h"
+#include "vkvol/math.h"
 #include "vkvol/result.h"
 #include "vkvol/transfer_function.h"
 #include "vkvol/volume.h"
@@ -26,6 +27,8 @@ const Preset* find_preset(std::string_view name);
 
 // The preset fitted to `volume`; InvalidArgument naming the presets for an unknown name.
 Result<TransferFunction> make_preset(std::string_view name, const Volume& volume);
+// The same from a volume's histogram and voxel spacing (for a VolumeView: Histogram::of(view)).
+Result<TransferFunction> make_preset(std::string_view name, const Histogram& histogram, glm::dvec3 spacing);
 
 // What vkvol renders a volume with when no transfer function is given, and why.
 struct DefaultTransfer {
@@ -34,6 +37,7 @@ struct DefaultTransfer {
   std::string reason;  // one line: what in the data chose it
 };
 DefaultTransfer default_transfer_function(const Volume& volume);
+DefaultTransfer default_transfer_function(const Histogram& histogram, glm::dvec3 spacing);
 
 // Whether the values look like CT in Hounsfield units: air near −1000 (at least 2 % of the voxels
 // within ±100 of it), soft tissue and water near 0 (at least 1 % within ±200), nothing below

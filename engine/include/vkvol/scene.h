@@ -14,6 +14,7 @@
 #include "vkvol/result.h"
 #include "vkvol/transfer_function.h"
 #include "vkvol/volume_io.h"
+#include "vkvol/volume_view.h"
 
 namespace vkvol {
 
@@ -89,10 +90,14 @@ struct ResolvedScene {
 // hides (background, air, a head rest below its threshold) or the crop removes takes no room in
 // the picture.
 Result<ResolvedScene> resolve_scene(const Scene& scene, const Volume& volume);
+// The same for a volume in the application's memory, given its histogram (Histogram::of(view),
+// which the caller keeps for the next frame: it costs several passes over the voxels).
+Result<ResolvedScene> resolve_scene(const Scene& scene, const VolumeView& volume, const Histogram& histogram);
 
 // The part of the volume's box that `tf` makes visible: the voxels with non-zero opacity, grown
 // by one voxel for interpolation; the whole box when none is. One pass over the voxels.
 Box visible_bounds(const Volume& volume, const TransferFunction& tf);
+Box visible_bounds(const VolumeView& volume, const TransferFunction& tf);
 
 // Parses a scene. Relative paths inside it are resolved against `base_dir`. Unknown keys and bad
 // values are errors naming the key and `source`.

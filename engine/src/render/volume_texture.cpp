@@ -93,7 +93,11 @@ Result<VolumeTexture> VolumeTexture::upload(vk::Context& ctx, vk::Commands& comm
         encode_row(format, t.sample_bias_, values.data(), d.x, out);
       }
   };
-  VKVOL_TRY(vk::upload_image_slabs(ctx, commands, t.image_, fill, vk::ImageUse::SampledFragment));
+  // Staging of a sixteenth of the texture (1 to 16 MiB): on a CPU driver the texture is host memory
+  // already, so what an upload adds on top stays a small fraction of the volume.
+  const std::size_t texture_bytes = row_bytes * std::size_t(d.y) * std::size_t(d.z);
+  const std::size_t staging_bytes = std::clamp(texture_bytes / 16, std::size_t(1) << 20, std::size_t(16) << 20);
+  VKVOL_TRY(vk::upload_image_slabs(ctx, commands, t.image_, fill, vk::ImageUse::SampledFragment, staging_bytes));
 
   t.bounds_ = view.bounds();
   t.value_min_ = volume.range().min;

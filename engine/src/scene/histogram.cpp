@@ -1,3 +1,4 @@
+#include "scene/voxel_rows.h"
 #include "vkvol/histogram.h"
 
 #include <algorithm>
@@ -36,12 +37,32 @@ std::vector<double> gaussian_smooth(const std::vector<std::uint64_t>& counts, do
 }  // namespace
 
 Histogram Histogram::of(const Volume& volume) {
+  return build(volume.type() != VoxelType::Float32, [&](const auto& f) { volume.for_each_value(f); });
+}
+
+Histogram Histogram::of(const VolumeView& view) {
+  if (!view.validate().ok()) return build(false, [](const auto&) {});
+  const VoxelRows rows(view);
+  const bool integer = view.type != ElementType::Float16 && view.type != ElementType::Float32 &&
+                       view.type != ElementType::Float64;
+  std::vector<double> row(std::size_t(view.dims.x));
+  return build(integer, [&](const auto& f) {
+    for (int k = 0; k < view.dims.z; ++k)
+      for (int j = 0; j < view.dims.y; ++j) {
+        rows.read(j, k, row.data());
+        for (double v : row) f(v);
+      }
+  });
+}
+
+template <class ForEachValue>
+Histogram Histogram::build(bool integer, const ForEachValue& for_each_value) {
   Histogram h;
-  h.integer_ = volume.type() != VoxelType::Float32;
+  h.integer_ = integer;
   // Range, mean and spread in one pass (shifted by the first value against cancellation).
   double lo = INFINITY, hi = -INFINITY, shift = NAN, sum = 0.0, sum_sq = 0.0;
   std::uint64_t n = 0;
-  volume.for_each_value([&](double v) {
+  for_each_value([&](double v) {
     if (!std::isfinite(v)) return;
     if (std::isnan(shift)) shift = v;
     lo = std::min(lo, v);
@@ -79,7 +100,7 @@ Histogram Histogram::of(const Volume& volume) {
     h.counts_.assign(std::size_t(bins), 0);
     h.below_ = h.above_ = 0;
     const double scale = double(bins) / (span_high - span_low);
-    volume.for_each_value([&](double v) {
+    for_each_value([&](double v) {
       if (!std::isfinite(v)) return;
       if (v < span_low) {
         ++h.below_;

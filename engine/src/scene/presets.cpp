@@ -16,10 +16,7 @@ std::string number(double v) { return util::short_number(v); }
 double linear(double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); }
 glm::dvec3 srgb(double r, double g, double b) { return {linear(r), linear(g), linear(b)}; }
 
-double voxel_length(const Volume& v) {
-  const glm::dvec3 s = v.spacing();
-  return std::min({s.x, s.y, s.z});
-}
+double voxel_length(glm::dvec3 s) { return std::min({s.x, s.y, s.z}); }
 
 std::string percent(double fraction) {
   std::ostringstream out;
@@ -198,8 +195,11 @@ bool looks_like_ct(const Histogram& h) {
 }
 
 Result<TransferFunction> make_preset(std::string_view name, const Volume& volume) {
-  const double l = voxel_length(volume);
-  const Histogram& h = volume.histogram();
+  return make_preset(name, volume.histogram(), volume.spacing());
+}
+
+Result<TransferFunction> make_preset(std::string_view name, const Histogram& h, glm::dvec3 spacing) {
+  const double l = voxel_length(spacing);
   if (name == "auto") return along(structure_span(h), kAutoStops, l);
   if (name == "mr-default") return along(structure_span(h), kMrStops, l);
   if (name == "ct-bone") return ct_bone(l);
@@ -213,18 +213,21 @@ Result<TransferFunction> make_preset(std::string_view name, const Volume& volume
 }
 
 DefaultTransfer default_transfer_function(const Volume& volume) {
-  const Histogram& h = volume.histogram();
+  return default_transfer_function(volume.histogram(), volume.spacing());
+}
+
+DefaultTransfer default_transfer_function(const Histogram& h, glm::dvec3 spacing) {
   DefaultTransfer d;
   if (looks_like_ct(h)) {
     d.preset = "ct-bone";
-    d.tf = ct_bone(voxel_length(volume));
+    d.tf = ct_bone(voxel_length(spacing));
     d.reason = "the values look like CT in Hounsfield units (" +
                percent(h.fraction_below(-900.0) - h.fraction_below(-1100.0)) + " of voxels are air near -1000)";
     return d;
   }
   const StructureSpan span = structure_span(h);
   d.preset = "auto";
-  d.tf = along(span, kAutoStops, voxel_length(volume));
+  d.tf = along(span, kAutoStops, voxel_length(spacing));
   d.reason = span.reason;
   return d;
 }

@@ -350,21 +350,26 @@ RenderSettings scene_render_defaults() {
 }
 
 Result<ResolvedScene> resolve_scene(const Scene& scene, const Volume& volume) {
+  return resolve_scene(scene, VolumeView(volume), volume.histogram());
+}
+
+Result<ResolvedScene> resolve_scene(const Scene& scene, const VolumeView& volume, const Histogram& histogram) {
+  VKVOL_TRY(volume.validate());
   ResolvedScene r;
   if (scene.transfer_function) {
     r.tf = *scene.transfer_function;
     r.tf_source = "the scene's transfer function";
   } else if (!scene.preset.empty()) {
-    VKVOL_ASSIGN(r.tf, make_preset(scene.preset, volume));
+    VKVOL_ASSIGN(r.tf, make_preset(scene.preset, histogram, volume.spacing));
     r.tf_source = "preset " + scene.preset;
   } else {
-    DefaultTransfer d = default_transfer_function(volume);
+    DefaultTransfer d = default_transfer_function(histogram, volume.spacing);
     r.tf = std::move(d.tf);
     r.tf_source = "default " + d.preset + ": " + d.reason;
   }
   if (scene.window_level) {
-    VKVOL_ASSIGN(r.tf, r.tf.windowed(scene.window_level->x, scene.window_level->y, volume.value_min(),
-                                     volume.value_max()));
+    VKVOL_ASSIGN(r.tf, r.tf.windowed(scene.window_level->x, scene.window_level->y, histogram.value_min(),
+                                     histogram.value_max()));
     r.tf_source += ", window " + number_text(scene.window_level->x) + " at level " + number_text(scene.window_level->y);
   }
   if (scene.surface) {
@@ -376,7 +381,7 @@ Result<ResolvedScene> resolve_scene(const Scene& scene, const Volume& volume) {
   if (scene.crop_voxels) {
     if (scene.render.crop)
       return make_error(ErrorCode::InvalidArgument, "give the crop box once: in world units or in voxels, not both");
-    const auto world = [&](glm::dvec3 index) { return volume.origin() + index * volume.spacing(); };
+    const auto world = [&](glm::dvec3 index) { return volume.origin + index * volume.spacing; };
     r.settings.crop = CropBox{world(scene.crop_voxels->min), world(scene.crop_voxels->max)};
   }
   VKVOL_TRY(r.settings.validate());
