@@ -7,6 +7,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools glslang-tools
   libglm-dev libopenexr-dev libpng-dev zlib1g-dev nlohmann-json3-dev libvtk9-dev libgtest-dev valgrind
+  python3-dev python3-venv
 )
 
 missing=()

@@ -1,14 +1,24 @@
 #!/usr/bin/env bash
 # Builds vkvol and runs the whole test suite (unit, GPU on the default Vulkan device with
-# validation, CLI, stability, embedding), installing dependencies first, then valgrind memcheck
-# over the loaders and the CLI error table (tools/valgrind.sh) and the sanitizer and fuzzing pass
-# (tools/sanitize.sh). Extra arguments go to ctest and skip those passes, as does
-# VKVOL_SKIP_SANITIZE=1.
+# validation, CLI, stability, embedding), installing dependencies first, then the Python package's
+# tests in a virtual environment (tools/python.sh), valgrind memcheck over the loaders and the CLI
+# error table (tools/valgrind.sh) and the sanitizer and fuzzing pass (tools/sanitize.sh). Extra
+# arguments go to ctest and skip those passes; VKVOL_SKIP_SANITIZE=1 skips the last two. Each
+# pass says how long it took, so the suite's time (CI allows 20 minutes) stays visible.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-"$root/tools/build.sh"
-ctest --test-dir "$root/build" --output-on-failure -j "$(nproc)" --timeout 900 "$@"
-if [ $# -eq 0 ] && [ "${VKVOL_SKIP_SANITIZE:-0}" != 1 ]; then
-  "$root/tools/valgrind.sh"
-  "$root/tools/sanitize.sh"
+timed() {
+  local start=$SECONDS
+  "$@"
+  echo "vkvol test: $(basename "$1") took $((SECONDS - start)) s" >&2
+}
+timed "$root/tools/build.sh"
+timed ctest --test-dir "$root/build" --output-on-failure -j "$(nproc)" --timeout 900 "$@"
+if [ $# -eq 0 ]; then
+  timed "$root/tools/python.sh"
 fi
+if [ $# -eq 0 ] && [ "${VKVOL_SKIP_SANITIZE:-0}" != 1 ]; then
+  timed "$root/tools/valgrind.sh"
+  timed "$root/tools/sanitize.sh"
+fi
+echo "vkvol test: all passed in $SECONDS s" >&2
