@@ -2,7 +2,7 @@
 # Sanitizer and fuzzing pass: builds the unit and stability tests with AddressSanitizer +
 # UndefinedBehaviorSanitizer into build-asan/ and runs them and the API fuzzer, then builds the libFuzzer targets
 # with Clang into build-fuzz/ and runs each for VKVOL_FUZZ_SECONDS (default 12) on its seed
-# corpus. Called by tools/test.sh; VKVOL_SKIP_SANITIZE=1 skips it.
+# corpus, one per core at a time. Called by tools/test.sh; VKVOL_SKIP_SANITIZE=1 skips it.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 jobs="$(nproc)"
@@ -13,13 +13,18 @@ seconds="${VKVOL_FUZZ_SECONDS:-12}"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=0:abort_on_error=1:strict_string_checks=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 
+say_time() { echo "vkvol sanitize: $1 in $((SECONDS - phase)) s" >&2; phase=$SECONDS; }
+phase=$SECONDS
 cmake -S "$root" -B "$root/build-asan" -G Ninja -DVKVOL_SANITIZE=address,undefined >/dev/null
 cmake --build "$root/build-asan" -j "$jobs" --target vkvol_unit_tests vkvol_stability_tests vkvol_fuzz_api
+say_time "built the ASan+UBSan tests"
 ctest --test-dir "$root/build-asan" --output-on-failure -j "$jobs" --timeout 900 -L 'unit|stability'
+say_time "ran them"
 # The public API with random values through set_volume, plan and render, on the engine built
 # with the sanitizers and validation on (a seeded random driver: GCC has no libFuzzer).
 echo "vkvol sanitize: driving the API with random values for ${seconds}s" >&2
 VKVOL_FUZZ_REPORT=1 "$root/build-asan/tests/vkvol_fuzz_api" -seconds="$seconds" -seed="${VKVOL_FUZZ_SEED:-1}" >&2
+say_time "drove the API"
 
 installed="$(dpkg-query -W -f='${Status}\n' clang-14 libclang-rt-14-dev 2>/dev/null | grep -c "install ok installed" || true)"
 if [ "$installed" -ne 2 ]; then
@@ -32,29 +37,40 @@ fi
 CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$root/build-fuzz" -G Ninja -DVKVOL_FUZZ=ON >/dev/null
 targets=(scene_json tf_json tf_import raw_volume nrrd_header nrrd_volume meta_image vti legacy_vtk nifti)
 cmake --build "$root/build-fuzz" -j "$jobs" --target "${targets[@]/#/vkvol_fuzz_}"
+say_time "installed Clang and built the fuzz targets"
 # Seeds for the loaders: small valid files of every encoding, from the test suite's own writers
 # (built in build/ by tools/test.sh).
 seeds="$root/build-fuzz/seeds"
 rm -rf "$seeds"
 cmake --build "$root/build" --target vkvol_fuzz_seeds >/dev/null
 "$root/build/tests/vkvol_fuzz_seeds" "$seeds"
-for t in "${targets[@]}"; do
-  work="$root/build-fuzz/corpus/$t"
+fuzz_one() {
+  local t="$1" work="$root/build-fuzz/corpus/$1" log="$root/build-fuzz/fuzz_$1.log" rc=0 c
   mkdir -p "$work"
-  echo "vkvol sanitize: fuzzing $t for ${seconds}s" >&2
   # New inputs go to the build tree; the committed seeds (and past crashes) are read only.
-  log="$root/build-fuzz/fuzz_$t.log"
-  rc=0
-  corpora=()
+  local corpora=()
   for c in "$root/tests/fuzz/corpus/$t" "$seeds/$t"; do [ -d "$c" ] && corpora+=("$c"); done
   # The loaders allocate what a (small) input declares: at most 1032 times its size, so the memory
   # limit stays far from any input libFuzzer generates (-max_len 64 KiB). Leaks are checked too.
   (cd "$root/build-fuzz" && ASAN_OPTIONS="detect_leaks=1:abort_on_error=1" \
     "./tests/fuzz/vkvol_fuzz_$t" -max_total_time="$seconds" -timeout=10 \
     -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 "$work" "${corpora[@]}") >"$log" 2>&1 || rc=$?
-  grep -E '^stat::number_of_executed_units|ERROR|SUMMARY|Test unit written' "$log" >&2 || true
+  grep -E '^stat::number_of_executed_units|ERROR|SUMMARY|Test unit written' "$log" | sed "s/^/$t: /" >&2 || true
   if [ "$rc" -ne 0 ]; then
     echo "vkvol sanitize: fuzz_$t failed (exit $rc); see $log" >&2
-    exit 1
+    return 1
   fi
+}
+# One fuzzer per core at a time: each is single-threaded.
+echo "vkvol sanitize: fuzzing ${#targets[@]} loaders for ${seconds}s each, $jobs at a time" >&2
+failed=0
+for ((i = 0; i < ${#targets[@]}; i += jobs)); do
+  pids=()
+  for t in "${targets[@]:i:jobs}"; do
+    fuzz_one "$t" &
+    pids+=($!)
+  done
+  for pid in "${pids[@]}"; do wait "$pid" || failed=1; done
 done
+say_time "fuzzed the loaders"
+[ "$failed" -eq 0 ] || exit 1
