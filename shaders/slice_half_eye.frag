@@ -5,6 +5,8 @@
 // (1 − S)·p(θ) + S·f_s of surface.glsl.
 // T_light is read from the light buffer (the slices before this one) times half of this slice's
 // own attenuation, so each slice is lit at its midpoint (second-order in d).
+// Pre-integrated, σ and c are the slab's averages along the eye ray (σ̄ and (σc)‾/σ̄), and the
+// half slab towards the light is attenuated by the same σ̄.
 #extension GL_GOOGLE_include_directive : require
 #include "half_angle_common.glsl"
 #include "surface.glsl"
@@ -23,10 +25,13 @@ float phase(float cos_theta, float g) {
 }
 
 void main() {
-  vec4 entry = classify(world);
-  float sigma = entry.a;
   vec3 eye_dir = params.eye_perspective.w > 0.5 ? normalize(world - params.eye_perspective.xyz) : params.view_axis.xyz;
-  float a = alpha_from_extinction(sigma, kept_path(world, eye_dir));
+  float len = kept_path(world, eye_dir);
+  // (c, σ) of the centre sample, or the slab's ((σc)‾, σ̄); either way (c·α, α) below.
+  vec4 entry = kPreintegrated ? classify_slab(world, eye_dir, slab_path(eye_dir)) : classify(world);
+  float sigma = entry.a;
+  vec4 slab = kPreintegrated ? preintegrated_slab(entry, len) : vec4(entry.rgb, 1.0) * alpha_from_extinction(sigma, len);
+  float a = slab.a;
 
   vec3 l = light_direction(world);
   vec4 light_clip = params.light_view_proj * vec4(world, 1.0);
@@ -44,5 +49,5 @@ void main() {
     vec3 tex = world * params.world_to_texel_scale.xyz + params.world_to_texel_offset.xyz;
     shading = surface_shading(shading, texture(gradient_tex, tex), l, eye_dir, params.surface, params.surface_specular.x);
   }
-  out_color = vec4(a * entry.rgb * shading * radiance * transmittance, a);
+  out_color = vec4(slab.rgb * shading * radiance * transmittance, a);
 }

@@ -8,6 +8,8 @@ layout(location = 0) in vec3 world;
 layout(location = 0) out vec4 out_opacity;
 
 void main() {
-  float sigma = classify(world).a;
-  out_opacity = vec4(alpha_from_extinction(sigma, kept_path(world, light_direction(world))));
+  vec3 l = light_direction(world);
+  // Pre-integrated: the slab's mean σ along the light's own path through it.
+  float sigma = kPreintegrated ? classify_slab(world, l, slab_path(l)).a : classify(world).a;
+  out_opacity = vec4(alpha_from_extinction(sigma, kept_path(world, l)));
 }

@@ -154,6 +154,7 @@ void apply_flags(const RenderOptions& o, Scene& scene) {
   }
   if (o.background) scene.render.background = *o.background;
   if (o.precision) scene.render.precision = *o.precision;
+  if (o.preintegration) scene.render.preintegration = *o.preintegration;
   if (o.exr_float) scene.exr_float = true;
   CameraSpec& cam = scene.camera;
   if (o.camera_dir || o.view) {
@@ -531,6 +532,16 @@ Command render_command(RenderOptions& o) {
               return {};
             }},
            flag::precision("eye (and light) buffer format", to_string(r.precision), o.precision),
+           {"--preintegration", "off|on|auto",
+            "pre-integrated classification (view-aligned, half-angle): each slab classified from the transfer "
+            "function integrated between its front and back samples; auto: where the plan finds it pays",
+            to_string(r.preintegration),
+            [&o](std::string_view v) -> Result<void> {
+              auto p = parse_preintegration(v);
+              if (!p.ok()) return value::usage("--preintegration: " + p.error().message);
+              o.preintegration = *p;
+              return {};
+            }},
            flag::on("--exr-float", "write 32-bit float EXR pixels", o.exr_float, "off (half)"),
            {"--termination-opacity", "A",
             "front-to-back eye passes stop a pixel once its alpha reaches A, in (0, 1]; 1 turns early ray "

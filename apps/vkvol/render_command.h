@@ -31,6 +31,7 @@ struct RenderOptions {
   bool ortho = false;
   std::optional<glm::dvec4> background;
   std::optional<Precision> precision;
+  std::optional<Preintegration> preintegration;
   bool exr_float = false;
   std::string device;                          // empty: the engine's choice
   bool validate = false;

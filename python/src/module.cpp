@@ -88,6 +88,7 @@ nb::dict plan_dict(const RenderPlan& p, const ResolvedScene& r) {
   out["indirect_light"] = p.indirect_light;
   out["light_passes"] = p.light_passes;
   out["early_termination"] = p.early_termination;
+  out["preintegrated"] = p.preintegrated;
   out["eye_passes_per_slice"] = p.eye_passes_per_slice;
   out["light_passes_per_slice"] = p.light_passes_per_slice;
   out["slices"] = p.slices;

@@ -30,6 +30,7 @@ def test_the_plan_says_what_runs_and_why(renderer, cloud):
     light_buffers = [b for b in plan["buffers"] if "light buffer" in b["name"]]
     assert light_buffers and light_buffers[0]["count"] == 2  # ping-pong
     assert plan["device_bytes"] == sum(b["bytes"] for b in plan["buffers"])
+    assert plan["preintegrated"] is False  # the function is smooth; "auto" leaves it off
     # The default transfer function has no indirect light, so translucency runs as half-angle.
     pruned = renderer.plan(cloud, technique="translucent", size=(64, 64), slices=32)
     assert pruned["technique"] == "half-angle" and not pruned["indirect_light"]

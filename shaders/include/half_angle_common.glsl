@@ -3,6 +3,7 @@
 #define VKVOL_HALF_ANGLE_COMMON_GLSL
 #include "half_angle_params.h"
 #include "optics.glsl"
+#include "preintegration.glsl"
 
 layout(set = 0, binding = 0) uniform sampler3D volume_tex;
 layout(set = 0, binding = 1) uniform sampler1D table_tex;
@@ -11,12 +12,22 @@ layout(set = 0, binding = 2, std140) uniform Params { HalfAngleParams params; };
 #include "clip.glsl"
 layout(set = 0, binding = 3) uniform sampler2D light_tex;  // eye pass only
 layout(set = 0, binding = 4) uniform sampler3D gradient_tex;  // (∇f, |∇f|); eye pass, bound only with surfaces
+layout(set = 0, binding = 5) uniform sampler2D preint_tex;     // bound when kPreintegrated
 
 // (rgb reflective colour, σ extinction per world unit) at a world position.
 vec4 classify(vec3 world) {
   vec3 tex = world * params.world_to_texel_scale.xyz + params.world_to_texel_offset.xyz;
   float s = texture(volume_tex, tex).r;
   return texture(table_tex, s * params.table_map.x + params.table_map.y);
+}
+
+// ((σc)‾, σ̄) of the slab of length `path` along `dir` centred at `world` (preintegration.glsl).
+vec4 classify_slab(vec3 world, vec3 dir, float path) {
+  vec3 tex = world * params.world_to_texel_scale.xyz + params.world_to_texel_offset.xyz;
+  vec3 half_step = dir * (0.5 * path) * params.world_to_texel_scale.xyz;
+  float front = texture(volume_tex, tex - half_step).r;
+  float back = texture(volume_tex, tex + half_step).r;
+  return texture(preint_tex, vec2(front, back) * params.table_map.x + params.table_map.y);
 }
 
 // Unit direction light travels at `world`.

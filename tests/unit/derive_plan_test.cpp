@@ -533,5 +533,43 @@ TEST_F(DeriveTermination, EstimateDecidesWhenNotForced) {
   EXPECT_EQ(reason(unestimated).find("predicted"), std::string::npos) << reason(unestimated);
 }
 
+// Pre-integration: asked for, it runs where it can; on auto only for a sharp transfer function
+// whose slabs are not transparent; never for axis-aligned slicing or translucency's indirect light.
+TEST_F(DerivePlan, PreintegrationWhereAskedOrWhereTheTransferFunctionIsSharp) {
+  TransferFunction band;
+  band.normalized = true;
+  band.reference_length = 0.02;
+  band.points = {{0.0, glm::dvec3(1.0), 0.0}, {0.40, glm::dvec3(1.0), 0.0}, {0.42, glm::dvec3(1.0), 0.9},
+                 {0.44, glm::dvec3(1.0), 0.0}, {1.0, glm::dvec3(1.0), 0.0}};
+  TransferFunction smooth = band;
+  smooth.points = {{0.0, glm::dvec3(1.0), 0.0}, {1.0, glm::dvec3(1.0), 0.6}};
+  const auto plan_for = [&](Technique technique, Preintegration asked, const TransferFunction& tf) {
+    PlanScene s = scene_;
+    s.settings.technique = technique;
+    s.settings.preintegration = asked;
+    s.tf = tf;
+    return s.plan();
+  };
+  for (Technique t : {Technique::ViewAligned, Technique::HalfAngle}) {
+    const plan::FramePlan on = plan_for(t, Preintegration::On, smooth);
+    EXPECT_TRUE(on.preintegrated && on.report.preintegrated);
+    ASSERT_NE(on.resource(plan::Resource::PreintegratedTable), nullptr);
+    EXPECT_EQ(on.resource(plan::Resource::PreintegratedTable)->width, 1024);
+    EXPECT_TRUE(plan_has_buffer(on.report, "pre-integrated table"));
+    EXPECT_FALSE(plan_for(t, Preintegration::Off, band).preintegrated);
+    const plan::FramePlan sharp = plan_for(t, Preintegration::Auto, band);
+    EXPECT_TRUE(sharp.preintegrated) << plan_term(sharp.report, "pre-integration")->reason;
+    EXPECT_NE(plan_term(sharp.report, "pre-integration")->reason.find("auto: σ changes by"), std::string::npos);
+    const plan::FramePlan gentle = plan_for(t, Preintegration::Auto, smooth);
+    EXPECT_FALSE(gentle.preintegrated);
+    EXPECT_NE(plan_term(gentle.report, "pre-integration")->reason.find("smooth"), std::string::npos);
+    EXPECT_EQ(gentle.resource(plan::Resource::PreintegratedTable), nullptr);
+  }
+  EXPECT_FALSE(plan_for(Technique::AxisAligned, Preintegration::On, band).preintegrated);
+  const plan::FramePlan translucent = plan_for(Technique::Translucent, Preintegration::On, wax_tf(glm::dvec3(0.9, 0.8, 0.7), 10.0));
+  EXPECT_EQ(translucent.technique, Technique::Translucent);
+  EXPECT_FALSE(translucent.preintegrated);
+}
+
 }  // namespace
 }  // namespace vkvol

@@ -34,6 +34,7 @@ struct RenderPlan {
   bool indirect_light = false;   // translucent: chromatic/blurred indirect light, two light buffers
   bool light_passes = false;     // lit techniques: a light pass after every eye pass but the last
   bool early_termination = false;  // eye passes front to back, saturated pixels stencilled out
+  bool preintegrated = false;      // view-aligned, half-angle: pre-integrated classification
   int eye_passes_per_slice = 1, light_passes_per_slice = 0;
   int slices = 0;                // planned across the volume's box
   int slices_drawn = 0;          // of those, the ones that meet the tight box (drawn)

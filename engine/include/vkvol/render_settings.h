@@ -19,6 +19,11 @@ enum class Technique {
   Translucent,  // half-angle plus Kniss's chromatic, blurred indirect light and surface shading
 };
 enum class Precision { Unorm8, Float16, Float32 };
+// Pre-integrated classification (Engel, Kraus and Ertl 2001): each slab's optical depth and colour
+// from the transfer function integrated between its front and back samples, so material between
+// two slices' samples is not missed. Auto: the frame plan turns it on where it pays (a sharp
+// transfer function) and says why (--explain).
+enum class Preintegration { Off, On, Auto };
 
 // Every technique, in the order help and errors list them.
 std::span<const Technique> all_techniques();
@@ -26,8 +31,10 @@ std::span<const Technique> all_techniques();
 constexpr bool is_lit(Technique t) { return t == Technique::HalfAngle || t == Technique::Translucent; }
 const char* to_string(Technique t);
 const char* to_string(Precision p);
+const char* to_string(Preintegration p);
 Result<Technique> parse_technique(std::string_view name);
 Result<Precision> parse_precision(std::string_view name);  // "8", "16f", "32f"
+Result<Preintegration> parse_preintegration(std::string_view name);  // "off", "on", "auto"
 
 // A half-space that clipping keeps: the points p with dot(normal, p) + offset >= 0, the plane
 // equation of OpenGL's clip planes (world units; `normal` need not be unit length).
@@ -51,6 +58,8 @@ struct RenderSettings {
   double sample_distance_world = 0.0;    // > 0 overrides `slices`
   glm::dvec4 background{0.0, 0.0, 0.0, 1.0};  // straight (not premultiplied) RGBA
   Precision precision = Precision::Float16;   // eye (and light) buffer format
+  // View-aligned and half-angle slicing; the others classify each sample alone.
+  Preintegration preintegration = Preintegration::Off;
 
   // Half-angle lighting.
   int light_buffer_width = 0, light_buffer_height = 0;  // 0: the image size

@@ -39,6 +39,7 @@ struct Engine::Impl {
   std::optional<VolumeState> volume;
   render::TransferTexture table;
   render::TransferTexture indirect_table;  // translucency: τ_i per entry
+  render::PreintegratedTexture preintegrated;
   render::EyeTarget eye;
   Techniques techniques;
   EngineTuning tuning;
@@ -181,6 +182,8 @@ Result<void> Engine::Impl::prepare(const TransferTable& baked, const plan::Frame
       for (const glm::vec4& e : baked.entries) indirect.emplace_back(e.a, e.a, e.a, 0.0f);
     VKVOL_TRY(indirect_table.update(*ctx, commands, indirect));
   }
+  if (plan.preintegrated) VKVOL_TRY(preintegrated.update(*ctx, commands, baked));
+  else VKVOL_TRY(preintegrated.ensure_bindable(*ctx, commands));
   VKVOL_TRY(volume->prepare(*ctx, commands, plan));
   if (plan.termination) VKVOL_TRY(eye.ensure_termination_mask(*ctx));
   return {};
@@ -403,6 +406,7 @@ Result<FrameReplay::Results> Engine::Impl::record_frame(const TransferFunction& 
   VKVOL_ASSIGN(VkCommandBuffer cmd, frame_commands.begin(vk::Commands::Use::Reusable));
   render::Frame frame{*ctx, cmd, techniques.pipelines(), eye, texture, table, baked, &tf, camera, matrices, planned, lights};
   frame.indirect_table = &indirect_table;
+  frame.preintegrated = &preintegrated;
   frame.gradient = volume->gradient();
   frame.stacks = volume->stacks();
   frame.timer = pass_timer;
@@ -459,16 +463,20 @@ Result<RenderStats> render_probe(Engine& engine, ProbeShader shader, const Camer
   // View-aligned slices over the whole box: no tight bounds, no termination, no table.
   RenderSettings probe = settings;
   probe.technique = Technique::ViewAligned;
+  probe.preintegration = Preintegration::Off;
   const TransferFunction no_tf;
   const TransferTable no_table;
   VKVOL_ASSIGN(const plan::FramePlan plan,
                plan::derive_plan({no_tf, no_table, {}, probe, camera, matrices, impl.volume->desc(),
                                   impl.volume->desc().bounds, nullptr, false, true, false, std::nullopt, nullptr,
                                   false}));
+  VKVOL_TRY(impl.preintegrated.ensure_bindable(ctx, impl.commands));
   const auto host_start = std::chrono::steady_clock::now();
   VKVOL_ASSIGN(VkCommandBuffer cmd, impl.commands.begin());
   render::Frame frame{ctx, cmd, impl.techniques.pipelines(), impl.eye, texture, impl.table, no_table, nullptr,
                       camera, matrices, probe, {}};
+  // Every binding of the layout is written, the unused table's too (lavapipe reads each one).
+  frame.preintegrated = &impl.preintegrated;
   impl.commands.write_start_timestamp();
   VKVOL_TRY(impl.techniques.record_probe(ctx, frame, plan, shader));
   impl.commands.write_end_timestamp();

@@ -70,6 +70,45 @@ void plan_terms(const PlanInputs& in, FramePlan& plan) {
                                                           : "below 32f the half-angle light pass would round differently"});
 }
 
+// Pre-integration doubles the volume fetches of a pass (a slab's front and back samples), so Auto
+// takes it only where point samples visibly miss material: where σ climbs by at least half its
+// maximum within 16 table entries (1/64 of the value range), steep enough that two samples a slab
+// apart straddle the climb, and a slab at that σ is not transparent (optical depth ≥ 0.01, so what
+// is missed shows).
+void plan_preintegration(const PlanInputs& in, FramePlan& plan) {
+  const Preintegration asked = in.settings.preintegration;
+  std::string why;
+  bool on = false;
+  if (plan.technique == Technique::AxisAligned) {
+    why = "axis-aligned slices sample 2D stacks, one value per slice";
+  } else if (plan.technique == Technique::Translucent) {
+    why = "not implemented for translucency's indirect light";
+  } else if (asked == Preintegration::Off) {
+    why = "not asked for (RenderSettings::preintegration)";
+  } else if (asked == Preintegration::On) {
+    on = true;
+    why = "asked for (RenderSettings::preintegration)";
+  } else {
+    const std::vector<glm::vec4>& e = in.table.entries;
+    float max_sigma = 0.0f;
+    for (const glm::vec4& v : e) max_sigma = std::max(max_sigma, v.a);
+    constexpr std::size_t kSpan = 16;
+    float steepest = 0.0f;
+    for (std::size_t i = 0; i + kSpan < e.size(); ++i) steepest = std::max(steepest, std::abs(e[i + kSpan].a - e[i].a));
+    const double slab_depth = double(max_sigma) * plan.slice_spacing_world;
+    on = max_sigma > 0.0f && steepest >= 0.5f * max_sigma && slab_depth >= 0.01;
+    const std::string climb = "σ changes by " + percent(max_sigma > 0.0f ? double(steepest / max_sigma) : 0.0) +
+                              " of its maximum within 1/64 of the value range";
+    why = on ? "auto: " + climb + ", a slab's optical depth up to " + short_number(slab_depth)
+             : max_sigma <= 0.0f ? "auto: nothing is opaque"
+             : !(steepest >= 0.5f * max_sigma)
+                 ? "auto: the transfer function is smooth (" + climb + "): a second fetch would buy little"
+                 : "auto: slabs are nearly transparent (optical depth up to " + short_number(slab_depth) + ")";
+  }
+  plan.preintegrated = plan.report.preintegrated = on;
+  plan.report.terms.push_back({"pre-integration", on, why});
+}
+
 // Early ray termination. Whether it runs is a cost question only (a stopped pixel is within the
 // stated bound either way). First whether any ray can saturate at all: the densest material along
 // the longest path through the drawn box, plus a few slices' paths for perspective and half-angle
@@ -325,6 +364,7 @@ Result<FramePlan> derive_plan(const PlanInputs& given) {
   r.drawn_box_fraction = full_volume > 0.0 ? drawn.x * drawn.y * drawn.z / full_volume : 1.0;
   r.slices = plan.slices;
   r.light_passes_per_slice = r.light_draws > 0 ? 1 : 0;
+  plan_preintegration(in, plan);
   plan_termination(in, eye_front_to_back, eye_axis, plan.slice_spacing_world, plan);
   plan_storage_terms(in, plan);
 
@@ -349,6 +389,9 @@ Result<FramePlan> derive_plan(const PlanInputs& given) {
                        translucent_light_format(s.precision), light_w, light_h, 1, 2));
     res.push_back(need(Resource::IndirectTable, "indirect extinction table", TexelFormat::Rgba32Float, table_size));
   }
+  if (plan.preintegrated)
+    res.push_back(need(Resource::PreintegratedTable, "pre-integrated table", TexelFormat::Rgba32Float, table_size,
+                       table_size));
   if (plan.surface_shading)
     res.push_back(need(Resource::GradientVolume, "gradient volume", TexelFormat::Rgba32Float, d.x, d.y, d.z));
   const std::size_t vertices = plan.eye.vertices.size() + plan.light.vertices.size();

@@ -47,7 +47,7 @@ VolumeDesc describe(const VolumeView& volume);
 // The device resources a frame uses. Each role appears at most once in FramePlan::resources.
 enum class Resource {
   Volume, AxisStacks, TransferTable, EyeBuffer, EyeReadback, TerminationMask, LightBuffer,
-  TranslucencyLightBuffers, IndirectTable, GradientVolume, SliceVertices,
+  TranslucencyLightBuffers, IndirectTable, GradientVolume, PreintegratedTable, SliceVertices,
 };
 struct ResourceNeed {
   Resource role;
@@ -85,6 +85,7 @@ struct FramePlan {
 
   Technique technique = Technique::ViewAligned;  // the path that records
   bool light_passes = false, surface_shading = false, indirect_light = false;
+  bool preintegrated = false;  // slabs classified from the pre-integrated table (two samples each)
 
   // The slice stack, in the form of the recording technique.
   slicing::SlicePlan view;               // view-aligned: planes back to front

@@ -19,7 +19,7 @@ Result<gpu::ClipParams> clip_params(const plan::FramePlan& plan) {
 }
 
 FragmentConstants::FragmentConstants(const plan::FramePlan& plan, bool own_switch)
-    : data_{own_switch ? VK_TRUE : VK_FALSE, std::int32_t(plan.clips.size())} {}
+    : data_{own_switch ? VK_TRUE : VK_FALSE, std::int32_t(plan.clips.size()), plan.preintegrated ? VK_TRUE : VK_FALSE} {}
 
 VkSpecializationInfo FragmentConstants::info() const {
   return {std::uint32_t(entries_.size()), entries_.data(), sizeof(Data), &data_};

@@ -40,6 +40,8 @@ struct Frame {
   // Derived resources the plan asked for (Engine prepare): translucency's indirect extinction
   // table and gradient volume, axis-aligned slicing's stacks.
   TransferTexture* indirect_table = nullptr;
+  // The pre-integrated table when the plan pre-integrates, else a stand-in to bind.
+  PreintegratedTexture* preintegrated = nullptr;
   GradientVolume* gradient = nullptr;
   SliceStacks* stacks = nullptr;
   PassTimer* timer = nullptr;  // when set, brackets every eye and light pass with timestamps
@@ -65,7 +67,8 @@ Result<gpu::ClipParams> clip_params(const plan::FramePlan& plan);
 
 // The slice fragment shaders' specialization constants: 0, a technique's own switch
 // (translucency's surface shading); 1, how many clip half-spaces apply, so a frame without
-// clipping compiles none of it. info() points into this object, which must outlive its use.
+// clipping compiles none of it; 2, pre-integrated classification. info() points into this
+// object, which must outlive its use.
 class FragmentConstants {
  public:
   explicit FragmentConstants(const plan::FramePlan& plan, bool own_switch = false);
@@ -77,9 +80,11 @@ class FragmentConstants {
   struct Data {
     VkBool32 own;
     std::int32_t clip_half_spaces;
+    VkBool32 preintegrated;
   } data_;
-  std::array<VkSpecializationMapEntry, 2> entries_{{{0, offsetof(Data, own), sizeof(VkBool32)},
-                                                    {1, offsetof(Data, clip_half_spaces), sizeof(std::int32_t)}}};
+  std::array<VkSpecializationMapEntry, 3> entries_{{{0, offsetof(Data, own), sizeof(VkBool32)},
+                                                    {1, offsetof(Data, clip_half_spaces), sizeof(std::int32_t)},
+                                                    {2, offsetof(Data, preintegrated), sizeof(VkBool32)}}};
 };
 
 }  // namespace vkvol::render

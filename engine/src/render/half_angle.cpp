@@ -35,8 +35,9 @@ Result<gpu::HalfAngleParams> half_angle_params(const Frame& frame, const plan::F
 
 Result<HalfAngle> HalfAngle::create(vk::Context& ctx) {
   HalfAngle t;
-  // Bindings 3 and 4: the light buffer, the gradient volume (read only with surface shading).
-  VKVOL_ASSIGN(t.bindings_, TechniqueBindings::create(ctx, {.extra_textures = 2,
+  // Bindings 3, 4 and 5: the light buffer, the gradient volume (read only with surface shading),
+  // the pre-integrated table (read only when pre-integrating).
+  VKVOL_ASSIGN(t.bindings_, TechniqueBindings::create(ctx, {.extra_textures = 3,
                                                             .params_bytes = sizeof(gpu::HalfAngleParams),
                                                             .params_name = "half-angle parameters"}));
   return t;
@@ -61,7 +62,9 @@ Result<void> HalfAngle::record(Frame& frame, const plan::FramePlan& plan) {
   eye_desc.stencil_format = termination.mask_format();
   GradientVolume* gradient = plan.surface_shading ? frame.gradient : nullptr;
   if (plan.surface_shading && !gradient) return make_error(ErrorCode::Internal, "half-angle: the gradient volume is missing");
-  const FragmentConstants constants(plan, gradient != nullptr);  // surface shading, clip half-spaces
+  if (!frame.preintegrated || !frame.preintegrated->valid())
+    return make_error(ErrorCode::Internal, "half-angle: the pre-integrated table's binding is missing");
+  const FragmentConstants constants(plan, gradient != nullptr);  // surface shading, clip half-spaces, pre-integration
   const VkSpecializationInfo specialization = constants.info();
   eye_desc.fragment_specialization = &specialization;
   VKVOL_ASSIGN(VkPipeline eye, frame.pipelines.slice(ctx, eye_desc));
@@ -90,6 +93,7 @@ Result<void> HalfAngle::record(Frame& frame, const plan::FramePlan& plan) {
       .sampled_image(3, sampler, light_.view())
       // Without surfaces the gradient binding is unused; the volume fills it so the set is complete.
       .sampled_image(4, sampler, gradient ? gradient->image().view() : frame.volume.image().view())
+      .sampled_image(5, sampler, frame.preintegrated->image().view())
       .update(ctx.device(), set);
   const VkBuffer vb = bindings_.vertices.get();
 
@@ -101,6 +105,7 @@ Result<void> HalfAngle::record(Frame& frame, const plan::FramePlan& plan) {
   start.transition(frame.volume.image(), vk::ImageUse::SampledFragment);
   start.transition(frame.table.image(), vk::ImageUse::SampledFragment);
   if (gradient) start.transition(gradient->image(), vk::ImageUse::SampledFragment);
+  start.transition(frame.preintegrated->image(), vk::ImageUse::SampledFragment);
   start.record(cmd);
   begin_scope(cmd, light_, VK_ATTACHMENT_LOAD_OP_CLEAR);
   end_scope(cmd);

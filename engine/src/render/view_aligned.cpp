@@ -34,8 +34,10 @@ slicing::SliceTriangles front_to_back(const slicing::SliceTriangles& back_to_fro
 
 Result<ViewAligned> ViewAligned::create(vk::Context& ctx) {
   ViewAligned t;
-  VKVOL_ASSIGN(t.bindings_, TechniqueBindings::create(
-                                ctx, {.params_bytes = sizeof(gpu::SliceParams), .params_name = "slice parameters"}));
+  // Binding 3: the pre-integrated table (read only when pre-integrating).
+  VKVOL_ASSIGN(t.bindings_, TechniqueBindings::create(ctx, {.extra_textures = 1,
+                                                            .params_bytes = sizeof(gpu::SliceParams),
+                                                            .params_name = "slice parameters"}));
   return t;
 }
 
@@ -77,17 +79,22 @@ Result<void> ViewAligned::record(Frame& frame, const plan::FramePlan& plan, Shad
   // The probe's shaders read no table, which may never have been uploaded: the volume fills the
   // binding then, so the set is complete.
   const VkImageView table_view = frame.table.valid() ? frame.table.image().view() : volume.image().view();
-  vk::DescriptorWriter()
-      .sampled_image(0, bindings_.sampler.get(), volume.image().view())
+  vk::DescriptorWriter writer;
+  writer.sampled_image(0, bindings_.sampler.get(), volume.image().view())
       .sampled_image(1, bindings_.sampler.get(), table_view)
-      .uniform_buffer(2, bindings_.params_buffer.get(), sizeof(gpu::SliceParams))
-      .update(ctx.device(), set);
+      .uniform_buffer(2, bindings_.params_buffer.get(), sizeof(gpu::SliceParams));
+  const bool preintegration_bound = frame.preintegrated && frame.preintegrated->valid();
+  if (shader == Shader::Full && !preintegration_bound)
+    return make_error(ErrorCode::Internal, "view-aligned: the pre-integrated table's binding is missing");
+  if (preintegration_bound) writer.sampled_image(3, bindings_.sampler.get(), frame.preintegrated->image().view());
+  writer.update(ctx.device(), set);
 
   vk::BarrierBatch before;
   before.transition_discarding(target.image(), vk::ImageUse::ColorAttachment);  // cleared on load
   if (termination.active()) before.transition_discarding(target.termination_mask(), vk::ImageUse::StencilAttachment);
   before.transition(volume.image(), vk::ImageUse::SampledFragment);
   if (frame.table.valid()) before.transition(frame.table.image(), vk::ImageUse::SampledFragment);
+  if (preintegration_bound) before.transition(frame.preintegrated->image(), vk::ImageUse::SampledFragment);
   before.record(cmd);
 
   const VkBuffer vb = bindings_.vertices.get();

@@ -45,6 +45,22 @@ const char* to_string(Precision p) {
   return "unknown";
 }
 
+const char* to_string(Preintegration p) {
+  switch (p) {
+    case Preintegration::Off: return "off";
+    case Preintegration::On: return "on";
+    case Preintegration::Auto: return "auto";
+  }
+  return "unknown";
+}
+
+Result<Preintegration> parse_preintegration(std::string_view name) {
+  for (Preintegration p : {Preintegration::Off, Preintegration::On, Preintegration::Auto})
+    if (name == to_string(p)) return p;
+  return make_error(ErrorCode::InvalidArgument,
+                    "unknown pre-integration '" + printable(name) + "' (expected off, on or auto)");
+}
+
 Result<Technique> parse_technique(std::string_view name) {
   std::string names;
   for (Technique t : all_techniques()) {
@@ -135,6 +151,12 @@ Result<void> RenderSettings::validate() const {
     case Precision::Float16:
     case Precision::Float32: break;
     default: return bad("precision has an unknown value");
+  }
+  switch (preintegration) {
+    case Preintegration::Off:
+    case Preintegration::On:
+    case Preintegration::Auto: break;
+    default: return bad("preintegration has an unknown value");
   }
   return {};
 }

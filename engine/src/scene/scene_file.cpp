@@ -346,6 +346,7 @@ RenderSettings scene_render_defaults() {
   RenderSettings r;
   r.technique = Technique::HalfAngle;
   r.precision = Precision::Float32;
+  r.preintegration = Preintegration::Auto;
   return r;
 }
 
@@ -426,7 +427,7 @@ Result<Scene> parse_scene_json(std::string_view text, std::string_view source,
   if (!j.is_object()) return make_error(ErrorCode::Parse, std::string(source) + ": a scene must be a JSON object");
   const Where root{source, ""};
   VKVOL_TRY(check_keys(j, root, {"volume", "transfer_function", "window_level", "camera", "lights", "technique", "slices",
-                                 "sample_distance", "image", "background", "precision", "output",
+                                 "sample_distance", "image", "background", "precision", "preintegration", "output",
                                  "exr_pixel_type", "termination_opacity", "crop", "crop_voxels", "clip_planes"}));
   Scene scene;
   if (auto it = j.find("volume"); it != j.end()) VKVOL_TRY(parse_volume(*it, root.key("volume"), base_dir, scene));
@@ -490,6 +491,13 @@ Result<Scene> parse_scene_json(std::string_view text, std::string_view source,
     auto p = parse_precision(name);
     if (!p.ok()) return error_at(ErrorCode::InvalidArgument, w, p.error().message);
     scene.render.precision = *p;
+  }
+  if (auto it = j.find("preintegration"); it != j.end()) {
+    const Where w = root.key("preintegration");
+    VKVOL_ASSIGN(const std::string name, get_string(*it, w));
+    auto p = parse_preintegration(name);
+    if (!p.ok()) return error_at(ErrorCode::InvalidArgument, w, p.error().message);
+    scene.render.preintegration = *p;
   }
   if (auto it = j.find("termination_opacity"); it != j.end()) {
     const Where w = root.key("termination_opacity");
