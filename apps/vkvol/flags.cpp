@@ -246,7 +246,7 @@ Flag size(std::string name, std::string help, std::string default_text, std::opt
 }
 
 Flag precision(std::string help, std::string default_text, std::optional<Precision>& target) {
-  return {"--precision", "8|16f|32f", std::move(help), std::move(default_text),
+  return {"--precision", "8|16f|32f|auto", std::move(help), std::move(default_text),
           [&target](std::string_view v) -> Result<void> {
             auto p = parse_precision(v);
             if (!p.ok()) return value::usage("--precision: " + p.error().message);

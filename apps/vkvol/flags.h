@@ -82,7 +82,7 @@ Flag text(std::string name, std::string value, std::string help, std::string def
 // WxH, each side 1 to RenderSettings::kMaxImageSize.
 Flag size(std::string name, std::string help, std::string default_text, glm::ivec2& target);
 Flag size(std::string name, std::string help, std::string default_text, std::optional<glm::ivec2>& target);
-// --precision 8|16f|32f.
+// --precision 8|16f|32f|auto.
 Flag precision(std::string help, std::string default_text, std::optional<Precision>& target);
 // --reference-step D: the CPU reference's ray-march step, >= 0 (0: its default).
 Flag reference_step(std::string help, std::string default_text, double& target);

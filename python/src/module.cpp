@@ -81,7 +81,7 @@ nb::dict plan_dict(const RenderPlan& p, const ResolvedScene& r) {
   out["requested"] = to_string(p.requested);
   out["technique"] = to_string(p.technique);
   out["transfer_function"] = r.tf_source;
-  out["precision"] = to_string(r.settings.precision);
+  out["precision"] = to_string(p.precision);
   out["size"] = nb::make_tuple(r.settings.height, r.settings.width);
   out["pruned"] = p.pruned;
   out["surface_shading"] = p.surface_shading;

@@ -191,5 +191,25 @@ TEST_F(RenderPlanTest, LitTechniqueWithoutALightFails) {
   EXPECT_NE(p.error().message.find("translucent"), std::string::npos) << p.error().message;
 }
 
+// Precision::Auto is chosen per device: the plan says which and why, and the image is the one
+// rendered with that precision named.
+TEST_F(RenderPlanTest, AutoPrecisionIsTheDevicesChoiceAndSaysWhy) {
+  const TransferFunction tf = wax_tf(glm::dvec3(0.97, 0.88, 0.72), 20.0);
+  settings_.precision = Precision::Auto;
+  const RenderPlan automatic = plan(tf);
+  const bool cpu = engine().device().type == "cpu";
+  EXPECT_EQ(automatic.precision, Precision::Float32);  // translucency: 32f on any device
+  const PlanTerm* term = test::plan_term(automatic, "buffer precision");
+  ASSERT_NE(term, nullptr);
+  EXPECT_EQ(term->reason.rfind("32f (auto: ", 0), 0u) << term->reason;
+  if (cpu) {
+    EXPECT_NE(term->reason.find("CPU driver"), std::string::npos);
+  }
+  const Image chosen = render(tf, true);
+  settings_.precision = automatic.precision;
+  EXPECT_EQ(compare_images(render(tf, true), chosen).max_abs[3], 0.0);
+  EXPECT_EQ(compare_images(render(tf, true), chosen).rmse, 0.0);
+}
+
 }  // namespace
 }  // namespace vkvol

@@ -571,5 +571,41 @@ TEST_F(DerivePlan, PreintegrationWhereAskedOrWhereTheTransferFunctionIsSharp) {
   EXPECT_FALSE(translucent.preintegrated);
 }
 
+// Precision::Auto: 32f on a CPU driver; on a GPU 16f for at most 256 view-aligned or half-angle
+// slices, 32f beyond or for translucency; a named precision passes through with no reason.
+TEST(ChoosePrecision, FollowsTheDeviceAndTheSliceCount) {
+  const Box box{glm::dvec3(0.0), glm::dvec3(1.0)};
+  RenderSettings s;
+  s.precision = Precision::Auto;
+  s.technique = Technique::HalfAngle;
+  s.slices = 256;
+  const plan::PrecisionChoice cpu = plan::choose_precision(s, true, box);
+  EXPECT_EQ(cpu.settings.precision, Precision::Float32);
+  EXPECT_NE(cpu.reason.find("CPU driver"), std::string::npos);
+  EXPECT_EQ(plan::choose_precision(s, false, box).settings.precision, Precision::Float16);
+  s.slices = 257;
+  EXPECT_EQ(plan::choose_precision(s, false, box).settings.precision, Precision::Float32);
+  s.slices = 64;
+  s.sample_distance_world = std::sqrt(3.0) / 1000.0;  // ~1000 slices across the diagonal
+  EXPECT_EQ(plan::choose_precision(s, false, box).settings.precision, Precision::Float32);
+  s.sample_distance_world = 0.0;
+  s.technique = Technique::Translucent;
+  EXPECT_EQ(plan::choose_precision(s, false, box).settings.precision, Precision::Float32);
+  s.precision = Precision::Unorm8;
+  const plan::PrecisionChoice named = plan::choose_precision(s, true, box);
+  EXPECT_EQ(named.settings.precision, Precision::Unorm8);
+  EXPECT_TRUE(named.reason.empty());
+}
+
+TEST_F(DerivePlan, PrecisionTermSaysWhatTheBuffersAreAndWhy) {
+  PlanScene s = scene_;
+  s.settings.precision = Precision::Float16;
+  const RenderPlan named = s.plan().report;
+  EXPECT_EQ(named.precision, Precision::Float16);
+  EXPECT_EQ(plan_term(named, "buffer precision")->reason, "16f as asked");
+  s.settings.precision = Precision::Auto;
+  EXPECT_FALSE(s.derive().ok());  // the engine chooses before planning
+}
+
 }  // namespace
 }  // namespace vkvol

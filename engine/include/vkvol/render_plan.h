@@ -29,6 +29,7 @@ struct PlanBuffer {
 struct RenderPlan {
   Technique requested = Technique::ViewAligned;  // RenderSettings::technique
   Technique technique = Technique::ViewAligned;  // the path that records (translucent may run as half-angle)
+  Precision precision = Precision::Float16;      // the eye and light buffers' (Auto made concrete)
   bool pruned = true;                            // pruning on (EngineTuning::prune)
   bool surface_shading = false;  // lit techniques: the gradient volume and the S term
   bool indirect_light = false;   // translucent: chromatic/blurred indirect light, two light buffers

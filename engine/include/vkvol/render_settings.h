@@ -18,7 +18,12 @@ enum class Technique {
   HalfAngle,    // single scattering with volumetric shadows from one light
   Translucent,  // half-angle plus Kniss's chromatic, blurred indirect light and surface shading
 };
-enum class Precision { Unorm8, Float16, Float32 };
+// Eye and light buffer formats. Auto: the engine picks one per frame from the device and the
+// slice count (RenderPlan says which and why): 32f on a CPU driver, where it costs what 16f does
+// (2.4x less for translucency) and adds no rounding; on a GPU 16f up to 256 slices of view-aligned
+// or half-angle slicing (16f's error floor is about 0.5 % there and grows with the slice count),
+// else 32f.
+enum class Precision { Unorm8, Float16, Float32, Auto };
 // Pre-integrated classification (Engel, Kraus and Ertl 2001): each slab's optical depth and colour
 // from the transfer function integrated between its front and back samples, so material between
 // two slices' samples is not missed. Auto: the frame plan turns it on where it pays (a sharp
@@ -33,7 +38,7 @@ const char* to_string(Technique t);
 const char* to_string(Precision p);
 const char* to_string(Preintegration p);
 Result<Technique> parse_technique(std::string_view name);
-Result<Precision> parse_precision(std::string_view name);  // "8", "16f", "32f"
+Result<Precision> parse_precision(std::string_view name);  // "8", "16f", "32f", "auto"
 Result<Preintegration> parse_preintegration(std::string_view name);  // "off", "on", "auto"
 
 // A half-space that clipping keeps: the points p with dot(normal, p) + offset >= 0, the plane

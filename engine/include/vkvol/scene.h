@@ -51,10 +51,11 @@ struct CameraSpec {
                          const std::optional<AnatomicalFrame>& anatomy = std::nullopt) const;
 };
 
-// The render settings of a scene that does not say: lit (half-angle, so shadows give depth) at
-// 32f, whose eye and light buffers cost as much as 16f's on lavapipe but add no rounding error,
-// with pre-integration where the plan finds the transfer function sharp enough for it to pay.
-// RenderSettings{} itself stays the engine's plain default (view-aligned, 16f, no pre-integration).
+// The render settings of a scene that does not say: lit (half-angle, so shadows give depth), the
+// buffer precision the device does best (Precision::Auto: 32f on lavapipe, whose 32f buffers cost
+// what 16f's do but add no rounding), pre-integration where the plan finds the transfer function
+// sharp enough for it to pay. RenderSettings{} itself stays the engine's plain default
+// (view-aligned, 16f, no pre-integration).
 RenderSettings scene_render_defaults();
 
 struct Scene {

@@ -47,9 +47,14 @@ struct Engine::Impl {
   render::ImageOutput image_output;         // render_to_image
   FrameReplay replay;
 
+  // Precision::Auto made concrete for this device (plan::choose_precision).
+  plan::PrecisionChoice choose_precision(const RenderSettings& settings) const {
+    return plan::choose_precision(settings, ctx->info().type == "cpu", volume->desc().bounds);
+  }
+  // `settings` with a concrete precision; `precision_choice` why, when it was chosen.
   Result<plan::FramePlan> make_plan(const TransferFunction& tf, const TransferTable& baked, const Camera& camera,
                                     const CameraMatrices& matrices, std::span<const Light> lights,
-                                    const RenderSettings& settings);
+                                    const RenderSettings& settings, const std::string& precision_choice = {});
   // Builds every derived resource the plan lists and the frame does not have yet.
   Result<void> prepare(const TransferTable& baked, const plan::FramePlan& plan);
   Result<render::PassTimer*> pass_timer();
@@ -67,7 +72,8 @@ struct Engine::Impl {
   // Plans, prepares, records and submits one frame; returns what it reports.
   Result<FrameReplay::Results> record_frame(const TransferFunction& tf, const Camera& camera,
                                             std::span<const Light> lights, const RenderSettings& settings,
-                                            render::PassTimer* timer, const Chunking* chunking);
+                                            const std::string& precision_choice, render::PassTimer* timer,
+                                            const Chunking* chunking);
   // Submits the recorded (or replayed) frame whole, or chunk by chunk.
   Result<void> submit_frame(bool again, const Chunking* chunking);
 };
@@ -150,27 +156,30 @@ Result<void> Engine::set_volume(const VolumeView& volume) {
 
 Result<plan::FramePlan> Engine::Impl::make_plan(const TransferFunction& tf, const TransferTable& baked,
                                                 const Camera& camera, const CameraMatrices& matrices,
-                                                std::span<const Light> lights, const RenderSettings& settings) {
+                                                std::span<const Light> lights, const RenderSettings& settings,
+                                                const std::string& precision_choice) {
   const slicing::SliceRegion region = volume->draw_region(baked, tuning);
   const VkFormat mask = render::termination_mask_format(*ctx);
   return plan::derive_plan({tf, baked, lights, settings, camera, matrices, volume->desc(), region,
                             volume->bounds(tuning), tuning.brick_skipping, tuning.prune, tuning.early_termination,
                             mask == VK_FORMAT_UNDEFINED ? std::nullopt : render::texel_format(mask),
-                            &volume->coarse(), tuning.force_early_termination});
+                            &volume->coarse(), tuning.force_early_termination, precision_choice});
 }
 
 Result<RenderPlan> Engine::plan(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
-                               const RenderSettings& settings) {
+                               const RenderSettings& given) {
   if (!impl_) return moved_from("plan");
   std::lock_guard lock(impl_->mutex);
   if (!impl_->volume) return make_error(ErrorCode::InvalidArgument, "Engine::plan called before set_volume");
-  VKVOL_TRY(validate_frame(impl_->volume->desc().bounds, tf, camera, lights, settings));
+  VKVOL_TRY(validate_frame(impl_->volume->desc().bounds, tf, camera, lights, given));
+  const plan::PrecisionChoice chosen = impl_->choose_precision(given);
+  const RenderSettings& settings = chosen.settings;
   const std::vector<Light> world_lights = lights_in_world(lights, camera);
   render::VolumeTexture& texture = impl_->volume->texture();
   const TransferTable table = tf.bake(texture.value_min(), texture.value_max());
   const CameraMatrices matrices =
       camera_matrices(camera, texture.bounds(), double(settings.width) / double(settings.height));
-  VKVOL_ASSIGN(plan::FramePlan plan, impl_->make_plan(tf, table, camera, matrices, world_lights, settings));
+  VKVOL_ASSIGN(plan::FramePlan plan, impl_->make_plan(tf, table, camera, matrices, world_lights, settings, chosen.reason));
   return plan.report;
 }
 
@@ -324,11 +333,13 @@ Result<Image> RenderTask::wait() {
 }
 
 Result<void> Engine::Impl::render(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
-                                  const RenderSettings& settings, RenderStats* stats, const EyeRead& read,
+                                  const RenderSettings& given, RenderStats* stats, const EyeRead& read,
                                   const Chunking* chunking) {
   const auto host_start = std::chrono::steady_clock::now();
   if (!volume) return make_error(ErrorCode::InvalidArgument, "Engine::render called before set_volume");
-  VKVOL_TRY(validate_frame(volume->desc().bounds, tf, camera, lights, settings));
+  VKVOL_TRY(validate_frame(volume->desc().bounds, tf, camera, lights, given));
+  const plan::PrecisionChoice chosen = choose_precision(given);
+  const RenderSettings& settings = chosen.settings;
   const std::vector<Light> world_lights = lights_in_world(lights, camera);
 
   FrameReplay::Inputs inputs{tf, camera, world_lights, settings, tuning};
@@ -346,7 +357,7 @@ Result<void> Engine::Impl::render(const TransferFunction& tf, const Camera& came
   } else {
     const bool same = replay.same_as_last(inputs);
     replay.recording();
-    auto results = record_frame(tf, camera, world_lights, settings, frame_timer, chunking);
+    auto results = record_frame(tf, camera, world_lights, settings, chosen.reason, frame_timer, chunking);
     if (!results.ok()) {
       replay.forget();
       return results.error();
@@ -391,6 +402,7 @@ Result<void> Engine::Impl::render(const TransferFunction& tf, const Camera& came
 
 Result<FrameReplay::Results> Engine::Impl::record_frame(const TransferFunction& tf, const Camera& camera,
                                                         std::span<const Light> lights, const RenderSettings& settings,
+                                                        const std::string& precision_choice,
                                                         render::PassTimer* pass_timer, const Chunking* chunking) {
   render::VolumeTexture& texture = volume->texture();
   const TransferTable baked = tf.bake(texture.value_min(), texture.value_max());
@@ -398,7 +410,7 @@ Result<FrameReplay::Results> Engine::Impl::record_frame(const TransferFunction& 
   const CameraMatrices matrices =
       camera_matrices(camera, texture.bounds(), double(settings.width) / double(settings.height));
   VKVOL_TRY(eye.ensure(*ctx, settings.width, settings.height, render::eye_format(settings.precision)));
-  VKVOL_ASSIGN(const plan::FramePlan plan, make_plan(tf, baked, camera, matrices, lights, settings));
+  VKVOL_ASSIGN(const plan::FramePlan plan, make_plan(tf, baked, camera, matrices, lights, settings, precision_choice));
   VKVOL_TRY(prepare(baked, plan));
   // The plan's technique records: translucency without its extra terms runs as half-angle.
   RenderSettings planned = settings;
@@ -459,10 +471,10 @@ Result<RenderStats> render_probe(Engine& engine, ProbeShader shader, const Camer
   render::VolumeTexture& texture = impl.volume->texture();
   const CameraMatrices matrices =
       camera_matrices(camera, texture.bounds(), double(settings.width) / double(settings.height));
-  VKVOL_TRY(impl.eye.ensure(ctx, settings.width, settings.height, render::eye_format(settings.precision)));
   // View-aligned slices over the whole box: no tight bounds, no termination, no table.
-  RenderSettings probe = settings;
+  RenderSettings probe = impl.choose_precision(settings).settings;
   probe.technique = Technique::ViewAligned;
+  VKVOL_TRY(impl.eye.ensure(ctx, probe.width, probe.height, render::eye_format(probe.precision)));
   probe.preintegration = Preintegration::Off;
   const TransferFunction no_tf;
   const TransferTable no_table;

@@ -241,6 +241,30 @@ double blur_variance_per_slice(const IndirectLight& indirect, double light_path)
   return indirect.blur_reference_distance * t * t * light_path;
 }
 
+PrecisionChoice choose_precision(const RenderSettings& settings, bool cpu_device, const Box& box) {
+  PrecisionChoice c{settings, ""};
+  if (settings.precision != Precision::Auto) return c;
+  constexpr int kFloat16Slices = 256;
+  const double slices = settings.sample_distance_world > 0.0 ? box.diagonal() / settings.sample_distance_world
+                                                              : double(settings.slices);
+  if (cpu_device) {
+    c.settings.precision = Precision::Float32;
+    c.reason = "auto: a CPU driver blends 32f buffers as fast as 16f (translucency faster), with no rounding floor";
+  } else if (settings.technique == Technique::Translucent) {
+    c.settings.precision = Precision::Float32;
+    c.reason = "auto: translucency's light buffers accumulate rounding in 16f";
+  } else if (slices > kFloat16Slices) {
+    c.settings.precision = Precision::Float32;
+    c.reason = "auto: " + short_number(slices) + " slices: 16f's error floor grows past 0.5 % beyond " +
+               std::to_string(kFloat16Slices);
+  } else {
+    c.settings.precision = Precision::Float16;
+    c.reason = "auto: at most " + std::to_string(kFloat16Slices) + " slices on a GPU: 16f halves the bandwidth, "
+               "its error floor stays under 0.5 %";
+  }
+  return c;
+}
+
 Result<FramePlan> derive_plan(const PlanInputs& given) {
   const RenderSettings& s = given.settings;
   FramePlan plan;
@@ -263,7 +287,10 @@ Result<FramePlan> derive_plan(const PlanInputs& given) {
     plan.draw_box = in.draw_region.box;
   };
   RenderPlan& r = plan.report;
+  if (s.precision == Precision::Auto)
+    return make_error(ErrorCode::Internal, "derive_plan: precision auto must be chosen first (choose_precision)");
   r.requested = plan.technique = s.technique;
+  r.precision = s.precision;
   r.pruned = in.prune;
   const bool lit = is_lit(s.technique);
   if (lit && in.lights.size() != 1)
@@ -365,6 +392,9 @@ Result<FramePlan> derive_plan(const PlanInputs& given) {
   r.slices = plan.slices;
   r.light_passes_per_slice = r.light_draws > 0 ? 1 : 0;
   plan_preintegration(in, plan);
+  r.terms.push_back({"buffer precision", true,
+                     in.precision_choice.empty() ? std::string(to_string(s.precision)) + " as asked"
+                                                 : to_string(s.precision) + std::string(" (") + in.precision_choice + ")"});
   plan_termination(in, eye_front_to_back, eye_axis, plan.slice_spacing_world, plan);
   plan_storage_terms(in, plan);
 

@@ -125,7 +125,18 @@ struct PlanInputs {
   // it can run.
   const CoarseVolume* coarse = nullptr;
   bool force_early_termination = false;  // EngineTuning::force_early_termination
+  // Why the buffers have settings.precision when it was chosen for the frame (Precision::Auto);
+  // empty when the caller named it.
+  std::string precision_choice;
 };
+
+// Precision::Auto made concrete (the rule is at Precision's declaration): `settings` with a named
+// precision, and the reason the plan reports. Other precisions pass through with no reason.
+struct PrecisionChoice {
+  RenderSettings settings;
+  std::string reason;
+};
+PrecisionChoice choose_precision(const RenderSettings& settings, bool cpu_device, const Box& box);
 
 // A light that delivers nothing: zero intensity or a black colour.
 bool light_is_dark(const Light& light);

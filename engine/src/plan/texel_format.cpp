@@ -56,6 +56,7 @@ TexelFormat eye_format(Precision precision) {
     case Precision::Unorm8: return TexelFormat::Rgba8Unorm;
     case Precision::Float16: return TexelFormat::Rgba16Float;
     case Precision::Float32: return TexelFormat::Rgba32Float;
+    case Precision::Auto: break;  // made concrete before any format is asked (choose_precision)
   }
   return TexelFormat::Rgba16Float;
 }
@@ -65,6 +66,7 @@ TexelFormat light_format(Precision precision) {
     case Precision::Unorm8: return TexelFormat::R8Unorm;
     case Precision::Float16: return TexelFormat::R16Float;
     case Precision::Float32: return TexelFormat::R32Float;
+    case Precision::Auto: break;  // made concrete before any format is asked (choose_precision)
   }
   return TexelFormat::R16Float;
 }
@@ -74,6 +76,7 @@ TexelFormat translucent_light_format(Precision precision) {
     case Precision::Unorm8: return TexelFormat::Rgba8Unorm;
     case Precision::Float16: return TexelFormat::Rgba16Float;
     case Precision::Float32: return TexelFormat::Rgba32Float;
+    case Precision::Auto: break;  // made concrete before any format is asked (choose_precision)
   }
   return TexelFormat::Rgba16Float;
 }

@@ -19,6 +19,7 @@ VkFormat eye_format(Precision precision) {
     case Precision::Unorm8: return VK_FORMAT_R8G8B8A8_UNORM;
     case Precision::Float16: return VK_FORMAT_R16G16B16A16_SFLOAT;
     case Precision::Float32: return VK_FORMAT_R32G32B32A32_SFLOAT;
+    case Precision::Auto: break;  // made concrete before any format is asked (plan::choose_precision)
   }
   return VK_FORMAT_R16G16B16A16_SFLOAT;
 }

@@ -41,6 +41,7 @@ const char* to_string(Precision p) {
     case Precision::Unorm8: return "8";
     case Precision::Float16: return "16f";
     case Precision::Float32: return "32f";
+    case Precision::Auto: return "auto";
   }
   return "unknown";
 }
@@ -74,8 +75,9 @@ Result<Precision> parse_precision(std::string_view name) {
   if (name == "8") return Precision::Unorm8;
   if (name == "16f") return Precision::Float16;
   if (name == "32f") return Precision::Float32;
+  if (name == "auto") return Precision::Auto;
   return make_error(ErrorCode::InvalidArgument,
-                    "unknown precision '" + std::string(name) + "' (expected 8, 16f or 32f)");
+                    "unknown precision '" + std::string(name) + "' (expected 8, 16f, 32f or auto)");
 }
 
 std::vector<ClipPlane> RenderSettings::clip_half_spaces() const {
@@ -149,7 +151,8 @@ Result<void> RenderSettings::validate() const {
   switch (precision) {
     case Precision::Unorm8:
     case Precision::Float16:
-    case Precision::Float32: break;
+    case Precision::Float32:
+    case Precision::Auto: break;
     default: return bad("precision has an unknown value");
   }
   switch (preintegration) {

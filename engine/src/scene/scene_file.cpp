@@ -345,7 +345,7 @@ Result<Camera> CameraSpec::resolve(const Box& box, double aspect, const std::opt
 RenderSettings scene_render_defaults() {
   RenderSettings r;
   r.technique = Technique::HalfAngle;
-  r.precision = Precision::Float32;
+  r.precision = Precision::Auto;
   r.preintegration = Preintegration::Auto;
   return r;
 }
