@@ -15,7 +15,10 @@ export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 
 say_time() { echo "vkvol sanitize: $1 in $((SECONDS - phase)) s" >&2; phase=$SECONDS; }
 phase=$SECONDS
-cmake -S "$root" -B "$root/build-asan" -G Ninja -DVKVOL_SANITIZE=address,undefined >/dev/null
+# -O1 with line tables only (NDEBUG as in the main build): less compile time than RelWithDebInfo, and reports
+# still name functions and lines.
+cmake -S "$root" -B "$root/build-asan" -G Ninja -DVKVOL_SANITIZE=address,undefined -DCMAKE_BUILD_TYPE=Asan \
+  -DCMAKE_CXX_FLAGS_ASAN="-O1 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_ASAN="-O1 -g1 -DNDEBUG" >/dev/null
 cmake --build "$root/build-asan" -j "$jobs" --target vkvol_unit_tests vkvol_stability_tests vkvol_fuzz_api
 say_time "built the ASan+UBSan tests"
 ctest --test-dir "$root/build-asan" --output-on-failure -j "$jobs" --timeout 900 -L 'unit|stability'
