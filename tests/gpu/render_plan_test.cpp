@@ -201,7 +201,7 @@ TEST_F(RenderPlanTest, AutoPrecisionIsTheDevicesChoiceAndSaysWhy) {
   EXPECT_EQ(automatic.precision, Precision::Float32);  // translucency: 32f on any device
   const PlanTerm* term = test::plan_term(automatic, "buffer precision");
   ASSERT_NE(term, nullptr);
-  EXPECT_EQ(term->reason.rfind("32f (auto: ", 0), 0u) << term->reason;
+  EXPECT_EQ(term->reason.rfind("32f, auto: ", 0), 0u) << term->reason;
   if (cpu) {
     EXPECT_NE(term->reason.find("CPU driver"), std::string::npos);
   }

@@ -394,7 +394,7 @@ Result<FramePlan> derive_plan(const PlanInputs& given) {
   plan_preintegration(in, plan);
   r.terms.push_back({"buffer precision", true,
                      in.precision_choice.empty() ? std::string(to_string(s.precision)) + " as asked"
-                                                 : to_string(s.precision) + std::string(" (") + in.precision_choice + ")"});
+                                                 : to_string(s.precision) + std::string(", ") + in.precision_choice});
   plan_termination(in, eye_front_to_back, eye_axis, plan.slice_spacing_world, plan);
   plan_storage_terms(in, plan);
 
