@@ -84,9 +84,7 @@ def _convertible(array: np.ndarray) -> np.ndarray:
         return array.astype(np.uint8)
     if dtype.kind in "iuf" and dtype.newbyteorder("=") in _VIEW_DTYPES:
         return array.astype(dtype.newbyteorder("="))
-    if dtype.kind in "iu":
-        return array.astype(np.float64)
-    if dtype.kind == "f":
+    if dtype.kind in "iuf":  # 64-bit integers, long double: to the widest type a view takes
         return array.astype(np.float64)
     raise InvalidArgumentError(f"a volume cannot hold values of dtype {dtype} (use integers or floats)")
 
