@@ -1,10 +1,8 @@
 #include "volume_object.h"
 
 #include <array>
-#include <cmath>
-#include <cstring>
+#include <atomic>
 #include <limits>
-#include <vector>
 
 #include "errors.h"
 
@@ -43,51 +41,10 @@ std::string shape_text(const AnyArray& a) {
   return s + (a.ndim() == 1 ? ",)" : ")");
 }
 
-template <class T>
-double element_at(const std::byte* p) {
-  T v;
-  std::memcpy(&v, p, sizeof v);
-  return double(v);
-}
-
-double read_element(ElementType type, const std::byte* p) {
-  switch (type) {
-    case ElementType::Int8: return element_at<std::int8_t>(p);
-    case ElementType::UInt8: return element_at<std::uint8_t>(p);
-    case ElementType::Int16: return element_at<std::int16_t>(p);
-    case ElementType::UInt16: return element_at<std::uint16_t>(p);
-    case ElementType::Int32: return element_at<std::int32_t>(p);
-    case ElementType::UInt32: return element_at<std::uint32_t>(p);
-    case ElementType::Float32: return element_at<float>(p);
-    case ElementType::Float64: return element_at<double>(p);
-    case ElementType::Float16: {
-      std::uint16_t h;
-      std::memcpy(&h, p, sizeof h);
-      const int exponent = (h >> 10) & 0x1f, mantissa = h & 0x3ff;
-      const double sign = (h & 0x8000) ? -1.0 : 1.0;
-      if (exponent == 0) return sign * std::ldexp(double(mantissa), -24);
-      if (exponent == 31) return mantissa ? std::numeric_limits<double>::quiet_NaN() : sign * INFINITY;
-      return sign * std::ldexp(double(mantissa | 0x400), exponent - 25);
-    }
-  }
-  return 0.0;
-}
-
 }  // namespace
 
 const char* dtype_name(ElementType type) {
-  switch (type) {
-    case ElementType::Int8: return "int8";
-    case ElementType::UInt8: return "uint8";
-    case ElementType::Int16: return "int16";
-    case ElementType::UInt16: return "uint16";
-    case ElementType::Int32: return "int32";
-    case ElementType::UInt32: return "uint32";
-    case ElementType::Float16: return "float16";
-    case ElementType::Float32: return "float32";
-    case ElementType::Float64: return "float64";
-  }
-  return "?";
+  return type == ElementType::Float16 ? "float16" : to_string(type);  // numpy's name for half
 }
 
 VolumeObject::VolumeObject(nb::object owner, const AnyArray& array, glm::dvec3 spacing, glm::dvec3 origin,
@@ -147,12 +104,12 @@ const Histogram& VolumeObject::histogram() {
 }
 
 Result<ResolvedScene> VolumeObject::resolve(const Scene& scene, const std::string& key) {
-  const Histogram& h = histogram();
   {
     std::lock_guard lock(mutex_);
     if (auto it = resolved_.find(key); it != resolved_.end()) return it->second;
   }
-  VKVOL_ASSIGN(ResolvedScene resolved, loaded_ ? resolve_scene(scene, *loaded_) : resolve_scene(scene, view_, h));
+  // A loaded volume resolves as the CLI resolves it; a view with the histogram kept here.
+  VKVOL_ASSIGN(ResolvedScene resolved, loaded_ ? resolve_scene(scene, *loaded_) : resolve_scene(scene, view_, histogram()));
   std::lock_guard lock(mutex_);
   if (resolved_.size() >= kResolvedKept) resolved_.clear();
   resolved_.emplace(key, resolved);
@@ -162,38 +119,10 @@ Result<ResolvedScene> VolumeObject::resolve(const Scene& scene, const std::strin
 const Volume& VolumeObject::reference_volume() {
   if (loaded_) return *loaded_;
   std::lock_guard lock(mutex_);
-  if (copy_) return *copy_;
-  const glm::ivec3 d = view_.dims;
-  Volume v = unwrap(Volume::create(d, VoxelType::Float32, view_.spacing, view_.origin));
-  v.anatomy = view_.anatomy;
-  v.description = description_;
-  const auto strides = view_.effective_strides();
-  auto* out = reinterpret_cast<float*>(v.data());
-  // The values as the texture holds them: non-finite ones become the finite extremes.
-  double lo = INFINITY, hi = -INFINITY;
-  bool non_finite = false;
-  std::size_t n = 0;
-  const auto* base = static_cast<const std::byte*>(view_.data);
-  for (int k = 0; k < d.z; ++k)
-    for (int j = 0; j < d.y; ++j)
-      for (int i = 0; i < d.x; ++i) {
-        double x = read_element(view_.type, base + i * strides[0] + j * strides[1] + k * strides[2]);
-        if (std::isfinite(x)) {
-          x = std::clamp(x, -double(std::numeric_limits<float>::max()), double(std::numeric_limits<float>::max()));
-          lo = std::min(lo, x);
-          hi = std::max(hi, x);
-        } else {
-          non_finite = true;
-        }
-        out[n++] = float(x);
-      }
-  if (non_finite) {
-    if (!(lo <= hi)) lo = hi = 0.0;
-    for (std::size_t m = 0; m < n; ++m)
-      if (!std::isfinite(out[m])) out[m] = out[m] == INFINITY ? float(hi) : float(lo);
+  if (!copy_) {
+    copy_ = unwrap(to_float_volume(view_));
+    copy_->description = description_;
   }
-  v.update_range();
-  copy_ = std::move(v);
   return *copy_;
 }
 

@@ -2,7 +2,6 @@
 // and what resolving a scene needs of its values (the histogram), computed once.
 #pragma once
 
-#include <atomic>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -43,7 +42,8 @@ class VolumeObject {
   // Both are computed on first use and kept; callable without the GIL.
   const Histogram& histogram();
   Result<ResolvedScene> resolve(const Scene& scene, const std::string& key);
-  // The volume as the CPU reference takes it: the loaded one, else a float copy made once.
+  // The volume as the CPU reference takes it: the loaded one, else a float copy made once
+  // (to_float_volume).
   const Volume& reference_volume();
 
  private:

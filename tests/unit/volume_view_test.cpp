@@ -225,5 +225,33 @@ TEST(VolumeView, HistogramAndFramingTakeNonFiniteValuesAsTheTextureDoes) {
   EXPECT_EQ(framed.max, glm::dvec3(7.0, 6.0, 5.0));
 }
 
+// The float copy holds exactly what the texture reads (VoxelRows), with the view's geometry.
+TEST(VolumeView, FloatCopyHoldsTheTexturesValues) {
+  const glm::ivec3 d(3, 2, 2);
+  std::vector<double> v = {1.5, -2.0, 1e300, std::nan(""), 4.0, 5.0, -INFINITY, 7.25, 8.0, INFINITY, 10.0, 11.0};
+  VolumeView view;
+  view.data = v.data();
+  view.type = ElementType::Float64;
+  view.dims = d;
+  view.spacing = {0.5, 1.0, 2.0};
+  view.origin = {1.0, 2.0, 3.0};
+  view.anatomy = AnatomicalFrame::ras();
+  const Volume copy = to_float_volume(view).value();
+  ASSERT_EQ(copy.type(), VoxelType::Float32);
+  EXPECT_EQ(copy.dims(), d);
+  EXPECT_EQ(copy.spacing(), view.spacing);
+  EXPECT_EQ(copy.origin(), view.origin);
+  EXPECT_EQ(copy.anatomy, view.anatomy);
+  const VoxelRows rows(view);
+  std::vector<double> row(3);
+  for (int k = 0; k < d.z; ++k)
+    for (int j = 0; j < d.y; ++j) {
+      rows.read(j, k, row.data());
+      for (int i = 0; i < d.x; ++i) EXPECT_EQ(copy.value(i, j, k), double(float(row[std::size_t(i)]))) << i << j << k;
+    }
+  EXPECT_EQ(copy.value_max(), double(std::numeric_limits<float>::max()));
+  EXPECT_FALSE(to_float_volume(VolumeView{}).ok());
+}
+
 }  // namespace
 }  // namespace vkvol

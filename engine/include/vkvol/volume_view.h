@@ -73,4 +73,9 @@ struct VolumeView {
   std::array<std::int64_t, 3> effective_strides() const;
 };
 
+// A float32 Volume of the view's values as the texture holds them (the element rule above:
+// non-finite values as the finite extremes, doubles within the float range), with its geometry:
+// for what takes a Volume only, such as the CPU reference. One copy of the voxels.
+Result<Volume> to_float_volume(const VolumeView& view);
+
 }  // namespace vkvol

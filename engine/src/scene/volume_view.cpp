@@ -171,6 +171,22 @@ VoxelRows::VoxelRows(const VolumeView& view) : view_(view), strides_(view.effect
   if (lo <= hi) range_ = {lo, hi};
 }
 
+Result<Volume> to_float_volume(const VolumeView& view) {
+  VKVOL_TRY(view.validate());
+  VKVOL_ASSIGN(Volume volume, Volume::create(view.dims, VoxelType::Float32, view.spacing, view.origin));
+  volume.anatomy = view.anatomy;
+  const VoxelRows rows(view);
+  std::vector<double> row(std::size_t(view.dims.x));
+  auto* out = reinterpret_cast<float*>(volume.data());
+  for (int k = 0; k < view.dims.z; ++k)
+    for (int j = 0; j < view.dims.y; ++j) {
+      rows.read(j, k, row.data());
+      for (double v : row) *out++ = float(v);
+    }
+  volume.update_range();
+  return volume;
+}
+
 void VoxelRows::read(int j, int k, double* out) const {
   read_raw_row(view_, strides_, j, k, out);
   if (!had_non_finite_ || !floating(view_.type)) return;
