@@ -11,36 +11,37 @@
 
 layout(push_constant) uniform Push { LightSlicePush slice; };
 
+layout(location = 0) noperspective in vec4 in_plane_point;  // translucent_light.vert
+layout(location = 1) noperspective in vec2 in_plane_sides;
 layout(location = 0) out vec4 out_light;
 
 void main() {
-  vec2 texel = params.light_texel.xy;
-  vec2 uv = gl_FragCoord.xy * texel;
-  vec4 current = texture(light_tex, uv);  // (A_i rgb, A_d)
+  // Texels are read at their centres, so fetches need no filtering; borders clamp, as the
+  // sampler's edge mode would.
+  ivec2 texel = ivec2(gl_FragCoord.xy);
+  ivec2 last = textureSize(light_tex, 0) - 1;
+  vec4 current = texelFetch(light_tex, texel, 0);  // (A_i rgb, A_d)
 
   // Five taps at ±a texels: weight w each, centre 1 − 4w, per-axis variance 2·w·a² = v.
   float v = params.light_texel.z;
   vec3 indirect = current.rgb;
   if (v > 0.0) {
-    float a = max(1.0, ceil(sqrt(2.0 * v)));
-    float w = v / (2.0 * a * a);
-    vec3 sum = texture(light_tex, uv + vec2(a, 0.0) * texel).rgb + texture(light_tex, uv - vec2(a, 0.0) * texel).rgb +
-               texture(light_tex, uv + vec2(0.0, a) * texel).rgb + texture(light_tex, uv - vec2(0.0, a) * texel).rgb;
+    int a = max(1, int(ceil(sqrt(2.0 * v))));
+    float w = v / (2.0 * float(a * a));
+    vec3 sum = texelFetch(light_tex, ivec2(min(texel.x + a, last.x), texel.y), 0).rgb +
+               texelFetch(light_tex, ivec2(max(texel.x - a, 0), texel.y), 0).rgb +
+               texelFetch(light_tex, ivec2(texel.x, min(texel.y + a, last.y)), 0).rgb +
+               texelFetch(light_tex, ivec2(texel.x, max(texel.y - a, 0)), 0).rgb;
     indirect = (1.0 - 4.0 * w) * current.rgb + w * sum;
   }
 
-  // The texel's light ray and where it crosses this slice's plane.
-  vec2 ndc = uv * 2.0 - 1.0;
-  vec4 near_h = params.inv_light_view_proj * vec4(ndc, 0.0, 1.0);
-  vec4 far_h = params.inv_light_view_proj * vec4(ndc, 1.0, 1.0);
-  vec3 origin = near_h.xyz / near_h.w;
-  vec3 dir = normalize(far_h.xyz / far_h.w - origin);
-  float denom = dot(slice.plane.xyz, dir);
-  float t = (slice.plane.w - dot(slice.plane.xyz, origin)) / (abs(denom) > 1e-8 ? denom : 1e-8);
-  vec3 p = origin + t * dir;
-
+  // Where this texel's light ray crosses the slice's plane, if it does between the light's near
+  // and far planes. A ray parallel to the plane (w = 0) gives an infinite point, which the box
+  // test rejects.
+  vec3 p = in_plane_point.xyz / in_plane_point.w;
   float direct = current.a;
-  if (all(greaterThanEqual(p, params.grown_box_min.xyz)) && all(lessThanEqual(p, params.grown_box_max.xyz))) {
+  if (in_plane_sides.x * in_plane_sides.y <= 0.0 && all(greaterThanEqual(p, params.grown_box_min.xyz)) && all(lessThanEqual(p, params.grown_box_max.xyz))) {
+    vec3 dir = light_direction(p);
     float u = table_coordinate(p);
     float sigma = texture(table_tex, u).a;
     vec3 tau_i = texture(indirect_tex, u).rgb;

@@ -13,7 +13,7 @@ Result<TechniqueBindings> TechniqueBindings::create(vk::Context& ctx, const Layo
   };
   for (std::uint32_t i = 0; i < layout.extra_textures; ++i)
     bindings.push_back({3 + i, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, frag, nullptr});
-  const VkPushConstantRange push{frag, 0, layout.push_constant_bytes};
+  const VkPushConstantRange push{VK_SHADER_STAGE_VERTEX_BIT | frag, 0, layout.push_constant_bytes};
   const std::span<const VkPushConstantRange> pushes =
       layout.push_constant_bytes > 0 ? std::span(&push, 1) : std::span<const VkPushConstantRange>{};
 

@@ -24,7 +24,7 @@ struct TechniqueBindings {
     VkDeviceSize params_bytes = 0;
     const char* params_name = "parameters";
     std::uint32_t sets = 1;                 // descriptor sets (translucency: one per light buffer)
-    std::uint32_t push_constant_bytes = 0;  // fragment stage
+    std::uint32_t push_constant_bytes = 0;  // vertex and fragment stages
   };
   static Result<TechniqueBindings> create(vk::Context& ctx, const Layout& layout);
 

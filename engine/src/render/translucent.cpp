@@ -51,7 +51,7 @@ Result<void> Translucent::record(Frame& frame, const plan::FramePlan& plan) {
   eye_desc.fragment_specialization = &specialization;
   eye_desc.stencil_format = termination.mask_format();
   VKVOL_ASSIGN(VkPipeline eye, frame.pipelines.slice(ctx, eye_desc));
-  VKVOL_ASSIGN(VkPipeline light_pass, frame.pipelines.fullscreen(ctx, shaders::fullscreen_vert(),
+  VKVOL_ASSIGN(VkPipeline light_pass, frame.pipelines.fullscreen(ctx, shaders::translucent_light_vert(),
                                                                   shaders::translucent_light_frag(), layout,
                                                                   light_[0].format(), &specialization));
 
@@ -131,7 +131,7 @@ Result<void> Translucent::record(Frame& frame, const plan::FramePlan& plan) {
     const VkDescriptorSet current = bindings_.set(std::size_t(cur));
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 0, 1, &current, 0, nullptr);
     const gpu::LightSlicePush push{glm::vec4(glm::vec3(hp.axis), float(hp.offsets[i]))};
-    vkCmdPushConstants(cmd, layout, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(push), &push);
+    vkCmdPushConstants(cmd, layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(push), &push);
     vkCmdDraw(cmd, 3, 1, 0, 0);
     end_scope(cmd);
     ++frame.light_passes_drawn;
