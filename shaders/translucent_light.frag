@@ -22,12 +22,12 @@ void main() {
   ivec2 last = textureSize(light_tex, 0) - 1;
   vec4 current = texelFetch(light_tex, texel, 0);  // (A_i rgb, A_d)
 
-  // Five taps at ±a texels: weight w each, centre 1 − 4w, per-axis variance 2·w·a² = v.
-  float v = params.light_texel.z;
+  // Five taps at ±a texels: weight w each, centre 1 − 4w, per-axis variance 2·w·a² (the
+  // plan's per-slice variance).
+  float w = params.light_texel.z;
   vec3 indirect = current.rgb;
-  if (v > 0.0) {
-    int a = max(1, int(ceil(sqrt(2.0 * v))));
-    float w = v / (2.0 * float(a * a));
+  if (w > 0.0) {
+    int a = int(params.light_texel.w);
     vec3 sum = texelFetch(light_tex, ivec2(min(texel.x + a, last.x), texel.y), 0).rgb +
                texelFetch(light_tex, ivec2(max(texel.x - a, 0), texel.y), 0).rgb +
                texelFetch(light_tex, ivec2(texel.x, min(texel.y + a, last.y)), 0).rgb +
@@ -43,8 +43,9 @@ void main() {
   if (in_plane_sides.x * in_plane_sides.y <= 0.0 && all(greaterThanEqual(p, params.grown_box_min.xyz)) && all(lessThanEqual(p, params.grown_box_max.xyz))) {
     vec3 dir = light_direction(p);
     float u = table_coordinate(p);
-    float sigma = texture(table_tex, u).a;
-    vec3 tau_i = texture(indirect_tex, u).rgb;
+    vec4 extinction = texture(indirect_tex, u);  // (τ_i rgb, σ): one fetch for both
+    float sigma = extinction.a;
+    vec3 tau_i = extinction.rgb;
     float path = kept_path(p, dir);  // the light pass is full-screen: clipping happens here
     direct += (1.0 - direct) * alpha_from_extinction(sigma, path);
     indirect += (1.0 - indirect) * vec3(alpha_from_extinction(tau_i.r, path), alpha_from_extinction(tau_i.g, path),

@@ -10,7 +10,7 @@ layout(set = 0, binding = 2, std140) uniform Params { TranslucentParams params; 
 #define VKVOL_CLIP params.base.clip
 #include "clip.glsl"
 layout(set = 0, binding = 3) uniform sampler2D light_tex;      // current light buffer: 1 − (T_i rgb, T_d)
-layout(set = 0, binding = 4) uniform sampler1D indirect_tex;   // (τ_i rgb, 0)
+layout(set = 0, binding = 4) uniform sampler1D indirect_tex;   // (τ_i rgb, σ)
 layout(set = 0, binding = 5) uniform sampler3D gradient_tex;   // (∇f, |∇f|); bound only with surfaces
 
 float table_coordinate(vec3 world) {

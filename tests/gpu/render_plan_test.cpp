@@ -92,6 +92,24 @@ TEST_F(RenderPlanTest, HalfAnglePathEqualsTheTranslucentModel) {
   }
 }
 
+// Each light pass draws only what passes up to it can have changed; the image is the one every
+// pass drawing the light's whole view of the box gives, bit for bit, from fewer fragments.
+TEST_F(RenderPlanTest, LightPassRectanglesEqualTheWholeRegion) {
+  TransferFunction tf = wax_tf(glm::dvec3(0.97, 0.88, 0.72), 30.0);
+  tf.surface.weight = 0.5;  // every term on, so pruning changes only the pass rectangles
+  for (const glm::dvec3 direction : {glm::dvec3(0.0, -1.0, -0.6), glm::dvec3(0.7, -0.5, 0.4)}) {
+    light_.direction = glm::normalize(direction);
+    RenderStats pruned_stats, full_stats;
+    const Image pruned = render(tf, true, &pruned_stats), full = render(tf, false, &full_stats);
+    const double err = compare_images(pruned, full).relative_rmse;
+    std::printf("light (%.1f %.1f %.1f): pass rectangles vs whole region %.3e, fragments %.0f vs %.0f\n", direction.x,
+                direction.y, direction.z, err, pruned_stats.fragments, full_stats.fragments);
+    EXPECT_EQ(pruned_stats.technique, Technique::Translucent);
+    EXPECT_EQ(err, 0.0);
+    EXPECT_LT(pruned_stats.fragments, 0.95 * full_stats.fragments);
+  }
+}
+
 TEST_F(RenderPlanTest, NoSurfaceTermEqualsTheFullModel) {
   const double err = pruning_error(wax_tf(glm::dvec3(0.97, 0.88, 0.72), 20.0));
   std::printf("surface weight 0: pruned vs full %.3e\n", err);

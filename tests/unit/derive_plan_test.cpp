@@ -323,6 +323,21 @@ TEST_F(DerivePlan, TranslucentLightRegionCoversTheBlur) {
   EXPECT_LE(blurred.light_view.region.area(), 64.0 * 64.0);
   EXPECT_EQ(blurred.report.light_draws, blurred.slices - 1);
   EXPECT_TRUE(blurred.light.vertices.empty()) << "translucency draws its light passes full-screen";
+  // Each pass's rectangle lies in the region and holds its predecessor's (what can have changed
+  // only grows); the blur's taps reproduce the planned variance.
+  const plan::LightView& lv = blurred.light_view;
+  ASSERT_EQ(lv.pass_rects.size(), std::size_t(blurred.slices - 1));
+  for (std::size_t i = 0; i < lv.pass_rects.size(); ++i) {
+    const slicing::PixelRect& r = lv.pass_rects[i];
+    EXPECT_EQ(slicing::intersection(r, lv.region), r) << i;
+    if (i > 0) {
+      EXPECT_EQ(slicing::bounding_union(r, lv.pass_rects[i - 1]), r) << i;
+    }
+  }
+  EXPECT_LT(lv.pass_rects.front().area(), lv.region.area());
+  EXPECT_NEAR(2.0 * lv.blur_tap_weight * lv.blur_tap_offset * lv.blur_tap_offset, lv.blur_variance_texels, 1e-12);
+  EXPECT_LE(lv.blur_tap_weight, 0.25);
+  EXPECT_EQ(sharp.light_view.blur_tap_weight, 0.0);
 }
 
 TEST_F(DerivePlan, BlurVariancePerSliceFollowsItsRule) {

@@ -185,10 +185,13 @@ Result<RenderPlan> Engine::plan(const TransferFunction& tf, const Camera& camera
 
 Result<void> Engine::Impl::prepare(const TransferTable& baked, const plan::FramePlan& plan) {
   if (plan.resource(plan::Resource::IndirectTable)) {
-    // Without transport colours the indirect light is attenuated like the direct light: τ_i = σ.
-    std::vector<glm::vec4> indirect = baked.indirect;
-    if (indirect.empty())
-      for (const glm::vec4& e : baked.entries) indirect.emplace_back(e.a, e.a, e.a, 0.0f);
+    // (τ_i rgb, σ): the light pass needs both and fetches them once. Without transport colours
+    // the indirect light is attenuated like the direct light: τ_i = σ.
+    std::vector<glm::vec4> indirect(baked.entries.size());
+    for (std::size_t i = 0; i < indirect.size(); ++i) {
+      const float sigma = baked.entries[i].a;
+      indirect[i] = baked.indirect.empty() ? glm::vec4(sigma) : glm::vec4(glm::vec3(baked.indirect[i]), sigma);
+    }
     VKVOL_TRY(indirect_table.update(*ctx, commands, indirect));
   }
   if (plan.preintegrated) VKVOL_TRY(preintegrated.update(*ctx, commands, baked));

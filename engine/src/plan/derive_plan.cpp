@@ -4,6 +4,7 @@
 
 #include "plan/frame_plan.h"
 #include "slicing/fragment_count.h"
+#include "slicing/plane_box.h"
 #include "util/text.h"
 
 namespace vkvol::plan {
@@ -194,6 +195,32 @@ void plan_storage_terms(const PlanInputs& in, FramePlan& plan) {
                              " surface bricks it crosses"});
 }
 
+// Translucency's light passes: the blur's taps and the texels each of the first `passes` draws.
+// Pass i can change only texels its slice covers (the light's view of the slice plane inside the
+// grown box) and texels the blur reaches from ones changed before; both light buffers start
+// unattenuated and each pass rewrites all its predecessor changed, so outside that growing
+// rectangle the buffer written holds the right value already. Early passes, near the box corner
+// closest to the light, draw a small part of the region. Unpruned, every pass draws the region.
+void plan_translucent_light_passes(const slicing::HalfAngleSlicing& hp, std::size_t passes, bool prune,
+                                   LightView& lv, const Box& draw_box) {
+  const double v = lv.blur_variance_texels;
+  if (v > 0.0) {
+    // The smallest whole offset whose outer weight stays ≤ 1/4 (a non-negative centre).
+    lv.blur_tap_offset = std::max(1, int(std::ceil(std::sqrt(2.0 * v))));
+    lv.blur_tap_weight = v / (2.0 * double(lv.blur_tap_offset) * double(lv.blur_tap_offset));
+  }
+  lv.grow_world = 1.5 * lv.texel_world;
+  const Box attenuating{draw_box.min - glm::dvec3(lv.grow_world), draw_box.max + glm::dvec3(lv.grow_world)};
+  slicing::PixelRect changed;
+  for (std::size_t i = 0; i < passes; ++i) {
+    const std::vector<glm::dvec3> slice = slicing::intersect_plane_box(attenuating, hp.axis, hp.offsets[i]);
+    const slicing::PixelRect covered =
+        slicing::project_points_rect(lv.matrices.view_proj, slice, lv.width, lv.height, 1.0);
+    changed = slicing::bounding_union(slicing::grown(changed, lv.blur_tap_offset), covered);
+    lv.pass_rects.push_back(prune ? slicing::intersection(changed, lv.region) : lv.region);
+  }
+}
+
 }  // namespace
 
 VolumeDesc describe(const VolumeView& volume) { return {volume.bounds(), volume.dims, volume_format(volume.type)}; }
@@ -379,9 +406,10 @@ Result<FramePlan> derive_plan(const PlanInputs& given) {
         const double total_variance = lv.blur_variance_texels * double(hp.offsets.size());
         lv.region = slicing::project_box_rect(lv.matrices.view_proj, plan.draw_box, light_w, light_h,
                                               2.0 + std::ceil(4.0 * std::sqrt(std::max(total_variance, 0.0))));
-        r.eye_draws = plan.slices;                                // every slice opens its scope
-        r.light_draws = plan.light_passes ? int(before_last) : 0;  // full-screen
-        plan.fragments += lv.region.area() * double(before_last);
+        plan_translucent_light_passes(hp, plan.light_passes ? before_last : 0, in.prune, lv, plan.draw_box);
+        r.eye_draws = plan.slices;  // every slice opens its scope
+        r.light_draws = int(lv.pass_rects.size());
+        for (const slicing::PixelRect& rect : lv.pass_rects) plan.fragments += rect.area();
       }
       break;
     }

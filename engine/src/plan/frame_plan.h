@@ -62,8 +62,8 @@ struct LightView {
   int width = 0, height = 0;        // light buffer extent (RenderSettings, else the image size)
   CameraMatrices matrices{};        // the light's view of the volume (slicing::light_matrices)
   glm::dvec3 direction{0, -1, 0};   // the direction light travels through the volume
-  // Half-angle: the light polygons are the eye's grown by this (a light texel), so silhouette
-  // texels are attenuated too (half_angle.cpp).
+  // The light polygons (half-angle) or the box light passes attenuate in (translucency) are the
+  // eye's grown by this (a light texel), so silhouette texels are attenuated too (half_angle.cpp).
   double grow_world = 0.0;
   // Translucency: world size of a light texel, the blur's variance per slice in texels², and the
   // light-buffer texels light passes may change (the light's view of the drawn box grown by four
@@ -71,6 +71,12 @@ struct LightView {
   double texel_world = 0.0;
   double blur_variance_texels = 0.0;
   slicing::PixelRect region;
+  // The blur's five taps: the outer four at ±offset texels with this weight each (0: no blur),
+  // the centre 1 − 4·weight; per-axis variance 2·weight·offset² = blur_variance_texels.
+  int blur_tap_offset = 0;
+  double blur_tap_weight = 0.0;
+  // Per light pass, the texels it draws: what passes up to it can have changed (translucent.cpp).
+  std::vector<slicing::PixelRect> pass_rects;
 };
 
 // Early ray termination's schedule.

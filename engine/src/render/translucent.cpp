@@ -59,9 +59,10 @@ Result<void> Translucent::record(Frame& frame, const plan::FramePlan& plan) {
   VKVOL_ASSIGN(params.base, half_angle_params(frame, plan));
   params.inv_light_view_proj = glm::mat4(lv.matrices.inv_view_proj);
   // Grown by a light texel so silhouette texels are attenuated (see half_angle.cpp).
-  params.grown_box_min = glm::vec4(glm::vec3(draw_box.min - glm::dvec3(1.5 * lv.texel_world)), 0.0f);
-  params.grown_box_max = glm::vec4(glm::vec3(draw_box.max + glm::dvec3(1.5 * lv.texel_world)), 0.0f);
-  params.light_texel = glm::vec4(1.0f / float(lv.width), 1.0f / float(lv.height), float(lv.blur_variance_texels), 0.0f);
+  params.grown_box_min = glm::vec4(glm::vec3(draw_box.min - glm::dvec3(lv.grow_world)), 0.0f);
+  params.grown_box_max = glm::vec4(glm::vec3(draw_box.max + glm::dvec3(lv.grow_world)), 0.0f);
+  params.light_texel = glm::vec4(1.0f / float(lv.width), 1.0f / float(lv.height), float(lv.blur_tap_weight),
+                                 float(lv.blur_tap_offset));
   VKVOL_TRY(bindings_.write_params(ctx, params));
   VKVOL_TRY(bindings_.write_vertices(ctx, slices.vertices));
 
@@ -91,13 +92,13 @@ Result<void> Translucent::record(Frame& frame, const plan::FramePlan& plan) {
   start.transition(indirect_table.image(), vk::ImageUse::SampledFragment);
   if (gradient) start.transition(gradient->image(), vk::ImageUse::SampledFragment);
   start.record(cmd);
-  // Both start fully lit (no attenuation, A = 0): light passes write only the light's view of the
-  // data (the plan's region), and outside it both buffers keep this value.
+  // Both start fully lit (no attenuation, A = 0). Light pass i draws only the texels passes 0..i
+  // can have changed (the plan's pass rectangles); outside them the buffer it writes holds the
+  // right value already, since the two buffers differ only where the last pass changed texels.
   for (const vk::Image& buffer : light_) {
     begin_scope(cmd, buffer, VK_ATTACHMENT_LOAD_OP_CLEAR);
     end_scope(cmd);
   }
-  const VkRect2D region{{lv.region.x, lv.region.y}, {std::uint32_t(lv.region.width), std::uint32_t(lv.region.height)}};
   begin_scope(cmd, frame.eye.image(), VK_ATTACHMENT_LOAD_OP_CLEAR, {{0.0f, 0.0f, 0.0f, 0.0f}}, termination.mask());
   end_scope(cmd);
 
@@ -117,16 +118,19 @@ Result<void> Translucent::record(Frame& frame, const plan::FramePlan& plan) {
                   termination.mask());
     if (frame.timer) frame.timer->end(cmd);
     termination.after_eye_pass(cmd, i + 1 < n);  // every few slices: stop the saturated pixels
-    if (i + 1 == n) break;  // nothing reads the light after the last slice
+    // Nothing reads the light after the last slice, nor a dark light's (its radiance is zero).
+    if (i + 1 == n || !plan.light_passes) continue;
 
     // Light pass: cur → next through slice i; then the two swap roles.
     const int next = 1 - cur;
     vk::BarrierBatch to_light;
-    to_light.transition(light_[next], vk::ImageUse::ColorAttachment);  // kept outside `region`
+    to_light.transition(light_[next], vk::ImageUse::ColorAttachment);  // kept outside the pass rectangle
     to_light.record(cmd);
     if (frame.timer) frame.timer->begin(cmd, PassKind::Light);
     begin_scope(cmd, light_[next], VK_ATTACHMENT_LOAD_OP_LOAD);
-    vkCmdSetScissor(cmd, 0, 1, &region);
+    const slicing::PixelRect& rect = lv.pass_rects[i];
+    const VkRect2D scissor{{rect.x, rect.y}, {std::uint32_t(rect.width), std::uint32_t(rect.height)}};
+    vkCmdSetScissor(cmd, 0, 1, &scissor);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, light_pass);
     const VkDescriptorSet current = bindings_.set(std::size_t(cur));
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 0, 1, &current, 0, nullptr);

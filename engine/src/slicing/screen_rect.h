@@ -1,11 +1,13 @@
-// The pixels a box covers on screen: the bounding rectangle of its projected corners, grown by a
-// margin in pixels, clamped to the image. Used for the saturation pass of early termination
-// (the eye's view of the drawn box) and the light passes of translucency (the light's).
+// The pixels a box or polygon covers on screen: the bounding rectangle of its projected corners,
+// grown by a margin in pixels, clamped to the image. Used for the saturation pass of early
+// termination (the eye's view of the drawn box) and the light passes of translucency (the light's
+// view of the drawn box, and of each slice).
 #pragma once
 
 #include <glm/glm.hpp>
 
 #include <cstdint>
+#include <span>
 
 #include "vkvol/volume.h"
 
@@ -21,5 +23,15 @@ struct PixelRect {
 // All of the image when a corner lies behind the eye (w ≤ 0): the box then wraps around it.
 // An empty rectangle when the box projects outside the image.
 PixelRect project_box_rect(const glm::dmat4& view_proj, const Box& box, int width, int height, double margin);
+// The same for any points (a polygon's vertices); empty for no points.
+PixelRect project_points_rect(const glm::dmat4& view_proj, std::span<const glm::dvec3> points, int width, int height,
+                              double margin);
+
+// The smallest rectangle holding both (an empty one adds nothing).
+PixelRect bounding_union(const PixelRect& a, const PixelRect& b);
+// Both rectangles' common pixels; empty when they share none.
+PixelRect intersection(const PixelRect& a, const PixelRect& b);
+// Grown by `margin` pixels on every side (empty stays empty); not clamped.
+PixelRect grown(const PixelRect& r, int margin);
 
 }  // namespace vkvol::slicing
