@@ -14,6 +14,8 @@
 layout(constant_id = 0) const bool kSurface = false;  // off: no gradient fetch, S = 0
 
 layout(location = 0) in vec3 world;
+layout(location = 1) in vec4 light_clip;  // slice_half_eye.vert
+layout(location = 2) in vec3 texel;
 layout(location = 0) out vec4 out_color;
 
 const float kInvFourPi = 0.07957747154594767;
@@ -28,13 +30,12 @@ void main() {
   vec3 eye_dir = params.eye_perspective.w > 0.5 ? normalize(world - params.eye_perspective.xyz) : params.view_axis.xyz;
   float len = kept_path(world, eye_dir);
   // (c, σ) of the centre sample, or the slab's ((σc)‾, σ̄); either way (c·α, α) below.
-  vec4 entry = kPreintegrated ? classify_slab(world, eye_dir, slab_path(eye_dir)) : classify(world);
+  vec4 entry = kPreintegrated ? classify_slab(world, eye_dir, slab_path(eye_dir)) : classify_texel(texel);
   float sigma = entry.a;
   vec4 slab = kPreintegrated ? preintegrated_slab(entry, len) : vec4(entry.rgb, 1.0) * alpha_from_extinction(sigma, len);
   float a = slab.a;
 
   vec3 l = light_direction(world);
-  vec4 light_clip = params.light_view_proj * vec4(world, 1.0);
   vec2 light_uv = light_clip.xy / light_clip.w * 0.5 + 0.5;
   float reached = 1.0 - texture(light_tex, light_uv).r;
   float transmittance = clamp(reached, 0.0, 1.0) * exp(-0.5 * sigma * kept_path(world, l));
@@ -46,8 +47,7 @@ void main() {
   }
   float shading = phase(dot(l, -eye_dir), params.light_radiance_phase_g.w);
   if (kSurface) {
-    vec3 tex = world * params.world_to_texel_scale.xyz + params.world_to_texel_offset.xyz;
-    shading = surface_shading(shading, texture(gradient_tex, tex), l, eye_dir, params.surface, params.surface_specular.x);
+    shading = surface_shading(shading, texture(gradient_tex, texel), l, eye_dir, params.surface, params.surface_specular.x);
   }
   out_color = vec4(slab.rgb * shading * radiance * transmittance, a);
 }

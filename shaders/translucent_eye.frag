@@ -11,6 +11,8 @@
 layout(constant_id = 0) const bool kSurface = false;  // off: no gradient fetch, S = 0
 
 layout(location = 0) in vec3 world;
+layout(location = 1) in vec4 light_clip;  // slice_half_eye.vert
+layout(location = 2) in vec3 texel;
 layout(location = 0) out vec4 out_color;
 
 const float kInvFourPi = 0.07957747154594767;
@@ -21,7 +23,7 @@ float phase(float cos_theta, float g) {
 }
 
 void main() {
-  float u = table_coordinate(world);
+  float u = texture(volume_tex, texel).r * params.base.table_map.x + params.base.table_map.y;
   vec4 entry = texture(table_tex, u);
   vec3 tau_i = texture(indirect_tex, u).rgb;
   float sigma = entry.a;
@@ -30,7 +32,6 @@ void main() {
   float a = alpha_from_extinction(sigma, kept_path(world, eye_dir));
 
   vec3 l = light_direction(world);
-  vec4 light_clip = params.base.light_view_proj * vec4(world, 1.0);
   vec4 attenuation = texture(light_tex, light_clip.xy / light_clip.w * 0.5 + 0.5);  // 1 − T
   float half_path = 0.5 * kept_path(world, l);
   float direct = clamp(1.0 - attenuation.a, 0.0, 1.0) * exp(-sigma * half_path);
@@ -43,8 +44,7 @@ void main() {
 
   float shading = phase(dot(l, -eye_dir), params.base.light_radiance_phase_g.w);
   if (kSurface) {
-    vec3 tex = world * params.base.world_to_texel_scale.xyz + params.base.world_to_texel_offset.xyz;
-    shading = surface_shading(shading, texture(gradient_tex, tex), l, eye_dir, params.base.surface,
+    shading = surface_shading(shading, texture(gradient_tex, texel), l, eye_dir, params.base.surface,
                               params.base.surface_specular.x);
   }
   out_color = vec4(a * entry.rgb * shading * radiance, a);

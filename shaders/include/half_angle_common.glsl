@@ -14,11 +14,13 @@ layout(set = 0, binding = 3) uniform sampler2D light_tex;  // eye pass only
 layout(set = 0, binding = 4) uniform sampler3D gradient_tex;  // (∇f, |∇f|); eye pass, bound only with surfaces
 layout(set = 0, binding = 5) uniform sampler2D preint_tex;     // bound when kPreintegrated
 
-// (rgb reflective colour, σ extinction per world unit) at a world position.
+// (rgb reflective colour, σ extinction per world unit) at a volume texture coordinate, or at a
+// world position.
+vec4 classify_texel(vec3 texel) {
+  return texture(table_tex, texture(volume_tex, texel).r * params.table_map.x + params.table_map.y);
+}
 vec4 classify(vec3 world) {
-  vec3 tex = world * params.world_to_texel_scale.xyz + params.world_to_texel_offset.xyz;
-  float s = texture(volume_tex, tex).r;
-  return texture(table_tex, s * params.table_map.x + params.table_map.y);
+  return classify_texel(world * params.world_to_texel_scale.xyz + params.world_to_texel_offset.xyz);
 }
 
 // ((σc)‾, σ̄) of the slab of length `path` along `dir` centred at `world` (preintegration.glsl).

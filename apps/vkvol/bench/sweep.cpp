@@ -177,7 +177,9 @@ Result<void> run_sweep(Engine& engine, std::vector<SceneCase>& cases, SweepPlan&
           VKVOL_ASSIGN(const RenderStats st, render_probe(engine, shader, camera, s));
           if (f >= o.warmup && st.gpu_ms > 0) rates.push_back(st.fragments / (st.gpu_ms * 1e-3));
         }
-        const double rate = rates.empty() ? 0.0 : summarize(rates).med;
+        // The fastest frame, as for the points' fractions below: on a shared machine the least
+        // disturbed one is the closest to what the device does.
+        const double rate = rates.empty() ? 0.0 : summarize(rates).max;
         (shader == ProbeShader::Trivial ? c.ceiling_trivial : c.ceiling_fetch) = rate;
       }
     }
@@ -265,8 +267,11 @@ Result<void> run_sweep(Engine& engine, std::vector<SceneCase>& cases, SweepPlan&
         p.gpu_med = g.med, p.gpu_min = g.min, p.gpu_max = g.max;
         p.host_med = h.med, p.host_min = h.min, p.host_max = h.max;
         if (p.gpu_med > 0) p.fragments_per_s = p.fragments / (p.gpu_med * 1e-3);
-        if (c.ceiling_trivial > 0) p.ceiling_fraction = p.fragments_per_s / c.ceiling_trivial;
-        if (c.ceiling_fetch > 0) p.fetch_fraction = p.fragments_per_s / c.ceiling_fetch;
+        // Fractions of the ceilings from the fastest frames of both (the ceiling probe's too):
+        // medians would compare two moments of other load on the machine.
+        const double best_rate = p.gpu_min > 0 ? p.fragments / (p.gpu_min * 1e-3) : 0.0;
+        if (c.ceiling_trivial > 0) p.ceiling_fraction = best_rate / c.ceiling_trivial;
+        if (c.ceiling_fetch > 0) p.fetch_fraction = best_rate / c.ceiling_fetch;
 
         // Per-pass split: one frame with timestamps around every pass.
         EngineTuning timed_tuning = p.tuning;
