@@ -4,6 +4,7 @@
 // opacity of the ray's path through the plane's slab.
 #extension GL_GOOGLE_include_directive : require
 #include "axis_slice_params.h"
+#include "frame_constants.glsl"
 #include "optics.glsl"
 
 layout(set = 0, binding = 0) uniform sampler2DArray stack_tex;
@@ -29,7 +30,7 @@ void main() {
   float slab = min(along + h, params.layer_map.w) - max(along - h, params.layer_map.z);
   // The ray crosses the slab at angle φ to the stack axis: path = slab / |cos φ|, per fragment
   // under perspective. |cos φ| ≥ 1/√3 on the central ray; the clamp only guards grazing rays.
-  vec3 ray = params.eye_perspective.w > 0.5 ? normalize(world - params.eye_perspective.xyz) : params.view_dir.xyz;
+  vec3 ray = kPerspectiveEye ? normalize(world - params.eye_perspective.xyz) : params.view_dir.xyz;
   float path = max(slab, 0.0) / max(abs(dot(ray, axis)), 1e-4);
 
   float a = alpha_from_extinction(entry.a, path * kept_fraction(world, ray, path));

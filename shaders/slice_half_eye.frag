@@ -27,7 +27,7 @@ float phase(float cos_theta, float g) {
 }
 
 void main() {
-  vec3 eye_dir = params.eye_perspective.w > 0.5 ? normalize(world - params.eye_perspective.xyz) : params.view_axis.xyz;
+  vec3 eye_dir = kPerspectiveEye ? normalize(world - params.eye_perspective.xyz) : params.view_axis.xyz;
   float len = kept_path(world, eye_dir);
   // (c, σ) of the centre sample, or the slab's ((σc)‾, σ̄); either way (c·α, α) below.
   vec4 entry = kPreintegrated ? classify_slab(world, eye_dir, slab_path(eye_dir)) : classify_texel(texel);
@@ -38,10 +38,10 @@ void main() {
   vec3 l = light_direction(world);
   vec2 light_uv = light_clip.xy / light_clip.w * 0.5 + 0.5;
   float reached = 1.0 - texture(light_tex, light_uv).r;
-  float transmittance = clamp(reached, 0.0, 1.0) * exp(-0.5 * sigma * kept_path(world, l));
+  float transmittance = clamp(reached, 0.0, 1.0) * exp(-0.5 * sigma * kept_light_path(world, l));
 
   vec3 radiance = params.light_radiance_phase_g.rgb;
-  if (params.light_vector.w > 0.5) {
+  if (kPointLight) {
     vec3 to_light = params.light_vector.xyz - world;
     radiance /= max(dot(to_light, to_light), 1e-12);  // intensity / r²
   }

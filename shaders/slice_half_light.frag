@@ -11,6 +11,6 @@ layout(location = 0) out vec4 out_opacity;
 void main() {
   vec3 l = light_direction(world);
   // Pre-integrated: the slab's mean σ along the light's own path through it.
-  float sigma = kPreintegrated ? classify_slab(world, l, slab_path(l)).a : classify_texel(texel).a;
-  out_opacity = vec4(alpha_from_extinction(sigma, kept_path(world, l)));
+  float sigma = kPreintegrated ? classify_slab(world, l, light_slab_path(l)).a : classify_texel(texel).a;
+  out_opacity = vec4(alpha_from_extinction(sigma, kept_light_path(world, l)));
 }

@@ -4,6 +4,7 @@
 // slab between the samples half a path before and after it.
 #extension GL_GOOGLE_include_directive : require
 #include "slice_params.h"
+#include "frame_constants.glsl"
 #include "optics.glsl"
 #include "preintegration.glsl"
 
@@ -20,7 +21,7 @@ layout(location = 0) out vec4 out_color;
 void main() {
   vec3 tex = world * params.world_to_texel_scale.xyz + params.world_to_texel_offset.xyz;
   // Under perspective the ray crosses the gap between two planes at an angle: d / cos θ.
-  vec3 ray = params.eye_perspective.w > 0.5 ? normalize(world - params.eye_perspective.xyz) : params.axis_spacing.xyz;
+  vec3 ray = kPerspectiveEye ? normalize(world - params.eye_perspective.xyz) : params.axis_spacing.xyz;
   float path = params.axis_spacing.w / max(dot(ray, params.axis_spacing.xyz), 1e-4);
   float len = path * kept_fraction(world, ray, path);
 

@@ -27,17 +27,17 @@ void main() {
   vec4 entry = texture(table_tex, u);
   vec3 tau_i = texture(indirect_tex, u).rgb;
   float sigma = entry.a;
-  vec3 eye_dir = params.base.eye_perspective.w > 0.5 ? normalize(world - params.base.eye_perspective.xyz)
+  vec3 eye_dir = kPerspectiveEye ? normalize(world - params.base.eye_perspective.xyz)
                                                      : params.base.view_axis.xyz;
   float a = alpha_from_extinction(sigma, kept_path(world, eye_dir));
 
   vec3 l = light_direction(world);
   vec4 attenuation = texture(light_tex, light_clip.xy / light_clip.w * 0.5 + 0.5);  // 1 − T
-  float half_path = 0.5 * kept_path(world, l);
+  float half_path = 0.5 * kept_light_path(world, l);
   float direct = clamp(1.0 - attenuation.a, 0.0, 1.0) * exp(-sigma * half_path);
   vec3 indirect = clamp(1.0 - attenuation.rgb, 0.0, 1.0) * transmit(tau_i * half_path);
   vec3 radiance = params.base.light_radiance_phase_g.rgb * max(vec3(direct), indirect);
-  if (params.base.light_vector.w > 0.5) {
+  if (kPointLight) {
     vec3 to_light = params.base.light_vector.xyz - world;
     radiance /= max(dot(to_light, to_light), 1e-12);
   }

@@ -46,7 +46,7 @@ void main() {
     vec4 extinction = texture(indirect_tex, u);  // (τ_i rgb, σ): one fetch for both
     float sigma = extinction.a;
     vec3 tau_i = extinction.rgb;
-    float path = kept_path(p, dir);  // the light pass is full-screen: clipping happens here
+    float path = kept_light_path(p, dir);  // the light pass is full-screen: clipping happens here
     direct += (1.0 - direct) * alpha_from_extinction(sigma, path);
     indirect += (1.0 - indirect) * vec3(alpha_from_extinction(tau_i.r, path), alpha_from_extinction(tau_i.g, path),
                                         alpha_from_extinction(tau_i.b, path));

@@ -2,6 +2,7 @@
 #ifndef VKVOL_HALF_ANGLE_COMMON_GLSL
 #define VKVOL_HALF_ANGLE_COMMON_GLSL
 #include "half_angle_params.h"
+#include "frame_constants.glsl"
 #include "optics.glsl"
 #include "preintegration.glsl"
 
@@ -34,7 +35,7 @@ vec4 classify_slab(vec3 world, vec3 dir, float path) {
 
 // Unit direction light travels at `world`.
 vec3 light_direction(vec3 world) {
-  return params.light_vector.w > 0.5 ? normalize(world - params.light_vector.xyz) : params.light_vector.xyz;
+  return kPointLight ? normalize(world - params.light_vector.xyz) : params.light_vector.xyz;
 }
 
 // Path length of a ray along `dir` between two slice planes d apart: d / |h·dir|.
@@ -46,6 +47,13 @@ float slab_path(vec3 dir) {
 float kept_path(vec3 world, vec3 dir) {
   float path = slab_path(dir);
   return path * kept_fraction(world, dir, path);
+}
+
+// The same along the light's direction l, whose slab path a directional light gives once.
+float light_slab_path(vec3 l) { return kPointLight ? slab_path(l) : params.light_path.x; }
+float kept_light_path(vec3 world, vec3 l) {
+  float path = light_slab_path(l);
+  return path * kept_fraction(world, l, path);
 }
 
 #endif

@@ -2,6 +2,7 @@
 #ifndef VKVOL_TRANSLUCENT_COMMON_GLSL
 #define VKVOL_TRANSLUCENT_COMMON_GLSL
 #include "translucent_params.h"
+#include "frame_constants.glsl"
 #include "optics.glsl"
 
 layout(set = 0, binding = 0) uniform sampler3D volume_tex;
@@ -19,7 +20,7 @@ float table_coordinate(vec3 world) {
 }
 
 vec3 light_direction(vec3 world) {
-  return params.base.light_vector.w > 0.5 ? normalize(world - params.base.light_vector.xyz) : params.base.light_vector.xyz;
+  return kPointLight ? normalize(world - params.base.light_vector.xyz) : params.base.light_vector.xyz;
 }
 
 float slab_path(vec3 dir) {
@@ -30,6 +31,12 @@ float slab_path(vec3 dir) {
 float kept_path(vec3 world, vec3 dir) {
   float path = slab_path(dir);
   return path * kept_fraction(world, dir, path);
+}
+
+// The same along the light's direction l, whose slab path a directional light gives once.
+float kept_light_path(vec3 world, vec3 l) {
+  float path = kPointLight ? slab_path(l) : params.base.light_path.x;
+  return path * kept_fraction(world, l, path);
 }
 
 // exp(−x) for each channel of an optical depth.

@@ -18,12 +18,13 @@ struct HalfAngleParams {
   vec4 table_map;              // x, y: transfer-table coordinate = sample · x + y
   vec4 surface;                // x: surface weight, y: gradient low, z: gradient high, w: shininess
   vec4 surface_specular;       // x: specular coefficient
+  vec4 light_path;             // x: a directional light's path between two slice planes, d/|h·l|
   ClipParams clip;
 };
 
 VKVOL_GPU_NAMESPACE_END
 
 #ifdef __cplusplus
-static_assert(sizeof(vkvol::gpu::HalfAngleParams) == 2 * 64 + 10 * 16 + sizeof(vkvol::gpu::ClipParams));
+static_assert(sizeof(vkvol::gpu::HalfAngleParams) == 2 * 64 + 11 * 16 + sizeof(vkvol::gpu::ClipParams));
 #endif
 #endif

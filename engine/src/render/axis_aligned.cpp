@@ -25,7 +25,7 @@ Result<void> AxisAligned::record(Frame& frame, const plan::FramePlan& plan) {
   desc.layout = bindings_.layout.get();
   desc.color_format = target.image().format();
   desc.blend = vk::Blend::Over;
-  const FragmentConstants constants(plan);
+  const FragmentConstants constants(frame, plan);
   const VkSpecializationInfo specialization = constants.info();
   desc.fragment_specialization = &specialization;
   VKVOL_ASSIGN(VkPipeline pipeline, frame.pipelines.slice(ctx, desc));

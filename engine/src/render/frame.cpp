@@ -18,8 +18,11 @@ Result<gpu::ClipParams> clip_params(const plan::FramePlan& plan) {
   return clip;
 }
 
-FragmentConstants::FragmentConstants(const plan::FramePlan& plan, bool own_switch)
-    : data_{own_switch ? VK_TRUE : VK_FALSE, std::int32_t(plan.clips.size()), plan.preintegrated ? VK_TRUE : VK_FALSE} {}
+FragmentConstants::FragmentConstants(const Frame& frame, const plan::FramePlan& plan, bool own_switch)
+    : data_{own_switch ? VK_TRUE : VK_FALSE, std::int32_t(plan.clips.size()), plan.preintegrated ? VK_TRUE : VK_FALSE,
+            frame.camera.projection == Projection::Perspective ? VK_TRUE : VK_FALSE,
+            is_lit(plan.technique) && !frame.lights.empty() && frame.lights[0].type == LightType::Point ? VK_TRUE
+                                                                                                   : VK_FALSE} {}
 
 VkSpecializationInfo FragmentConstants::info() const {
   return {std::uint32_t(entries_.size()), entries_.data(), sizeof(Data), &data_};

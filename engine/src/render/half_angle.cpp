@@ -1,6 +1,7 @@
 #include "render/half_angle.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "render/early_termination.h"
 #include "render/formats.h"
@@ -29,6 +30,10 @@ Result<gpu::HalfAngleParams> half_angle_params(const Frame& frame, const plan::F
   params.surface = glm::vec4(float(surface.weight), float(surface.gradient_low), float(surface.gradient_high),
                              float(surface.shininess));
   params.surface_specular = glm::vec4(float(surface.specular), 0.0f, 0.0f, 0.0f);
+  // A directional light's path through a slab is the same everywhere: the shaders' slab_path()
+  // rule (half_angle_common.glsl) evaluated once.
+  const double h_dot_l = std::abs(glm::dot(plan.half_angle.axis, lv.direction));
+  params.light_path = glm::vec4(float(plan.half_angle.spacing_world / std::max(h_dot_l, 1e-4)), 0.0f, 0.0f, 0.0f);
   VKVOL_ASSIGN(params.clip, clip_params(plan));
   return params;
 }
@@ -64,7 +69,7 @@ Result<void> HalfAngle::record(Frame& frame, const plan::FramePlan& plan) {
   if (plan.surface_shading && !gradient) return make_error(ErrorCode::Internal, "half-angle: the gradient volume is missing");
   if (!frame.preintegrated || !frame.preintegrated->valid())
     return make_error(ErrorCode::Internal, "half-angle: the pre-integrated table's binding is missing");
-  const FragmentConstants constants(plan, gradient != nullptr);  // surface shading, clip half-spaces, pre-integration
+  const FragmentConstants constants(frame, plan, gradient != nullptr);  // surface shading, clip half-spaces, pre-integration
   const VkSpecializationInfo specialization = constants.info();
   eye_desc.fragment_specialization = &specialization;
   VKVOL_ASSIGN(VkPipeline eye, frame.pipelines.slice(ctx, eye_desc));

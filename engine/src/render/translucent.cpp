@@ -40,7 +40,7 @@ Result<void> Translucent::record(Frame& frame, const plan::FramePlan& plan) {
   const bool surface = gradient != nullptr;
   VKVOL_ASSIGN(EarlyTermination termination, EarlyTermination::start(frame, plan));
   const VkPipelineLayout layout = bindings_.layout.get();
-  const FragmentConstants constants(plan, surface);  // surface shading, clip half-spaces
+  const FragmentConstants constants(frame, plan, surface);  // surface shading, clip half-spaces
   const VkSpecializationInfo specialization = constants.info();
   vk::SlicePipelineDesc eye_desc;
   eye_desc.vertex_spirv = shaders::slice_half_eye_vert();

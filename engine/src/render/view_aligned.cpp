@@ -54,7 +54,7 @@ Result<void> ViewAligned::record(Frame& frame, const plan::FramePlan& plan, Shad
   desc.color_format = target.image().format();
   desc.blend = termination.active() ? vk::Blend::Under : vk::Blend::Over;
   desc.stencil_format = termination.mask_format();
-  const FragmentConstants constants(plan);
+  const FragmentConstants constants(frame, plan);
   const VkSpecializationInfo specialization = constants.info();
   desc.fragment_specialization = &specialization;
   VKVOL_ASSIGN(VkPipeline pipeline, frame.pipelines.slice(ctx, desc));
