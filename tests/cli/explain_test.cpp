@@ -31,7 +31,9 @@ TEST(Explain, PrintsThePlanWithoutRendering) {
   expect_has(r.out, "drawn after skipping");
   expect_has(r.out, "term indirect light: on (transport colours differ from 1 - alpha)");
   expect_has(r.out, "term surface shading: off (surface weight is 0");
-  expect_has(r.out, "buffer translucency light buffers: 2 x R32G32B32A32_SFLOAT 48x48, ");
+  // The wax block's 96³ voxels would want a light texel each; the image's side doubled is the most.
+  expect_has(r.out, "term light buffer size: on (96x96, twice the image's side, the most it is raised, towards the");
+  expect_has(r.out, "buffer translucency light buffers: 2 x R32G32B32A32_SFLOAT 96x96, ");
   expect_has(r.out, "buffer eye buffer: R32G32B32A32_SFLOAT 48x48, 36.0 KiB (36864 B)");
   expect_has(r.out, "device memory: ");
   EXPECT_EQ(r.out.find("measured:"), std::string::npos) << r.out;
@@ -47,7 +49,7 @@ TEST(Explain, TransportOneMinusAlphaRunsAsHalfAngle) {
   EXPECT_EQ(pruned.exit_code, 0) << pruned.err;
   expect_has(pruned.out, "plan: translucent (runs as half-angle), pruning on");
   expect_has(pruned.out, "term indirect light: off (transport = 1 - alpha and no blur");
-  expect_has(pruned.out, "buffer light buffer: R32_SFLOAT 48x48");
+  expect_has(pruned.out, "buffer light buffer: R32_SFLOAT 96x96");
   EXPECT_EQ(pruned.out.find("translucency light buffers"), std::string::npos) << pruned.out;
 
   const auto full = run_vkvol({"render", wax_scene(), "--tf", tf, "--explain-only", "--no-prune", "--size", "48x48",

@@ -120,6 +120,7 @@ TEST_P(BrickSkipping, ImageUnchangedWithin1e6RelativeAndFewerFragments) {
   RenderSettings s;
   s.technique = c.technique;
   s.width = s.height = 64;
+  s.light_buffer_width = s.light_buffer_height = 64;  // the eye's fragments are what bricks narrow
   s.slices = 96;
   s.precision = Precision::Float32;
   const Camera camera = Camera::fit(volume.bounds(), {-0.4, 0.3, -1.0}, c.projection, 1.0);

@@ -289,24 +289,40 @@ TEST_F(DerivePlan, HalfAngleDrawsOneEyeAndOneLightPassPerSlice) {
   EXPECT_EQ(light->height, 64);
 }
 
-// Without light-buffer settings the light buffer is the image's size, in every lit path.
-TEST_F(DerivePlan, LightBufferFallsBackToTheImageSize) {
+// Without light-buffer settings the light buffer is the image's size, raised towards a texel per
+// voxel across the light's view but to at most twice the image's side, in every lit path.
+TEST_F(DerivePlan, LightBufferFollowsTheImageAndTheData) {
   scene_.settings.light_buffer_width = scene_.settings.light_buffer_height = 0;
-  scene_.settings.width = 48;
-  scene_.settings.height = 36;
-  for (Technique technique : {Technique::HalfAngle, Technique::Translucent}) {
-    scene_.settings.technique = technique;
-    scene_.tf = wax_tf(glm::dvec3(0.97, 0.88, 0.72), 0.0);
-    const plan::FramePlan p = scene_.plan();
-    EXPECT_EQ(p.light_view.width, 48);
-    EXPECT_EQ(p.light_view.height, 36);
-    const plan::ResourceNeed* light = p.resource(technique == Technique::HalfAngle ? plan::Resource::LightBuffer
-                                                                                   : plan::Resource::TranslucencyLightBuffers);
-    ASSERT_NE(light, nullptr);
-    EXPECT_EQ(light->width, 48);
-    EXPECT_EQ(light->height, 36);
-    EXPECT_EQ(light->count, technique == Technique::Translucent ? 2 : 1);
-  }
+  const plan::VolumeDesc volume = plan::describe(scene_.volume);
+  const glm::dvec3 spacing = volume.bounds.size() / glm::dvec3(volume.dims - 1);
+  const double voxels = plan::light_view_extent(scene_.lights[0], volume.bounds) /
+                        std::min({spacing.x, spacing.y, spacing.z});
+  ASSERT_GT(voxels, 40.0);
+  ASSERT_LT(voxels, 96.0);
+  struct Case {
+    int width, height, light_width, light_height;
+  };
+  const int raised = int(std::ceil(voxels));
+  const Case cases[] = {
+      {2 * raised, 2 * raised, 2 * raised, 2 * raised},  // finer than the data already: the image's size
+      {36, 36, raised, raised},                          // raised to the data's voxels across
+      {16, 12, 32, 24},                                  // at most twice the image's side
+  };
+  for (const Case& c : cases)
+    for (Technique technique : {Technique::HalfAngle, Technique::Translucent}) {
+      scene_.settings.technique = technique;
+      scene_.settings.width = c.width, scene_.settings.height = c.height;
+      scene_.tf = wax_tf(glm::dvec3(0.97, 0.88, 0.72), 0.0);
+      const plan::FramePlan p = scene_.plan();
+      EXPECT_EQ(p.light_view.width, c.light_width) << c.width;
+      EXPECT_EQ(p.light_view.height, c.light_height) << c.width;
+      const plan::ResourceNeed* light = p.resource(
+          technique == Technique::HalfAngle ? plan::Resource::LightBuffer : plan::Resource::TranslucencyLightBuffers);
+      ASSERT_NE(light, nullptr);
+      EXPECT_EQ(light->width, c.light_width);
+      EXPECT_EQ(light->height, c.light_height);
+      EXPECT_EQ(light->count, technique == Technique::Translucent ? 2 : 1);
+    }
 }
 
 // Translucency's light passes are full-screen, limited to the light's view of the drawn box grown

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <map>
 
+#include "plan/frame_plan.h"
 #include "vkvol/image.h"
 
 namespace vkvol {
@@ -159,12 +160,13 @@ Result<ErrorTargetChoice> choose_for_error(Engine& engine, const Volume& volume,
   choice.settings = base;
   choice.settings.sample_distance_world = 0.0;
   const bool lit = is_lit(base.technique);
-  // The light buffer keeps its absolute size in calibration: its floor depends on its texel size
-  // in the volume, not on the eye image's.
-  const glm::ivec2 requested_light =
-      !lit ? glm::ivec2(0)
-           : glm::ivec2(base.light_buffer_width > 0 ? base.light_buffer_width : base.width,
-                        base.light_buffer_height > 0 ? base.light_buffer_height : base.height);
+  // The light buffer keeps its absolute size in calibration (the full-size frame's, as the plan
+  // sizes it): its floor depends on its texel size in the volume, not on the eye image's.
+  glm::ivec2 requested_light(0);
+  if (lit && !lights.empty()) {
+    const plan::LightBufferSize size = plan::light_buffer_size(base, plan::describe(volume), lights[0]);
+    requested_light = {size.width, size.height};
+  }
 
   // Calibration image: at most calibration_width wide, same aspect, so the camera frames it alike.
   RenderSettings small = choice.settings;

@@ -223,6 +223,26 @@ void plan_translucent_light_passes(const slicing::HalfAngleSlicing& hp, std::siz
 
 }  // namespace
 
+double light_view_extent(const Light& light, const Box& box) {
+  return light.type == LightType::Directional ? box.diagonal() * 1.01 : box.diagonal();
+}
+
+LightBufferSize light_buffer_size(const RenderSettings& s, const VolumeDesc& volume, const Light& light) {
+  if (s.light_buffer_width > 0 && s.light_buffer_height > 0)
+    return {s.light_buffer_width, s.light_buffer_height, "as asked"};
+  const glm::dvec3 spacing = volume.bounds.size() / glm::dvec3(glm::max(volume.dims - 1, glm::ivec3(1)));
+  const double voxel = std::max(std::min({spacing.x, spacing.y, spacing.z}), 1e-30);
+  const double voxels_across = light_view_extent(light, volume.bounds) / voxel;
+  const int side = std::min(s.width, s.height);
+  const double scale = std::clamp(voxels_across / double(side), 1.0, 2.0);
+  const int w = std::min(int(std::ceil(s.width * scale)), RenderSettings::kMaxImageSize);
+  const int h = std::min(int(std::ceil(s.height * scale)), RenderSettings::kMaxImageSize);
+  const std::string voxels = std::to_string(int(std::lround(voxels_across))) + " voxels across the light's view";
+  if (scale <= 1.0) return {w, h, "the image's size, finer than the " + voxels};
+  if (scale < 2.0) return {w, h, "raised from the image's size to a texel per voxel: " + voxels};
+  return {w, h, "twice the image's side, the most it is raised, towards the " + voxels};
+}
+
 VolumeDesc describe(const VolumeView& volume) { return {volume.bounds(), volume.dims, volume_format(volume.type)}; }
 
 std::uint64_t ResourceNeed::bytes() const {
@@ -335,8 +355,11 @@ Result<FramePlan> derive_plan(const PlanInputs& given) {
   r.indirect_light = plan.indirect_light;
 
   // Slices, their polygons (each slice set triangulated here, once) and the light's view.
-  const int light_w = s.light_buffer_width > 0 ? s.light_buffer_width : s.width;
-  const int light_h = s.light_buffer_height > 0 ? s.light_buffer_height : s.height;
+  const LightBufferSize light_size =
+      is_lit(plan.technique) ? light_buffer_size(s, in.volume, in.lights[0]) : LightBufferSize{s.width, s.height, ""};
+  const int light_w = light_size.width, light_h = light_size.height;
+  if (is_lit(plan.technique))
+    r.terms.push_back({"light buffer size", true, std::to_string(light_w) + "x" + std::to_string(light_h) + ", " + light_size.why});
   bool eye_front_to_back = false;  // the eye passes can composite front to back
   glm::dvec3 eye_axis{0.0};        // slice normal, eye passes in increasing dot(axis, p)
   switch (plan.technique) {
@@ -398,8 +421,7 @@ Result<FramePlan> derive_plan(const PlanInputs& given) {
           plan.fragments += slicing::projected_pixels(plan.light.vertices, lv.matrices.view_proj, light_w, light_h);
         }
       } else {
-        const double extent = light.type == LightType::Directional ? 2.0 * 0.5 * box.diagonal() * 1.01 : box.diagonal();
-        lv.texel_world = extent / double(std::min(light_w, light_h));
+        lv.texel_world = light_view_extent(light, box) / double(std::min(light_w, light_h));
         const double light_path = hp.spacing_world / std::max(std::abs(glm::dot(hp.axis, lv.direction)), 1e-4);
         lv.blur_variance_texels =
             blur_variance_per_slice(in.tf.indirect, light_path) / (lv.texel_world * lv.texel_world);

@@ -161,6 +161,19 @@ float termination_threshold(double opacity);
 // r²/4 per axis.
 double blur_variance_per_slice(const IndirectLight& indirect, double light_path);
 
+// The light buffer of a lit technique: the settings' size where given; else the image's, raised
+// so a texel is no wider than a voxel across the light's view of the volume (a buffer coarser
+// than the data blurs its shadows, most visibly of thin structures), but to at most twice the
+// image's side (what the eye cannot resolve the light need not). `why` says which.
+struct LightBufferSize {
+  int width = 0, height = 0;
+  std::string why;
+};
+LightBufferSize light_buffer_size(const RenderSettings& settings, const VolumeDesc& volume, const Light& light);
+// The world width the light's view spans: the bounding sphere's diameter (with 1 % margin) for a
+// directional light, the box's diagonal for a point light (slicing::light_matrices).
+double light_view_extent(const Light& light, const Box& box);
+
 // Fails (InvalidArgument) where the technique cannot run, e.g. a lit technique without exactly
 // one light.
 Result<FramePlan> derive_plan(const PlanInputs& in);
