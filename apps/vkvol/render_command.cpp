@@ -701,7 +701,8 @@ Command render_command(RenderOptions& o) {
               light_flag("--light-intensity");
               return {};
             }},
-           {"--light-buffer", "WxH", "light buffer size", "the image size",
+           {"--light-buffer", "WxH", "light buffer size",
+            "the image size, raised towards a texel per voxel seen from the light, to at most twice its side",
             [&o, light_flag](std::string_view v) -> Result<void> {
               VKVOL_ASSIGN(o.light_buffer, value::size("--light-buffer", v, RenderSettings::kMaxImageSize));
               light_flag("--light-buffer");

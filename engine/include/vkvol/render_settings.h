@@ -67,7 +67,9 @@ struct RenderSettings {
   Preintegration preintegration = Preintegration::Off;
 
   // Half-angle lighting.
-  int light_buffer_width = 0, light_buffer_height = 0;  // 0: the image size
+  // 0: the image size, raised towards a texel per voxel across the light's view of the volume, to
+  // at most twice the image's side (--explain: "light buffer size").
+  int light_buffer_width = 0, light_buffer_height = 0;
   double phase_g = 0.0;  // Henyey–Greenstein asymmetry in (−1, 1); 0 is isotropic (1/4π)
 
   // Early ray termination (front-to-back eye passes): a pixel whose accumulated alpha reaches
