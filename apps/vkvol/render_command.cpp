@@ -147,6 +147,7 @@ void apply_flags(const RenderOptions& o, Scene& scene) {
   o.volume_flags.apply_to(scene.load);
   if (o.technique) scene.render.technique = *o.technique;
   if (o.slices) scene.render.slices = *o.slices;
+  if (o.supersample) scene.render.supersample = *o.supersample;
   if (o.sample_distance) scene.render.sample_distance_world = *o.sample_distance;
   if (o.size) {
     scene.render.width = o.size->x;
@@ -400,6 +401,8 @@ int render(const RenderOptions& o) {
     if (!verbose) return;
     std::cerr << "vkvol: rendered " << (frames > 1 ? std::to_string(frames) + " frames of " : "") << settings.width
               << "x" << settings.height << ", ";
+    if (settings.supersample > 1)
+      std::cerr << settings.supersample << "x" << settings.supersample << " samples per pixel, ";
     if (o.reference) {
       std::cerr << "step " << (o.reference_step > 0.0 ? std::to_string(o.reference_step) : "default");
     } else if (settings.sample_distance_world > 0.0) {
@@ -496,6 +499,15 @@ Command render_command(RenderOptions& o) {
             [&o](std::string_view v) -> Result<void> {
               VKVOL_ASSIGN(const std::int64_t n, value::integer("--slices", v, 1, RenderSettings::kMaxSlices));
               o.slices = int(n);
+              return {};
+            }},
+           {"--supersample", "N",
+            "render N x N pixels per output pixel and average them (box filter), 1 to " +
+                std::to_string(RenderSettings::kMaxSupersample) + ": thin, sharp structures alias less",
+            std::to_string(r.supersample),
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(const std::int64_t n, value::integer("--supersample", v, 1, RenderSettings::kMaxSupersample));
+              o.supersample = int(n);
               return {};
             }},
            {"--sample-distance", "D", "world distance between slices; > 0 overrides --slices", "0",

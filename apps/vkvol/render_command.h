@@ -22,6 +22,7 @@ struct RenderOptions {
   TransferFlags transfer;                      // --tf, --window, --level
   std::optional<Technique> technique;
   std::optional<int> slices;
+  std::optional<int> supersample;
   std::optional<double> sample_distance;
   std::optional<double> error_target;          // --error: relative RMSE
   std::optional<glm::ivec2> size;

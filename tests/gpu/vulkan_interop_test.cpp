@@ -293,6 +293,15 @@ TEST(VulkanInterop, RendersIntoTheApplicationsImageOnItsOwnDevice) {
     }
     EXPECT_LE(worst, 1);
 
+    // Supersampling averages on the host: refused for a device image, before anything renders.
+    RenderSettings supersampled = settings;
+    supersampled.supersample = 2;
+    const auto refused = render_to_image(engine, tf, camera, {&light, 1}, supersampled,
+                                         {float_image, VK_FORMAT_R32G32B32A32_SFLOAT, 40, 30, VK_IMAGE_LAYOUT_UNDEFINED,
+                                          VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_NULL_HANDLE, VK_NULL_HANDLE});
+    ASSERT_FALSE(refused.ok());
+    EXPECT_EQ(refused.error().code, ErrorCode::InvalidArgument);
+
     // The engine's own frames carry on (replayed: the output pass left the eye buffer as a frame does).
     RenderStats stats;
     auto again = engine.render(tf, camera, {&light, 1}, settings, &stats);

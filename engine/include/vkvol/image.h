@@ -34,6 +34,11 @@ struct ImageError {
 };
 ImageError compare_images(const Image& test, const Image& reference);
 
+// Each n×n block of `image` averaged into one pixel (premultiplied, so a plain mean): what
+// RenderSettings::supersample does to a render. The size must divide by n (asserted; release
+// builds drop the remainder).
+Image box_filtered(const Image& image, int n);
+
 // Memory the application owns that a render writes into (Engine::render with a PixelBuffer), or
 // an Image is copied into (copy_pixels): `height` rows of `width` pixels, row 0 at the top, each
 // row `row_stride_bytes` after the previous one.

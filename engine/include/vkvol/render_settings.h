@@ -59,6 +59,10 @@ struct CropBox {
 struct RenderSettings {
   Technique technique = Technique::ViewAligned;
   int width = 512, height = 512;
+  // Pixels rendered per output pixel along each axis, averaged into it (a box filter over the
+  // pixel's area): thin, sharp structures alias less at n² times the eye passes' fragments. The
+  // light buffer's default follows the output size, not the rendered one. 1: none; at most 8.
+  int supersample = 1;
   int slices = 256;                      // across the box's depth range along the view axis
   double sample_distance_world = 0.0;    // > 0 overrides `slices`
   glm::dvec4 background{0.0, 0.0, 0.0, 1.0};  // straight (not premultiplied) RGBA
@@ -91,6 +95,7 @@ struct RenderSettings {
   static constexpr int kMaxClipPlanes = 6;
   static constexpr int kMaxSlices = 16384;
   static constexpr int kMaxImageSize = 16384;
+  static constexpr int kMaxSupersample = 8;
   Result<void> validate() const;
   bool operator==(const RenderSettings&) const = default;
 };

@@ -47,9 +47,21 @@ struct Engine::Impl {
   render::ImageOutput image_output;         // render_to_image
   FrameReplay replay;
 
-  // Precision::Auto made concrete for this device (plan::choose_precision).
-  plan::PrecisionChoice choose_precision(const RenderSettings& settings) const {
-    return plan::choose_precision(settings, ctx->info().type == "cpu", volume->desc().bounds);
+  // Precision::Auto made concrete for this device (plan::choose_precision), and the size the
+  // frame renders at: the output's times the supersampling, with the light buffer's default
+  // taken from the output's size (what the plan and the recording see).
+  plan::PrecisionChoice choose_precision(const RenderSettings& settings, std::span<const Light> world_lights) const {
+    plan::PrecisionChoice chosen = plan::choose_precision(settings, ctx->info().type == "cpu", volume->desc().bounds);
+    RenderSettings& s = chosen.settings;
+    if (s.supersample > 1) {
+      if (is_lit(s.technique) && !world_lights.empty()) {
+        const plan::LightBufferSize light = plan::light_buffer_size(s, volume->desc(), world_lights[0]);
+        s.light_buffer_width = light.width, s.light_buffer_height = light.height;
+      }
+      s.width *= s.supersample, s.height *= s.supersample;
+      s.supersample = 1;
+    }
+    return chosen;
   }
   // `settings` with a concrete precision; `precision_choice` why, when it was chosen.
   Result<plan::FramePlan> make_plan(const TransferFunction& tf, const TransferTable& baked, const Camera& camera,
@@ -119,6 +131,9 @@ Result<void> render_to_image(Engine& engine, const TransferFunction& tf, const C
   if (!impl) return moved_from("render_to_image");
   std::lock_guard lock(impl->mutex);
   // The target is checked before anything renders.
+  if (settings.supersample > 1)
+    return make_error(ErrorCode::InvalidArgument,
+                      "render_to_image: supersampling averages on the host; render into an Image or a PixelBuffer");
   VKVOL_TRY(render::ImageOutput::check(*impl->ctx, settings.width, settings.height, target));
   return impl->render(tf, camera, lights, settings, stats, [&](const render::EyeTarget&) {
     return impl->image_output.write(*impl->ctx, impl->commands, impl->techniques.pipelines(), impl->eye,
@@ -172,9 +187,9 @@ Result<RenderPlan> Engine::plan(const TransferFunction& tf, const Camera& camera
   std::lock_guard lock(impl_->mutex);
   if (!impl_->volume) return make_error(ErrorCode::InvalidArgument, "Engine::plan called before set_volume");
   VKVOL_TRY(validate_frame(impl_->volume->desc().bounds, tf, camera, lights, given));
-  const plan::PrecisionChoice chosen = impl_->choose_precision(given);
-  const RenderSettings& settings = chosen.settings;
   const std::vector<Light> world_lights = lights_in_world(lights, camera);
+  const plan::PrecisionChoice chosen = impl_->choose_precision(given, world_lights);
+  const RenderSettings& settings = chosen.settings;
   render::VolumeTexture& texture = impl_->volume->texture();
   const TransferTable table = tf.bake(texture.value_min(), texture.value_max());
   const CameraMatrices matrices =
@@ -217,7 +232,7 @@ Result<Image> Engine::render(const TransferFunction& tf, const Camera& camera, s
   std::lock_guard lock(impl_->mutex);
   Image image;
   VKVOL_TRY(impl_->render(tf, camera, lights, settings, stats, [&](const render::EyeTarget& eye) -> Result<void> {
-    VKVOL_ASSIGN(image, eye.read(*impl_->ctx, settings.background));
+    VKVOL_ASSIGN(image, eye.read(*impl_->ctx, settings.background, settings.supersample));
     return {};
   }));
   return image;
@@ -234,7 +249,7 @@ Result<void> Engine::render(const TransferFunction& tf, const Camera& camera, st
                                                       std::to_string(settings.width) + "x" +
                                                       std::to_string(settings.height));
   return impl_->render(tf, camera, lights, settings, stats, [&](const render::EyeTarget& eye) {
-    return eye.read(*impl_->ctx, settings.background, out);
+    return eye.read(*impl_->ctx, settings.background, out, settings.supersample);
   });
 }
 
@@ -285,7 +300,7 @@ Result<RenderTask> Engine::render_async(const TransferFunction& tf, const Camera
       std::lock_guard lock(impl->mutex);
       if (s->cancelled) return make_error(ErrorCode::Cancelled, "the render was cancelled before it started");
       return impl->render(s->tf, s->camera, s->lights, s->settings, &s->stats, [&](const render::EyeTarget& eye) -> Result<void> {
-        VKVOL_ASSIGN(image, eye.read(*impl->ctx, s->settings.background));
+        VKVOL_ASSIGN(image, eye.read(*impl->ctx, s->settings.background, s->settings.supersample));
         return {};
       }, &chunking);
     }();
@@ -341,9 +356,9 @@ Result<void> Engine::Impl::render(const TransferFunction& tf, const Camera& came
   const auto host_start = std::chrono::steady_clock::now();
   if (!volume) return make_error(ErrorCode::InvalidArgument, "Engine::render called before set_volume");
   VKVOL_TRY(validate_frame(volume->desc().bounds, tf, camera, lights, given));
-  const plan::PrecisionChoice chosen = choose_precision(given);
-  const RenderSettings& settings = chosen.settings;
   const std::vector<Light> world_lights = lights_in_world(lights, camera);
+  const plan::PrecisionChoice chosen = choose_precision(given, world_lights);
+  const RenderSettings& settings = chosen.settings;
 
   FrameReplay::Inputs inputs{tf, camera, world_lights, settings, tuning};
   VKVOL_ASSIGN(render::PassTimer* frame_timer, pass_timer());
@@ -475,7 +490,7 @@ Result<RenderStats> render_probe(Engine& engine, ProbeShader shader, const Camer
   const CameraMatrices matrices =
       camera_matrices(camera, texture.bounds(), double(settings.width) / double(settings.height));
   // View-aligned slices over the whole box: no tight bounds, no termination, no table.
-  RenderSettings probe = impl.choose_precision(settings).settings;
+  RenderSettings probe = impl.choose_precision(settings, {}).settings;
   probe.technique = Technique::ViewAligned;
   VKVOL_TRY(impl.eye.ensure(ctx, probe.width, probe.height, render::eye_format(probe.precision)));
   probe.preintegration = Preintegration::Off;

@@ -294,14 +294,19 @@ Result<DoubleImage> render_reference_double(const Volume& volume, const Transfer
                                             const RenderSettings& settings, const ReferenceOptions& options) {
   try {
     VKVOL_ASSIGN(const Setup s, prepare(volume, tf, camera, lights_in_world(lights, camera), settings, options));
+    const int n = std::max(settings.supersample, 1), w = settings.width * n, h = settings.height * n;
+    std::vector<glm::dvec4> rendered(std::size_t(w) * std::size_t(h));
+    for_each_pixel(volume, s, w, h, options.on_progress,
+                   [&](int x, int y, glm::dvec4 v) { rendered[std::size_t(y) * std::size_t(w) + x] = v; });
+    // Supersampled like the GPU: each output pixel the mean of its n×n centres.
     DoubleImage image;
     image.width = settings.width;
     image.height = settings.height;
-    image.pixels.assign(std::size_t(settings.width) * std::size_t(settings.height),
-                        glm::dvec4(0.0));
-    for_each_pixel(volume, s, settings.width, settings.height, options.on_progress, [&](int x, int y, glm::dvec4 v) {
-      image.pixels[std::size_t(y) * std::size_t(settings.width) + x] = v;
-    });
+    image.pixels.assign(std::size_t(settings.width) * std::size_t(settings.height), glm::dvec4(0.0));
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        image.pixels[std::size_t(y / n) * std::size_t(settings.width) + std::size_t(x / n)] +=
+            rendered[std::size_t(y) * std::size_t(w) + x] / double(n * n);
     return image;
   } catch (const std::bad_alloc&) {
     return make_error(ErrorCode::DeviceLimit, "render_reference: out of host memory for the image");
@@ -316,10 +321,12 @@ Result<Image> render_reference(const Volume& volume, const TransferFunction& tf,
   try {
     VKVOL_ASSIGN(const reference::Setup s,
                  reference::prepare(volume, tf, camera, lights_in_world(lights, camera), settings, options));
-    Image image(settings.width, settings.height);
-    reference::for_each_pixel(volume, s, settings.width, settings.height, options.on_progress,
+    // Supersampled like the GPU: n×n pixel centres per output pixel, averaged.
+    const int n = std::max(settings.supersample, 1);
+    Image image(settings.width * n, settings.height * n);
+    reference::for_each_pixel(volume, s, image.width, image.height, options.on_progress,
                               [&](int x, int y, glm::dvec4 v) { image.set_pixel(x, y, glm::vec4(v)); });
-    return image;
+    return box_filtered(image, n);
   } catch (const std::bad_alloc&) {
     return make_error(ErrorCode::DeviceLimit, "render_reference: out of host memory for the image");
   }

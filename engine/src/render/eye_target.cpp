@@ -2,6 +2,7 @@
 
 #include <glm/gtc/packing.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <vector>
@@ -99,14 +100,31 @@ void EyeTarget::composited_row(int y, glm::vec4 bg, float* out) const {
     }
 }
 
-Result<void> EyeTarget::read(vk::Context& ctx, glm::dvec4 background, const PixelBuffer& out) const {
+Result<void> EyeTarget::read(vk::Context& ctx, glm::dvec4 background, const PixelBuffer& out,
+                             int supersample) const {
   VKVOL_TRY(readback_.invalidate(ctx));
+  const int n = std::max(supersample, 1), width = width_ / n, height = height_ / n;
+  if (out.width != width || out.height != height)
+    return make_error(ErrorCode::Internal, "EyeTarget::read: the output's size is not the eye buffer's over the supersampling");
   const glm::vec4 bg(glm::dvec3(background) * background.a, background.a);
-  std::vector<float> row(std::size_t(width_) * 4);
+  std::vector<float> rendered(std::size_t(width_) * 4), row(std::size_t(width) * 4);
+  // Output row y: the mean of n rendered rows' n×n blocks (premultiplied, so a plain mean).
+  const auto output_row = [&](int y) {
+    if (n == 1) return composited_row(y, bg, row.data());
+    std::fill(row.begin(), row.end(), 0.0f);
+    for (int r = 0; r < n; ++r) {
+      composited_row(y * n + r, bg, rendered.data());
+      for (int x = 0; x < width; ++x)
+        for (int k = 0; k < n; ++k)
+          for (int c = 0; c < 4; ++c) row[std::size_t(x) * 4 + c] += rendered[(std::size_t(x) * n + k) * 4 + c];
+    }
+    const float weight = 1.0f / float(n * n);
+    for (float& v : row) v *= weight;
+  };
   // Every value is checked before any is written, so a refused image leaves the caller's memory
   // as it was.
-  for (int y = 0; y < height_; ++y) {
-    composited_row(y, bg, row.data());
+  for (int y = 0; y < height; ++y) {
+    output_row(y);
     for (float v : row) {
       if (std::isinf(v)) {
         // Inputs are bounded (kMaxRadiance), but their products can still exceed the buffer's range.
@@ -120,17 +138,18 @@ Result<void> EyeTarget::read(vk::Context& ctx, glm::dvec4 background, const Pixe
       if (std::isnan(v)) return make_error(ErrorCode::Internal, "the rendered image contains NaN; refusing to return it");
     }
   }
-  for (int y = 0; y < height_; ++y) {
-    composited_row(y, bg, row.data());
+  for (int y = 0; y < height; ++y) {
+    output_row(y);
     write_pixel_row(out, y, row.data());
   }
   return {};
 }
 
-Result<Image> EyeTarget::read(vk::Context& ctx, glm::dvec4 background) const {
-  Image image(width_, height_);
-  PixelBuffer out{image.rgba.data(), PixelFormat::RgbaFloat32, width_, height_, 0};
-  VKVOL_TRY(read(ctx, background, out));
+Result<Image> EyeTarget::read(vk::Context& ctx, glm::dvec4 background, int supersample) const {
+  const int n = std::max(supersample, 1);
+  Image image(width_ / n, height_ / n);
+  PixelBuffer out{image.rgba.data(), PixelFormat::RgbaFloat32, image.width, image.height, 0};
+  VKVOL_TRY(read(ctx, background, out, n));
   return image;
 }
 

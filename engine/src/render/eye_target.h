@@ -33,10 +33,12 @@ class EyeTarget {
   // After the submission finished: converts the texels to linear float RGBA and composites them
   // over `background` (straight RGBA) in float: out = C + (1 − A)·bg·bg.a. Fails if any value is
   // not finite (a NaN must never reach an output).
-  Result<Image> read(vk::Context& ctx, glm::dvec4 background) const;
-  // The same into the caller's memory (valid, of this target's size), in its format; on an error
+  // With `supersample` n > 1 each output pixel is the mean of an n×n block (the target is n times
+  // the output's size).
+  Result<Image> read(vk::Context& ctx, glm::dvec4 background, int supersample = 1) const;
+  // The same into the caller's memory (valid, of the output's size), in its format; on an error
   // nothing is written.
-  Result<void> read(vk::Context& ctx, glm::dvec4 background, const PixelBuffer& out) const;
+  Result<void> read(vk::Context& ctx, glm::dvec4 background, const PixelBuffer& out, int supersample = 1) const;
 
   // Creates the termination mask and the saturation pass (once per eye buffer). Fails with
   // Unsupported when the device has no stencil format.

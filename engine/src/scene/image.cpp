@@ -106,6 +106,21 @@ bool Image::all_finite() const {
   return std::all_of(rgba.begin(), rgba.end(), [](float v) { return std::isfinite(v); });
 }
 
+Image box_filtered(const Image& image, int n) {
+  assert(n >= 1 && image.width % n == 0 && image.height % n == 0);
+  if (n <= 1) return image;
+  Image out(image.width / n, image.height / n);
+  const double weight = 1.0 / double(n * n);
+  for (int y = 0; y < out.height; ++y)
+    for (int x = 0; x < out.width; ++x) {
+      glm::dvec4 sum(0.0);
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) sum += glm::dvec4(image.pixel(x * n + i, y * n + j));
+      out.set_pixel(x, y, glm::vec4(sum * weight));
+    }
+  return out;
+}
+
 ImageError compare_images(const Image& test, const Image& reference) {
   // Sizes must match (a programmer error otherwise); release builds report an infinite error.
   assert(test.width == reference.width && test.height == reference.height &&

@@ -105,6 +105,14 @@ Result<void> RenderSettings::validate() const {
   if (height < 1 || height > kMaxImageSize) {
     return bad("height must be in [1, " + std::to_string(kMaxImageSize) + "] (got " + std::to_string(height) + ")");
   }
+  if (supersample < 1 || supersample > kMaxSupersample) {
+    return bad("supersample must be in [1, " + std::to_string(kMaxSupersample) + "] (got " + std::to_string(supersample) +
+               ")");
+  }
+  if (std::max(width, height) * supersample > kMaxImageSize) {
+    return bad("the supersampled image (" + std::to_string(width * supersample) + "x" +
+               std::to_string(height * supersample) + ") exceeds " + std::to_string(kMaxImageSize) + " pixels a side");
+  }
   if (slices < 1 || slices > kMaxSlices) {
     return bad("slices must be in [1, " + std::to_string(kMaxSlices) + "] (got " + std::to_string(slices) + ")");
   }

@@ -428,7 +428,8 @@ Result<Scene> parse_scene_json(std::string_view text, std::string_view source,
   const Where root{source, ""};
   VKVOL_TRY(check_keys(j, root, {"volume", "transfer_function", "window_level", "camera", "lights", "technique", "slices",
                                  "sample_distance", "image", "background", "precision", "preintegration", "output",
-                                 "exr_pixel_type", "termination_opacity", "crop", "crop_voxels", "clip_planes"}));
+                                 "exr_pixel_type", "termination_opacity", "crop", "crop_voxels", "clip_planes",
+                                 "supersample"}));
   Scene scene;
   if (auto it = j.find("volume"); it != j.end()) VKVOL_TRY(parse_volume(*it, root.key("volume"), base_dir, scene));
   if (auto it = j.find("transfer_function"); it != j.end()) {
@@ -463,6 +464,10 @@ Result<Scene> parse_scene_json(std::string_view text, std::string_view source,
     auto t = parse_technique(name);
     if (!t.ok()) return error_at(ErrorCode::InvalidArgument, w, t.error().message);
     scene.render.technique = *t;
+  }
+  if (auto it = j.find("supersample"); it != j.end()) {
+    VKVOL_ASSIGN(scene.render.supersample,
+                 get_int_in(*it, root.key("supersample"), 1, RenderSettings::kMaxSupersample));
   }
   if (auto it = j.find("slices"); it != j.end()) {
     VKVOL_ASSIGN(scene.render.slices, get_int_in(*it, root.key("slices"), 1, RenderSettings::kMaxSlices));
