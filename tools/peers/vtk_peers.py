@@ -25,10 +25,14 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
+try:
+    import numpy as np
+    import vkvol
+except ImportError as e:
+    sys.exit(f"peers: {e.msg}; run the script through tools/peers/run.sh, which installs what it needs")
 
 ROOT = Path(__file__).resolve().parents[2]
-DEFAULT_SCENES = ["scenes/demo.json", "scenes/wax.json", "tools/peers/bone_shell.json"]
+DEFAULT_SCENES = ["scenes/demo.json", "scenes/wax.json", "tools/peers/bone_shell.json"]  # from the repository root
 GL_WINDOWS = {"egl": "vtkEGLRenderWindow", "osmesa": "vtkOSOpenGLRenderWindow", "x": "vtkXOpenGLRenderWindow"}
 UNSUPPORTED_KEYS = ("crop", "crop_voxels", "clip_planes", "window_level", "sample_distance")
 
@@ -47,7 +51,6 @@ def unit(v):
 
 def transfer_points(scene, volume):
     """The scene's transfer function as (data values, rgb, alpha) and its reference length."""
-    import vkvol
     tf = scene.keys.get("transfer_function")
     if isinstance(tf, str):
         path = Path(scene.base_dir) / tf
@@ -114,16 +117,14 @@ def world_light(scene_lights, cam):
                 "color": [1.0, 1.0, 1.0], "intensity": 4 * math.pi}
     if len(scene_lights) != 1 or scene_lights[0].get("type", "directional") != "directional":
         raise PeerError("VTK's shadows are compared for one directional light only")
-    light = dict(scene_lights[0])
+    light = dict({"direction": [0.0, -1.0, 0.0]}, **scene_lights[0])
     if light.pop("space", "world") == "camera":
         light["direction"] = (frame @ unit(light["direction"])).tolist()
-    light.setdefault("direction", [0.0, -1.0, 0.0])
     return light
 
 
 def prepare(path, out, size, slices):
     """Loads a scene and writes its pinned copy to OUT/scenes/; returns what VTK needs of it."""
-    import vkvol
     scene = vkvol.Scene.from_file(str(path))
     for key in UNSUPPORTED_KEYS:
         if key in scene.keys:
@@ -134,8 +135,9 @@ def prepare(path, out, size, slices):
     light = world_light(scene.keys.get("lights", []), cam)
     pinned = {k: v for k, v in scene.keys.items() if k not in ("output", "technique", "precision", "volume")}
     source = scene.keys.get("volume", "demo:cloud")
-    source = source if isinstance(source, str) else source["source"]
-    pinned.update(volume=source if source.startswith("demo:") else str(Path(scene.base_dir) / source),
+    resolve = lambda s: s if s.startswith("demo:") else str(Path(scene.base_dir) / s)  # noqa: E731
+    source = resolve(source) if isinstance(source, str) else dict(source, source=resolve(source["source"]))
+    pinned.update(volume=source,
                   transfer_function=tf, camera=cam, lights=[light], technique="view-aligned",
                   slices=slices or int(scene.keys.get("slices", 256)), precision="32f", preintegration="off",
                   image={"width": size[0], "height": size[1]})
@@ -148,7 +150,6 @@ def prepare(path, out, size, slices):
 
 def render_vkvol_images(case, out):
     """vkvol's two pictures, and its slice spacing (the sample distance VTK is given)."""
-    import vkvol
     renderer = vkvol.Renderer()
     scene = vkvol.Scene.from_file(str(case["path"]))
     images = {}
@@ -214,7 +215,9 @@ def vtk_render(case, kind, args):
     prop.SetScalarOpacityUnitDistance(ref_length)  # same extinction as vkvol's alpha per reference length
     prop.SetInterpolationTypeToLinear()
     prop.SetShade(kind == "gpu-shadows")
-    prop.SetAmbient(0.0), prop.SetDiffuse(1.0), prop.SetSpecular(0.0)
+    prop.SetAmbient(0.0)  # vkvol's single scattering has no ambient or specular term
+    prop.SetDiffuse(1.0)
+    prop.SetSpecular(0.0)
     prop.SetScatteringAnisotropy(0.0)
 
     mapper = vtkFixedPointVolumeRayCastMapper() if kind == "cpu" else vtkOpenGLGPUVolumeRayCastMapper()
@@ -224,7 +227,8 @@ def vtk_render(case, kind, args):
     mapper.SetSampleDistance(case["sample_distance"])
     mapper.SetImageSampleDistance(1.0)
     if kind == "gpu-shadows":
-        mapper.SetVolumetricScatteringBlending(1.0)  # >= 1: the volumetric model only (no gradient shading)
+        # 2: the volumetric model alone; at 1 its gradient shading still dominates on sharp surfaces.
+        mapper.SetVolumetricScatteringBlending(2.0)
         mapper.SetGlobalIlluminationReach(args.gi_reach)
     actor = vtkVolume()
     actor.SetMapper(mapper)
@@ -245,10 +249,13 @@ def vtk_render(case, kind, args):
     light.SetIntensity(float(light_spec.get("intensity", 1.0)) / (4 * math.pi))
     ren.AddLight(light)
     cam_spec, cam = case["scene"]["camera"], ren.GetActiveCamera()
-    cam.SetPosition(*cam_spec["position"]), cam.SetFocalPoint(*cam_spec["target"]), cam.SetViewUp(*cam_spec["up"])
-    cam.SetViewAngle(cam_spec["fov_deg"])
+    cam.SetPosition(*cam_spec["position"])
+    cam.SetFocalPoint(*cam_spec["target"])
+    cam.SetViewUp(*cam_spec["up"])
+    cam.SetViewAngle(cam_spec["fov_deg"])  # vertical, as vkvol's fov_deg
     if cam_spec["projection"] == "orthographic":
-        cam.ParallelProjectionOn(), cam.SetParallelScale(cam_spec["ortho_height"] / 2)
+        cam.ParallelProjectionOn()
+        cam.SetParallelScale(cam_spec["ortho_height"] / 2)
     ren.ResetCameraClippingRange()
 
     window = vtkRenderWindow()
@@ -282,7 +289,10 @@ def run_bench(cases, args, out):
            "--cache", str(out / "vkvol-bench" / "cache")]
     log = out / "vkvol-bench.log"
     with open(log, "w") as f:
-        rc = subprocess.run(cmd, stdout=f, stderr=subprocess.STDOUT).returncode
+        try:
+            rc = subprocess.run(cmd, stdout=f, stderr=subprocess.STDOUT).returncode
+        except OSError as e:
+            raise PeerError(f"cannot run {args.vkvol}: {e.strerror}") from None
     if rc != 0:
         raise PeerError(f"vkvol bench failed (exit {rc}); see {log}")
     rows = json.loads((out / "vkvol-bench" / "bench.json").read_text())["points"]
@@ -290,14 +300,15 @@ def run_bench(cases, args, out):
 
 
 def rel_diff(image, reference):
-    """Relative RMS difference of the linear RGB of two pictures."""
-    a, b = image[..., :3].astype(float), reference[..., :3].astype(float)
+    """Relative RMS difference of the linear RGB of two pictures, both clipped to [0, 1] as VTK's
+    8-bit framebuffer clips its own."""
+    a, b = (np.clip(i[..., :3].astype(float), 0.0, 1.0) for i in (image, reference))
     return float(np.sqrt(np.mean((a - b) ** 2) / max(np.mean(b ** 2), 1e-12)))
 
 
 def parse_args():
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0], epilog="Run through tools/peers/run.sh.")
-    p.add_argument("scenes", nargs="*", default=DEFAULT_SCENES, help="scene files [default: %(default)s]")
+    p.add_argument("scenes", nargs="*", type=Path, help="scene files [default: " + " ".join(DEFAULT_SCENES) + "]")
     p.add_argument("--out", type=Path, default=ROOT / "out" / "peers", help="output folder [default: out/peers]")
     p.add_argument("--size", default="512x512", help="image size WxH [default: %(default)s]")
     p.add_argument("--slices", type=int, default=0, help="vkvol slices, whose spacing is VTK's sample distance "
@@ -316,10 +327,12 @@ def parse_args():
                    "[default: build/apps/vkvol]")
     args = p.parse_args()
     try:
-        args.size = tuple(int(v) for v in args.size.lower().split("x"))
-        assert len(args.size) == 2 and min(args.size) > 0
+        size = tuple(int(v) for v in args.size.lower().split("x"))
+        assert len(size) == 2 and min(size) > 0
     except (ValueError, AssertionError):
         p.error(f"--size must be WxH, e.g. 512x512 (got '{args.size}')")
+    args.size = size
+    args.scenes = args.scenes or [ROOT / s for s in DEFAULT_SCENES]
     args.renderers = args.renderers.split(",")
     if not set(args.renderers) <= {"gpu", "gpu-shadows", "cpu"}:
         p.error(f"--renderers: unknown mapper in '{','.join(args.renderers)}' (gpu, gpu-shadows, cpu)")
@@ -328,8 +341,10 @@ def parse_args():
     if not args.vkvol.is_file():
         p.error(f"--vkvol: no vkvol CLI at {args.vkvol} (build it with tools/build.sh)")
     for s in args.scenes:
-        if not Path(s).is_file():
+        if not s.is_file():
             p.error(f"no scene file '{s}'")
+    if len({s.stem for s in args.scenes}) < len(args.scenes):
+        p.error("scene files must have different names (vkvol bench names its rows by them)")
     return args
 
 
@@ -343,7 +358,8 @@ def main():
     from vtkmodules.vtkCommonCore import vtkVersion
     print(f"peers: VTK {vtkVersion.GetVTKVersionFull()}, {window_class} on {gl_renderer}", file=sys.stderr)
 
-    cases = [prepare(Path(s), out, args.size, args.slices) for s in args.scenes]
+    load_before = os.getloadavg()[0]  # the machine may be shared: say how busy it was
+    cases = [prepare(s, out, args.size, args.slices) for s in args.scenes]
     vk_images = {}
     for c in cases:
         vk_images[c["name"]] = render_vkvol_images(c, out)
@@ -358,14 +374,14 @@ def main():
         vk = {t: bench[(n, t, slices)] for t in ("view-aligned", "half-angle")}
         base = {"scene": n, "volume": c["scene"]["volume"], "slices": slices, "sample_distance": c["sample_distance"]}
         for t, r in vk.items():
+            light = ", light buffer 1:1" if t == "half-angle" else ""
             rows.append(dict(base, renderer=f"vkvol {t}", ms=r["gpu_ms_median"], host_ms=r["host_ms_median"],
-                             frames=r["frames"], settings=f"{slices} slices, 32f" + (", light 1:1" if t == "half-angle" else ""),
-                             image=f"{n}-vkvol-{t}.png", diff_vs_vkvol=0.0))
+                             frames=r["frames"], reference_error=r["rel_rmse"], image=f"{n}-vkvol-{t}.png",
+                             settings=f"{slices} slices, 32f{light}; {100 * r['rel_rmse']:.1f}% from reference"))
         for kind in args.renderers:
             print(f"peers: {n}: VTK {kind}", file=sys.stderr)
             times, first, image = vtk_render(c, kind, args)
             model = "half-angle" if kind == "gpu-shadows" else "view-aligned"
-            import vkvol
             vkvol.write_image(str(out / f"{n}-vtk-{kind}.png"), image)
             settings = {"gpu": "GPU ray caster, unshaded", "cpu": "fixed-point CPU ray caster, unshaded",
                         "gpu-shadows": f"GPU ray caster, volumetric shadows, reach {args.gi_reach:g}"}[kind]
@@ -377,25 +393,33 @@ def main():
                 r["vs_vkvol_view_aligned"] = r["ms"] / vk["view-aligned"]["gpu_ms_median"]
                 r["vs_vkvol_half_angle"] = r["ms"] / vk["half-angle"]["gpu_ms_median"]
 
-    lines = [f"VTK {vtkVersion.GetVTKVersionFull()} ({window_class}, {gl_renderer}); vkvol on {cases[0]['device']}; "
-             f"{args.size[0]}x{args.size[1]}; medians of up to {args.frames} frames after {args.warmup} warm-up. "
-             "vkvol: GPU timestamps (host ms in brackets); VTK: wall clock around Render() + glFinish. "
-             "Ratios: this renderer's ms over vkvol's. Diff: relative RMS difference of the picture from vkvol's "
-             "of the same model (view-aligned for unshaded, half-angle for shadows).", "",
+    header = (f"VTK {vtkVersion.GetVTKVersionFull()} ({window_class}, {gl_renderer}); vkvol on {cases[0]['device']}; "
+              f"{args.size[0]}x{args.size[1]}; medians of up to {args.frames} frames after {args.warmup} warm-up; "
+              f"load average {load_before:.1f} before, {os.getloadavg()[0]:.1f} after.")
+    write_report(rows, header, out)
+    (out / "peers.json").write_text(json.dumps({
+        "vtk": vtkVersion.GetVTKVersionFull(), "gl_window": window_class, "gl_renderer": gl_renderer,
+        "vkvol_device": cases[0]["device"], "size": args.size, "frames": args.frames, "warmup": args.warmup,
+        "load_average": [load_before, os.getloadavg()[0]], "command": " ".join(["tools/peers/run.sh", *sys.argv[1:]]), "rows": rows},
+        indent=2) + "\n")
+    print(f"peers: wrote peers.md, peers.json and the pictures to {out}", file=sys.stderr)
+
+
+def write_report(rows, header, out):
+    lines = [header + " vkvol: GPU timestamps (host ms in brackets), and its error against its own CPU reference "
+             "(vkvol bench, 128x128); VTK: wall clock around Render() + glFinish. Ratios: this renderer's ms over "
+             "vkvol's. Diff: relative RMS difference of the picture from vkvol's of the same model (view-aligned "
+             "for unshaded, half-angle for shadows), clipped to [0, 1].", "",
              "| scene | renderer | settings | frames | ms | ÷ vkvol view-aligned | ÷ vkvol half-angle | diff |",
              "|---|---|---|---:|---:|---:|---:|---:|"]
     for r in rows:
         ms = f"{r['ms']:.0f}" + (f" ({r['host_ms']:.0f})" if r["host_ms"] else "")
+        diff = f"{100 * r['diff_vs_vkvol']:.1f}%" if r["renderer"].startswith("VTK") else "–"
         lines.append(f"| {r['scene']} | {r['renderer']} | {r['settings']} | {r['frames']} | {ms} | "
-                     f"{r['vs_vkvol_view_aligned']:.2f} | {r['vs_vkvol_half_angle']:.2f} | {100 * r['diff_vs_vkvol']:.1f}% |")
+                     f"{r['vs_vkvol_view_aligned']:.2f} | {r['vs_vkvol_half_angle']:.2f} | {diff} |")
     table = "\n".join(lines) + "\n"
     print(table)
     (out / "peers.md").write_text(table)
-    (out / "peers.json").write_text(json.dumps({
-        "vtk": vtkVersion.GetVTKVersionFull(), "gl_window": window_class, "gl_renderer": gl_renderer,
-        "vkvol_device": cases[0]["device"], "size": args.size, "frames": args.frames, "warmup": args.warmup,
-        "command": " ".join(sys.argv[1:]), "rows": rows}, indent=2) + "\n")
-    print(f"peers: wrote peers.md, peers.json and the pictures to {out}", file=sys.stderr)
 
 
 if __name__ == "__main__":
@@ -403,7 +427,5 @@ if __name__ == "__main__":
         main()
     except PeerError as e:
         sys.exit(f"peers: {e}")
-    except Exception as e:  # vkvol.Error and VTK's failures: one line, not a traceback
-        if type(e).__module__.startswith("vkvol"):
-            sys.exit(f"peers: vkvol: {e}")
-        raise
+    except vkvol.Error as e:
+        sys.exit(f"peers: vkvol: {e}")
