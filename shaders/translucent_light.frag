@@ -24,10 +24,10 @@ void main() {
 
   // Five taps at ±a texels: weight w each, centre 1 − 4w, per-axis variance 2·w·a² (the
   // plan's per-slice variance).
-  float w = params.light_texel.z;
+  float w = params.blur_taps.x;
   vec3 indirect = current.rgb;
   if (w > 0.0) {
-    int a = int(params.light_texel.w);
+    int a = int(params.blur_taps.y);
     vec3 sum = texelFetch(light_tex, ivec2(min(texel.x + a, last.x), texel.y), 0).rgb +
                texelFetch(light_tex, ivec2(max(texel.x - a, 0), texel.y), 0).rgb +
                texelFetch(light_tex, ivec2(texel.x, min(texel.y + a, last.y)), 0).rgb +
@@ -40,7 +40,8 @@ void main() {
   // test rejects.
   vec3 p = in_plane_point.xyz / in_plane_point.w;
   float direct = current.a;
-  if (in_plane_sides.x * in_plane_sides.y <= 0.0 && all(greaterThanEqual(p, params.grown_box_min.xyz)) && all(lessThanEqual(p, params.grown_box_max.xyz))) {
+  bool crosses = in_plane_sides.x * in_plane_sides.y <= 0.0;
+  if (crosses && all(greaterThanEqual(p, params.grown_box_min.xyz)) && all(lessThanEqual(p, params.grown_box_max.xyz))) {
     vec3 dir = light_direction(p);
     float u = table_coordinate(p);
     vec4 extinction = texture(indirect_tex, u);  // (τ_i rgb, σ): one fetch for both

@@ -11,7 +11,7 @@ struct TranslucentParams {
   mat4 inv_light_view_proj;   // light clip → world, for the light pass's per-texel rays
   vec4 grown_box_min;         // xyz: the box grown by a light texel (see half_angle.cpp); w: unused
   vec4 grown_box_max;
-  vec4 light_texel;           // xy: 1/light buffer size; z, w: the blur's outer tap weight and offset (texels)
+  vec4 blur_taps;             // x: the blur's outer tap weight, y: their offset in texels; zw unused
 };
 
 // The light pass's slice plane, per slice: dot(normal, p) = offset.

@@ -61,8 +61,7 @@ Result<void> Translucent::record(Frame& frame, const plan::FramePlan& plan) {
   // Grown by a light texel so silhouette texels are attenuated (see half_angle.cpp).
   params.grown_box_min = glm::vec4(glm::vec3(draw_box.min - glm::dvec3(lv.grow_world)), 0.0f);
   params.grown_box_max = glm::vec4(glm::vec3(draw_box.max + glm::dvec3(lv.grow_world)), 0.0f);
-  params.light_texel = glm::vec4(1.0f / float(lv.width), 1.0f / float(lv.height), float(lv.blur_tap_weight),
-                                 float(lv.blur_tap_offset));
+  params.blur_taps = glm::vec4(float(lv.blur_tap_weight), float(lv.blur_tap_offset), 0.0f, 0.0f);
   VKVOL_TRY(bindings_.write_params(ctx, params));
   VKVOL_TRY(bindings_.write_vertices(ctx, slices.vertices));
 
