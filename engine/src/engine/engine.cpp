@@ -47,10 +47,10 @@ struct Engine::Impl {
   render::ImageOutput image_output;         // render_to_image
   FrameReplay replay;
 
-  // Precision::Auto made concrete for this device (plan::choose_precision), and the size the
-  // frame renders at: the output's times the supersampling, with the light buffer's default
-  // taken from the output's size (what the plan and the recording see).
-  plan::PrecisionChoice choose_precision(const RenderSettings& settings, std::span<const Light> world_lights) const {
+  // The settings a frame records with: Precision::Auto made concrete for this device
+  // (plan::choose_precision), and the size it renders at, the output's times the supersampling,
+  // with the light buffer's default taken from the output's size.
+  plan::PrecisionChoice resolve_settings(const RenderSettings& settings, std::span<const Light> world_lights) const {
     plan::PrecisionChoice chosen = plan::choose_precision(settings, ctx->info().type == "cpu", volume->desc().bounds);
     RenderSettings& s = chosen.settings;
     if (s.supersample > 1) {
@@ -188,7 +188,7 @@ Result<RenderPlan> Engine::plan(const TransferFunction& tf, const Camera& camera
   if (!impl_->volume) return make_error(ErrorCode::InvalidArgument, "Engine::plan called before set_volume");
   VKVOL_TRY(validate_frame(impl_->volume->desc().bounds, tf, camera, lights, given));
   const std::vector<Light> world_lights = lights_in_world(lights, camera);
-  const plan::PrecisionChoice chosen = impl_->choose_precision(given, world_lights);
+  const plan::PrecisionChoice chosen = impl_->resolve_settings(given, world_lights);
   const RenderSettings& settings = chosen.settings;
   render::VolumeTexture& texture = impl_->volume->texture();
   const TransferTable table = tf.bake(texture.value_min(), texture.value_max());
@@ -357,7 +357,7 @@ Result<void> Engine::Impl::render(const TransferFunction& tf, const Camera& came
   if (!volume) return make_error(ErrorCode::InvalidArgument, "Engine::render called before set_volume");
   VKVOL_TRY(validate_frame(volume->desc().bounds, tf, camera, lights, given));
   const std::vector<Light> world_lights = lights_in_world(lights, camera);
-  const plan::PrecisionChoice chosen = choose_precision(given, world_lights);
+  const plan::PrecisionChoice chosen = resolve_settings(given, world_lights);
   const RenderSettings& settings = chosen.settings;
 
   FrameReplay::Inputs inputs{tf, camera, world_lights, settings, tuning};
@@ -490,7 +490,7 @@ Result<RenderStats> render_probe(Engine& engine, ProbeShader shader, const Camer
   const CameraMatrices matrices =
       camera_matrices(camera, texture.bounds(), double(settings.width) / double(settings.height));
   // View-aligned slices over the whole box: no tight bounds, no termination, no table.
-  RenderSettings probe = impl.choose_precision(settings, {}).settings;
+  RenderSettings probe = impl.resolve_settings(settings, {}).settings;
   probe.technique = Technique::ViewAligned;
   VKVOL_TRY(impl.eye.ensure(ctx, probe.width, probe.height, render::eye_format(probe.precision)));
   probe.preintegration = Preintegration::Off;
