@@ -105,6 +105,48 @@ TEST_F(ErrorTarget, LooserTargetFewerSlicesAndBadTargetsFail) {
   EXPECT_FALSE(choose_for_error(engine(), *volume, tf, camera, {}, base, 1.0).ok());
 }
 
+// A calibration image a quarter of the final width blurs the shell's thin, nearly opaque wall: the
+// slice error it predicts is ten times too small. The full-size check measures the chosen count
+// against twice it at 64² and raises the count until the target holds.
+TEST_F(ErrorTarget, FullSizeCheckHoldsTheTargetWhereTheCalibrationImageIsSmall) {
+  auto volume = load_volume("demo:shell?n=48");
+  ASSERT_TRUE(volume.ok());
+  ASSERT_TRUE(engine().set_volume(*volume).ok());
+  auto scene = load_scene_file(std::string(VKVOL_SOURCE_DIR) + "/scenes/shell.json");
+  ASSERT_TRUE(scene.ok());
+  RenderSettings base = scene->render;
+  base.technique = Technique::ViewAligned;
+  base.width = base.height = 64;
+  const Camera camera = scene->camera.resolve(volume->bounds(), 1.0).value();
+  // A bone-like step: nearly opaque within 5 % of the value range.
+  TransferFunction tf;
+  tf.normalized = true;
+  tf.reference_length = 0.02;
+  tf.points = {{0.0, {0.9, 0.85, 0.8}, 0.0}, {0.45, {0.9, 0.85, 0.8}, 0.0}, {0.5, {0.95, 0.9, 0.85}, 0.9},
+               {1.0, {0.95, 0.9, 0.85}, 0.9}};
+  auto reference = render_reference(*volume, tf, camera, {}, base, {});
+  ASSERT_TRUE(reference.ok()) << reference.error().message;
+  const double target = 0.01;
+  for (bool check : {false, true}) {
+    ErrorTargetOptions options;
+    options.calibration_width = 16;
+    options.full_size_check = check;
+    auto choice = choose_for_error(engine(), *volume, tf, camera, {}, base, target, options);
+    ASSERT_TRUE(choice.ok()) << choice.error().message;
+    auto image = engine().render(tf, camera, {}, choice->settings);
+    ASSERT_TRUE(image.ok()) << image.error().message;
+    const double measured = compare_images(*image, *reference).relative_rmse;
+    std::printf("full-size check %s: %s; measured %.4f\n", check ? "on" : "off", describe(*choice).c_str(), measured);
+    if (check) {
+      EXPECT_GT(choice->full_size_slice_error, 0.0);
+      EXPECT_LE(measured, target);
+    } else {
+      // The scene is one the small image misjudges (16 slices, 5.5 % measured): what the check is for.
+      EXPECT_GT(measured, target);
+    }
+  }
+}
+
 // A light buffer held at 16² cannot reach 0.2 %: the choice says so, with the floor that stops it,
 // and still returns settings that render.
 TEST_F(ErrorTarget, UnreachableTargetIsReportedNotAnError) {

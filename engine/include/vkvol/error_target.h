@@ -27,6 +27,8 @@ struct ErrorTargetOptions {
   double safety = 1.5;
   int calibration_width = 96;  // calibration image width at most; the aspect is kept
   int max_light_buffer = 2048;  // the light buffer may be raised up to this side
+  // Check the chosen count at the full image size when calibration ran smaller (see below).
+  bool full_size_check = true;
   // Called before each calibration render with what it measures (progress lines).
   std::function<void(const std::string&)> on_progress;
 };
@@ -57,6 +59,10 @@ struct ErrorTargetChoice {
   double light_error = 0.0;      // light-buffer resolution (lit techniques), at the chosen size
   double precision_error = 0.0;  // 16F against 32F at the chosen count; 0 for 32F
   double light_order = 0.0;      // fitted order of the light-buffer error (0: not lit)
+  // The slicing error at the chosen count measured at the full image size and predicted from the
+  // calibration image (0 both: the calibration image was the full size); slice_error is the
+  // larger of the two.
+  double full_size_slice_error = 0.0, calibration_slice_error = 0.0;
   bool reachable = true;         // false: predicted_error > target even at the caps
   std::string warning;           // why not reachable; empty when it is
   std::vector<SliceErrorEstimate> slice_estimates;
@@ -71,8 +77,11 @@ struct ErrorTargetChoice {
 // at half, the requested and twice the requested size gives its floor, and the buffer is raised
 // (up to `max_light_buffer`) when that floor takes more than half the budget; 16F is chosen when
 // its measured difference from 32F at the chosen count is under a quarter of the target and fits
-// the budget, else 32F; 8-bit never. An unreachable target is not an error: the best settings come
-// back with reachable = false and a warning.
+// the budget, else 32F; 8-bit never. When the calibration image is smaller than the final one, the
+// chosen count is checked at the full size against twice its slices and doubled while that error
+// overruns the slice budget (what a small image averages away: thin structures at low counts). An
+// unreachable target is not an error: the best settings come back with reachable = false and a
+// warning.
 Result<ErrorTargetChoice> choose_for_error(Engine& engine, const Volume& volume, const TransferFunction& tf,
                                            const Camera& camera, std::span<const Light> lights,
                                            const RenderSettings& base, double target,

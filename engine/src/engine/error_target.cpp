@@ -244,9 +244,45 @@ Result<ErrorTargetChoice> choose_for_error(Engine& engine, const Volume& volume,
   }
 
   const double slice_budget = budget - choice.light_error;
-  const int slices = slice_budget > 0.0 ? model.smallest_within(slice_budget) : rungs.back().first;
+  int slices = slice_budget > 0.0 ? model.smallest_within(slice_budget) : rungs.back().first;
   choice.slice_estimates = model.rungs;
   choice.slice_error = model.error_at(slices);
+
+  // The small image averages what the full one resolves (thin structures alias at low counts), so
+  // the choice is checked at the full size: the chosen count against twice it, with the order
+  // the ladder fitted there. While that overruns the slice budget, the count doubles (up to the
+  // cap) and is checked again.
+  if (options.full_size_check && small.width < base.width && slice_budget > 0.0) {
+    RenderSettings full_size = choice.settings;
+    full_size.precision = Precision::Float32;
+    if (lit) full_size.light_buffer_width = light.x, full_size.light_buffer_height = light.y;
+    auto render_full = [&](int n) -> Result<Image> {
+      full_size.slices = n;
+      if (options.on_progress) options.on_progress("full-size check: " + std::to_string(n) + " slices");
+      RenderStats stats;
+      VKVOL_ASSIGN(Image image, engine.render(tf, camera, lights, full_size, &stats));
+      choice.calibration.push_back({n, Precision::Float32, full_size.light_buffer_width,
+                                    full_size.light_buffer_height, stats.host_ms});
+      return image;
+    };
+    VKVOL_ASSIGN(Image at, render_full(slices));
+    for (;;) {
+      const int twice = slices * 2;
+      if (twice > RenderSettings::kMaxSlices) break;
+      VKVOL_ASSIGN(Image finer, render_full(twice));
+      const double norm = rms(finer);
+      const double difference = norm > 0.0 ? compare_images(at, finer).rmse / norm : 0.0;
+      double order = model.rungs.front().order;
+      for (const SliceErrorEstimate& r : model.rungs)
+        if (r.slices <= slices) order = r.order;
+      choice.full_size_slice_error = richardson_error(difference, order);
+      if (choice.full_size_slice_error <= slice_budget || twice > cap) break;
+      slices = twice;
+      at = std::move(finer);
+    }
+    choice.calibration_slice_error = model.error_at(slices);
+    choice.slice_error = std::max(choice.calibration_slice_error, choice.full_size_slice_error);
+  }
 
   // 16F only when its floor at this count is well under the target and the sum still fits.
   VKVOL_ASSIGN(const Image* full, calibrator.image(slices, Precision::Float32, light));
@@ -280,6 +316,9 @@ std::string describe(const ErrorTargetChoice& c) {
   if (s.light_buffer_width > 0)
     text += ", light buffer " + std::to_string(s.light_buffer_width) + "x" + std::to_string(s.light_buffer_height);
   text += ", predicted error " + percent(c.predicted_error) + " (slices " + percent(c.slice_error);
+  if (c.full_size_slice_error > 0.0)
+    text += ": " + percent(c.full_size_slice_error) + " at the full size, " + percent(c.calibration_slice_error) +
+            " predicted from the calibration image";
   if (s.light_buffer_width > 0) text += ", light buffer " + percent(c.light_error);
   text += ", precision " + percent(c.precision_error) + ") for target " + percent(c.target) + "; " +
           std::to_string(c.calibration.size()) + " calibration renders in " +
