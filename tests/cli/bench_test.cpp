@@ -31,7 +31,7 @@ TEST(Bench, SweepWritesCsvJsonTableAndPlotAndCachesTheReference) {
             "tight_bounds,frames,gpu_ms_median,gpu_ms_min,gpu_ms_max,host_ms_median,host_ms_min,host_ms_max,eye_ms,"
             "light_ms,other_ms,fragments,fragments_per_s,ceiling_fraction,fetch_ceiling_fraction,drawn_box_fraction,"
             "rel_rmse,psnr_db,max_abs_r,max_abs_g,max_abs_b,max_abs_a,device_bytes,pareto,error_target,predicted_error,"
-            "target_met,calibration_ms,variant,replayed");
+            "target_met,calibration_ms,variant,replayed,error_size");
   int rows = 0;
   for (char c : csv) rows += c == '\n';
   EXPECT_EQ(rows, 1 + 2 + 2 * 2) << "header, 2 view-aligned and 2×2 half-angle points\n" << csv;
@@ -68,10 +68,10 @@ TEST(Bench, AblationsAddOneVariantEach) {
   int rows = 0;
   for (char c : csv) rows += c == '\n';
   EXPECT_EQ(rows, 1 + 4) << csv;
-  EXPECT_NE(csv.find(",planned,1\n"), std::string::npos) << csv;
-  EXPECT_NE(csv.find(",no replay,0\n"), std::string::npos) << csv;
-  EXPECT_NE(csv.find(",unplanned,0\n"), std::string::npos) << csv;
-  EXPECT_NE(csv.find(",no bricks,1\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",planned,1,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",no replay,0,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",unplanned,0,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",no bricks,1,"), std::string::npos) << csv;
   EXPECT_EQ(run_vkvol({"bench", "--ablate", "everything"}).exit_code, 2);
 }
 

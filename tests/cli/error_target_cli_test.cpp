@@ -42,7 +42,8 @@ TEST(ErrorTargetCli, RenderPrintsTheChoiceAndWritesTheImage) {
 TEST(ErrorTargetCli, BenchReportsEachTargetAndWhetherItWasMet) {
   test::TempDir dir;
   const std::string out = dir.file("bench");
-  const auto r = run_vkvol({"bench", "--volume", "demo:cloud?n=24", "--size", "48x48", "--error-size", "48x48",
+  // The sweep's error size is smaller; error targets are measured at the timed size regardless.
+  const auto r = run_vkvol({"bench", "--volume", "demo:cloud?n=24", "--size", "48x48", "--error-size", "24x24",
                             "--sweep", "technique=view-aligned", "--error-targets", "0.05,0.02", "--frames", "1",
                             "--no-ceiling", "--out", out, "--cache", dir.file("cache")});
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -71,6 +72,7 @@ TEST(ErrorTargetCli, BenchReportsEachTargetAndWhetherItWasMet) {
   for (int i : {1, 2}) {
     EXPECT_GT(std::stod(cell(i, "predicted_error")), 0.0) << lines[i];
     EXPECT_EQ(cell(i, "target_met"), "1") << "target not met: " << lines[i];
+    EXPECT_EQ(cell(i, "error_size"), "48x48") << lines[i];
   }
   const std::string md = test::read_text(std::filesystem::path(out) / "bench.md");
   // The error-target table: one view-aligned row per target, the target in its own cell.

@@ -108,7 +108,8 @@ Command bench_command(BenchOptions& o) {
             }},
            {"--error-targets", "LIST",
             "per target (relative RMSE, e.g. 0.05,0.02,0.01) and technique, the settings vkvol render --error would "
-            "choose, timed and measured like a sweep point; replaces the slices, precision and light-buffer axes",
+            "choose, timed like a sweep point and its error measured at the timed size, where --error promises it "
+            "(a CPU reference at that size, cached); replaces the slices, precision and light-buffer axes",
             "none",
             [&o](std::string_view v) -> Result<void> {
               VKVOL_ASSIGN(o.error_targets, value::numbers("--error-targets", v, 0));

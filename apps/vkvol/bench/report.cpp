@@ -129,6 +129,9 @@ std::vector<Column> make_columns() {
        [](const Point& p) { return fixed("%.0f", p.calibration_ms); }},
       {"variant", [](const Point& p) -> Cell { return p.variant; }, 6, "variant", "variant"},
       {"replayed", [](const Point& p) -> Cell { return p.replayed; }},
+      {"error_size", [](const Point& p) -> Cell {
+         return std::to_string(p.error_width) + "x" + std::to_string(p.error_height);
+       }},
   };
   return c;
 }

@@ -184,8 +184,9 @@ Result<void> run_sweep(Engine& engine, std::vector<SceneCase>& cases, SweepPlan&
       }
     }
 
-    // References, one per optical model.
-    std::map<int, Image> references;
+    // References, one per optical model, at the error size; error-target points are measured at
+    // the timed size (what --error promises), against references of their own there.
+    std::map<int, Image> references, timed_references;
     for (std::size_t i = next; i < points.size() && points[i].scene == c.name; ++i) {
       const Technique t = points[i].technique;
       if (references.count(reference_model(t))) continue;
@@ -200,6 +201,21 @@ Result<void> run_sweep(Engine& engine, std::vector<SceneCase>& cases, SweepPlan&
       VKVOL_ASSIGN(references[reference_model(t)],
                    cache.get(c, error_camera, s, ref_options, [&] {
                      progress.update(done_work, c.name + ": CPU reference (" + model + "), cached afterwards");
+                   }));
+    }
+    for (std::size_t i = next; i < points.size() && points[i].scene == c.name; ++i) {
+      const Technique t = points[i].technique;
+      if (points[i].error_target <= 0 || external_reference || timed_references.count(reference_model(t))) continue;
+      if (sz == error_size) {
+        timed_references[reference_model(t)] = references[reference_model(t)];
+        continue;
+      }
+      RenderSettings s = base;
+      s.technique = t;
+      s.width = sz.x, s.height = sz.y;
+      VKVOL_ASSIGN(timed_references[reference_model(t)],
+                   cache.get(c, camera, s, ref_options, [&] {
+                     progress.update(done_work, c.name + ": CPU reference at the timed size, for --error-targets");
                    }));
     }
 
@@ -282,10 +298,15 @@ Result<void> run_sweep(Engine& engine, std::vector<SceneCase>& cases, SweepPlan&
         p.eye_ms = st.gpu_eye_ms, p.light_ms = st.gpu_light_ms;
         p.other_ms = std::max(0.0, st.gpu_ms - st.gpu_eye_ms - st.gpu_light_ms);
 
-        // Error at the error size, same settings.
+        // Error at the error size, same settings; an error target's at the timed size.
         set_tuning(engine, p.tuning);
-        VKVOL_ASSIGN(const Image small, engine.render(c.tf, error_camera, c.lights, settings_for(p, error_size)));
-        const ImageError e = compare_images(small, references[reference_model(p.technique)]);
+        const bool timed = p.error_target > 0 && !external_reference;
+        const glm::ivec2 measured_size = timed ? sz : error_size;
+        VKVOL_ASSIGN(const Image measured, engine.render(c.tf, timed ? camera : error_camera, c.lights,
+                                                         settings_for(p, measured_size)));
+        const ImageError e = compare_images(
+            measured, (timed ? timed_references : references)[reference_model(p.technique)]);
+        p.error_width = measured_size.x, p.error_height = measured_size.y;
         p.rel_rmse = e.relative_rmse, p.psnr = e.psnr_db;
         std::copy(std::begin(e.max_abs), std::end(e.max_abs), p.max_abs);
         done_work += work_of(p.slices, p.technique, frames, o.warmup);

@@ -44,6 +44,7 @@ struct Point {
   bool replayed = false;  // the timed frames resubmitted recorded commands
   // --error-targets: the target (0: a sweep point), what the choice predicted and its cost.
   double error_target = 0, predicted_error = 0, calibration_ms = 0;
+  int error_width = 0, error_height = 0;  // the image the error was measured on
 };
 
 // The reference's optical model: emission–absorption (view- and axis-aligned), single scattering
