@@ -59,6 +59,17 @@ TEST(Explain, TransportOneMinusAlphaRunsAsHalfAngle) {
   expect_has(full.out, "term indirect light: on (pruning off)");
 }
 
+// Supersampled, the light buffer is sized from the output (48²) and the plan says so; the eye
+// buffer is the rendered size.
+TEST(Explain, SupersampledLightBufferFollowsTheOutput) {
+  const auto r = run_vkvol({"render", wax_scene(), "--explain-only", "--size", "48x48", "--supersample", "2",
+                            "--slices", "32", "--quiet"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  expect_has(r.out, "term light buffer size: on (96x96, twice the image's side, the most it is raised, towards the");
+  expect_has(r.out, "(of the output, before supersampling)");
+  expect_has(r.out, "buffer eye buffer: R32G32B32A32_SFLOAT 96x96, ");
+}
+
 TEST(Explain, DarkLightHasNoLightPasses) {
   const auto r = run_vkvol({"render", wax_scene(), "--light-intensity", "0", "--explain-only", "--size", "48x48",
                         "--slices", "32"});

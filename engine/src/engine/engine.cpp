@@ -57,16 +57,17 @@ struct Engine::Impl {
       if (is_lit(s.technique) && !world_lights.empty()) {
         const plan::LightBufferSize light = plan::light_buffer_size(s, volume->desc(), world_lights[0]);
         s.light_buffer_width = light.width, s.light_buffer_height = light.height;
+        chosen.light_buffer_reason = light.why + " (of the output, before supersampling)";
       }
       s.width *= s.supersample, s.height *= s.supersample;
       s.supersample = 1;
     }
     return chosen;
   }
-  // `settings` with a concrete precision; `precision_choice` why, when it was chosen.
+  // `chosen`: the settings from resolve_settings() and the reasons for what it chose.
   Result<plan::FramePlan> make_plan(const TransferFunction& tf, const TransferTable& baked, const Camera& camera,
                                     const CameraMatrices& matrices, std::span<const Light> lights,
-                                    const RenderSettings& settings, const std::string& precision_choice = {});
+                                    const plan::PrecisionChoice& chosen);
   // Builds every derived resource the plan lists and the frame does not have yet.
   Result<void> prepare(const TransferTable& baked, const plan::FramePlan& plan);
   Result<render::PassTimer*> pass_timer();
@@ -83,9 +84,8 @@ struct Engine::Impl {
                       const Chunking* chunking = nullptr);
   // Plans, prepares, records and submits one frame; returns what it reports.
   Result<FrameReplay::Results> record_frame(const TransferFunction& tf, const Camera& camera,
-                                            std::span<const Light> lights, const RenderSettings& settings,
-                                            const std::string& precision_choice, render::PassTimer* timer,
-                                            const Chunking* chunking);
+                                            std::span<const Light> lights, const plan::PrecisionChoice& chosen,
+                                            render::PassTimer* timer, const Chunking* chunking);
   // Submits the recorded (or replayed) frame whole, or chunk by chunk.
   Result<void> submit_frame(bool again, const Chunking* chunking);
 };
@@ -171,14 +171,15 @@ Result<void> Engine::set_volume(const VolumeView& volume) {
 
 Result<plan::FramePlan> Engine::Impl::make_plan(const TransferFunction& tf, const TransferTable& baked,
                                                 const Camera& camera, const CameraMatrices& matrices,
-                                                std::span<const Light> lights, const RenderSettings& settings,
-                                                const std::string& precision_choice) {
+                                                std::span<const Light> lights,
+                                                const plan::PrecisionChoice& chosen) {
   const slicing::SliceRegion region = volume->draw_region(baked, tuning);
   const VkFormat mask = render::termination_mask_format(*ctx);
-  return plan::derive_plan({tf, baked, lights, settings, camera, matrices, volume->desc(), region,
+  return plan::derive_plan({tf, baked, lights, chosen.settings, camera, matrices, volume->desc(), region,
                             volume->bounds(tuning), tuning.brick_skipping, tuning.prune, tuning.early_termination,
                             mask == VK_FORMAT_UNDEFINED ? std::nullopt : render::texel_format(mask),
-                            &volume->coarse(), tuning.force_early_termination, precision_choice});
+                            &volume->coarse(), tuning.force_early_termination, chosen.reason,
+                            chosen.light_buffer_reason});
 }
 
 Result<RenderPlan> Engine::plan(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
@@ -194,7 +195,7 @@ Result<RenderPlan> Engine::plan(const TransferFunction& tf, const Camera& camera
   const TransferTable table = tf.bake(texture.value_min(), texture.value_max());
   const CameraMatrices matrices =
       camera_matrices(camera, texture.bounds(), double(settings.width) / double(settings.height));
-  VKVOL_ASSIGN(plan::FramePlan plan, impl_->make_plan(tf, table, camera, matrices, world_lights, settings, chosen.reason));
+  VKVOL_ASSIGN(plan::FramePlan plan, impl_->make_plan(tf, table, camera, matrices, world_lights, chosen));
   return plan.report;
 }
 
@@ -375,7 +376,7 @@ Result<void> Engine::Impl::render(const TransferFunction& tf, const Camera& came
   } else {
     const bool same = replay.same_as_last(inputs);
     replay.recording();
-    auto results = record_frame(tf, camera, world_lights, settings, chosen.reason, frame_timer, chunking);
+    auto results = record_frame(tf, camera, world_lights, chosen, frame_timer, chunking);
     if (!results.ok()) {
       replay.forget();
       return results.error();
@@ -419,16 +420,17 @@ Result<void> Engine::Impl::render(const TransferFunction& tf, const Camera& came
 }
 
 Result<FrameReplay::Results> Engine::Impl::record_frame(const TransferFunction& tf, const Camera& camera,
-                                                        std::span<const Light> lights, const RenderSettings& settings,
-                                                        const std::string& precision_choice,
+                                                        std::span<const Light> lights,
+                                                        const plan::PrecisionChoice& chosen,
                                                         render::PassTimer* pass_timer, const Chunking* chunking) {
+  const RenderSettings& settings = chosen.settings;
   render::VolumeTexture& texture = volume->texture();
   const TransferTable baked = tf.bake(texture.value_min(), texture.value_max());
   VKVOL_TRY(table.update(*ctx, commands, baked));
   const CameraMatrices matrices =
       camera_matrices(camera, texture.bounds(), double(settings.width) / double(settings.height));
   VKVOL_TRY(eye.ensure(*ctx, settings.width, settings.height, render::eye_format(settings.precision)));
-  VKVOL_ASSIGN(const plan::FramePlan plan, make_plan(tf, baked, camera, matrices, lights, settings, precision_choice));
+  VKVOL_ASSIGN(const plan::FramePlan plan, make_plan(tf, baked, camera, matrices, lights, chosen));
   VKVOL_TRY(prepare(baked, plan));
   // The plan's technique records: translucency without its extra terms runs as half-angle.
   RenderSettings planned = settings;

@@ -359,7 +359,9 @@ Result<FramePlan> derive_plan(const PlanInputs& given) {
       is_lit(plan.technique) ? light_buffer_size(s, in.volume, in.lights[0]) : LightBufferSize{s.width, s.height, ""};
   const int light_w = light_size.width, light_h = light_size.height;
   if (is_lit(plan.technique))
-    r.terms.push_back({"light buffer size", true, std::to_string(light_w) + "x" + std::to_string(light_h) + ", " + light_size.why});
+    r.terms.push_back({"light buffer size", true,
+                       std::to_string(light_w) + "x" + std::to_string(light_h) + ", " +
+                           (in.light_buffer_choice.empty() ? light_size.why : in.light_buffer_choice)});
   bool eye_front_to_back = false;  // the eye passes can composite front to back
   glm::dvec3 eye_axis{0.0};        // slice normal, eye passes in increasing dot(axis, p)
   switch (plan.technique) {

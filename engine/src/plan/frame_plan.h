@@ -134,6 +134,9 @@ struct PlanInputs {
   // Why the buffers have settings.precision when it was chosen for the frame (Precision::Auto);
   // empty when the caller named it.
   std::string precision_choice;
+  // Why the light buffer has settings' size when the engine chose it (supersampling sizes it
+  // from the output before the image is scaled); empty: light_buffer_size() says.
+  std::string light_buffer_choice;
 };
 
 // Precision::Auto made concrete (the rule is at Precision's declaration): `settings` with a named
@@ -141,6 +144,7 @@ struct PlanInputs {
 struct PrecisionChoice {
   RenderSettings settings;
   std::string reason;
+  std::string light_buffer_reason;  // set where the engine fixed the light buffer's size
 };
 PrecisionChoice choose_precision(const RenderSettings& settings, bool cpu_device, const Box& box);
 
