@@ -1,7 +1,7 @@
 # The engine library, vkvol::engine, built from one object library per layer (STYLE.md):
 #
 #   util ← scene ← slicing ← plan ← render ← engine
-#   util ← io (scene)       util ← vk ← render      scene ← reference
+#   util ← io (scene)       util ← vk ← render      slicing ← reference
 #
 # Each layer compiles against an include root that holds only itself and the layers below it
 # (a directory of links made here), so an upward include — slicing/ including render/, say — is a
@@ -45,7 +45,7 @@ vkvol_layer(util)
 vkvol_layer(scene DEPENDS util LIBRARIES nlohmann_json::nlohmann_json Threads::Threads)
 vkvol_layer(slicing DEPENDS scene)
 vkvol_layer(io DEPENDS scene LIBRARIES OpenEXR::OpenEXR PNG::PNG ZLIB::ZLIB ${VTK_LIBRARIES})
-vkvol_layer(reference DEPENDS scene)
+vkvol_layer(reference DEPENDS slicing)
 vkvol_layer(vk DEPENDS util LIBRARIES Vulkan::Vulkan)
 vkvol_layer(plan DEPENDS slicing)
 vkvol_layer(render DEPENDS plan vk LIBRARIES Vulkan::Vulkan vkvol_shaders)

@@ -3,10 +3,11 @@
 // marches each pixel with a fine step; its own error falls as O(step) and is checked in tests.
 #pragma once
 
-#include "vkvol/camera.h"
+#include <cstdint>
 #include <functional>
 #include <span>
 
+#include "vkvol/camera.h"
 #include "vkvol/image.h"
 #include "vkvol/light.h"
 #include "vkvol/render_settings.h"
@@ -41,5 +42,38 @@ inline Result<Image> render_reference(const Volume& volume, const TransferFuncti
                                       const RenderSettings& settings, const ReferenceOptions& options = {}) {
   return render_reference(volume, tf, camera, {}, settings, options);
 }
+
+}  // namespace vkvol
+
+namespace vkvol {
+
+// Multiple scattering, the truth the translucency model approximates (docs/MODEL.md): the medium
+// of the lit techniques — extinction σ from the table's opacity, single-scattering albedo from its
+// colour (each channel in [0, 1]), the Henyey–Greenstein phase function with settings.phase_g, one
+// directional or point light — with every order of scattering, by an unbiased Monte Carlo path
+// tracer: delta tracking against per-brick majorants, next-event estimation to the light by ratio
+// tracking, Russian roulette. Same camera, pixel centres, box and clip half-spaces as
+// render_reference, so with max_depth = 1 it estimates exactly what the half-angle reference
+// computes. The surface/volume shading mix is not a phase function and is refused.
+struct MultipleScatteringOptions {
+  int samples_per_pixel = 64;  // split into two independent halves for the noise estimate; >= 2
+  int max_depth = 0;           // scattering events per path; 0: unlimited
+  std::uint64_t seed = 1;      // every pixel's samples follow from (seed, pixel), not from threads
+  int threads = 0;             // 0: all hardware threads
+  std::function<void(int rows_done, int rows)> on_progress;
+};
+
+struct MultipleScatteringImage {
+  Image image;         // the mean of all samples, premultiplied over the background
+  Image halves[2];     // the means of the even and of the odd samples
+  // The estimated relative RMSE of `image` against its expectation, from the halves A and B:
+  // sqrt(Σ(A − B)²/4 / Σ image²) over the RGB of all pixels (for equal halves).
+  double relative_noise = 0.0;
+};
+
+Result<MultipleScatteringImage> render_multiple_scattering(const Volume& volume, const TransferFunction& tf,
+                                                          const Camera& camera, std::span<const Light> lights,
+                                                          const RenderSettings& settings,
+                                                          const MultipleScatteringOptions& options = {});
 
 }  // namespace vkvol

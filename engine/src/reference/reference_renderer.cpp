@@ -1,18 +1,18 @@
 #include "reference/reference_renderer.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <exception>
 #include <functional>
-#include <mutex>
 #include <new>
 #include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "reference/eye_ray.h"
 #include "reference/light_transmittance.h"
+#include "reference/phase_function.h"
+#include "reference/pixel_rows.h"
 #include "reference/translucent_light_field.h"
 #include "scene/frame_validation.h"
 
@@ -46,7 +46,6 @@ struct Setup {
   std::optional<Lighting> lighting;
 };
 
-constexpr double kInvFourPi = 0.07957747154594767;
 constexpr double kPi = 3.14159265358979323846;
 
 // Central-difference gradient of the data at voxel (i, j, k) in world units, one-sided at faces.
@@ -112,12 +111,6 @@ double surface_shading(const Volume& volume, const SurfaceShading& surface, glm:
   return (1.0 - s) * phase + s * (diffuse + specular);
 }
 
-// Henyey–Greenstein; cos_theta between the light's travel and the scattered (eye-bound) ray.
-double phase_hg(double cos_theta, double g) {
-  const double denom = 1.0 + g * g - 2.0 * g * cos_theta;
-  return kInvFourPi * (1.0 - g * g) / (denom * std::sqrt(denom));
-}
-
 Result<Setup> prepare(const Volume& volume, const TransferFunction& tf, const Camera& camera,
                       std::span<const Light> lights, const RenderSettings& settings,
                       const ReferenceOptions& options) {
@@ -172,48 +165,13 @@ Result<Setup> prepare(const Volume& volume, const TransferFunction& tf, const Ca
   return s;
 }
 
-glm::dvec3 unproject(const glm::dmat4& inv_view_proj, double x, double y, double depth) {
-  const glm::dvec4 q = inv_view_proj * glm::dvec4(x, y, depth, 1.0);
-  return glm::dvec3(q) / q.w;
-}
-
-// Premultiplied colour of pixel (x, y) over the background. The ray runs from the near plane
-// (ndc depth 0) to the far plane (depth 1) through the pixel centre, exactly the segment the
-// rasterizer keeps, for either projection; it is clipped to the box by slabs.
+// Premultiplied colour of pixel (x, y) over the background, along its eye segment
+// (reference/eye_ray.h).
 glm::dvec4 shade_pixel(const Volume& volume, const Setup& s, int x, int y, int width, int height) {
-  const double nx = (x + 0.5) / width * 2.0 - 1.0;
-  const double ny = (y + 0.5) / height * 2.0 - 1.0;
-  const glm::dvec3 p0 = unproject(s.matrices.inv_view_proj, nx, ny, 0.0);
-  const glm::dvec3 p1 = unproject(s.matrices.inv_view_proj, nx, ny, 1.0);
-  const double length = glm::length(p1 - p0);
-  if (!(length > 0.0) || !std::isfinite(length)) return s.background;
-  const glm::dvec3 dir = (p1 - p0) / length;
-
-  double t0 = 0.0, t1 = length;
-  const Box& box = s.region.box;
-  for (int a = 0; a < 3; ++a) {
-    if (dir[a] == 0.0) {
-      if (p0[a] < box.min[a] || p0[a] > box.max[a]) return s.background;
-      continue;
-    }
-    double ta = (box.min[a] - p0[a]) / dir[a];
-    double tb = (box.max[a] - p0[a]) / dir[a];
-    if (ta > tb) std::swap(ta, tb);
-    t0 = std::max(t0, ta);
-    t1 = std::min(t1, tb);
-  }
-  // The clip half-spaces cut the segment the same way: the kept part of a ray is one interval.
-  for (const ClipPlane& c : s.region.clips) {
-    const double d0 = c.distance(p0), slope = glm::dot(c.normal, dir);
-    if (slope == 0.0) {
-      if (d0 < 0.0) return s.background;
-    } else if (slope > 0.0) {
-      t0 = std::max(t0, -d0 / slope);
-    } else {
-      t1 = std::min(t1, -d0 / slope);
-    }
-  }
-  if (!(t0 < t1)) return s.background;
+  const std::optional<EyeSegment> segment = eye_segment(s.matrices.inv_view_proj, s.region, x, y, width, height);
+  if (!segment) return s.background;
+  const glm::dvec3 p0 = segment->origin, dir = segment->direction;
+  const double t0 = segment->t0, t1 = segment->t1;
 
   // Front to back: C += T·α·c, T *= 1 − α (emission–absorption, α = 1 − exp(−σh)), midpoint
   // samples, the last step shortened to end exactly at the exit point.
@@ -258,33 +216,13 @@ glm::dvec4 shade_pixel(const Volume& volume, const Setup& s, int x, int y, int w
           (1.0 - transmittance) + transmittance * s.background.a};
 }
 
-// Runs `store(x, y, rgba)` for every pixel. Rows are handed out to the workers one at a time;
-// each pixel depends on nothing but its coordinates, so the result is the same for any count.
+// Runs `store(x, y, rgba)` for every pixel.
 template <class Store>
 void for_each_pixel(const Volume& volume, const Setup& s, int width, int height,
                     const std::function<void(int, int)>& on_progress, Store store) {
-  std::atomic<int> next_row{0};
-  std::mutex progress_mutex;
-  int rows_done = 0;
-  auto work = [&] {
-    for (int y = next_row++; y < height; y = next_row++) {
-      for (int x = 0; x < width; ++x) store(x, y, shade_pixel(volume, s, x, y, width, height));
-      if (on_progress) {
-        const std::lock_guard<std::mutex> lock(progress_mutex);
-        on_progress(++rows_done, height);
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int i = 1; i < s.threads; ++i) {
-    try {
-      pool.emplace_back(work);
-    } catch (const std::exception&) {
-      break;  // no more threads: the ones started and this one finish the rows
-    }
-  }
-  work();
-  for (std::thread& t : pool) t.join();
+  for_each_row(s.threads, height, on_progress, [&](int y) {
+    for (int x = 0; x < width; ++x) store(x, y, shade_pixel(volume, s, x, y, width, height));
+  });
 }
 
 }  // namespace
