@@ -241,6 +241,7 @@ int render(const RenderOptions& o) {
       o.outputs.empty() ? (scene.output.empty() ? std::vector<std::string>{} : std::vector<std::string>{scene.output})
                         : o.outputs;
   if (o.explain && o.reference) return fail("--explain needs the GPU renderer, not --reference", kExitUsage);
+  if (o.explain && o.path_trace) return fail("--explain needs the GPU renderer, not --path-trace", kExitUsage);
   if (outputs.empty() && !o.explain_only)
     return fail("no output file: pass -o OUT.png|OUT.exr (or \"output\" in the scene)", kExitUsage);
   if (auto r = scene.render.validate(); !r.ok()) return fail(r.error());
@@ -314,7 +315,25 @@ int render(const RenderOptions& o) {
   std::atomic<std::uint64_t> messages{0};
   std::mutex print_mutex;
   std::function<Result<Image>(int)> render_frame;
-  if (o.reference) {
+  double path_noise = 0.0;  // the path tracer's estimate, largest over frames
+  if (o.path_trace > 0) {
+    where = "the CPU";
+    render_frame = [&](int k) -> Result<Image> {
+      Progress rows("path tracing", double(settings.height) * settings.supersample,
+                    {.quiet = o.quiet || frames > 1, .delay_seconds = o.progress_now ? 0.0 : 0.5});
+      MultipleScatteringOptions mc;
+      mc.samples_per_pixel = o.path_trace;
+      mc.max_depth = o.path_depth;
+      mc.on_progress = [&](int done, int height) {
+        rows.update(double(done), std::to_string(done) + " of " + std::to_string(height) + " rows");
+      };
+      const std::vector<Light> lights = lights_of(k);
+      VKVOL_ASSIGN(MultipleScatteringImage traced,
+                   render_multiple_scattering(volume, tf, camera_of(k), lights, settings, mc));
+      path_noise = std::max(path_noise, traced.relative_noise);
+      return std::move(traced.image);
+    };
+  } else if (o.reference) {
     where = "the CPU";
     render_frame = [&](int k) -> Result<Image> {
       // Rows as they finish; an orbit reports frames instead.
@@ -403,18 +422,23 @@ int render(const RenderOptions& o) {
               << "x" << settings.height << ", ";
     if (settings.supersample > 1)
       std::cerr << settings.supersample << "x" << settings.supersample << " samples per pixel, ";
-    if (o.reference) {
+    if (o.path_trace > 0) {
+      std::cerr << o.path_trace << " paths per pixel"
+                << (o.path_depth > 0 ? " of at most " + std::to_string(o.path_depth) + " scattering events" : "")
+                << " (estimated noise " << format_number(std::round(path_noise * 1e4) / 100.0) << " % relative RMSE)";
+    } else if (o.reference) {
       std::cerr << "step " << (o.reference_step > 0.0 ? std::to_string(o.reference_step) : "default");
     } else if (settings.sample_distance_world > 0.0) {
       std::cerr << "sample distance " << settings.sample_distance_world;
     } else {
       std::cerr << settings.slices << " slices";
     }
-    std::cerr << ", " << (o.reference ? "reference" : to_string(settings.technique)) << " on " << where << " in "
+    std::cerr << ", " << (o.path_trace > 0 ? "multiple scattering" : o.reference ? "reference" : to_string(settings.technique))
+              << " on " << where << " in "
               << static_cast<long>(render_time.ms()) << " ms";
     if (frames > 1) {
       std::cerr << " with writing (" << static_cast<long>(render_time.ms() / frames) << " ms a frame";
-      if (!o.reference) std::cerr << ", GPU " << static_cast<long>(gpu_ms / frames) << " ms";
+      if (!o.reference && o.path_trace == 0) std::cerr << ", GPU " << static_cast<long>(gpu_ms / frames) << " ms";
       std::cerr << ")";
     }
     std::cerr << "\n";
@@ -736,6 +760,23 @@ Command render_command(RenderOptions& o) {
            flag::on("--validate", "Khronos validation; any message fails the run", o.validate),
            flag::on("--reference", "render with the CPU reference instead of the GPU (no Vulkan needed)", o.reference),
            flag::reference_step("reference ray-march step, world units", "0 (a quarter voxel)", o.reference_step),
+           {"--path-trace", "SPP",
+            "render multiple scattering of the lit medium (every order, the truth translucency approximates) with "
+            "the CPU path tracer, SPP paths per pixel; prints its estimated noise (needs one light and no surface "
+            "shading)",
+            "off",
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(const std::int64_t n, value::integer("--path-trace", v, 2, 1 << 20));
+              o.path_trace = int(n);
+              return {};
+            }},
+           {"--path-depth", "N", "with --path-trace: at most N scattering events per path (1: single scattering)",
+            "0 (unlimited)",
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(const std::int64_t n, value::integer("--path-depth", v, 1, 1 << 20));
+              o.path_depth = int(n);
+              return {};
+            }},
            flag::on("--quiet", "no progress lines on stderr (warnings and errors still print)", o.quiet),
            flag::on("--progress", "report the progress of a render, a reference render or an orbit from the start (by "
                     "default it shows once the work has run half a second)", o.progress_now),
@@ -768,6 +809,9 @@ int run_render(std::span<const std::string> args) {
     return fail("--error chooses slices and precision: it excludes --slices, --sample-distance and --precision",
                 kExitUsage);
   if (o.error_target && o.reference) return fail("--error needs the GPU renderer, not --reference", kExitUsage);
+  if (o.path_trace && (o.reference || o.error_target))
+    return fail("--path-trace is a renderer of its own: it excludes --reference and --error", kExitUsage);
+  if (o.path_depth && !o.path_trace) return fail("--path-depth needs --path-trace", kExitUsage);
   return render(o);
 }
 

@@ -38,6 +38,8 @@ struct RenderOptions {
   bool validate = false;
   bool reference = false;                      // the CPU renderer instead of the GPU
   double reference_step = 0.0;                 // 0: the reference's default
+  int path_trace = 0;                          // --path-trace SPP: multiple scattering on the CPU; 0: off
+  int path_depth = 0;                          // its scattering events per path; 0: unlimited
   bool quiet = false;
   bool progress_now = false;                   // --progress: no half-second delay
   bool explain = false, explain_only = false, no_prune = false;

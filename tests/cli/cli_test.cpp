@@ -194,6 +194,18 @@ TEST(Cli, ReferenceRenderFromSceneWithRelativeOutput) {
   EXPECT_TRUE(fs::exists(dir.file("out.exr")));
 }
 
+TEST(Cli, PathTraceRendersMultipleScatteringAndSaysItsNoise) {
+  test::TempDir dir;
+  const std::string out = dir.file("traced.exr");
+  const auto r = run_vkvol({"render", "--volume", "demo:cloud?n=16", "--size", "8x8", "--path-trace", "8", "-o", out});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("8 paths per pixel (estimated noise "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("multiple scattering on the CPU"), std::string::npos) << r.err;
+  const auto image = read_exr(out);
+  ASSERT_TRUE(image) << image.error().message;
+  EXPECT_TRUE(image->all_finite());
+}
+
 TEST(Cli, FlagsOverrideTheScene) {
   test::TempDir dir;
   const std::string scene = dir.file("scene.json");

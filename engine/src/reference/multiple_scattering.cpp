@@ -28,9 +28,9 @@ namespace {
 // A ray-march-free bound on the work of one path: beyond this many tentative collisions a path
 // is cut and the render fails rather than running for hours (a majorant wrongly huge, say).
 constexpr long long kMaxTrackingSteps = 100'000'000;
-// Russian roulette starts after this many scattering events and keeps at most this probability.
+// Russian roulette starts after this many scattering events; a path survives with the
+// probability of its largest weight, so a conservative medium (albedo 1) ends paths only by escape.
 constexpr int kRouletteDepth = 3;
-constexpr double kRouletteMaxSurvival = 0.95;
 // Ratio tracking's estimate below which it plays roulette to this value.
 constexpr double kTransmittanceRoulette = 0.05;
 
@@ -140,23 +140,61 @@ struct Tracer {
     return radiance / std::max(r2, 1e-12) * transmittance(p, -travel, 0.0, reach, random, steps);
   }
 
-  // One path's estimate of the light scattered towards the eye along `eye` (no background).
-  glm::dvec3 scattered(const EyeSegment& eye, Random& random, long long& steps) const {
+  // Single scattering along the eye segment, and its transmittance `seen`, from one ratio-tracking
+  // walk: every tentative collision x_k (a Poisson process of rate σ_max) adds T_k·σ(x_k)/σ_max
+  // times the light scattered there, T_k the walk's transmittance estimate before it, an unbiased
+  // estimate of ∫ T σ c p L T_light ds. Every point of the medium the eye sees contributes, where
+  // delta tracking would pick one (and most of the time none in thin media).
+  glm::dvec3 first_order(const EyeSegment& eye, double& seen, Random& random, long long& steps) const {
+    glm::dvec3 result(0.0);
+    double estimate = 1.0;
+    majorants.traverse(eye.origin, eye.direction, eye.t0, eye.t1, [&](double a, double b, double sigma_max) {
+      if (!(sigma_max > 0.0)) return true;
+      for (double t = a;;) {
+        t -= std::log1p(-random.uniform()) / sigma_max;
+        if (t >= b) return true;
+        ++steps;
+        const glm::dvec3 p = eye.origin + t * eye.direction;
+        const double sigma = this->sigma(p);
+        if (sigma > 0.0) {
+          glm::dvec3 travel;
+          const glm::dvec3 arriving = light_at(p, travel, random, steps);
+          result += estimate * (sigma / sigma_max) * albedo(p) * arriving *
+                    phase_hg(glm::dot(travel, -eye.direction), phase_g);
+        }
+        estimate *= std::max(0.0, 1.0 - sigma / sigma_max);
+        if (estimate < kTransmittanceRoulette) {
+          if (random.uniform() * kTransmittanceRoulette >= estimate) {
+            estimate = 0.0;
+            return false;
+          }
+          estimate = kTransmittanceRoulette;
+        }
+      }
+    });
+    seen = estimate;
+    return result;
+  }
+
+  // One path's estimate of the light scattered twice or more towards the eye along `eye`: its
+  // first vertex by delta tracking, the light's direct contribution from the second on.
+  glm::dvec3 higher_orders(const EyeSegment& eye, Random& random, long long& steps) const {
     glm::dvec3 result(0.0), weight(1.0);
     glm::dvec3 origin = eye.origin, dir = eye.direction;
     double t0 = eye.t0, t1 = eye.t1;
-    for (int depth = 1;; ++depth) {
+    for (int depth = 1; max_depth == 0 || depth < max_depth; ++depth) {
       const std::optional<double> t = collide(origin, dir, t0, t1, random, steps);
       if (!t) break;
       const glm::dvec3 p = origin + *t * dir;
       weight *= albedo(p);
       if (weight.x <= 0.0 && weight.y <= 0.0 && weight.z <= 0.0) break;
-      glm::dvec3 travel;
-      const glm::dvec3 arriving = light_at(p, travel, random, steps);
-      result += weight * arriving * phase_hg(glm::dot(travel, -dir), phase_g);
-      if (depth == max_depth) break;
+      if (depth > 1) {  // first_order has the first vertex's
+        glm::dvec3 travel;
+        const glm::dvec3 arriving = light_at(p, travel, random, steps);
+        result += weight * arriving * phase_hg(glm::dot(travel, -dir), phase_g);
+      }
       if (depth >= kRouletteDepth) {
-        const double survive = std::min(kRouletteMaxSurvival, std::max({weight.x, weight.y, weight.z}));
+        const double survive = std::min(1.0, std::max({weight.x, weight.y, weight.z}));
         if (random.uniform() >= survive) break;
         weight /= survive;
       }
@@ -232,9 +270,11 @@ Result<MultipleScatteringImage> render_multiple_scattering(const Volume& volume,
         Random random{pixel_seed(options.seed, x, y)};
         long long steps = 0;
         for (int sample = 0; sample < options.samples_per_pixel; ++sample) {
-          // The background seen through the medium, and the pixel's coverage, by ratio tracking.
-          const double seen = tracer.transmittance(eye->origin, eye->direction, eye->t0, eye->t1, random, steps);
-          const glm::dvec3 color = tracer.scattered(*eye, random, steps) + seen * glm::dvec3(background);
+          // `seen` carries the background through the medium and gives the pixel's coverage.
+          double seen = 1.0;
+          glm::dvec3 color = tracer.first_order(*eye, seen, random, steps);
+          color += seen * glm::dvec3(background);
+          if (options.max_depth != 1) color += tracer.higher_orders(*eye, random, steps);
           sums[sample % 2][index] += glm::dvec4(color, 1.0 - seen + seen * background.a);
         }
         if (steps > kMaxTrackingSteps) runaway = true;
