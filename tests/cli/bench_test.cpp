@@ -31,7 +31,7 @@ TEST(Bench, SweepWritesCsvJsonTableAndPlotAndCachesTheReference) {
             "tight_bounds,frames,gpu_ms_median,gpu_ms_min,gpu_ms_max,host_ms_median,host_ms_min,host_ms_max,eye_ms,"
             "light_ms,other_ms,fragments,fragments_per_s,ceiling_fraction,fetch_ceiling_fraction,drawn_box_fraction,"
             "rel_rmse,psnr_db,max_abs_r,max_abs_g,max_abs_b,max_abs_a,device_bytes,pareto,error_target,predicted_error,"
-            "target_met,calibration_ms,variant,replayed,error_size");
+            "target_met,calibration_ms,variant,replayed,error_size,reference,reference_noise");
   int rows = 0;
   for (char c : csv) rows += c == '\n';
   EXPECT_EQ(rows, 1 + 2 + 2 * 2) << "header, 2 view-aligned and 2×2 half-angle points\n" << csv;
@@ -52,6 +52,38 @@ TEST(Bench, SweepWritesCsvJsonTableAndPlotAndCachesTheReference) {
   const auto again = run_vkvol(args);
   ASSERT_EQ(again.exit_code, 0) << again.err;
   EXPECT_EQ(again.err.find("CPU reference"), std::string::npos) << again.err;
+}
+
+// --reference ms: the lit techniques against the path tracer (cached, with its noise), the
+// others against their own CPU reference.
+TEST(Bench, MultipleScatteringReferenceForTheLitTechniques) {
+  test::TempDir dir;
+  auto args = {std::string("bench"), std::string("--volume"), std::string("demo:cloud?n=16"), std::string("--size"),
+               std::string("16x16"), std::string("--error-size"), std::string("16x16"), std::string("--sweep"),
+               std::string("technique=half-angle,view-aligned"), std::string("--sweep"), std::string("slices=16"),
+               std::string("--sweep"), std::string("precision=32f"), std::string("--sweep"),
+               std::string("light-buffer=1"), std::string("--frames"), std::string("1"), std::string("--no-ceiling"),
+               std::string("--reference-step"), std::string("0.1"), std::string("--reference"), std::string("ms"),
+               std::string("--ms-samples"), std::string("8"), std::string("--out"), dir.file("bench"),
+               std::string("--cache"), dir.file("cache")};
+  const auto r = run_vkvol(args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("multiple scattering, 8 paths per pixel"), std::string::npos) << r.err;
+  const std::string csv = test::read_text(std::filesystem::path(dir.file("bench")) / "bench.csv");
+  const auto row = [&](const std::string& technique) {
+    const std::size_t at = csv.find("demo-cloud," + technique + ",");
+    return at == std::string::npos ? std::string() : csv.substr(at, csv.find('\n', at) - at);
+  };
+  const std::string lit = row("half-angle"), unlit = row("view-aligned");
+  ASSERT_FALSE(lit.empty() || unlit.empty()) << csv;
+  EXPECT_NE(lit.find(",ms,"), std::string::npos) << lit;
+  EXPECT_EQ(lit.find(",ms,0\n"), std::string::npos) << "a path-traced reference has noise: " << lit;
+  EXPECT_NE(unlit.find(",cpu,0"), std::string::npos) << unlit;
+  const std::string md = test::read_text(std::filesystem::path(dir.file("bench")) / "bench.md");
+  EXPECT_NE(md.find("against multiple scattering"), std::string::npos) << md;
+  const auto again = run_vkvol(args);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(again.err.find("multiple scattering, 8 paths"), std::string::npos) << "cached: " << again.err;
 }
 
 // Each --ablate variant is a row of its own, timed interleaved; replaying variants time a frame

@@ -27,7 +27,9 @@ struct BenchOptions {
   glm::ivec2 error_size{128, 128};
   std::optional<int> frames;
   int warmup = 2;  // the third identical frame is the first that replays recorded commands
-  std::string reference_path;   // --reference FILE.exr
+  std::string reference_path;   // --reference FILE.exr, or "ms": multiple scattering for the lit techniques
+  int ms_samples = 1024;        // --ms-samples: the path tracer's paths per pixel
+  bool multiple_scattering() const { return reference_path == "ms"; }
   double reference_step = 0.0;  // 0: the reference's default
   std::string out_dir = "out/bench", cache_dir = "out/bench-cache";
   // --ablate: each names an optimisation measured also without it (variant "no …"); "plan"

@@ -84,9 +84,18 @@ Command bench_command(BenchOptions& o) {
               o.warmup = int(n);
               return {};
             }},
-           flag::text("--reference", "FILE.exr",
-                      "compare with this image instead of the CPU reference (its size is the error size)", "none",
-                      o.reference_path),
+           flag::text("--reference", "FILE.exr|ms",
+                      "compare with this image instead of the CPU reference (its size is the error size); ms: the "
+                      "lit techniques (half-angle, translucent) against multiple scattering, path traced on the CPU "
+                      "(cached), their error over RGB",
+                      "none", o.reference_path),
+           {"--ms-samples", "N", "with --reference ms: paths per pixel of the multiple-scattering reference",
+            std::to_string(o.ms_samples),
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(const std::int64_t n, value::integer("--ms-samples", v, 2, 1 << 20));
+              o.ms_samples = int(n);
+              return {};
+            }},
            flag::reference_step("CPU reference step, world units", "0 (a quarter of the smallest voxel)",
                                 o.reference_step),
            flag::text("--cache", "DIR", "reference images, by a hash of scene and reference settings", o.cache_dir,

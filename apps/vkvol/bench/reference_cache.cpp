@@ -61,6 +61,52 @@ std::string reference_key(const SceneCase& c, const Camera& camera, const Render
   return hex(h.h);
 }
 
+namespace {
+
+std::string multiple_scattering_key(const SceneCase& c, const Camera& camera, const RenderSettings& s,
+                                    const MultipleScatteringOptions& mo) {
+  // The half-angle key holds the medium, the view and the light; the path tracer's own settings
+  // and a tag of its own are added.
+  RenderSettings lit = s;
+  lit.technique = Technique::HalfAngle;
+  Hasher h;
+  h.text("vkvol-multiple-scattering-v1");
+  h.text(reference_key(c, camera, lit, ReferenceOptions{}));
+  h.num(mo.samples_per_pixel), h.num(mo.max_depth), h.num(double(mo.seed)), h.num(s.supersample);
+  return hex(h.h);
+}
+
+}  // namespace
+
+Result<ReferenceCache::Traced> ReferenceCache::get_multiple_scattering(const SceneCase& c, const Camera& camera,
+                                                                      const RenderSettings& settings,
+                                                                      const MultipleScatteringOptions& options,
+                                                                      const std::function<void()>& rendering) const {
+  namespace fs = std::filesystem;
+  const std::string key = multiple_scattering_key(c, camera, settings, options);
+  const fs::path file = fs::path(dir_) / ("ms-" + key + ".exr"), noise_file = fs::path(dir_) / ("ms-" + key + ".noise");
+  std::error_code ec;
+  if (fs::exists(file, ec) && fs::exists(noise_file, ec)) {
+    auto img = read_exr(file.string());
+    double noise = -1.0;
+    if (std::FILE* f = std::fopen(noise_file.string().c_str(), "r")) {
+      if (std::fscanf(f, "%lf", &noise) != 1) noise = -1.0;
+      std::fclose(f);
+    }
+    if (img.ok() && img->width == settings.width && img->height == settings.height && noise >= 0.0)
+      return Traced{std::move(img).value(), noise};
+  }
+  if (rendering) rendering();
+  VKVOL_ASSIGN(MultipleScatteringImage traced,
+               render_multiple_scattering(c.volume, c.tf, camera, c.lights, settings, options));
+  VKVOL_TRY(write_image(file.string(), traced.image, ExrPixelType::Float));
+  if (std::FILE* f = std::fopen(noise_file.string().c_str(), "w")) {
+    std::fprintf(f, "%.17g\n", traced.relative_noise);
+    std::fclose(f);
+  }
+  return Traced{std::move(traced.image), traced.relative_noise};
+}
+
 Result<Image> ReferenceCache::get(const SceneCase& c, const Camera& camera, const RenderSettings& settings,
                                   const ReferenceOptions& options, const std::function<void()>& rendering) const {
   namespace fs = std::filesystem;

@@ -20,6 +20,16 @@ class ReferenceCache {
   Result<Image> get(const SceneCase& c, const Camera& camera, const RenderSettings& settings,
                     const ReferenceOptions& options, const std::function<void()>& rendering) const;
 
+  // Multiple scattering of the case's lit medium (render_multiple_scattering), with its estimated
+  // relative noise (kept beside the image).
+  struct Traced {
+    Image image;
+    double relative_noise = 0.0;
+  };
+  Result<Traced> get_multiple_scattering(const SceneCase& c, const Camera& camera, const RenderSettings& settings,
+                                         const MultipleScatteringOptions& options,
+                                         const std::function<void()>& rendering) const;
+
  private:
   std::string dir_;
 };

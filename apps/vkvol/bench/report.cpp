@@ -132,6 +132,8 @@ std::vector<Column> make_columns() {
       {"error_size", [](const Point& p) -> Cell {
          return std::to_string(p.error_width) + "x" + std::to_string(p.error_height);
        }},
+      {"reference", [](const Point& p) -> Cell { return p.reference; }, 6, "ref.", "ref."},
+      {"reference_noise", [](const Point& p) -> Cell { return p.reference_noise; }, 4},
   };
   return c;
 }
@@ -213,6 +215,13 @@ std::string markdown_text(const std::vector<Point>& points, const BenchContext& 
     std::vector<const Point*> sweep, targets;
     for (const Point& p : points)
       if (p.scene == c.name) (p.error_target > 0 ? targets : sweep).push_back(&p);
+    double ms_noise = -1.0;
+    for (const Point& p : points)
+      if (p.scene == c.name && p.reference == "ms") ms_noise = std::max(ms_noise, p.reference_noise);
+    if (ms_noise >= 0.0)
+      out << "Lit techniques (ref. ms) against multiple scattering, path traced on the CPU; error over RGB; the "
+             "reference's own estimated noise "
+          << fixed("%.2f%%", 100.0 * ms_noise) << " relative RMSE.\n\n";
     if (!sweep.empty()) out << markdown_table(sweep, &Column::sweep_header) << "\n";
     if (!targets.empty())
       out << "Error targets (`--error-targets`): the settings `choose_for_error` picked, its predicted error and the "

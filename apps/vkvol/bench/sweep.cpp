@@ -54,6 +54,28 @@ double work_of(int slices, Technique t, int frames, int warmup) {
 int reference_model(Technique t) { return t == Technique::HalfAngle ? 1 : t == Technique::Translucent ? 2 : 0; }
 bool lit(Technique t) { return reference_model(t) != 0; }
 
+namespace {
+// The model a point's error is measured against: its own, or with --reference ms multiple
+// scattering for both lit techniques.
+constexpr int kMultipleScattering = 3;
+int error_model(Technique t, const BenchOptions& o) {
+  return o.multiple_scattering() && lit(t) ? kMultipleScattering : reference_model(t);
+}
+
+// Relative RMSE over RGB: multiple scattering's noise estimate is over RGB, and the coverage
+// (alpha) is the same in every lit model.
+double relative_rmse_rgb(const Image& test, const Image& reference) {
+  double err = 0.0, ref = 0.0;
+  for (std::size_t i = 0; i < reference.rgba.size() && i < test.rgba.size(); ++i) {
+    if (i % 4 == 3) continue;
+    const double d = double(test.rgba[i]) - double(reference.rgba[i]);
+    err += std::isfinite(d) ? d * d : INFINITY;
+    ref += double(reference.rgba[i]) * double(reference.rgba[i]);
+  }
+  return ref > 0.0 ? std::sqrt(err / ref) : (err > 0.0 ? INFINITY : 0.0);
+}
+}  // namespace
+
 Result<SceneCase> load_case(const std::string& path, const BenchOptions& o) {
   SceneCase c;
   if (path.empty()) {
@@ -139,13 +161,15 @@ Result<void> run_sweep(Engine& engine, std::vector<SceneCase>& cases, SweepPlan&
                        int frames, double& seconds) {
   std::optional<Image> external_reference;
   glm::ivec2 error_size = o.error_size;
-  if (!o.reference_path.empty()) {
+  if (!o.reference_path.empty() && !o.multiple_scattering()) {
     VKVOL_ASSIGN(external_reference, read_exr(o.reference_path));
     error_size = {external_reference->width, external_reference->height};
   }
   const ReferenceCache cache(o.cache_dir);
   ReferenceOptions ref_options;
   ref_options.step_world = o.reference_step;
+  MultipleScatteringOptions ms_options;
+  ms_options.samples_per_pixel = o.ms_samples;
   const std::size_t nv = variants(o).size();
   std::vector<Point>& points = plan.points;
   std::size_t next = 0;
@@ -187,36 +211,48 @@ Result<void> run_sweep(Engine& engine, std::vector<SceneCase>& cases, SweepPlan&
     // References, one per optical model, at the error size; error-target points are measured at
     // the timed size (what --error promises), against references of their own there.
     std::map<int, Image> references, timed_references;
+    std::map<int, double> noise, timed_noise;  // the path tracer's estimates, by model
+    // One reference of `model` at `size`, from the cache or rendered (and cached).
+    auto reference_for = [&](Technique t, glm::ivec2 size, const Camera& cam, const std::string& what,
+                             std::map<int, Image>& images, std::map<int, double>& noises) -> Result<void> {
+      const int model = error_model(t, o);
+      RenderSettings s = base;
+      s.technique = t;
+      s.width = size.x, s.height = size.y;
+      if (model == kMultipleScattering) {
+        VKVOL_ASSIGN(ReferenceCache::Traced traced,
+                     cache.get_multiple_scattering(c, cam, s, ms_options, [&] {
+                       progress.update(done_work, c.name + ": multiple scattering, " + std::to_string(o.ms_samples) +
+                                                      " paths per pixel" + what + ", cached afterwards");
+                     }));
+        images[model] = std::move(traced.image);
+        noises[model] = traced.relative_noise;
+        return {};
+      }
+      const std::string name = model == 2 ? "translucency" : lit(t) ? "single scattering" : "emission-absorption";
+      VKVOL_ASSIGN(images[model], cache.get(c, cam, s, ref_options, [&] {
+                     progress.update(done_work, c.name + ": CPU reference (" + name + ")" + what + ", cached afterwards");
+                   }));
+      return {};
+    };
     for (std::size_t i = next; i < points.size() && points[i].scene == c.name; ++i) {
       const Technique t = points[i].technique;
-      if (references.count(reference_model(t))) continue;
+      if (references.count(error_model(t, o))) continue;
       if (external_reference) {
         references[reference_model(t)] = *external_reference;
         continue;
       }
-      RenderSettings s = base;
-      s.technique = t;
-      s.width = error_size.x, s.height = error_size.y;
-      const std::string model = reference_model(t) == 2 ? "translucency" : lit(t) ? "single scattering" : "emission-absorption";
-      VKVOL_ASSIGN(references[reference_model(t)],
-                   cache.get(c, error_camera, s, ref_options, [&] {
-                     progress.update(done_work, c.name + ": CPU reference (" + model + "), cached afterwards");
-                   }));
+      VKVOL_TRY(reference_for(t, error_size, error_camera, "", references, noise));
     }
     for (std::size_t i = next; i < points.size() && points[i].scene == c.name; ++i) {
       const Technique t = points[i].technique;
-      if (points[i].error_target <= 0 || external_reference || timed_references.count(reference_model(t))) continue;
+      if (points[i].error_target <= 0 || external_reference || timed_references.count(error_model(t, o))) continue;
       if (sz == error_size) {
-        timed_references[reference_model(t)] = references[reference_model(t)];
+        timed_references[error_model(t, o)] = references[error_model(t, o)];
+        timed_noise[error_model(t, o)] = noise[error_model(t, o)];
         continue;
       }
-      RenderSettings s = base;
-      s.technique = t;
-      s.width = sz.x, s.height = sz.y;
-      VKVOL_ASSIGN(timed_references[reference_model(t)],
-                   cache.get(c, camera, s, ref_options, [&] {
-                     progress.update(done_work, c.name + ": CPU reference at the timed size, for --error-targets");
-                   }));
+      VKVOL_TRY(reference_for(t, sz, camera, " at the timed size, for --error-targets", timed_references, timed_noise));
     }
 
     for (; next < points.size() && points[next].scene == c.name; next += nv) {
@@ -304,10 +340,16 @@ Result<void> run_sweep(Engine& engine, std::vector<SceneCase>& cases, SweepPlan&
         const glm::ivec2 measured_size = timed ? sz : error_size;
         VKVOL_ASSIGN(const Image measured, engine.render(c.tf, timed ? camera : error_camera, c.lights,
                                                          settings_for(p, measured_size)));
-        const ImageError e = compare_images(
-            measured, (timed ? timed_references : references)[reference_model(p.technique)]);
+        const int model = external_reference ? reference_model(p.technique) : error_model(p.technique, o);
+        const Image& against = (timed ? timed_references : references)[model];
+        const ImageError e = compare_images(measured, against);
         p.error_width = measured_size.x, p.error_height = measured_size.y;
         p.rel_rmse = e.relative_rmse, p.psnr = e.psnr_db;
+        p.reference = external_reference ? "file" : model == kMultipleScattering ? "ms" : "cpu";
+        if (model == kMultipleScattering) {
+          p.rel_rmse = relative_rmse_rgb(measured, against);
+          p.reference_noise = (timed ? timed_noise : noise)[model];
+        }
         std::copy(std::begin(e.max_abs), std::end(e.max_abs), p.max_abs);
         done_work += work_of(p.slices, p.technique, frames, o.warmup);
       }

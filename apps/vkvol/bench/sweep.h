@@ -45,6 +45,11 @@ struct Point {
   // --error-targets: the target (0: a sweep point), what the choice predicted and its cost.
   double error_target = 0, predicted_error = 0, calibration_ms = 0;
   int error_width = 0, error_height = 0;  // the image the error was measured on
+  // What the error is against: "cpu" (the CPU reference of the technique's model), "ms" (multiple
+  // scattering, path traced; error over RGB) or "file" (--reference FILE), and the estimated
+  // relative noise of that reference (the path tracer's; 0 for the others).
+  std::string reference = "cpu";
+  double reference_noise = 0;
 };
 
 // The reference's optical model: emission–absorption (view- and axis-aligned), single scattering
