@@ -4,8 +4,11 @@
 // where T_d is the direct and T_i the blurred, chromatic indirect transmittance that reached this
 // slice, each times half of this slice's own attenuation (the slab is lit at its midpoint).
 // max() keeps L ≤ L0 (no energy from nowhere) and reduces to the shadow term when τ_i = τ.
+// The physical model instead adds the diffuse fluence, scattered isotropically:
+//   L = L0 · (shading·T_d + (φ_m + K(B − 1)·T_d)/4π)   (diffusion.glsl; the buffer holds φ_m).
 #extension GL_GOOGLE_include_directive : require
 #include "translucent_common.glsl"
+#include "diffusion.glsl"
 #include "surface.glsl"
 
 layout(constant_id = 0) const bool kSurface = false;  // off: no gradient fetch, S = 0
@@ -34,18 +37,28 @@ void main() {
   vec3 l = light_direction(world);
   vec4 attenuation = texture(light_tex, light_clip.xy / light_clip.w * 0.5 + 0.5);  // 1 − T
   float half_path = 0.5 * kept_light_path(world, l);
-  float direct = clamp(1.0 - attenuation.a, 0.0, 1.0) * exp(-sigma * half_path);
-  vec3 indirect = clamp(1.0 - attenuation.rgb, 0.0, 1.0) * transmit(tau_i * half_path);
-  vec3 radiance = params.base.light_radiance_phase_g.rgb * max(vec3(direct), indirect);
-  if (kPointLight) {
-    vec3 to_light = params.base.light_vector.xyz - world;
-    radiance /= max(dot(to_light, to_light), 1e-12);
-  }
-
-  float shading = phase(dot(l, -eye_dir), params.base.light_radiance_phase_g.w);
+  float arriving = clamp(1.0 - attenuation.a, 0.0, 1.0);  // T_d at the slab's front
+  float direct = arriving * exp(-sigma * half_path);
+  float g = params.base.light_radiance_phase_g.w;
+  float shading = phase(dot(l, -eye_dir), g);
   if (kSurface) {
     shading = surface_shading(shading, texture(gradient_tex, texel), l, eye_dir, params.base.surface,
                               params.base.surface_specular.x);
   }
-  out_color = vec4(a * entry.rgb * shading * radiance, a);
+  vec3 lit;  // L / L0, times the shading
+  if (params.blur_taps.z > 0.5) {
+    vec3 x = diffusion_ratio(entry.rgb, g);
+    vec3 fluence = max(attenuation.rgb, 0.0) * transmit(sigma * x * half_path) +
+                   sigma * diffusion_source(entry.rgb, x, g) * arriving * diffusion_step_source(sigma, sigma * x, half_path);
+    lit = shading * direct + kInvFourPi * max(fluence + diffusion_boundary(entry.rgb, x, g) * direct, 0.0);
+  } else {
+    vec3 indirect = clamp(1.0 - attenuation.rgb, 0.0, 1.0) * transmit(tau_i * half_path);
+    lit = shading * max(vec3(direct), indirect);
+  }
+  vec3 radiance = params.base.light_radiance_phase_g.rgb * lit;
+  if (kPointLight) {
+    vec3 to_light = params.base.light_vector.xyz - world;
+    radiance /= max(dot(to_light, to_light), 1e-12);
+  }
+  out_color = vec4(a * entry.rgb * radiance, a);
 }

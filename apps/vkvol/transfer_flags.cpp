@@ -34,6 +34,7 @@ Result<void> TransferFlags::apply_to(Scene& scene) const {
     return value::usage("--window and --level go together: give both (e.g. --window 2000 --level 500 for bone)");
   if (window) scene.window_level = glm::dvec2(*window, *level);
   if (surface) scene.surface = *surface;
+  if (indirect) scene.indirect_model = *indirect;
   return {};
 }
 
@@ -80,6 +81,17 @@ FlagGroup transfer_flag_group(TransferFlags& o) {
                  if (!(s.gradient_low >= 0.0 && s.gradient_high >= s.gradient_low))
                    return value::usage("--surface: needs 0 <= LOW <= HIGH");
                  o.surface = s;
+                 return {};
+               }},
+              {"--indirect", "kniss|physical",
+               "translucency's indirect light: kniss, the transfer function's hand-set transport colours and blur "
+               "(light never above the incident); physical, diffusion theory's fluence from the albedo, sigma and "
+               "--phase-g, calibrated against the path tracer (docs/MODEL.md)",
+               "the transfer function's (kniss unless it says \"model\": \"physical\")",
+               [&o](std::string_view v) -> Result<void> {
+                 if (v == "kniss") o.indirect = IndirectModel::Kniss;
+                 else if (v == "physical") o.indirect = IndirectModel::Physical;
+                 else return value::usage("--indirect: expected kniss or physical, got '" + std::string(v) + "'");
                  return {};
                }},
           }};

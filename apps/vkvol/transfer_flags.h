@@ -14,6 +14,7 @@ struct TransferFlags {
   std::optional<std::string> tf;  // a preset name, or FILE[#ENTRY]
   std::optional<double> window, level;
   std::optional<SurfaceShading> surface;  // --surface
+  std::optional<IndirectModel> indirect;  // --indirect
 
   // Overrides the scene's transfer function and window with the flags given; an imported file's
   // warnings are printed. Fails on an unreadable file, or a window without a level.

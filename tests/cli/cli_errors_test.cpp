@@ -196,6 +196,7 @@ std::vector<ErrorCase> cases() {
       {"BackgroundHugeInScene", [](const fs::path& d) { write_file(d / "s.json", R"({"volume": "demo:shell?n=16", "background": [1e308, 0, 0, 1]})"); return Args{"render", "--quiet", (d / "s.json").string(), "-o", "{out}"}; }, 1, "background"},
       {"LightIntensityHugeFlag", [](const fs::path&) { return Args{"render", "--volume", kDemo, "--technique", "half-angle", "--light-intensity", "1e308", "-o", "{out}"}; }, 2, "--light-intensity"},
       // ---- the path tracer ----
+      {"IndirectModelUnknown", [](const fs::path&) { return Args{"render", "--volume", kDemo, "--indirect", "diffusion", "-o", "{out}"}; }, 2, "--indirect"},
       {"PathDepthWithoutPathTrace", [](const fs::path&) { return Args{"render", "--volume", kDemo, "--path-depth", "2", "-o", "{out}"}; }, 2, "--path-depth needs --path-trace"},
       {"PathTraceWithReference", [](const fs::path&) { return Args{"render", "--volume", kDemo, "--path-trace", "4", "--reference", "-o", "{out}"}; }, 2, "excludes --reference"},
       {"PathTraceOneSample", [](const fs::path&) { return Args{"render", "--volume", kDemo, "--path-trace", "1", "-o", "{out}"}; }, 2, "--path-trace"},

@@ -39,6 +39,15 @@ TEST(Explain, PrintsThePlanWithoutRendering) {
   EXPECT_EQ(r.out.find("measured:"), std::string::npos) << r.out;
 }
 
+// --indirect physical: the term says why the light passes run, whatever the transport colours.
+TEST(Explain, PhysicalIndirectLight) {
+  const auto r = run_vkvol({"render", wax_scene(), "--explain-only", "--size", "48x48", "--slices", "32", "--quiet",
+                            "--indirect", "physical"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  expect_has(r.out, "plan: translucent, pruning on");
+  expect_has(r.out, "term indirect light: on (physical model: diffuse fluence from the albedo, sigma and g)");
+}
+
 TEST(Explain, TransportOneMinusAlphaRunsAsHalfAngle) {
   test::TempDir dir;
   const std::string tf = dir.file("tf.json");

@@ -187,7 +187,8 @@ TransferFunction transfer_function(Choices& c) {
   }
   if (c.in(0, 3) == 0) tf.surface = {c.number(-0.5, 1.5), c.number(-1.0, 10.0), c.number(-1.0, 10.0), c.number(-1.0, 2.0),
                                      c.number(-1.0, 200.0)};
-  if (c.in(0, 3) == 0) tf.indirect = {c.number(-10.0, 120.0), c.number(-1.0, 2.0), BlurRule(c.in(0, 2))};
+  if (c.in(0, 3) == 0)
+    tf.indirect = {IndirectModel(c.in(0, 2)), c.number(-10.0, 120.0), c.number(-1.0, 2.0), BlurRule(c.in(0, 2))};
   return tf;
 }
 

@@ -103,6 +103,36 @@ TEST_F(Translucent, ConvergesToTheReference) {
   ASSERT_TRUE(engine().set_volume(make_demo_volume("demo:wax?n=40").value()).ok());
 }
 
+// The physical model (diffusion's fluence marched along the light) against its CPU reference.
+// Its blur is wide (variance 1/σ_tr per unit distance), and at wide blurs the GPU and the
+// reference disagree by a few per cent even in Kniss's model (docs/MODEL.md, known gaps), so the
+// bound is that floor, not the narrow-blur test's 2e-3.
+TEST_F(Translucent, PhysicalModelConvergesToItsReference) {
+  volume_ = test::smooth_blobs(32);
+  ASSERT_TRUE(engine().set_volume(volume_).ok());
+  camera_ = Camera::fit(volume_.bounds(), {0.0, -0.3, -1.0}, Projection::Orthographic, 1.0);
+  settings_.light_buffer_width = settings_.light_buffer_height = 256;
+  TransferFunction tf = test::ramp_tf(0.3, 0.05);
+  for (auto& p : tf.points) p.color = glm::mix(p.color, glm::dvec3(1.0), 0.8);  // albedo 0.84..1
+  tf.indirect.model = IndirectModel::Physical;
+  const Image ref = reference(tf, 128);
+  double err[2];
+  const int counts[2] = {64, 256};
+  for (int i = 0; i < 2; ++i) {
+    settings_.slices = counts[i];
+    err[i] = compare_images(render(tf), ref).relative_rmse;
+    std::printf("physical, %d slices: relative RMSE %.3e\n", counts[i], err[i]);
+  }
+  EXPECT_LT(err[1], err[0]);
+  EXPECT_LT(err[1], 2.5e-2);
+  // Multiple scattering adds light: brighter than single scattering of the same medium.
+  double physical = 0.0, single = 0.0;
+  const Image shadows = render(tf, Technique::HalfAngle), diffuse = render(tf);
+  for (std::size_t i = 0; i < diffuse.rgba.size(); ++i) physical += diffuse.rgba[i], single += shadows.rgba[i];
+  EXPECT_GT(physical, 1.2 * single);
+  ASSERT_TRUE(engine().set_volume(make_demo_volume("demo:wax?n=40").value()).ok());
+}
+
 // The distance blur law composes exactly over slices: 256 and 1024 slices agree. Kniss's fixed
 // per-slice disk spreads twice as far (in standard deviation) at 4× the slices: they disagree.
 TEST_F(Translucent, BlurDoesNotDependOnTheSliceCount) {

@@ -2,10 +2,12 @@
 // side of the 90° flip and a point light inside the volume. Its light pass finds each texel's
 // ray-plane crossing itself (half-angle rasterises the slice polygons instead), so reduced to
 // shadows (τ_i = τ, no blur) it must give half-angle's image in every one of them; with blur and a
-// chromatic transport it must stay finite and keep its light within the incident light.
+// chromatic transport it must stay finite and keep its light within the incident light, and the
+// physical model must stay finite and non-negative.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "stability_support.h"
@@ -75,6 +77,17 @@ class TranslucentStability : public StabilityTest {
       EXPECT_GE(*lo, 0.0f) << name;
       EXPECT_LE(*hi, 1.0f) << name;
     }
+    // The physical model: its fluence may exceed the incident light, but stays finite and ≥ 0.
+    TransferFunction physical = tf_;
+    physical.indirect.model = IndirectModel::Physical;
+    expect_sane(render(physical, light, Technique::Translucent), std::string(name) + ", physical", 1e-6,
+                std::numeric_limits<double>::infinity());
+    auto fluence = read_light_buffer(engine());
+    EXPECT_TRUE(fluence.ok()) << name;
+    if (fluence.ok())
+      EXPECT_TRUE(std::all_of(fluence->rgba.begin(), fluence->rgba.end(),
+                              [](float v) { return std::isfinite(v) && v >= 0.0f; }))
+          << name << ", physical";
     return image;
   }
 

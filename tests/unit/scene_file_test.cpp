@@ -27,6 +27,15 @@ TEST(SceneFile, EmptyObjectGivesDefaults) {
   EXPECT_TRUE(s->output.empty());
 }
 
+TEST(SceneFile, PhaseAsymmetry) {
+  auto s = parse(R"({"phase_g": 0.5})");
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  EXPECT_EQ(s->render.phase_g, 0.5);
+  auto bad = parse(R"({"phase_g": 1.0})");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("phase_g"), std::string::npos) << bad.error().message;
+}
+
 TEST(SceneFile, ParsesEveryKey) {
   auto s = parse(R"({
     "volume": {"source": "data/head.raw", "component": 1,

@@ -164,6 +164,17 @@ TEST(TransferFunctionJson, ParsesEveryKey) {
   EXPECT_FALSE(defaults->normalized);
 }
 
+TEST(TransferFunctionJson, IndirectModel) {
+  auto physical = TransferFunction::from_json(R"({"points": [], "indirect": {"model": "physical"}})", "tf.json");
+  ASSERT_TRUE(physical.ok()) << physical.error().message;
+  EXPECT_EQ(physical->indirect.model, IndirectModel::Physical);
+  auto kniss = TransferFunction::from_json(R"({"points": [], "indirect": {"model": "kniss", "blur_angle_deg": 20}})",
+                                           "tf.json");
+  ASSERT_TRUE(kniss.ok()) << kniss.error().message;
+  EXPECT_EQ(kniss->indirect.model, IndirectModel::Kniss);
+  EXPECT_EQ(kniss->indirect.blur_angle_deg, 20.0);
+}
+
 void expect_json_error(const char* text, ErrorCode code, const std::string& needle) {
   auto tf = TransferFunction::from_json(text, "my_tf.json");
   ASSERT_FALSE(tf.ok()) << text;
@@ -178,6 +189,11 @@ TEST(TransferFunctionJson, ErrorsNameTheKeyAndFile) {
   expect_json_error(R"({"points": [], "colour": 1})", ErrorCode::Parse, "unknown key 'colour'");
   expect_json_error(R"({"points": [{"value": 0}, {"value": 1, "alfa": 1}]})", ErrorCode::Parse,
                     "points[1].alfa");
+  expect_json_error(R"({"points": [], "indirect": {"model": "diffusion"}})", ErrorCode::InvalidArgument,
+                    "indirect.model");
+  // The physical model derives its blur: a hand-set one is a contradiction, not silently ignored.
+  expect_json_error(R"({"points": [], "indirect": {"model": "physical", "blur_angle_deg": 30}})",
+                    ErrorCode::InvalidArgument, "derived from the medium");
   expect_json_error(R"({"points": [{"value": 0}, {"value": 1}, {"value": 2, "alpha": 1.5}]})",
                     ErrorCode::InvalidArgument, "points[2].alpha");
   expect_json_error(R"({"points": [{"value": 0, "alpha": "high"}]})", ErrorCode::Parse, "points[0].alpha");

@@ -69,6 +69,8 @@ struct Scene {
   // Replaces the chosen transfer function's surface shading (weight, gradient ramp) when set:
   // how a preset or the default gets surfaces (`--surface`).
   std::optional<SurfaceShading> surface;
+  // Replaces the transfer function's indirect model (--indirect).
+  std::optional<IndirectModel> indirect_model;
   CameraSpec camera;
   RenderSettings render = scene_render_defaults();
   std::string output;                         // .png or .exr; empty: the CLI's -o is required

@@ -57,7 +57,19 @@ enum class BlurRule {
   // material was tuned at (blur_reference_distance): the total spread grows with the slice count.
   PerSlice,
 };
+// What translucency's indirect light is (docs/MODEL.md, "Physical indirect light").
+enum class IndirectModel {
+  // Kniss et al. 2002 with hand-set parameters: transport colours, blur angle and distance; the
+  // light is L0·max(T_d, T_i), never above L0.
+  Kniss,
+  // From the medium itself: the diffuse fluence of diffusion theory, marched along the light with
+  // the albedo, σ and the phase asymmetry g, added to single scattering. Transport colours and
+  // the blur parameters are derived, not set.
+  Physical,
+};
+
 struct IndirectLight {
+  IndirectModel model = IndirectModel::Kniss;
   double blur_angle_deg = 0.0;           // θ: the cone's full angle at the reference distance
   double blur_reference_distance = 1.0;  // world units; Distance rule: σ_blur(D) = D·tan(θ/2)
   BlurRule rule = BlurRule::Distance;

@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "plan/frame_plan.h"
+#include "scene/diffusion.h"
 #include "slicing/fragment_count.h"
 #include "slicing/plane_box.h"
 #include "util/text.h"
@@ -49,12 +50,14 @@ void plan_terms(const PlanInputs& in, FramePlan& plan) {
                    : dark    ? "the light is dark: shading multiplies zero radiance"
                              : "surface weight > 0"});
   if (s.technique != Technique::Translucent) return;
+  const bool physical = tf.indirect.model == IndirectModel::Physical;
   const bool transport = !indirect_equals_direct(in.table);
   const bool blur = tf.indirect.blur_angle_deg > 0.0;
-  plan.indirect_light = !in.prune || ((transport || blur) && !dark);
+  plan.indirect_light = !in.prune || ((physical || transport || blur) && !dark);
   terms.push_back({"indirect light", plan.indirect_light,
                    !in.prune  ? "pruning off"
                    : dark      ? "the light is dark"
+                   : physical  ? "physical model: diffuse fluence from the albedo, sigma and g"
                    : transport ? "transport colours differ from 1 - alpha"
                    : blur      ? "blur angle > 0"
                                : "transport = 1 - alpha and no blur: indirect light equals direct"});
@@ -202,12 +205,25 @@ void plan_storage_terms(const PlanInputs& in, FramePlan& plan) {
 // rectangle the buffer written holds the right value already. Early passes, near the box corner
 // closest to the light, draw a small part of the region. Unpruned, every pass draws the region.
 void plan_translucent_light_passes(const slicing::HalfAngleSlicing& hp, std::size_t passes, bool prune,
-                                   LightView& lv, const Box& draw_box) {
+                                   bool fractional_taps, LightView& lv, const Box& draw_box) {
   const double v = lv.blur_variance_texels;
-  if (v > 0.0) {
+  constexpr double kFractionalWeight = 0.2;
+  if (v > 0.0 && fractional_taps && v > 2.0 * kFractionalWeight) {
+    // distance² + f(1 − f) = v/(2w): a fixed point, f(1 − f) ≤ 1/4 moving it little.
+    const double target = v / (2.0 * kFractionalWeight);
+    double d = std::sqrt(target);
+    for (int i = 0; i < 8; ++i) {
+      const double f = d - std::floor(d);
+      d = std::sqrt(std::max(target - f * (1.0 - f), 1.0));
+    }
+    lv.blur_tap_weight = kFractionalWeight;
+    lv.blur_tap_distance = d;
+    lv.blur_tap_offset = int(std::ceil(d));
+  } else if (v > 0.0) {
     // The smallest whole offset whose outer weight stays ≤ 1/4 (a non-negative centre).
     lv.blur_tap_offset = std::max(1, int(std::ceil(std::sqrt(2.0 * v))));
     lv.blur_tap_weight = v / (2.0 * double(lv.blur_tap_offset) * double(lv.blur_tap_offset));
+    lv.blur_tap_distance = lv.blur_tap_offset;
   }
   lv.grow_world = 1.5 * lv.texel_world;
   const Box attenuating{draw_box.min - glm::dvec3(lv.grow_world), draw_box.max + glm::dvec3(lv.grow_world)};
@@ -426,11 +442,13 @@ Result<FramePlan> derive_plan(const PlanInputs& given) {
         lv.texel_world = light_view_extent(light, box) / double(std::min(light_w, light_h));
         const double light_path = hp.spacing_world / std::max(std::abs(glm::dot(hp.axis, lv.direction)), 1e-4);
         lv.blur_variance_texels =
-            blur_variance_per_slice(in.tf.indirect, light_path) / (lv.texel_world * lv.texel_world);
+            blur_variance_per_slice(effective_indirect(in.tf.indirect, in.table, s.phase_g), light_path) /
+            (lv.texel_world * lv.texel_world);
         const double total_variance = lv.blur_variance_texels * double(hp.offsets.size());
         lv.region = slicing::project_box_rect(lv.matrices.view_proj, plan.draw_box, light_w, light_h,
                                               2.0 + std::ceil(4.0 * std::sqrt(std::max(total_variance, 0.0))));
-        plan_translucent_light_passes(hp, plan.light_passes ? before_last : 0, in.prune, lv, plan.draw_box);
+        plan_translucent_light_passes(hp, plan.light_passes ? before_last : 0, in.prune,
+                                      in.tf.indirect.model == IndirectModel::Physical, lv, plan.draw_box);
         r.eye_draws = plan.slices;  // every slice opens its scope
         r.light_draws = int(lv.pass_rects.size());
         for (const slicing::PixelRect& rect : lv.pass_rects) plan.fragments += rect.area();

@@ -75,6 +75,11 @@ struct LightView {
   // the centre 1 − 4·weight; per-axis variance 2·weight·offset² = blur_variance_texels.
   int blur_tap_offset = 0;
   double blur_tap_weight = 0.0;
+  // The physical model's wide blurs: the outer taps at ±distance (fractional, filtered between
+  // the two texels around it), weight 0.2 once the variance passes 0.4 texels², so the taps do
+  // not step on a lattice of whole offsets; blur_tap_offset is then ⌈distance⌉, the blur's reach.
+  // Per-axis variance 2·weight·(distance² + f(1 − f)), f = frac(distance).
+  double blur_tap_distance = 0.0;
   // Per light pass, the texels it draws: what passes up to it can have changed (translucent.cpp).
   std::vector<slicing::PixelRect> pass_rects;
 };

@@ -246,10 +246,11 @@ Result<MultipleScatteringImage> render_multiple_scattering(const Volume& volume,
     const Light& light = world_lights[0];
     const MediumRegion region{volume.bounds(), settings.clip_half_spaces()};
     MajorantGrid majorants = MajorantGrid::build(volume, table);
-    const Tracer tracer{volume,   region,   std::move(table), std::move(majorants), light, light.color * light.intensity,
-                        settings.phase_g, options.max_depth};
+    const Tracer tracer{volume, region, std::move(table), std::move(majorants),
+                        light,  light.color * light.intensity, settings.phase_g, options.max_depth};
     const int n = std::max(settings.supersample, 1), width = settings.width * n, height = settings.height * n;
-    const CameraMatrices matrices = camera_matrices(camera, region.box, double(settings.width) / double(settings.height));
+    const CameraMatrices matrices =
+        camera_matrices(camera, region.box, double(settings.width) / double(settings.height));
     const glm::dvec4 bg = settings.background;
     const glm::dvec4 background(glm::dvec3(bg) * bg.a, bg.a);  // premultiplied
     const unsigned hw = options.threads > 0 ? unsigned(options.threads) : std::thread::hardware_concurrency();

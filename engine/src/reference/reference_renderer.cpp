@@ -14,6 +14,7 @@
 #include "reference/phase_function.h"
 #include "reference/pixel_rows.h"
 #include "reference/translucent_light_field.h"
+#include "scene/diffusion.h"
 #include "scene/frame_validation.h"
 
 namespace vkvol {
@@ -41,6 +42,7 @@ struct Setup {
     double phase_g;
     std::optional<TransmittanceGrid> transmittance;        // half-angle
     std::optional<TranslucentLightField> translucent;      // translucency
+    bool physical = false;                                 // its physical indirect model
     SurfaceShading surface;
   };
   std::optional<Lighting> lighting;
@@ -151,7 +153,8 @@ Result<Setup> prepare(const Volume& volume, const TransferFunction& tf, const Ca
                                                         " needs exactly one light (got " + std::to_string(lights.size()) + ")");
     const Light& light = lights[0];
     const double light_step = options.light_step_world > 0.0 ? options.light_step_world : step;
-    s.lighting = Setup::Lighting{light, light.color * light.intensity, settings.phase_g, {}, {}, tf.surface};
+    s.lighting = Setup::Lighting{light, light.color * light.intensity, settings.phase_g, {}, {},
+                                 tf.indirect.model == IndirectModel::Physical, tf.surface};
     if (settings.technique == Technique::HalfAngle) {
       s.lighting->transmittance = TransmittanceGrid::build(volume, s.table, s.region, light, options.light_rays, light_step,
                                                            s.threads);
@@ -159,7 +162,8 @@ Result<Setup> prepare(const Volume& volume, const TransferFunction& tf, const Ca
       if (light.type != LightType::Directional)
         return make_error(ErrorCode::Unsupported, "render_reference: translucency is implemented for directional lights only");
       s.lighting->translucent =
-          TranslucentLightField::build(volume, s.table, s.region, tf.indirect, light, options.light_rays, light_step);
+          TranslucentLightField::build(volume, s.table, s.region, tf.indirect, settings.phase_g, light, options.light_rays,
+                                       light_step);
     }
   }
   return s;
@@ -198,15 +202,19 @@ glm::dvec4 shade_pixel(const Volume& volume, const Setup& s, int x, int y, int w
         radiance /= std::max(r2, 1e-12);
       }
       double shading = phase_hg(glm::dot(l, -dir), s.lighting->phase_g);
-      if (s.lighting->transmittance) {
-        radiance *= s.lighting->transmittance->at(p);
-      } else {
-        const glm::dvec4 field = s.lighting->translucent->at(p);
-        radiance *= glm::max(glm::dvec3(field.a), glm::dvec3(field));  // docs/MODEL.md: L = L0·max(T_d, T_i)
-      }
       const SurfaceShading& surface = s.lighting->surface;
       if (surface.weight > 0.0) shading = surface_shading(volume, surface, p, l, dir, shading);
-      emitted *= shading * radiance;
+      if (s.lighting->transmittance) {
+        emitted *= shading * radiance * s.lighting->transmittance->at(p);
+      } else if (s.lighting->physical) {
+        // docs/MODEL.md: L = L0·(shading·T_d + (φ_m + K(B − 1)·T_d)/4π), the diffuse part isotropic.
+        const glm::dvec4 field = s.lighting->translucent->at(p);
+        const glm::dvec3 boundary = diffusion::boundary_gain(glm::dvec3(e), s.lighting->phase_g);
+        emitted *= radiance * (shading * field.a + kInvFourPi * glm::max(glm::dvec3(field) + boundary * field.a, 0.0));
+      } else {
+        const glm::dvec4 field = s.lighting->translucent->at(p);
+        emitted *= shading * radiance * glm::max(glm::dvec3(field.a), glm::dvec3(field));  // L = L0·max(T_d, T_i)
+      }
     }
     color += transmittance * alpha * emitted;
     transmittance *= 1.0 - alpha;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "scene/diffusion.h"
+
 namespace vkvol::reference {
 namespace {
 
@@ -42,7 +44,11 @@ void blur(std::vector<glm::dvec3>& field, int n, const std::vector<double>& kern
 
 TranslucentLightField TranslucentLightField::build(const Volume& volume, const TransferTable& table,
                                                    const MediumRegion& region, const IndirectLight& indirect,
-                                                   const Light& light, int rays_per_side, double step_world) {
+                                                   double phase_g, const Light& light, int rays_per_side,
+                                                   double step_world) {
+  const bool physical = indirect.model == IndirectModel::Physical;
+  const IndirectLight spread = effective_indirect(indirect, table, phase_g);
+  const double escape = diffusion::escape_rate(table);
   TranslucentLightField f;
   const Box& box = region.box;
   const double r = std::max(0.5 * box.diagonal(), 1e-12);
@@ -57,15 +63,16 @@ TranslucentLightField TranslucentLightField::build(const Volume& volume, const T
   f.steps_ = int(std::ceil(2.0 * r / step_world)) + 1;
   const int n = f.rays_;
   const double cell = 2.0 * r / (n - 1);
-  f.values_.assign(std::size_t(f.steps_) * n * n, glm::vec4(1.0f));
+  f.unlit_ = physical ? glm::dvec4(0.0, 0.0, 0.0, 1.0) : glm::dvec4(1.0);
+  f.values_.assign(std::size_t(f.steps_) * n * n, glm::vec4(f.unlit_));
 
   // Distance law: variance D·tan²(θ/2) per unit distance.
-  const double t = std::tan(glm::radians(0.5 * indirect.blur_angle_deg));
-  const double variance_cells = indirect.blur_reference_distance * t * t * step_world / (cell * cell);
+  const double t = std::tan(glm::radians(0.5 * spread.blur_angle_deg));
+  const double variance_cells = spread.blur_reference_distance * t * t * step_world / (cell * cell);
   const std::vector<double> kernel = blur_kernel(variance_cells);
 
   std::vector<double> direct(std::size_t(n) * n, 1.0);
-  std::vector<glm::dvec3> indirect_light(std::size_t(n) * n, glm::dvec3(1.0)), scratch;
+  std::vector<glm::dvec3> indirect_light(std::size_t(n) * n, glm::dvec3(f.unlit_)), scratch;
   for (int k = 1; k < f.steps_; ++k) {
     if (variance_cells > 0.0) blur(indirect_light, n, kernel, scratch);
     const double depth = (k - 0.5) * step_world;
@@ -75,8 +82,24 @@ TranslucentLightField TranslucentLightField::build(const Volume& volume, const T
         const std::size_t idx = std::size_t(j) * n + i;
         if (region.contains(p)) {
           const double value = volume.sample_voxel(volume.world_to_voxel(p));
-          direct[idx] *= std::exp(-table.lookup(value).a * step_world);
-          indirect_light[idx] *= glm::exp(-table.lookup_indirect(value) * step_world);
+          const glm::dvec4 entry = table.lookup(value);
+          if (physical && !(entry.a > 0.0)) {
+            indirect_light[idx] *= std::exp(-escape * step_world);  // diffuse light leaving the medium
+          } else if (physical) {
+            // φ_m' = φ_m·e^{−σ_tr Δ} + σ·S·T_d·∫ (scene/diffusion.h), then T_d' = T_d·e^{−σΔ}.
+            const glm::dvec3 albedo(entry), x = diffusion::transport_ratio(albedo, phase_g);
+            const glm::dvec3 gain = diffusion::source_gain(albedo, phase_g);
+            for (int c = 0; c < 3; ++c) {
+              const double sigma_tr = entry.a * x[c];
+              indirect_light[idx][c] = indirect_light[idx][c] * std::exp(-sigma_tr * step_world) +
+                                       entry.a * gain[c] * direct[idx] * diffusion::step_source(entry.a, sigma_tr, step_world);
+            }
+          } else {
+            indirect_light[idx] *= glm::exp(-table.lookup_indirect(value) * step_world);
+          }
+          direct[idx] *= std::exp(-entry.a * step_world);
+        } else if (physical) {
+          indirect_light[idx] *= std::exp(-escape * step_world);  // outside the medium altogether
         }
         f.values_[(std::size_t(k) * n + j) * n + i] = glm::vec4(glm::vec3(indirect_light[idx]), float(direct[idx]));
       }
@@ -93,7 +116,7 @@ glm::dvec4 TranslucentLightField::at(glm::dvec3 p) const {
   int i0[3], i1[3];
   double c[3];
   for (int a = 0; a < 3; ++a) {
-    if (!(uvt[a] >= 0.0 && uvt[a] <= hi[a])) return glm::dvec4(1.0);
+    if (!(uvt[a] >= 0.0 && uvt[a] <= hi[a])) return unlit_;
     const double fl = std::floor(uvt[a]);
     i0[a] = std::min(int(fl), hi[a]);
     i1[a] = std::min(i0[a] + 1, hi[a]);

@@ -373,6 +373,10 @@ Result<ResolvedScene> resolve_scene(const Scene& scene, const VolumeView& volume
                                      histogram.value_max()));
     r.tf_source += ", window " + number_text(scene.window_level->x) + " at level " + number_text(scene.window_level->y);
   }
+  if (scene.indirect_model && *scene.indirect_model != r.tf.indirect.model) {
+    r.tf.indirect.model = *scene.indirect_model;
+    r.tf_source += r.tf.indirect.model == IndirectModel::Physical ? ", physical indirect light" : ", Kniss indirect light";
+  }
   if (scene.surface) {
     r.tf.surface = *scene.surface;
     r.tf_source += ", surface weight " + util::short_number(scene.surface->weight);
@@ -429,7 +433,7 @@ Result<Scene> parse_scene_json(std::string_view text, std::string_view source,
   VKVOL_TRY(check_keys(j, root, {"volume", "transfer_function", "window_level", "camera", "lights", "technique", "slices",
                                  "sample_distance", "image", "background", "precision", "preintegration", "output",
                                  "exr_pixel_type", "termination_opacity", "crop", "crop_voxels", "clip_planes",
-                                 "supersample"}));
+                                 "supersample", "phase_g"}));
   Scene scene;
   if (auto it = j.find("volume"); it != j.end()) VKVOL_TRY(parse_volume(*it, root.key("volume"), base_dir, scene));
   if (auto it = j.find("transfer_function"); it != j.end()) {
@@ -468,6 +472,12 @@ Result<Scene> parse_scene_json(std::string_view text, std::string_view source,
   if (auto it = j.find("supersample"); it != j.end()) {
     VKVOL_ASSIGN(scene.render.supersample,
                  get_int_in(*it, root.key("supersample"), 1, RenderSettings::kMaxSupersample));
+  }
+  if (auto it = j.find("phase_g"); it != j.end()) {
+    const Where w = root.key("phase_g");
+    VKVOL_ASSIGN(scene.render.phase_g, get_number(*it, w));
+    if (!(scene.render.phase_g > -1.0 && scene.render.phase_g < 1.0))
+      return error_at(ErrorCode::InvalidArgument, w, "must be in (-1, 1)");
   }
   if (auto it = j.find("slices"); it != j.end()) {
     VKVOL_ASSIGN(scene.render.slices, get_int_in(*it, root.key("slices"), 1, RenderSettings::kMaxSlices));

@@ -162,8 +162,20 @@ Result<TransferFunction> transfer_function_from_json(const json_util::Json& j,
   if (auto it = j.find("indirect"); it != j.end()) {
     const Where w = where.key("indirect");
     VKVOL_TRY(expect_object(*it, w));
-    VKVOL_TRY(check_keys(*it, w, {"blur_angle_deg", "blur_reference_distance", "blur_rule"}));
+    VKVOL_TRY(check_keys(*it, w, {"model", "blur_angle_deg", "blur_reference_distance", "blur_rule"}));
     IndirectLight& ind = tf.indirect;
+    if (auto v = it->find("model"); v != it->end()) {
+      VKVOL_ASSIGN(const std::string model, get_string(*v, w.key("model")));
+      if (model == "kniss") ind.model = IndirectModel::Kniss;
+      else if (model == "physical") ind.model = IndirectModel::Physical;
+      else return error_at(ErrorCode::InvalidArgument, w.key("model"), "must be \"kniss\" or \"physical\"");
+      // The physical model derives its spread from the medium: a hand-set one would be ignored.
+      if (ind.model == IndirectModel::Physical)
+        for (const char* key : {"blur_angle_deg", "blur_reference_distance", "blur_rule"})
+          if (it->contains(key))
+            return error_at(ErrorCode::InvalidArgument, w.key(key),
+                            "is derived from the medium with \"model\": \"physical\"; remove it or use \"kniss\"");
+    }
     if (auto v = it->find("blur_angle_deg"); v != it->end()) {
       VKVOL_ASSIGN(ind.blur_angle_deg, get_number(*v, w.key("blur_angle_deg")));
       if (ind.blur_angle_deg < 0.0 || ind.blur_angle_deg >= 180.0)
