@@ -25,8 +25,8 @@ namespace vkvol {
 namespace reference {
 namespace {
 
-// A ray-march-free bound on the work of one path: beyond this many tentative collisions a path
-// is cut and the render fails rather than running for hours (a majorant wrongly huge, say).
+// A bound on one pixel's tracking work: past this many tentative collisions its paths stop and
+// the render fails with a clear error rather than running for hours.
 constexpr long long kMaxTrackingSteps = 100'000'000;
 // Russian roulette starts after this many scattering events; a path survives with the
 // probability of its largest weight, so a conservative medium (albedo 1) ends paths only by escape.
