@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 
+#include "scene/diffusion.h"
 #include "stability_support.h"
 #include "vkvol/diagnostics.h"
 
@@ -77,17 +78,34 @@ class TranslucentStability : public StabilityTest {
       EXPECT_GE(*lo, 0.0f) << name;
       EXPECT_LE(*hi, 1.0f) << name;
     }
-    // The physical model: its fluence may exceed the incident light, but stays finite and ≥ 0.
+    // The physical model: its fluence may exceed the incident light, but not the model's bound.
+    // Each step adds at most S·(T_d − T_d') and the blur and the decays never raise the maximum,
+    // so φ_m ≤ S_max·(1 − T_d) ≤ S_max, the largest source gain over the table (docs/MODEL.md).
+    // A dense, conservative medium, so the fluence climbs towards its bound.
     TransferFunction physical = tf_;
     physical.indirect.model = IndirectModel::Physical;
+    for (auto& p : physical.points) p.color = glm::dvec3(1.0), p.alpha = std::min(1.0, 3.0 * p.alpha);
     expect_sane(render(physical, light, Technique::Translucent), std::string(name) + ", physical", 1e-6,
                 std::numeric_limits<double>::infinity());
+    double bound = 0.0;
+    for (const glm::vec4& e : physical.bake(volume_.value_min(), volume_.value_max()).entries) {
+      const glm::dvec3 gain = diffusion::source_gain(glm::dvec3(e), 0.0);
+      bound = std::max({bound, gain.r, gain.g, gain.b});
+    }
     auto fluence = read_light_buffer(engine());
     EXPECT_TRUE(fluence.ok()) << name;
-    if (fluence.ok())
-      EXPECT_TRUE(std::all_of(fluence->rgba.begin(), fluence->rgba.end(),
-                              [](float v) { return std::isfinite(v) && v >= 0.0f; }))
-          << name << ", physical";
+    if (fluence.ok()) {
+      float highest = 0.0f;
+      bool sane = true;
+      for (std::size_t i = 0; i < fluence->rgba.size(); ++i) {
+        const float v = fluence->rgba[i];
+        sane = sane && std::isfinite(v) && v >= 0.0f;
+        if (i % 4 != 3) highest = std::max(highest, v);
+      }
+      EXPECT_TRUE(sane) << name << ", physical: a NaN, Inf or negative light buffer value";
+      VKVOL_MEASURED("physical fluence, %s: largest %.4f, bound %.4f\n", name, double(highest), bound);
+      EXPECT_LE(highest, bound * (1.0 + 1e-5)) << name;
+    }
     return image;
   }
 

@@ -44,7 +44,8 @@ Result<RenderStats> render_probe(Engine& engine, ProbeShader shader, const Camer
                                  const RenderSettings& settings);
 
 // The translucency light buffer after the last light pass of the last translucent render, as
-// (indirect transmittance r, g, b, direct transmittance).
+// (indirect transmittance r, g, b, direct transmittance), or with the physical indirect model
+// (marched fluence φ_m r, g, b, direct transmittance).
 Result<Image> read_light_buffer(Engine& engine);
 
 }  // namespace vkvol

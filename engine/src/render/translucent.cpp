@@ -149,6 +149,7 @@ Result<void> Translucent::record(Frame& frame, const plan::FramePlan& plan) {
     cur = next;
   }
   last_written_ = cur;
+  last_physical_ = physical;
   return {};
 }
 
@@ -158,7 +159,9 @@ Result<Image> Translucent::read_light_buffer(vk::Context& ctx, vk::Commands& com
   const VkExtent3D e = image.extent();
   VKVOL_ASSIGN(vk::Buffer readback, vk::download_image(ctx, commands, image, vk::ImageUse::SampledFragment));
   Image light = texels_to_image(readback.mapped(), image.format(), int(e.width), int(e.height));
-  for (float& v : light.rgba) v = 1.0f - v;  // stored as attenuation 1 − T
+  // Stored as attenuation 1 − T, except the physical model's fluence.
+  for (std::size_t i = 0; i < light.rgba.size(); ++i)
+    if (!last_physical_ || i % 4 == 3) light.rgba[i] = 1.0f - light.rgba[i];
   return light;
 }
 

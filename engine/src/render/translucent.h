@@ -22,13 +22,15 @@ class Translucent {
   // frame's indirect table, and its gradient when the plan shades surfaces.
   Result<void> record(Frame& frame, const plan::FramePlan& plan);
 
-  // The light buffer after the last light pass (diagnostics and tests): (T_i rgb, T_d).
+  // The light buffer after the last light pass (diagnostics and tests): (T_i rgb, T_d), or
+  // (φ_m rgb, T_d) with the physical model.
   Result<Image> read_light_buffer(vk::Context& ctx, vk::Commands& commands);
 
  private:
   TechniqueBindings bindings_;  // sets[k] samples light_[k] as `cur`
   vk::Image light_[2];
   int last_written_ = 0;
+  bool last_physical_ = false;  // the buffers hold φ_m in rgb (the physical model), not 1 − T_i
 };
 
 }  // namespace vkvol::render
