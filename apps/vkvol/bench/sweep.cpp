@@ -220,11 +220,17 @@ Result<void> run_sweep(Engine& engine, std::vector<SceneCase>& cases, SweepPlan&
       s.technique = t;
       s.width = size.x, s.height = size.y;
       if (model == kMultipleScattering) {
+        // Minutes of path tracing: say so every tenth of the rows.
+        const std::string label =
+            c.name + ": multiple scattering, " + std::to_string(o.ms_samples) + " paths per pixel" + what;
+        MultipleScatteringOptions traced_options = ms_options;
+        traced_options.on_progress = [&](int rows_done, int rows) {
+          if (rows_done * 10 / rows != (rows_done - 1) * 10 / rows)
+            progress.update(done_work, label + ", " + std::to_string(rows_done * 100 / rows) + " % of the rows");
+        };
         VKVOL_ASSIGN(ReferenceCache::Traced traced,
-                     cache.get_multiple_scattering(c, cam, s, ms_options, [&] {
-                       progress.update(done_work, c.name + ": multiple scattering, " + std::to_string(o.ms_samples) +
-                                                      " paths per pixel" + what + ", cached afterwards");
-                     }));
+                     cache.get_multiple_scattering(c, cam, s, traced_options,
+                                                   [&] { progress.update(done_work, label + ", cached afterwards"); }));
         images[model] = std::move(traced.image);
         noises[model] = traced.relative_noise;
         return {};
