@@ -46,8 +46,43 @@ struct Random {
   double uniform() { return double(next() >> 11) * 0x1.0p-53; }  // [0, 1)
 };
 
+// The voxels as floats, x fastest (exact: every voxel type converts to float without rounding),
+// with Volume::sample_voxel's trilinear, clamped reconstruction on them: the tracer's inner loop
+// samples millions of points, and this skips the per-voxel type switch and bounds check.
+struct Voxels {
+  std::vector<float> values;
+  glm::ivec3 dims{0};
+  glm::dvec3 origin{0.0}, inv_spacing{1.0};
+
+  explicit Voxels(const Volume& volume)
+      : dims(volume.dims()), origin(volume.origin()), inv_spacing(1.0 / volume.spacing()) {
+    values.reserve(volume.voxel_count());
+    volume.for_each_value([&](double v) { values.push_back(float(v)); });
+  }
+  double sample(glm::dvec3 world) const {
+    const glm::dvec3 v = (world - origin) * inv_spacing;
+    std::size_t i0[3], i1[3];
+    double c[3];
+    for (int a = 0; a < 3; ++a) {
+      const double x = std::clamp(v[a], 0.0, double(dims[a] - 1));
+      const double f = std::floor(x);
+      i0[a] = std::size_t(f);
+      i1[a] = std::min(i0[a] + 1, std::size_t(dims[a] - 1));
+      c[a] = x - f;
+    }
+    const std::size_t nx = std::size_t(dims.x), nxy = nx * std::size_t(dims.y);
+    auto at = [&](std::size_t i, std::size_t j, std::size_t k) { return double(values[k * nxy + j * nx + i]); };
+    const double x00 = at(i0[0], i0[1], i0[2]) + c[0] * (at(i1[0], i0[1], i0[2]) - at(i0[0], i0[1], i0[2]));
+    const double x10 = at(i0[0], i1[1], i0[2]) + c[0] * (at(i1[0], i1[1], i0[2]) - at(i0[0], i1[1], i0[2]));
+    const double x01 = at(i0[0], i0[1], i1[2]) + c[0] * (at(i1[0], i0[1], i1[2]) - at(i0[0], i0[1], i1[2]));
+    const double x11 = at(i0[0], i1[1], i1[2]) + c[0] * (at(i1[0], i1[1], i1[2]) - at(i0[0], i1[1], i1[2]));
+    const double y0 = x00 + c[1] * (x10 - x00), y1 = x01 + c[1] * (x11 - x01);
+    return y0 + c[2] * (y1 - y0);
+  }
+};
+
 struct Tracer {
-  const Volume& volume;
+  Voxels voxels;
   MediumRegion region;
   TransferTable table;
   MajorantGrid majorants;
@@ -58,11 +93,9 @@ struct Tracer {
 
   double sigma(glm::dvec3 p) const {
     if (!region.contains(p)) return 0.0;
-    return table.lookup(volume.sample_voxel(volume.world_to_voxel(p))).a;
+    return table.lookup(voxels.sample(p)).a;
   }
-  glm::dvec3 albedo(glm::dvec3 p) const {
-    return glm::dvec3(table.lookup(volume.sample_voxel(volume.world_to_voxel(p))));
-  }
+  glm::dvec3 albedo(glm::dvec3 p) const { return glm::dvec3(table.lookup(voxels.sample(p))); }
 
   // Distance from p (inside the region) along unit d to where the region ends.
   double exit_distance(glm::dvec3 p, glm::dvec3 d) const {
@@ -246,8 +279,8 @@ Result<MultipleScatteringImage> render_multiple_scattering(const Volume& volume,
     const Light& light = world_lights[0];
     const MediumRegion region{volume.bounds(), settings.clip_half_spaces()};
     MajorantGrid majorants = MajorantGrid::build(volume, table);
-    const Tracer tracer{volume, region, std::move(table), std::move(majorants),
-                        light,  light.color * light.intensity, settings.phase_g, options.max_depth};
+    const Tracer tracer{Voxels(volume), region, std::move(table), std::move(majorants),
+                        light,          light.color * light.intensity, settings.phase_g, options.max_depth};
     const int n = std::max(settings.supersample, 1), width = settings.width * n, height = settings.height * n;
     const CameraMatrices matrices =
         camera_matrices(camera, region.box, double(settings.width) / double(settings.height));
