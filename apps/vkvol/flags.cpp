@@ -265,6 +265,17 @@ Flag reference_step(std::string help, std::string default_text, double& target) 
           }};
 }
 
+Flag reference_light_rays(int& target) {
+  return {"--reference-light-rays", "N",
+          "the CPU reference's light grid for shadows and translucency: N x N rays from the light; thin, "
+          "sharp structures need more than the default (docs/PERFORMANCE.md), at N^2 times the steps in memory",
+          std::to_string(target), [&target](std::string_view v) -> Result<void> {
+            VKVOL_ASSIGN(const std::int64_t n, value::integer("--reference-light-rays", v, 2, 4096));
+            target = int(n);
+            return {};
+          }};
+}
+
 Flag device(std::string& target) {
   return text("--device", "NAME|INDEX", "Vulkan device (see vkvol info --devices)",
               "$VKVOL_DEVICE, else discrete > integrated > cpu", target);

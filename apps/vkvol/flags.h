@@ -86,6 +86,8 @@ Flag size(std::string name, std::string help, std::string default_text, std::opt
 Flag precision(std::string help, std::string default_text, std::optional<Precision>& target);
 // --reference-step D: the CPU reference's ray-march step, >= 0 (0: its default).
 Flag reference_step(std::string help, std::string default_text, double& target);
+// --reference-light-rays N: the single-scattering reference's light grid, N × N rays.
+Flag reference_light_rays(int& target);
 // --device NAME|INDEX, the same for every command.
 Flag device(std::string& target);
 }  // namespace flag

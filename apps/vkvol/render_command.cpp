@@ -341,6 +341,7 @@ int render(const RenderOptions& o) {
                     {.quiet = o.quiet || frames > 1, .delay_seconds = o.progress_now ? 0.0 : 0.5});
       ReferenceOptions ref;
       ref.step_world = o.reference_step;
+      ref.light_rays = o.reference_light_rays;
       ref.on_progress = [&](int done, int height) {
         rows.update(double(done), std::to_string(done) + " of " + std::to_string(height) + " rows");
       };
@@ -760,6 +761,7 @@ Command render_command(RenderOptions& o) {
            flag::on("--validate", "Khronos validation; any message fails the run", o.validate),
            flag::on("--reference", "render with the CPU reference instead of the GPU (no Vulkan needed)", o.reference),
            flag::reference_step("reference ray-march step, world units", "0 (a quarter voxel)", o.reference_step),
+           flag::reference_light_rays(o.reference_light_rays),
            {"--path-trace", "SPP",
             "render multiple scattering of the lit medium (every order, the truth translucency approximates) with "
             "the CPU path tracer, SPP paths per pixel; prints its estimated noise (needs one light and no surface "

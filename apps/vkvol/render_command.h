@@ -10,6 +10,7 @@
 #include "transfer_flags.h"
 #include "volume_flags.h"
 #include "vkvol/light.h"
+#include "vkvol/reference.h"
 #include "vkvol/render_settings.h"
 
 namespace vkvol::cli {
@@ -38,6 +39,7 @@ struct RenderOptions {
   bool validate = false;
   bool reference = false;                      // the CPU renderer instead of the GPU
   double reference_step = 0.0;                 // 0: the reference's default
+  int reference_light_rays = ReferenceOptions{}.light_rays;
   int path_trace = 0;                          // --path-trace SPP: multiple scattering on the CPU; 0: off
   int path_depth = 0;                          // its scattering events per path; 0: unlimited
   bool quiet = false;

@@ -197,6 +197,7 @@ std::vector<ErrorCase> cases() {
       {"LightIntensityHugeFlag", [](const fs::path&) { return Args{"render", "--volume", kDemo, "--technique", "half-angle", "--light-intensity", "1e308", "-o", "{out}"}; }, 2, "--light-intensity"},
       // ---- the path tracer ----
       {"IndirectModelUnknown", [](const fs::path&) { return Args{"render", "--volume", kDemo, "--indirect", "diffusion", "-o", "{out}"}; }, 2, "--indirect"},
+      {"ReferenceLightRaysOne", [](const fs::path&) { return Args{"render", "--volume", kDemo, "--reference", "--reference-light-rays", "1", "-o", "{out}"}; }, 2, "--reference-light-rays"},
       {"PathDepthWithoutPathTrace", [](const fs::path&) { return Args{"render", "--volume", kDemo, "--path-depth", "2", "-o", "{out}"}; }, 2, "--path-depth needs --path-trace"},
       {"PathTraceWithReference", [](const fs::path&) { return Args{"render", "--volume", kDemo, "--path-trace", "4", "--reference", "-o", "{out}"}; }, 2, "excludes --reference"},
       {"PathTraceOneSample", [](const fs::path&) { return Args{"render", "--volume", kDemo, "--path-trace", "1", "-o", "{out}"}; }, 2, "--path-trace"},

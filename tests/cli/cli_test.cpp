@@ -206,6 +206,21 @@ TEST(Cli, PathTraceRendersMultipleScatteringAndSaysItsNoise) {
   EXPECT_TRUE(image->all_finite());
 }
 
+// --reference-light-rays reaches the reference: a coarser light grid shadows differently.
+TEST(Cli, ReferenceLightRaysChangeTheShadows) {
+  test::TempDir dir;
+  auto render = [&](const std::string& rays) {
+    const std::string out = dir.file("rays" + rays + ".exr");
+    const auto r = run_vkvol({"render", "--volume", "demo:shell?n=16", "--technique", "half-angle", "--size", "16x16",
+                              "--reference", "--reference-light-rays", rays, "--quiet", "-o", out});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return read_exr(out);
+  };
+  const auto coarse = render("8"), fine = render("192");
+  ASSERT_TRUE(coarse && fine);
+  EXPECT_GT(compare_images(*coarse, *fine).relative_rmse, 1e-3);
+}
+
 TEST(Cli, FlagsOverrideTheScene) {
   test::TempDir dir;
   const std::string scene = dir.file("scene.json");

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "flags.h"
+#include "vkvol/reference.h"
 #include "vkvol/render_settings.h"
 
 namespace vkvol::cli {
@@ -31,6 +32,7 @@ struct BenchOptions {
   int ms_samples = 1024;        // --ms-samples: the path tracer's paths per pixel
   bool multiple_scattering() const { return reference_path == "ms"; }
   double reference_step = 0.0;  // 0: the reference's default
+  int reference_light_rays = ReferenceOptions{}.light_rays;
   std::string out_dir = "out/bench", cache_dir = "out/bench-cache";
   // --ablate: each names an optimisation measured also without it (variant "no …"); "plan"
   // measures the engine with every one off ("unplanned").

@@ -98,6 +98,7 @@ Command bench_command(BenchOptions& o) {
             }},
            flag::reference_step("CPU reference step, world units", "0 (a quarter of the smallest voxel)",
                                 o.reference_step),
+           flag::reference_light_rays(o.reference_light_rays),
            flag::text("--cache", "DIR", "reference images, by a hash of scene and reference settings", o.cache_dir,
                       o.cache_dir),
            flag::text("--out", "DIR", "outputs", o.out_dir, o.out_dir),

@@ -168,6 +168,7 @@ Result<void> run_sweep(Engine& engine, std::vector<SceneCase>& cases, SweepPlan&
   const ReferenceCache cache(o.cache_dir);
   ReferenceOptions ref_options;
   ref_options.step_world = o.reference_step;
+  ref_options.light_rays = o.reference_light_rays;
   MultipleScatteringOptions ms_options;
   ms_options.samples_per_pixel = o.ms_samples;
   const std::size_t nv = variants(o).size();
