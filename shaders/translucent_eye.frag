@@ -28,7 +28,6 @@ float phase(float cos_theta, float g) {
 void main() {
   float u = texture(volume_tex, texel).r * params.base.table_map.x + params.base.table_map.y;
   vec4 entry = texture(table_tex, u);
-  vec3 tau_i = texture(indirect_tex, u).rgb;
   float sigma = entry.a;
   vec3 eye_dir = kPerspectiveEye ? normalize(world - params.base.eye_perspective.xyz)
                                                      : params.base.view_axis.xyz;
@@ -52,6 +51,7 @@ void main() {
                    sigma * diffusion_source(entry.rgb, x, g) * arriving * diffusion_step_source(sigma, sigma * x, half_path);
     lit = shading * direct + kInvFourPi * max(fluence + diffusion_boundary(entry.rgb, x, g) * direct, 0.0);
   } else {
+    vec3 tau_i = texture(indirect_tex, u).rgb;
     vec3 indirect = clamp(1.0 - attenuation.rgb, 0.0, 1.0) * transmit(tau_i * half_path);
     lit = shading * max(vec3(direct), indirect);
   }

@@ -59,12 +59,13 @@ void main() {
   if (crosses && all(greaterThanEqual(p, params.grown_box_min.xyz)) && all(lessThanEqual(p, params.grown_box_max.xyz))) {
     vec3 dir = light_direction(p);
     float u = table_coordinate(p);
-    vec4 extinction = texture(indirect_tex, u);  // (τ_i rgb, σ): one fetch for both
+    // (τ_i rgb, σ), or for the physical model (albedo rgb, σ): one fetch either way.
+    vec4 extinction = physical ? texture(table_tex, u) : texture(indirect_tex, u);
     float sigma = extinction.a;
     vec3 tau_i = extinction.rgb;
     float path = kept_light_path(p, dir);  // the light pass is full-screen: clipping happens here
     if (physical) {
-      vec3 albedo = texture(table_tex, u).rgb;
+      vec3 albedo = extinction.rgb;
       float g = params.base.light_radiance_phase_g.w;
       vec3 x = diffusion_ratio(albedo, g);
       indirect = sigma > 0.0 ? indirect * transmit(sigma * x * path) +

@@ -76,9 +76,12 @@ TEST(Bench, MultipleScatteringReferenceForTheLitTechniques) {
   };
   const std::string lit = row("half-angle"), unlit = row("view-aligned");
   ASSERT_FALSE(lit.empty() || unlit.empty()) << csv;
+  // The last two columns: reference, reference_noise.
+  const auto noise_of = [](const std::string& r) { return std::stod(r.substr(r.rfind(',') + 1)); };
   EXPECT_NE(lit.find(",ms,"), std::string::npos) << lit;
-  EXPECT_EQ(lit.find(",ms,0\n"), std::string::npos) << "a path-traced reference has noise: " << lit;
-  EXPECT_NE(unlit.find(",cpu,0"), std::string::npos) << unlit;
+  EXPECT_GT(noise_of(lit), 0.0) << "a path-traced reference has noise: " << lit;
+  EXPECT_NE(unlit.find(",cpu,"), std::string::npos) << unlit;
+  EXPECT_EQ(noise_of(unlit), 0.0) << unlit;
   const std::string md = test::read_text(std::filesystem::path(dir.file("bench")) / "bench.md");
   EXPECT_NE(md.find("against multiple scattering"), std::string::npos) << md;
   const auto again = run_vkvol(args);

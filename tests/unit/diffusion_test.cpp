@@ -34,15 +34,16 @@ TEST(Diffusion, MarchedFluenceIsTheHalfSpaceSolution) {
   }
 }
 
-// A conservative, isotropic half-space: the diffusion fluence is 2·E0 at the surface and 5·E0 deep
-// inside (before the calibration gain), the classic result for no index mismatch.
-TEST(Diffusion, ConservativeHalfSpaceValues) {
-  // x is floored, so compare at the floor's value directly: K·(B − 1) and S/(1 − x) follow it.
+// A conservative, isotropic half-space, where the floor on x is active: the gains must still be
+// (1 − x)·K·B and K·(B − 1) from the definitions (the code's forms cancel 1 − x², these do not).
+// Without the floor (x = 0) they would be 5 and 2: the classic 5·E0 deep inside, 2·E0 at the surface.
+TEST(Diffusion, ConservativeHalfSpaceFollowsTheDefinitions) {
   const glm::dvec3 one(1.0);
-  const double x = diffusion::kMinTransportRatio, r = 3.0;
-  EXPECT_NEAR(diffusion::boundary_gain(one, 0.0).x, diffusion::kFluenceGain * 6.0 / ((1.0 + x) * (r + 2.0 * x)), 1e-12);
-  EXPECT_NEAR(diffusion::source_gain(one, 0.0).x, diffusion::kFluenceGain * 3.0 * 5.0 / ((1.0 + x) * (r + 2.0 * x)),
-              1e-12);
+  const double x = diffusion::transport_ratio(one, 0.0).x, r = 3.0;
+  ASSERT_EQ(x, diffusion::kMinTransportRatio);
+  const double K = 3.0 / (1.0 - x * x), B = K * (r + 2.0) / (K * (r + 2.0 * x));
+  EXPECT_NEAR(diffusion::source_gain(one, 0.0).x, diffusion::kFluenceGain * (1.0 - x) * K * B, 1e-12);
+  EXPECT_NEAR(diffusion::boundary_gain(one, 0.0).x, diffusion::kFluenceGain * K * (B - 1.0), 1e-12);
 }
 
 TEST(Diffusion, CoefficientsStayFiniteAndTheFluenceNonNegative) {

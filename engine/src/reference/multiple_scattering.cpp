@@ -46,43 +46,8 @@ struct Random {
   double uniform() { return double(next() >> 11) * 0x1.0p-53; }  // [0, 1)
 };
 
-// The voxels as floats, x fastest (exact: every voxel type converts to float without rounding),
-// with Volume::sample_voxel's trilinear, clamped reconstruction on them: the tracer's inner loop
-// samples millions of points, and this skips the per-voxel type switch and bounds check.
-struct Voxels {
-  std::vector<float> values;
-  glm::ivec3 dims{0};
-  glm::dvec3 origin{0.0}, inv_spacing{1.0};
-
-  explicit Voxels(const Volume& volume)
-      : dims(volume.dims()), origin(volume.origin()), inv_spacing(1.0 / volume.spacing()) {
-    values.reserve(volume.voxel_count());
-    volume.for_each_value([&](double v) { values.push_back(float(v)); });
-  }
-  double sample(glm::dvec3 world) const {
-    const glm::dvec3 v = (world - origin) * inv_spacing;
-    std::size_t i0[3], i1[3];
-    double c[3];
-    for (int a = 0; a < 3; ++a) {
-      const double x = std::clamp(v[a], 0.0, double(dims[a] - 1));
-      const double f = std::floor(x);
-      i0[a] = std::size_t(f);
-      i1[a] = std::min(i0[a] + 1, std::size_t(dims[a] - 1));
-      c[a] = x - f;
-    }
-    const std::size_t nx = std::size_t(dims.x), nxy = nx * std::size_t(dims.y);
-    auto at = [&](std::size_t i, std::size_t j, std::size_t k) { return double(values[k * nxy + j * nx + i]); };
-    const double x00 = at(i0[0], i0[1], i0[2]) + c[0] * (at(i1[0], i0[1], i0[2]) - at(i0[0], i0[1], i0[2]));
-    const double x10 = at(i0[0], i1[1], i0[2]) + c[0] * (at(i1[0], i1[1], i0[2]) - at(i0[0], i1[1], i0[2]));
-    const double x01 = at(i0[0], i0[1], i1[2]) + c[0] * (at(i1[0], i0[1], i1[2]) - at(i0[0], i0[1], i1[2]));
-    const double x11 = at(i0[0], i1[1], i1[2]) + c[0] * (at(i1[0], i1[1], i1[2]) - at(i0[0], i1[1], i1[2]));
-    const double y0 = x00 + c[1] * (x10 - x00), y1 = x01 + c[1] * (x11 - x01);
-    return y0 + c[2] * (y1 - y0);
-  }
-};
-
 struct Tracer {
-  Voxels voxels;
+  const Volume& volume;
   MediumRegion region;
   TransferTable table;
   MajorantGrid majorants;
@@ -93,9 +58,11 @@ struct Tracer {
 
   double sigma(glm::dvec3 p) const {
     if (!region.contains(p)) return 0.0;
-    return table.lookup(voxels.sample(p)).a;
+    return table.lookup(volume.sample_voxel(volume.world_to_voxel(p))).a;
   }
-  glm::dvec3 albedo(glm::dvec3 p) const { return glm::dvec3(table.lookup(voxels.sample(p))); }
+  glm::dvec3 albedo(glm::dvec3 p) const {
+    return glm::dvec3(table.lookup(volume.sample_voxel(volume.world_to_voxel(p))));
+  }
 
   // Distance from p (inside the region) along unit d to where the region ends.
   double exit_distance(glm::dvec3 p, glm::dvec3 d) const {
@@ -111,22 +78,43 @@ struct Tracer {
     return std::max(t, 0.0);
   }
 
-  // Delta tracking: the distance to the first real collision along o + t·d in [t0, t1], drawn with
-  // density σ(t)·T(t0, t); empty when the ray leaves (probability T(t0, t1)).
-  std::optional<double> collide(glm::dvec3 o, glm::dvec3 d, double t0, double t1, Random& random,
-                                long long& steps) const {
-    std::optional<double> hit;
+  // The tentative collisions along o + t·d over [t0, t1]: a Poisson process at each brick's
+  // majorant rate. Calls visit(t, sigma_max) at each, in order, while it returns true.
+  template <class Visit>
+  void tentative_collisions(glm::dvec3 o, glm::dvec3 d, double t0, double t1, Random& random, long long& steps,
+                            Visit visit) const {
     majorants.traverse(o, d, t0, t1, [&](double a, double b, double sigma_max) {
       if (!(sigma_max > 0.0)) return true;
       for (double t = a;;) {
         t -= std::log1p(-random.uniform()) / sigma_max;
         if (t >= b) return true;
         ++steps;
-        if (random.uniform() * sigma_max < sigma(o + t * d)) {
-          hit = t;
-          return false;
-        }
+        if (!visit(t, sigma_max)) return false;
       }
+    });
+  }
+
+  // Ratio tracking's roulette: below kTransmittanceRoulette an estimate survives with probability
+  // estimate/kTransmittanceRoulette and is raised to it, else it ends at 0 (false).
+  static bool roulette(double& estimate, Random& random) {
+    if (estimate >= kTransmittanceRoulette) return true;
+    if (random.uniform() * kTransmittanceRoulette >= estimate) {
+      estimate = 0.0;
+      return false;
+    }
+    estimate = kTransmittanceRoulette;
+    return true;
+  }
+
+  // Delta tracking: the distance to the first real collision along o + t·d in [t0, t1], drawn with
+  // density σ(t)·T(t0, t); empty when the ray leaves (probability T(t0, t1)).
+  std::optional<double> collide(glm::dvec3 o, glm::dvec3 d, double t0, double t1, Random& random,
+                                long long& steps) const {
+    std::optional<double> hit;
+    tentative_collisions(o, d, t0, t1, random, steps, [&](double t, double sigma_max) {
+      if (random.uniform() * sigma_max >= sigma(o + t * d)) return true;
+      hit = t;
+      return false;
     });
     return hit;
   }
@@ -135,21 +123,9 @@ struct Tracer {
   // [t0, t1], with roulette once it is small.
   double transmittance(glm::dvec3 o, glm::dvec3 d, double t0, double t1, Random& random, long long& steps) const {
     double estimate = 1.0;
-    majorants.traverse(o, d, t0, t1, [&](double a, double b, double sigma_max) {
-      if (!(sigma_max > 0.0)) return true;
-      for (double t = a;;) {
-        t -= std::log1p(-random.uniform()) / sigma_max;
-        if (t >= b) return true;
-        ++steps;
-        estimate *= std::max(0.0, 1.0 - sigma(o + t * d) / sigma_max);
-        if (estimate < kTransmittanceRoulette) {
-          if (random.uniform() * kTransmittanceRoulette >= estimate) {
-            estimate = 0.0;
-            return false;
-          }
-          estimate = kTransmittanceRoulette;
-        }
-      }
+    tentative_collisions(o, d, t0, t1, random, steps, [&](double t, double sigma_max) {
+      estimate *= std::max(0.0, 1.0 - sigma(o + t * d) / sigma_max);
+      return roulette(estimate, random);
     });
     return estimate;
   }
@@ -181,29 +157,17 @@ struct Tracer {
   glm::dvec3 first_order(const EyeSegment& eye, double& seen, Random& random, long long& steps) const {
     glm::dvec3 result(0.0);
     double estimate = 1.0;
-    majorants.traverse(eye.origin, eye.direction, eye.t0, eye.t1, [&](double a, double b, double sigma_max) {
-      if (!(sigma_max > 0.0)) return true;
-      for (double t = a;;) {
-        t -= std::log1p(-random.uniform()) / sigma_max;
-        if (t >= b) return true;
-        ++steps;
-        const glm::dvec3 p = eye.origin + t * eye.direction;
-        const double sigma = this->sigma(p);
-        if (sigma > 0.0) {
-          glm::dvec3 travel;
-          const glm::dvec3 arriving = light_at(p, travel, random, steps);
-          result += estimate * (sigma / sigma_max) * albedo(p) * arriving *
-                    phase_hg(glm::dot(travel, -eye.direction), phase_g);
-        }
-        estimate *= std::max(0.0, 1.0 - sigma / sigma_max);
-        if (estimate < kTransmittanceRoulette) {
-          if (random.uniform() * kTransmittanceRoulette >= estimate) {
-            estimate = 0.0;
-            return false;
-          }
-          estimate = kTransmittanceRoulette;
-        }
+    tentative_collisions(eye.origin, eye.direction, eye.t0, eye.t1, random, steps, [&](double t, double sigma_max) {
+      const glm::dvec3 p = eye.origin + t * eye.direction;
+      const double sigma = this->sigma(p);
+      if (sigma > 0.0) {
+        glm::dvec3 travel;
+        const glm::dvec3 arriving = light_at(p, travel, random, steps);
+        result += estimate * (sigma / sigma_max) * albedo(p) * arriving *
+                  phase_hg(glm::dot(travel, -eye.direction), phase_g);
       }
+      estimate *= std::max(0.0, 1.0 - sigma / sigma_max);
+      return roulette(estimate, random);
     });
     seen = estimate;
     return result;
@@ -279,8 +243,8 @@ Result<MultipleScatteringImage> render_multiple_scattering(const Volume& volume,
     const Light& light = world_lights[0];
     const MediumRegion region{volume.bounds(), settings.clip_half_spaces()};
     MajorantGrid majorants = MajorantGrid::build(volume, table);
-    const Tracer tracer{Voxels(volume), region, std::move(table), std::move(majorants),
-                        light,          light.color * light.intensity, settings.phase_g, options.max_depth};
+    const Tracer tracer{volume, region, std::move(table), std::move(majorants),
+                        light,  light.color * light.intensity, settings.phase_g, options.max_depth};
     const int n = std::max(settings.supersample, 1), width = settings.width * n, height = settings.height * n;
     const CameraMatrices matrices =
         camera_matrices(camera, region.box, double(settings.width) / double(settings.height));
