@@ -95,7 +95,7 @@ Flag device(std::string& target);
 // "64x48".
 std::string format_size(glm::ivec2 size);
 
-// Numbers as help and messages print them: shortest round-trip form.
+// Numbers as help and messages print them: six significant digits (not a round trip).
 std::string format_number(double v);
 std::string format_vec(glm::dvec3 v);
 std::string format_vec(glm::dvec4 v);

@@ -12,6 +12,7 @@
 #include "info_command.h"
 #include "render_command.h"
 #include "switching_report.h"
+#include "view/view_command.h"
 #include "vkvol/output.h"
 #include "vkvol/version.h"
 #include "vkvol/volume_io.h"
@@ -25,6 +26,7 @@ struct Entry {
 };
 constexpr Entry kCommands[] = {
     {"render", run_render},
+    {"view", run_view},
     {"info", run_info},
     {"presets", run_presets},
     {"switching-report", run_switching_report},
@@ -42,7 +44,8 @@ std::string overview() {
   for (std::string_view d : demo_volume_names()) demos += (demos.empty() ? "demo:" : ", demo:") + std::string(d);
   std::string text = "vkvol: slice-based volume rendering on Vulkan\n\nUsage:\n" + help_text(render_command(render)) +
                      "\n" + help_text(info_own) + "\n";
-  for (const Command& c : {presets_command(), switching_report_command(report), bench_command(bench)})
+  ViewOptions view;
+  for (const Command& c : {view_command(view), presets_command(), switching_report_command(report), bench_command(bench)})
   {
     const std::size_t sentence = c.summary.find(". ");
     const std::string first = sentence == std::string::npos ? c.summary : c.summary.substr(0, sentence + 1);

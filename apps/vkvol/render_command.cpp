@@ -58,63 +58,6 @@ std::string demo_list() {
   return list;
 }
 
-// Everything about an output path that can fail is checked before the slow work starts.
-Result<void> check_output_path(const std::string& path) {
-  const fs::path p(path);
-  const std::string ext = lower(p.extension().string());
-  if (ext != ".png" && ext != ".exr")
-    return make_error(ErrorCode::InvalidArgument, "output '" + path + "': unsupported extension (expected .png or .exr)");
-  const fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();
-  std::error_code ec;
-  const fs::file_status st = fs::status(dir, ec);
-  if (!fs::exists(st)) return make_error(ErrorCode::Io, "output '" + path + "': directory '" + dir.string() + "' does not exist");
-  if (!fs::is_directory(st)) return make_error(ErrorCode::Io, "output '" + path + "': '" + dir.string() + "' is not a directory");
-  if (::access(dir.c_str(), W_OK) != 0)
-    return make_error(ErrorCode::Io, "output '" + path + "': directory '" + dir.string() + "' is not writable");
-  const fs::file_status target = fs::status(p, ec);
-  if (fs::is_directory(target)) return make_error(ErrorCode::Io, "output '" + path + "' is a directory");
-  if (fs::exists(target) && !fs::is_regular_file(target))
-    return make_error(ErrorCode::Io, "output '" + path + "' exists and is not a regular file");
-  return {};
-}
-
-// `pattern` with its one printf-style integer conversion (%d, %3d, %03d) replaced by `frame`;
-// "%%" is a percent sign. Any other use of % is an error, so a typo does not overwrite one file
-// N times.
-Result<std::string> frame_path(const std::string& pattern, int frame) {
-  std::string out;
-  int conversions = 0;
-  for (std::size_t i = 0; i < pattern.size(); ++i) {
-    if (pattern[i] != '%') {
-      out += pattern[i];
-      continue;
-    }
-    if (i + 1 < pattern.size() && pattern[i + 1] == '%') {
-      out += '%';
-      ++i;
-      continue;
-    }
-    std::size_t j = i + 1;
-    const bool zero = j < pattern.size() && pattern[j] == '0';
-    if (zero) ++j;
-    int width = 0;
-    while (j < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[j])) && width < 100)
-      width = width * 10 + (pattern[j++] - '0');
-    if (j >= pattern.size() || pattern[j] != 'd')
-      return make_error(ErrorCode::InvalidArgument,
-                        "output '" + pattern + "': '%' must start %d, %03d or the like, or be written %%");
-    std::string digits = std::to_string(frame);
-    if (int(digits.size()) < width) digits.insert(0, std::size_t(width) - digits.size(), zero ? '0' : ' ');
-    out += digits;
-    ++conversions;
-    i = j;
-  }
-  if (conversions != 1)
-    return make_error(ErrorCode::InvalidArgument, "output '" + pattern + "': --orbit needs one frame number in each "
-                                                  "output name, e.g. frames/f_%03d.png");
-  return out;
-}
-
 glm::dmat3 rotation(glm::dvec3 axis, double degrees) {
   return glm::dmat3(glm::rotate(glm::dmat4(1.0), glm::radians(degrees), glm::normalize(axis)));
 }
@@ -169,6 +112,7 @@ void apply_flags(const RenderOptions& o, Scene& scene) {
   if (o.camera_up) cam.up = *o.camera_up;
   if (o.fov_deg) cam.fov_y_deg = *o.fov_deg;
   if (o.ortho) cam.projection = Projection::Orthographic;
+  if (o.ortho_height) cam.ortho_height = *o.ortho_height;
   if (o.light_buffer) {
     scene.render.light_buffer_width = o.light_buffer->x;
     scene.render.light_buffer_height = o.light_buffer->y;
@@ -215,21 +159,77 @@ bool input_is_volume(const std::string& input) {
   return is_volume_source(input) || fs::is_directory(input, ec);
 }
 
-int render(const RenderOptions& o) {
-  const bool verbose = !o.quiet;
-  const Stopwatch total;
+}  // namespace
 
-  Scene scene;
+// Everything about an output path that can fail is checked before the slow work starts.
+Result<void> check_output_path(const std::string& path) {
+  const fs::path p(path);
+  const std::string ext = lower(p.extension().string());
+  if (ext != ".png" && ext != ".exr")
+    return make_error(ErrorCode::InvalidArgument, "output '" + path + "': unsupported extension (expected .png or .exr)");
+  const fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();
+  std::error_code ec;
+  const fs::file_status st = fs::status(dir, ec);
+  if (!fs::exists(st)) return make_error(ErrorCode::Io, "output '" + path + "': directory '" + dir.string() + "' does not exist");
+  if (!fs::is_directory(st)) return make_error(ErrorCode::Io, "output '" + path + "': '" + dir.string() + "' is not a directory");
+  if (::access(dir.c_str(), W_OK) != 0)
+    return make_error(ErrorCode::Io, "output '" + path + "': directory '" + dir.string() + "' is not writable");
+  const fs::file_status target = fs::status(p, ec);
+  if (fs::is_directory(target)) return make_error(ErrorCode::Io, "output '" + path + "' is a directory");
+  if (fs::exists(target) && !fs::is_regular_file(target))
+    return make_error(ErrorCode::Io, "output '" + path + "' exists and is not a regular file");
+  return {};
+}
+
+// `pattern` with its one printf-style integer conversion (%d, %3d, %03d) replaced by `frame`;
+// "%%" is a percent sign. Any other use of % is an error, so a typo does not overwrite one file
+// N times.
+Result<std::string> frame_path(const std::string& pattern, int frame) {
+  std::string out;
+  int conversions = 0;
+  for (std::size_t i = 0; i < pattern.size(); ++i) {
+    if (pattern[i] != '%') {
+      out += pattern[i];
+      continue;
+    }
+    if (i + 1 < pattern.size() && pattern[i + 1] == '%') {
+      out += '%';
+      ++i;
+      continue;
+    }
+    std::size_t j = i + 1;
+    const bool zero = j < pattern.size() && pattern[j] == '0';
+    if (zero) ++j;
+    int width = 0;
+    while (j < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[j])) && width < 100)
+      width = width * 10 + (pattern[j++] - '0');
+    if (j >= pattern.size() || pattern[j] != 'd')
+      return make_error(ErrorCode::InvalidArgument,
+                        "output '" + pattern + "': '%' must start %d, %03d or the like, or be written %%");
+    std::string digits = std::to_string(frame);
+    if (int(digits.size()) < width) digits.insert(0, std::size_t(width) - digits.size(), zero ? '0' : ' ');
+    out += digits;
+    ++conversions;
+    i = j;
+  }
+  if (conversions != 1)
+    return make_error(ErrorCode::InvalidArgument, "output '" + pattern + "': a numbered output needs one frame number in "
+                                                  "its name, e.g. frames/f_%03d.png");
+  return out;
+}
+
+std::optional<int> read_scene(const RenderOptions& o, const std::string& command, Scene& scene) {
+  scene = Scene{};
   if (!o.input.empty()) {
     if (lower(fs::path(o.input).extension().string()) == ".json") {
       auto loaded = load_scene_file(o.input);
       if (!loaded.ok()) return fail(loaded.error());
       scene = std::move(loaded).value();
     } else if (input_is_volume(o.input)) {
-      if (o.volume) return fail("vkvol render: give the volume once: as the argument or with --volume", kExitUsage);
+      if (o.volume) return fail(command + ": give the volume once: as the argument or with --volume", kExitUsage);
       scene.volume = o.input;
     } else {
-      return fail("vkvol render: '" + o.input + "' is neither a scene (.json) nor a volume (a volume extension, a "
+      return fail(command + ": '" + o.input + "' is neither a scene (.json) nor a volume (a volume extension, a "
                   "DICOM directory or demo:NAME)", kExitUsage);
     }
   }
@@ -237,16 +237,49 @@ int render(const RenderOptions& o) {
   apply_flags(o, scene);
   if (auto r = o.transfer.apply_to(scene); !r.ok())
     return fail(r.error(), r.error().code == ErrorCode::InvalidArgument ? kExitUsage : kExitFailure);
+  if (auto r = scene.render.validate(); !r.ok()) return fail(r.error());
+  if (o.camera_pos && o.camera_target && *o.camera_pos == *o.camera_target)
+    return fail("--camera-pos and --camera-target must differ", kExitUsage);
+  return std::nullopt;
+}
+
+std::optional<int> load_scene_volume(const RenderOptions& o, const Scene& scene, LoadedScene& out) {
+  const Stopwatch load_time;
+  auto loaded = load_volume(scene.volume, scene.load);
+  if (!loaded.ok()) return fail(loaded.error());
+  out.volume = std::move(loaded).value();
+  if (!o.quiet) {
+    const glm::ivec3 d = out.volume.dims();
+    std::cerr << "vkvol: loaded " << scene.volume << ": " << d.x << "x" << d.y << "x" << d.z << " "
+              << to_string(out.volume.type()) << " in " << static_cast<long>(load_time.ms()) << " ms\n";
+  }
+  // The transfer function, camera and lights for this volume: the scene's, else chosen from the
+  // data (its histogram and orientation).
+  auto resolved = resolve_scene(scene, out.volume);
+  if (!resolved.ok()) return fail(resolved.error());
+  out.resolved = std::move(resolved).value();
+  out.scene = scene;
+  out.scene.lights = out.resolved.lights;
+  out.scene.render = out.resolved.settings;  // a voxel crop now in world units
+  if (!o.quiet) std::cerr << "vkvol: transfer function: " << out.resolved.tf_source << "\n";
+  return std::nullopt;
+}
+
+namespace {
+
+int render(const RenderOptions& o) {
+  const bool verbose = !o.quiet;
+  const Stopwatch total;
+
+  Scene read;
+  if (const auto failed = read_scene(o, "vkvol render", read)) return *failed;
   const std::vector<std::string> outputs =
-      o.outputs.empty() ? (scene.output.empty() ? std::vector<std::string>{} : std::vector<std::string>{scene.output})
+      o.outputs.empty() ? (read.output.empty() ? std::vector<std::string>{} : std::vector<std::string>{read.output})
                         : o.outputs;
   if (o.explain && o.reference) return fail("--explain needs the GPU renderer, not --reference", kExitUsage);
   if (o.explain && o.path_trace) return fail("--explain needs the GPU renderer, not --path-trace", kExitUsage);
   if (outputs.empty() && !o.explain_only)
     return fail("no output file: pass -o OUT.png|OUT.exr (or \"output\" in the scene)", kExitUsage);
-  if (auto r = scene.render.validate(); !r.ok()) return fail(r.error());
-  if (o.camera_pos && o.camera_target && *o.camera_pos == *o.camera_target)
-    return fail("--camera-pos and --camera-target must differ", kExitUsage);
   // With --orbit every output is a pattern: frame k's files, k = 0 .. N - 1.
   const int frames = o.orbit.value_or(1);
   std::vector<std::vector<std::string>> frame_outputs(static_cast<std::size_t>(frames));
@@ -268,28 +301,14 @@ int render(const RenderOptions& o) {
       return fail(r.error(), from_flag && r.error().code == ErrorCode::InvalidArgument ? kExitUsage : kExitFailure);
     }
   }
-  warn_ignored_flags(o, scene.render.technique);
+  warn_ignored_flags(o, read.render.technique);
 
-  const Stopwatch load_time;
-  auto loaded = load_volume(scene.volume, scene.load);
-  if (!loaded.ok()) return fail(loaded.error());
-  const Volume volume = std::move(loaded).value();
-  if (verbose) {
-    const glm::ivec3 d = volume.dims();
-    std::cerr << "vkvol: loaded " << scene.volume << ": " << d.x << "x" << d.y << "x" << d.z << " "
-              << to_string(volume.type()) << " in " << static_cast<long>(load_time.ms()) << " ms\n";
-  }
-
-  // The transfer function, camera and lights for this volume: the scene's, else chosen from the
-  // data (its histogram and orientation).
-  auto resolved = resolve_scene(scene, volume);
-  if (!resolved.ok()) return fail(resolved.error());
-  const TransferFunction& tf = resolved->tf;
-  const Camera& camera = resolved->camera;
-  scene.lights = resolved->lights;
-  if (verbose) std::cerr << "vkvol: transfer function: " << resolved->tf_source << "\n";
-
-  scene.render = resolved->settings;  // a voxel crop now in world units
+  LoadedScene loaded;
+  if (const auto failed = load_scene_volume(o, read, loaded)) return *failed;
+  Scene& scene = loaded.scene;
+  const Volume& volume = loaded.volume;
+  const TransferFunction& tf = loaded.resolved.tf;
+  const Camera& camera = loaded.resolved.camera;
   RenderSettings& settings = scene.render;  // --error replaces slices, precision and light buffer
 
   // Frame k of an orbit turns the camera by k/N of the orbit about the axis. World lights turn
@@ -635,6 +654,13 @@ Command render_command(RenderOptions& o) {
               return {};
             }},
            flag::on("--ortho", "orthographic projection", o.ortho, "off (perspective)"),
+           {"--ortho-height", "H", "orthographic: the view's height in world units", "fitted to the volume",
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(const double h, value::number("--ortho-height", v));
+              if (!(h > 0.0)) return value::usage("--ortho-height: must be > 0, got '" + std::string(v) + "'");
+              o.ortho_height = h;
+              return {};
+            }},
            {"--orbit", "N",
             "a turntable: N frames, the camera turning about its target by --orbit-degrees in all (the volume loaded "
             "and uploaded once); each -o names frame k with %d or %03d, e.g. frames/f_%03d.png",

@@ -12,6 +12,8 @@
 #include "vkvol/light.h"
 #include "vkvol/reference.h"
 #include "vkvol/render_settings.h"
+#include "vkvol/scene.h"
+#include "vkvol/volume.h"
 
 namespace vkvol::cli {
 
@@ -30,6 +32,7 @@ struct RenderOptions {
   std::optional<glm::dvec3> camera_dir, camera_pos, camera_target, camera_up;
   std::optional<View> view;
   std::optional<double> fov_deg;
+  std::optional<double> ortho_height;        // --ortho-height
   bool ortho = false;
   std::optional<glm::dvec4> background;
   std::optional<Precision> precision;
@@ -66,6 +69,28 @@ struct RenderOptions {
   // The light flags given, for the warning when a technique ignores them.
   std::vector<std::string> light_flags_given;
 };
+
+// A scene ready to render, the same for `render` and `view`: the scene file (or volume) with the
+// flags applied, its volume loaded, and its transfer function, camera and lights resolved for it.
+struct LoadedScene {
+  Scene scene;  // the flags applied; `lights` and `render` as resolved (a voxel crop in world units)
+  Volume volume;
+  ResolvedScene resolved;
+};
+// In two steps, so a command can check its outputs before a large volume loads. Each prints its
+// error and returns the exit status when the command must end there.
+// 1. The scene file or volume named by the options, with every flag applied and checked.
+std::optional<int> read_scene(const RenderOptions& options, const std::string& command, Scene& scene);
+// 2. Its volume loaded (with a progress line unless --quiet) and the scene resolved for it.
+std::optional<int> load_scene_volume(const RenderOptions& options, const Scene& scene, LoadedScene& out);
+
+// Everything about an output path that can fail (extension, directory, permissions), checked
+// before the slow work starts.
+Result<void> check_output_path(const std::string& path);
+// `pattern` with its one printf-style integer conversion (%d, %3d, %03d) replaced by `frame`;
+// "%%" is a percent sign. Any other use of % is an error, so a typo does not overwrite one file
+// N times.
+Result<std::string> frame_path(const std::string& pattern, int frame);
 
 // The flag table, bound to `options`.
 Command render_command(RenderOptions& options);

@@ -1,0 +1,540 @@
+#include "view/view_command.h"
+
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "exit_status.h"
+#include "plan_report.h"
+#include "view/input_events.h"
+#include "view/view_controller.h"
+#include "view/window.h"
+#include "vkvol/diagnostics.h"
+#include "vkvol/engine.h"
+#include "vkvol/image.h"
+#include "vkvol/output.h"
+
+namespace vkvol::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using view::InputEvent;
+
+// Render flags that make no sense for an interactive session: outputs and turntables (the viewer
+// writes screenshots and frames), the CPU renderers, and the one-shot plan and error modes.
+constexpr const char* kNotForView[] = {"-o",          "--orbit",       "--orbit-axis", "--orbit-fixed-lights",
+                                       "--orbit-degrees", "--reference", "--reference-step",
+                                       "--reference-light-rays", "--path-trace", "--path-depth",
+                                       "--explain-only", "--error",     "--progress"};
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+// The frame shown while input moves: fewer slices and, past what slices can save, a smaller image
+// (and light buffer) scaled up to the window.
+struct Reduction {
+  int slices = 0;     // 0: the full frame's
+  int downscale = 1;  // image and light buffer sides divided by this
+};
+
+RenderSettings reduced(RenderSettings s, const Reduction& r) {
+  if (r.slices > 0 && r.slices < s.slices) {
+    s.slices = r.slices;
+    s.sample_distance_world = 0.0;
+  }
+  if (r.downscale > 1) {
+    s.width = std::max(1, s.width / r.downscale);
+    s.height = std::max(1, s.height / r.downscale);
+    s.light_buffer_width = s.light_buffer_width > 0 ? std::max(1, s.light_buffer_width / r.downscale) : 0;
+    s.light_buffer_height = s.light_buffer_height > 0 ? std::max(1, s.light_buffer_height / r.downscale) : 0;
+  }
+  return s;
+}
+
+// The shortest text that reads back as the same double, so a printed command line reproduces a
+// camera to the last bit.
+std::string exact(double v) {
+  char buffer[32];
+  const auto end = std::to_chars(buffer, buffer + sizeof buffer, v).ptr;
+  return std::string(buffer, end);
+}
+std::string exact(glm::dvec3 v) { return exact(v.x) + "," + exact(v.y) + "," + exact(v.z); }
+
+std::string shell_word(const std::string& w) {
+  if (!w.empty() && w.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-+=.,/:%") ==
+                        std::string::npos)
+    return w;
+  std::string q = "'";
+  for (char c : w) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+class Viewer {
+ public:
+  explicit Viewer(const ViewOptions& o) : o_(o) {}
+  // The window (or the offscreen engine) first, so a missing display is said before a large
+  // volume loads.
+  Result<void> open_display(const Scene& scene);
+  int run(LoadedScene& loaded);
+
+ private:
+  enum class Kind { Refined, Interactive };
+  Result<void> start();
+  Result<void> choose_reduction();
+  Result<void> render(Kind kind, double t_ms);
+  Result<void> screenshot();
+  // Applies one batch of events (one time); returns whether the session goes on.
+  Result<bool> apply(const std::vector<InputEvent>& batch, double t_ms, bool replayed);
+  Engine& engine() { return window_ ? window_->engine() : *offscreen_engine_; }
+  void update_title(Kind kind, double ms);
+  std::string render_flags(const view::ViewState& s) const;
+
+  const ViewOptions& o_;
+  LoadedScene* scene_ = nullptr;
+  std::unique_ptr<view::Window> window_;
+  std::optional<Engine> offscreen_engine_;
+  std::optional<view::ViewController> controller_;
+  Reduction reduction_;
+  double reduction_difference_ = -1.0;  // relative RMSE of the interactive frame against the full one at start
+  bool minimized_ = false;
+  bool refine_due_ = false;
+  double last_change_ms_ = 0.0;
+  int frame_ = 0, screenshots_ = 0;
+  std::vector<double> interactive_ms_, refined_ms_;
+  std::string frames_csv_ = "frame,t_ms,kind,width,height,slices,render_ms\n";
+  std::vector<InputEvent> recorded_;
+};
+
+Result<void> Viewer::open_display(const Scene& scene) {
+  const RenderSettings& s = scene.render;
+  if (o_.offscreen) {
+    EngineOptions eo;
+    eo.device = o_.render.device;
+    eo.validate = o_.render.validate;
+    eo.on_validation_message = [](const std::string& m) { std::cerr << "vkvol: validation: " << m << "\n"; };
+    VKVOL_ASSIGN(Engine engine, Engine::create(eo));
+    offscreen_engine_.emplace(std::move(engine));
+    return {};
+  }
+  if (s.supersample > 1)
+    return make_error(ErrorCode::InvalidArgument,
+                      "vkvol view: --supersample averages on the host; the window shows device frames (use "
+                      "--offscreen, or vkvol render)");
+  view::WindowOptions wo;
+  wo.title = "vkvol view: " + scene.volume;
+  wo.width = s.width;
+  wo.height = s.height;
+  wo.device = o_.render.device;
+  wo.validate = o_.render.validate;
+  VKVOL_ASSIGN(window_, view::Window::open(wo));
+  return {};
+}
+
+Result<void> Viewer::start() {
+  const RenderSettings& s = scene_->scene.render;
+  VKVOL_TRY(engine().set_volume(scene_->volume));
+  EngineTuning tuning;
+  tuning.prune = !o_.render.no_prune;
+  set_tuning(engine(), tuning);
+  if (o_.render.explain) {
+    // The full frame's plan, as vkvol render --explain prints it.
+    VKVOL_ASSIGN(RenderPlan plan, engine().plan(scene_->resolved.tf, scene_->resolved.camera, scene_->scene.lights, s));
+    print_plan(std::cout, plan);
+  }
+
+  // The camera `vkvol render` makes from an explicit position, target, up and framing: the state
+  // always holds that one, so a screenshot's command line reproduces the frame exactly.
+  const CameraSpec spec = scene_->scene.camera;
+  const Box box = scene_->volume.bounds();
+  auto canonical = [spec, box](const Camera& c, double aspect) {
+    CameraSpec made_spec = spec;
+    made_spec.projection = c.projection;
+    made_spec.position = c.position;
+    made_spec.target = c.target;
+    made_spec.up = c.up;
+    made_spec.fov_y_deg = c.fov_y_deg;
+    made_spec.ortho_height = c.projection == Projection::Orthographic ? std::optional<double>(c.ortho_height) : std::nullopt;
+    auto made = made_spec.resolve(box, aspect);
+    return made.ok() && made->validate(box).ok() ? *made : c;
+  };
+  auto camera_for_view = [this](View v, const Camera&) -> Result<Camera> {
+    Scene sided = scene_->scene;
+    sided.camera.view = v;
+    sided.camera.direction.reset();
+    sided.camera.position.reset();
+    sided.camera.target.reset();
+    sided.camera.up.reset();
+    sided.render.width = controller_->state().settings.width;
+    sided.render.height = controller_->state().settings.height;
+    VKVOL_ASSIGN(ResolvedScene r, resolve_scene(sided, scene_->volume));
+    return r.camera;
+  };
+  const bool oriented = scene_->volume.anatomy.has_value();
+  view::ViewState initial{scene_->resolved.camera, scene_->scene.lights, s};
+  controller_.emplace(initial, camera_for_view, canonical, oriented);
+  return {};
+}
+
+// The interactive frame's reduction: given, or chosen from the full frame's time so an
+// interactive frame fits the budget (slices first, they cost least in the picture; then size).
+Result<void> Viewer::choose_reduction() {
+  const view::ViewState& st = controller_->state();
+  const RenderSettings& full = st.settings;
+  const auto timed = [&](const RenderSettings& s, Image* out) -> Result<double> {
+    const auto t0 = std::chrono::steady_clock::now();
+    VKVOL_ASSIGN(Image image, engine().render(scene_->resolved.tf, st.camera, st.lights, s));
+    if (out) *out = std::move(image);
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  };
+  Image full_image;
+  VKVOL_ASSIGN(const double full_ms, timed(full, &full_image));  // warm: the first frame compiled the pipelines
+  reduction_.slices = o_.interactive_slices.value_or(0);
+  reduction_.downscale = o_.interactive_downscale.value_or(1);
+  if (!o_.interactive_slices && !o_.interactive_downscale && full_ms > o_.budget_ms) {
+    // Cost is about proportional to slices x pixels; aim at 80 % of the budget.
+    const double want = 0.8 * o_.budget_ms / full_ms;
+    const int slices = std::max(32, int(std::floor(full.slices * want)));
+    reduction_.slices = std::min(slices, full.slices);
+    const double left = want * full.slices / reduction_.slices;
+    reduction_.downscale = std::clamp(int(std::ceil(std::sqrt(1.0 / left) - 1e-9)), 1, 4);
+  }
+  Image small;
+  VKVOL_ASSIGN(double small_ms, timed(reduced(full, reduction_), &small));
+  // One correction if the model was optimistic (a light pass or termination that does not scale).
+  if (!o_.interactive_slices && !o_.interactive_downscale && small_ms > o_.budget_ms && reduction_.downscale < 4) {
+    ++reduction_.downscale;
+    VKVOL_ASSIGN(small_ms, timed(reduced(full, reduction_), &small));
+  }
+  const int d = reduction_.downscale;
+  if (full.width % d == 0 && full.height % d == 0)
+    reduction_difference_ = compare_images(small, d > 1 ? box_filtered(full_image, d) : full_image).relative_rmse;
+  if (!o_.render.quiet) {
+    std::cerr << "vkvol: full frame " << full.width << "x" << full.height << ", " << full.slices << " slices: "
+              << long(full_ms) << " ms; interactive frame " << full.width / d << "x" << full.height / d << ", "
+              << reduced(full, reduction_).slices << " slices: " << long(small_ms) << " ms (budget "
+              << format_number(o_.budget_ms) << " ms)";
+    if (reduction_difference_ >= 0.0)
+      std::cerr << ", " << format_number(std::round(reduction_difference_ * 1000.0) / 10.0)
+                << " % relative RMSE from the full frame";
+    std::cerr << "\n";
+  }
+  return {};
+}
+
+void Viewer::update_title(Kind kind, double ms) {
+  if (!window_) return;
+  const view::ViewState& st = controller_->state();
+  const RenderSettings s = kind == Kind::Refined ? st.settings : reduced(st.settings, reduction_);
+  std::ostringstream t;
+  t << "vkvol view: " << fs::path(scene_->scene.volume).filename().string() << " | "
+    << (kind == Kind::Refined ? "full" : "interactive") << " " << s.width << "x" << s.height << ", " << s.slices
+    << " slices, " << to_string(s.technique) << ", " << long(ms) << " ms";
+  if (kind == Kind::Interactive && reduction_difference_ >= 0.0)
+    t << ", ~" << format_number(std::round(reduction_difference_ * 1000.0) / 10.0) << " % from full";
+  window_->set_title(t.str());
+}
+
+Result<void> Viewer::render(Kind kind, double t_ms) {
+  if (minimized_) return {};
+  const view::ViewState& st = controller_->state();
+  const RenderSettings s = kind == Kind::Refined ? st.settings : reduced(st.settings, reduction_);
+  const bool keep = o_.frames.has_value();
+  const auto t0 = std::chrono::steady_clock::now();
+  std::optional<Image> image;
+  if (window_) {
+    VKVOL_ASSIGN(image, window_->show(scene_->resolved.tf, st.camera, st.lights, s, keep, nullptr));
+  } else {
+    VKVOL_ASSIGN(Image rendered, engine().render(scene_->resolved.tf, st.camera, st.lights, s));
+    image = std::move(rendered);
+  }
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  (kind == Kind::Refined ? refined_ms_ : interactive_ms_).push_back(ms);
+  update_title(kind, ms);
+  if (keep) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%04d.png", frame_);
+    VKVOL_TRY(write_image((fs::path(*o_.frames) / name).string(), *image));
+    std::ostringstream line;
+    line << frame_ << "," << format_number(t_ms) << "," << (kind == Kind::Refined ? "full" : "interactive") << ","
+         << s.width << "," << s.height << "," << s.slices << "," << format_number(std::round(ms * 10.0) / 10.0) << "\n";
+    frames_csv_ += line.str();
+  }
+  ++frame_;
+  return {};
+}
+
+std::string Viewer::render_flags(const view::ViewState& st) const {
+  std::string f;
+  const auto add = [&f](const std::string& flag, const std::string& value) {
+    f += " " + flag + (value.empty() ? "" : " " + shell_word(value));
+  };
+  const Camera& c = st.camera;
+  add("--camera-pos", exact(c.position));
+  add("--camera-target", exact(c.target));
+  add("--camera-up", exact(c.up));
+  add("--fov", exact(c.fov_y_deg));
+  if (c.projection == Projection::Orthographic) {
+    add("--ortho", "");
+    add("--ortho-height", exact(c.ortho_height));
+  }
+  if (!st.lights.empty()) {
+    const Light& l = st.lights.front();
+    if (l.type == LightType::Point) add("--light-pos", exact(l.position));
+    else add(l.space == LightSpace::Camera ? "--light-camera-dir" : "--light-dir", exact(l.direction));
+  }
+  const RenderSettings& s = st.settings;
+  add("--size", std::to_string(s.width) + "x" + std::to_string(s.height));
+  add("--technique", to_string(s.technique));
+  add("--precision", to_string(s.precision));
+  if (s.sample_distance_world > 0.0) add("--sample-distance", exact(s.sample_distance_world));
+  else add("--slices", std::to_string(s.slices));
+  return f;
+}
+
+Result<void> Viewer::screenshot() {
+  const view::ViewState& st = controller_->state();
+  VKVOL_ASSIGN(const std::string path, frame_path(o_.screenshot, ++screenshots_));
+  VKVOL_TRY(check_output_path(path));
+  VKVOL_ASSIGN(Image image, engine().render(scene_->resolved.tf, st.camera, st.lights, st.settings));
+  const std::string paths[] = {path};
+  VKVOL_TRY(write_images(paths, image, scene_->scene.exr_float ? ExrPixelType::Float : ExrPixelType::Half));
+  std::string args;
+  for (const std::string& a : o_.render_args) args += " " + shell_word(a);
+  // stdout, one line: the command that writes this image (the same engine, camera and settings).
+  std::cout << "screenshot " << path << ": vkvol render" << args << render_flags(st) << " -o " << shell_word(path)
+            << std::endl;
+  return {};
+}
+
+Result<bool> Viewer::apply(const std::vector<InputEvent>& batch, double t_ms, bool replayed) {
+  bool changed = false, restored = false;
+  for (const InputEvent& e : batch) {
+    if (replayed && window_) {
+      // A recording's window changes happen to the window itself.
+      if (e.type == InputEvent::Type::Resize) VKVOL_TRY(window_->resize(e.width, e.height));
+      if (e.type == InputEvent::Type::Minimize || e.type == InputEvent::Type::Restore)
+        window_->minimize(e.type == InputEvent::Type::Minimize);
+    }
+    const view::Effect effect = controller_->apply(e);
+    changed = changed || effect.changed;
+    if (effect.minimized) {
+      restored = restored || (minimized_ && !*effect.minimized);
+      minimized_ = *effect.minimized;
+    }
+    if (effect.screenshot) VKVOL_TRY(screenshot());
+    if (effect.quit) return false;
+  }
+  if (restored) {
+    // Back from minimised: the full frame of whatever changed meanwhile.
+    refine_due_ = false;
+    VKVOL_TRY(render(Kind::Refined, t_ms));
+  } else if (changed && !minimized_) {
+    VKVOL_TRY(render(Kind::Interactive, t_ms));
+    refine_due_ = true;
+    last_change_ms_ = t_ms;
+  }
+  return true;
+}
+
+int Viewer::run(LoadedScene& loaded) {
+  scene_ = &loaded;
+  std::vector<InputEvent> replay;
+  if (o_.events) {
+    auto read = view::read_events(*o_.events);
+    if (!read.ok()) return fail(read.error());
+    replay = std::move(read).value();
+  }
+  if (auto r = start(); !r.ok()) return fail(r.error());
+  const auto run_session = [&]() -> Result<void> {
+    VKVOL_TRY(render(Kind::Refined, 0.0));
+    VKVOL_TRY(choose_reduction());
+    const double idle = o_.refine_after_ms;
+    if (o_.events) {
+      // Replay: a virtual clock, so frames and refinements fall where they fell when recorded.
+      std::size_t i = 0;
+      while (i < replay.size()) {
+        const double t = replay[i].t_ms;
+        if (refine_due_ && last_change_ms_ + idle <= t) {
+          refine_due_ = false;
+          VKVOL_TRY(render(Kind::Refined, last_change_ms_ + idle));
+          continue;
+        }
+        std::vector<InputEvent> batch;
+        while (i < replay.size() && replay[i].t_ms == t) batch.push_back(replay[i++]);
+        VKVOL_ASSIGN(const bool go_on, apply(batch, t, true));
+        if (window_) window_->poll(0.0, t, false);
+        if (!go_on || (window_ && window_->close_requested())) return {};
+      }
+      if (refine_due_) VKVOL_TRY(render(Kind::Refined, last_change_ms_ + idle));
+      return {};
+    }
+    const auto start = std::chrono::steady_clock::now();
+    const auto now_ms = [&] {
+      return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    };
+    while (true) {
+      const double wait_ms = refine_due_ ? std::max(0.0, last_change_ms_ + idle - now_ms()) : 250.0;
+      std::vector<InputEvent> batch = window_->poll(wait_ms / 1000.0, now_ms(), true);
+      const double t = now_ms();
+      for (InputEvent& e : batch) e.t_ms = t;  // one batch, one time: it replays as one frame
+      recorded_.insert(recorded_.end(), batch.begin(), batch.end());
+      VKVOL_ASSIGN(const bool go_on, apply(batch, t, false));
+      if (!go_on || window_->close_requested()) return {};
+      if (refine_due_ && now_ms() >= last_change_ms_ + idle) {
+        refine_due_ = false;
+        VKVOL_TRY(render(Kind::Refined, now_ms()));
+      }
+    }
+  };
+  const Result<void> session = run_session();
+  // What was recorded is kept even when the session ended on an error: it replays the error.
+  if (o_.record) {
+    if (auto r = write_text_file(*o_.record, view::events_json(recorded_)); !r.ok()) return fail(r.error());
+  }
+  if (o_.frames) {
+    if (auto r = write_text_file((fs::path(*o_.frames) / "frames.csv").string(), frames_csv_); !r.ok())
+      return fail(r.error());
+  }
+  const std::uint64_t messages =
+      window_ ? window_->validation_messages() + window_->engine().validation_message_count()
+              : engine().validation_message_count();
+  if (!session.ok()) return fail(session.error());
+  if (!o_.render.quiet) {
+    std::cerr << "vkvol: " << interactive_ms_.size() << " interactive frames, median "
+              << long(median(interactive_ms_)) << " ms, max "
+              << long(interactive_ms_.empty() ? 0.0 : *std::max_element(interactive_ms_.begin(), interactive_ms_.end()))
+              << " ms (budget " << format_number(o_.budget_ms) << " ms); " << refined_ms_.size()
+              << " full frames, median " << long(median(refined_ms_)) << " ms";
+    if (window_) std::cerr << "; swapchain made " << window_->swapchain_recreations() + 1 << " times";
+    std::cerr << "\n";
+  }
+  if (o_.render.validate && messages > 0)
+    return fail(std::to_string(messages) + " validation message(s) during the session", kExitFailure);
+  return kExitOk;
+}
+
+bool takes_value(const Command& c, const std::string& name) {
+  for (const FlagGroup& g : c.groups)
+    for (const Flag& f : g.flags)
+      if (f.name == name) return !f.value.empty();
+  return false;
+}
+
+}  // namespace
+
+Command view_command(ViewOptions& o) {
+  Command c = render_command(o.render);
+  c.name = "view";
+  c.usage = "vkvol view [SCENE.json|VOLUME] [options]";
+  c.summary =
+      "An interactive viewer on the same engine, scene and flags as vkvol render: left-drag orbits, shift+left-drag "
+      "moves the light, middle-drag pans, right-drag or the wheel zooms; keys 1-6 look at the six sides (the "
+      "patient's for an oriented volume), t cycles the technique, p the precision, + and - change the slice count, "
+      "s writes a screenshot (and prints the vkvol render command that writes the same image), r resets, q or Esc "
+      "quits. While input moves, frames are rendered reduced to fit --frame-budget; --refine-after later the full "
+      "frame follows. The window's title shows the frame time.";
+  for (FlagGroup& g : c.groups)
+    std::erase_if(g.flags, [](const Flag& f) {
+      return std::find(std::begin(kNotForView), std::end(kNotForView), f.name) != std::end(kNotForView);
+    });
+  const auto positive_ms = [](const char* name, double& target) {
+    return [name, &target](std::string_view v) -> Result<void> {
+      VKVOL_ASSIGN(const double ms, value::number(name, v));
+      if (!(ms > 0.0)) return value::usage(std::string(name) + ": must be > 0 milliseconds");
+      target = ms;
+      return {};
+    };
+  };
+  c.groups.push_back(
+      {"Viewer",
+       {
+           flag::text("--events", "FILE", "replay this recording (vkvol view --record) instead of live input, then exit",
+                      "live input", o.events),
+           flag::text("--record", "FILE", "write the session's input to FILE on exit (JSON, replayable with --events)",
+                      "off", o.record),
+           flag::text("--frames", "DIR", "write every frame shown to DIR/frame_NNNN.png and a list to DIR/frames.csv",
+                      "off", o.frames),
+           flag::on("--offscreen", "no window: render the replayed frames only (needs --events)", o.offscreen),
+           {"--frame-budget", "MS", "time an interactive frame may take; its slices and size are chosen from it", "100",
+            positive_ms("--frame-budget", o.budget_ms)},
+           {"--refine-after", "MS", "idle time after the last input before the full frame", "200",
+            positive_ms("--refine-after", o.refine_after_ms)},
+           {"--interactive-slices", "N", "slices of an interactive frame, instead of the budget's choice",
+            "from --frame-budget",
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(const std::int64_t n, value::integer("--interactive-slices", v, 1, RenderSettings::kMaxSlices));
+              o.interactive_slices = int(n);
+              return {};
+            }},
+           {"--interactive-downscale", "N", "divide an interactive frame's sides by N (1 to 4), instead of the "
+            "budget's choice", "from --frame-budget",
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(const std::int64_t n, value::integer("--interactive-downscale", v, 1, 4));
+              o.interactive_downscale = int(n);
+              return {};
+            }},
+           flag::text("--screenshot", "FILE", "the s key's file, .png or .exr, numbered by its %d", o.screenshot,
+                      o.screenshot),
+       }});
+  return c;
+}
+
+int run_view(std::span<const std::string> args) {
+  ViewOptions o;
+  const Command command = view_command(o);
+  std::vector<std::string> operands;
+  if (const auto done = parse_or_exit(command, args, operands)) return *done;
+  if (!operands.empty()) o.render.input = operands.front();
+  // The words that are render's, for the screenshot's command line.
+  static const Command viewer_only = [] {
+    ViewOptions scratch;
+    Command c = view_command(scratch);
+    c.groups.erase(c.groups.begin(), c.groups.end() - 1);
+    return c;
+  }();
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string name = args[i].substr(0, args[i].find('='));
+    bool mine = false;
+    for (const Flag& f : viewer_only.groups.front().flags) mine = mine || f.name == name;
+    if (mine) {
+      if (name == args[i] && takes_value(viewer_only, name)) ++i;
+      continue;
+    }
+    o.render_args.push_back(args[i]);
+  }
+  if (o.render.view && o.render.camera_dir)
+    return fail("--view and --camera-dir both say where to look: give one", kExitUsage);
+  if (o.render.light_dir && o.render.light_camera_dir)
+    return fail("--light-dir (world) and --light-camera-dir (camera) both give the light's direction: give one",
+                kExitUsage);
+  if (o.offscreen && !o.events) return fail("--offscreen needs --events (there is no live input without a window)", kExitUsage);
+  if (o.events && o.record) return fail("--record writes live input; --events replays a recording: give one", kExitUsage);
+  if (auto r = frame_path(o.screenshot, 1); !r.ok()) return fail("--screenshot: " + r.error().message, kExitUsage);
+  if (auto r = check_output_path(*frame_path(o.screenshot, 1)); !r.ok())
+    return fail("--screenshot: " + r.error().message, kExitUsage);
+  if (o.frames) {
+    std::error_code ec;
+    fs::create_directories(*o.frames, ec);
+    if (ec || !fs::is_directory(*o.frames))
+      return fail("--frames: cannot make directory '" + *o.frames + "': " + ec.message(), kExitFailure);
+  }
+
+  Scene read;
+  if (const auto failed = read_scene(o.render, "vkvol view", read)) return *failed;
+  Viewer viewer(o);
+  if (auto r = viewer.open_display(read); !r.ok())
+    return fail(r.error(), r.error().code == ErrorCode::InvalidArgument ? kExitUsage : kExitFailure);
+  LoadedScene loaded;
+  if (const auto failed = load_scene_volume(o.render, read, loaded)) return *failed;
+  return viewer.run(loaded);
+}
+
+}  // namespace vkvol::cli

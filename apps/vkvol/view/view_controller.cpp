@@ -1,0 +1,199 @@
+#include "view/view_controller.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace vkvol::cli::view {
+namespace {
+
+// Rodrigues' rotation of v about the unit axis by `angle` radians.
+glm::dvec3 rotate(glm::dvec3 v, glm::dvec3 axis, double angle) {
+  const double c = std::cos(angle), s = std::sin(angle);
+  return v * c + glm::cross(axis, v) * s + axis * glm::dot(axis, v) * (1.0 - c);
+}
+
+struct Frame {
+  glm::dvec3 forward, right, up;
+};
+Frame camera_frame(const Camera& c) {
+  Frame f;
+  f.forward = glm::normalize(c.target - c.position);
+  f.right = glm::normalize(glm::cross(f.forward, c.up));
+  f.up = glm::cross(f.right, f.forward);
+  return f;
+}
+
+// World units per pixel at the target's depth, for panning and moving a point light.
+double world_per_pixel(const Camera& c, int height) {
+  const double view_height = c.projection == Projection::Orthographic
+                                 ? c.ortho_height
+                                 : 2.0 * glm::length(c.target - c.position) * std::tan(glm::radians(c.fov_y_deg) / 2.0);
+  return view_height / double(std::max(height, 1));
+}
+
+}  // namespace
+
+View view_for_key(int key, bool oriented) {
+  static constexpr View kAnatomical[] = {View::Anterior, View::Posterior, View::Left,
+                                         View::Right,    View::Superior,  View::Inferior};
+  static constexpr View kBox[] = {View::PlusX, View::MinusX, View::PlusY, View::MinusY, View::PlusZ, View::MinusZ};
+  const std::size_t i = std::size_t(std::clamp(key, 1, 6) - 1);
+  return oriented ? kAnatomical[i] : kBox[i];
+}
+
+ViewController::ViewController(ViewState initial, std::function<Result<Camera>(View, const Camera&)> camera_for_view,
+                               std::function<Camera(const Camera&, double)> canonical, bool oriented)
+    : initial_(std::move(initial)),
+      state_(initial_),
+      camera_for_view_(std::move(camera_for_view)),
+      canonical_(std::move(canonical)),
+      oriented_(oriented) {}
+
+void ViewController::canonicalise() {
+  state_.camera = canonical_(state_.camera, double(state_.settings.width) / double(state_.settings.height));
+}
+
+// Dragging right turns the volume right (the eye goes left around it), dragging down tilts its
+// top towards the viewer (the eye goes up). The up vector turns with the eye, so there is no pole.
+void ViewController::orbit(double dx, double dy) {
+  Camera& c = state_.camera;
+  const Frame f = camera_frame(c);
+  // The same rate on both axes, so a diagonal drag turns along the diagonal.
+  const double w = double(state_.settings.width);
+  const double yaw = -dx / w * kTurnPerWidth, pitch = -dy / w * kTurnPerWidth;
+  glm::dvec3 offset = c.position - c.target;
+  glm::dvec3 up = f.up;
+  offset = rotate(offset, f.up, yaw);
+  const glm::dvec3 right = rotate(f.right, f.up, yaw);
+  offset = rotate(offset, right, pitch);
+  up = rotate(up, right, pitch);
+  c.position = c.target + offset;
+  c.up = up;
+}
+
+// A directional light turns as if dragged on a sphere around the volume, about the view's up and
+// right axes; a point light moves in the plane through it parallel to the image.
+void ViewController::turn_light(double dx, double dy) {
+  if (state_.lights.empty()) return;
+  Light& l = state_.lights.front();
+  const Frame f = camera_frame(state_.camera);
+  const bool camera_space = l.space == LightSpace::Camera;
+  const glm::dvec3 up = camera_space ? glm::dvec3(0, 1, 0) : f.up;
+  const glm::dvec3 right = camera_space ? glm::dvec3(1, 0, 0) : f.right;
+  const double w = double(state_.settings.width);
+  if (l.type == LightType::Directional) {
+    glm::dvec3 d = rotate(l.direction, up, dx / w * kTurnPerWidth);
+    d = rotate(d, right, dy / w * kTurnPerWidth);
+    l.direction = d;
+  } else {
+    const double s = world_per_pixel(state_.camera, state_.settings.height);
+    l.position += (right * dx - up * dy) * s;
+  }
+}
+
+void ViewController::pan(double dx, double dy) {
+  Camera& c = state_.camera;
+  const Frame f = camera_frame(c);
+  const glm::dvec3 shift = (-f.right * dx + f.up * dy) * world_per_pixel(c, state_.settings.height);
+  c.position += shift;
+  c.target += shift;
+}
+
+void ViewController::zoom(double factor) {
+  Camera& c = state_.camera;
+  if (c.projection == Projection::Orthographic) {
+    c.ortho_height *= factor;
+    return;
+  }
+  c.position = c.target + (c.position - c.target) * factor;
+}
+
+Effect ViewController::apply(const InputEvent& e) {
+  Effect effect;
+  const ViewState before = state_;
+  switch (e.type) {
+    case InputEvent::Type::Press:
+      dragging_ = e.button;
+      light_drag_ = e.shift && e.button == Button::Left;
+      last_x_ = e.x;
+      last_y_ = e.y;
+      break;
+    case InputEvent::Type::Release:
+      if (dragging_ == e.button) dragging_.reset();
+      break;
+    case InputEvent::Type::Move: {
+      const double dx = e.x - last_x_, dy = e.y - last_y_;
+      last_x_ = e.x;
+      last_y_ = e.y;
+      if (!dragging_ || (dx == 0.0 && dy == 0.0)) break;
+      if (*dragging_ == Button::Left && light_drag_) {
+        turn_light(dx, dy);
+        effect.message = "light";
+      } else if (*dragging_ == Button::Left) {
+        orbit(dx, dy);
+      } else if (*dragging_ == Button::Middle) {
+        pan(dx, dy);
+      } else {
+        zoom(std::exp(2.0 * dy / double(state_.settings.height)));
+      }
+      break;
+    }
+    case InputEvent::Type::Scroll:
+      zoom(std::pow(kZoomPerStep, e.scroll));
+      break;
+    case InputEvent::Type::Resize:
+      state_.settings.width = e.width;
+      state_.settings.height = e.height;
+      effect.message = "window " + std::to_string(e.width) + "x" + std::to_string(e.height);
+      break;
+    case InputEvent::Type::Minimize: effect.minimized = true; break;
+    case InputEvent::Type::Restore: effect.minimized = false; break;
+    case InputEvent::Type::Close: effect.quit = true; break;
+    case InputEvent::Type::Key: {
+      const std::string& k = e.key;
+      RenderSettings& s = state_.settings;
+      if (k.size() == 1 && k[0] >= '1' && k[0] <= '6') {
+        const View v = view_for_key(k[0] - '0', oriented_);
+        auto camera = camera_for_view_(v, state_.camera);
+        if (camera.ok()) state_.camera = *camera;
+        effect.message = std::string("view ") + to_string(v);
+      } else if (k == "t") {
+        const auto all = all_techniques();
+        const auto at = std::find(all.begin(), all.end(), s.technique);
+        s.technique = at == all.end() || at + 1 == all.end() ? all.front() : *(at + 1);
+        // A lit technique without a light gets the default key light, as a scene without one does.
+        if (is_lit(s.technique) && state_.lights.empty()) state_.lights.push_back(camera_key_light());
+        effect.message = std::string("technique ") + to_string(s.technique);
+      } else if (k == "p") {
+        static constexpr Precision kCycle[] = {Precision::Auto, Precision::Float16, Precision::Float32,
+                                               Precision::Unorm8};
+        int at = 0;
+        while (at < 4 && kCycle[at] != s.precision) ++at;
+        s.precision = kCycle[(at + 1) % 4];
+        effect.message = std::string("precision ") + to_string(s.precision);
+      } else if (k == "+" || k == "-") {
+        s.sample_distance_world = 0.0;  // the slice count governs from here on
+        const double n = k == "+" ? std::ceil(s.slices * kSliceStep) : std::floor(s.slices / kSliceStep);
+        s.slices = int(std::clamp(n, double(kMinSlices), double(RenderSettings::kMaxSlices)));
+        effect.message = std::to_string(s.slices) + " slices";
+      } else if (k == "s") {
+        effect.screenshot = true;
+      } else if (k == "r") {
+        // Back to the start, at the window's current size.
+        const int w = s.width, h = s.height;
+        state_ = initial_;
+        state_.settings.width = w;
+        state_.settings.height = h;
+        effect.message = "reset";
+      } else if (k == "q") {
+        effect.quit = true;
+      }
+      break;
+    }
+  }
+  if (!(state_ == before)) canonicalise();
+  effect.changed = !(state_ == before);
+  return effect;
+}
+
+}  // namespace vkvol::cli::view

@@ -1,0 +1,185 @@
+// `vkvol view` driven by a replayed recording, offscreen and in a window under Xvfb: which frames
+// a session renders (reduced while input moves, full once it rests), that a screenshot is the
+// image `vkvol render` writes for the printed command, that the window shows exactly the
+// offscreen frames (resized, minimised and closed on the way) with validation silent, and the
+// errors.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "test_support.h"
+
+namespace vkvol {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::vector<std::string> kScene = {"--volume", "demo:cloud?n=32", "--size", "64x48", "--slices", "48",
+                                         "--validate", "--interactive-slices", "16"};
+
+// A drag, a light drag, a screenshot, a resize, input while minimised, a restore, a close, and a
+// key after the close that must not count.
+const char* kEvents = R"({"events": [
+  {"t": 10, "type": "press", "button": "left", "x": 20, "y": 20},
+  {"t": 20, "type": "move", "x": 30, "y": 22},
+  {"t": 30, "type": "move", "x": 40, "y": 25},
+  {"t": 40, "type": "release", "button": "left", "x": 40, "y": 25},
+  {"t": 500, "type": "key", "key": "s"},
+  {"t": 600, "type": "resize", "width": 80, "height": 40},
+  {"t": 900, "type": "minimize"},
+  {"t": 950, "type": "press", "button": "left", "x": 20, "y": 20, "shift": true},
+  {"t": 960, "type": "move", "x": 5, "y": 30},
+  {"t": 970, "type": "release", "button": "left", "x": 5, "y": 30},
+  {"t": 1000, "type": "restore"},
+  {"t": 1300, "type": "close"},
+  {"t": 1400, "type": "key", "key": "+"}
+]})";
+
+struct FrameRow {
+  std::string kind;
+  int width = 0, height = 0, slices = 0;
+  double t = 0.0;
+};
+
+std::vector<FrameRow> frame_rows(const std::string& csv_path) {
+  std::ifstream in(csv_path);
+  std::string line;
+  std::getline(in, line);  // header
+  std::vector<FrameRow> rows;
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::string field;
+    std::vector<std::string> f;
+    while (std::getline(ss, field, ',')) f.push_back(field);
+    if (f.size() < 7) continue;
+    rows.push_back({f[2], std::stoi(f[3]), std::stoi(f[4]), std::stoi(f[5]), std::stod(f[1])});
+  }
+  return rows;
+}
+
+// The "vkvol render ..." part of the screenshot line, its -o pointed elsewhere.
+std::string render_command_of(const std::string& out, const std::string& new_output) {
+  const std::size_t at = out.find(": vkvol render ");
+  if (at == std::string::npos) return "";
+  std::string cmd = out.substr(at + 15, out.find('\n', at) - (at + 15));
+  const std::size_t o = cmd.rfind(" -o ");
+  return test::shell_quote(test::cli_path()) + " render --quiet " + cmd.substr(0, o) + " -o " +
+         test::shell_quote(new_output);
+}
+
+test::CommandResult view(const test::TempDir& dir, const std::string& frames, bool window) {
+  std::ofstream(dir.file("events.json")) << kEvents;
+  std::string line = test::shell_quote(test::cli_path()) + " view";
+  for (const std::string& a : kScene) line += " " + test::shell_quote(a);
+  line += " --events " + test::shell_quote(dir.file("events.json")) + " --frames " + test::shell_quote(dir.file(frames)) +
+          " --screenshot " + test::shell_quote(dir.file(frames + "_shot_%d.exr")) + " --exr-float";
+  if (!window) return test::run_command(line + " --offscreen");
+  // A screen larger than any size the recording asks for, and a private display.
+  return test::run_command("xvfb-run -a -s '-screen 0 640x480x24' " + line);
+}
+
+TEST(View, OffscreenReplayRendersReducedWhileInputMovesAndFullOnceItRests) {
+  test::TempDir dir;
+  const auto r = view(dir, "frames", false);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::vector<FrameRow> rows = frame_rows(dir.file("frames/frames.csv"));
+  // Full at start; one interactive frame per moving batch; full 200 ms after the drag; the resize
+  // is a change; nothing while minimised; full on restore; nothing after the close.
+  const std::vector<std::string> kinds = {"full", "interactive", "interactive", "full", "interactive", "full", "full"};
+  ASSERT_EQ(rows.size(), kinds.size()) << test::read_text(dir.file("frames/frames.csv"));
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    EXPECT_EQ(rows[i].kind, kinds[i]) << "frame " << i;
+    EXPECT_EQ(rows[i].slices, kinds[i] == "full" ? 48 : 16) << "frame " << i;
+    EXPECT_TRUE(fs::exists(dir.file("frames/frame_000" + std::to_string(i) + ".png"))) << i;
+  }
+  EXPECT_EQ(rows[3].t, 230.0) << "the refinement falls 200 ms after the last move (the release changes nothing)";
+  EXPECT_EQ(rows[4].width, 80);
+  EXPECT_EQ(rows[4].height, 40);
+  EXPECT_EQ(rows[6].t, 1000.0);
+  EXPECT_FALSE(fs::exists(dir.file("frames/frame_0007.png")));
+  EXPECT_NE(r.err.find("3 interactive frames"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("4 full frames"), std::string::npos) << r.err;
+}
+
+TEST(View, ScreenshotIsTheImageVkvolRenderWritesForThePrintedCommand) {
+  test::TempDir dir;
+  const auto r = view(dir, "frames", false);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_TRUE(fs::exists(dir.file("frames_shot_1.exr"))) << r.out;
+  const std::string command = render_command_of(r.out, dir.file("render.exr"));
+  ASSERT_FALSE(command.empty()) << r.out;
+  const auto rendered = test::run_command(command);
+  ASSERT_EQ(rendered.exit_code, 0) << command << "\n" << rendered.err;
+  EXPECT_EQ(test::read_text(dir.file("render.exr")), test::read_text(dir.file("frames_shot_1.exr")))
+      << "bit for bit: " << command;
+  // The drag moved the camera: the screenshot is not the starting view.
+  EXPECT_NE(command.find("--camera-pos"), std::string::npos);
+}
+
+// The same recording in a window: swapchain, blit and present, the window resized, minimised,
+// restored and closed by the replay, validation (with synchronization validation) silent; every
+// frame and the screenshot identical to the offscreen replay's.
+TEST(View, WindowShowsExactlyTheOffscreenFrames) {
+  ASSERT_EQ(test::run_command("command -v xvfb-run").exit_code, 0) << "xvfb-run is needed (tools/setup.sh installs xvfb)";
+  test::TempDir dir;
+  const auto off = view(dir, "off", false);
+  ASSERT_EQ(off.exit_code, 0) << off.err;
+  const auto win = view(dir, "win", true);
+  ASSERT_EQ(win.exit_code, 0) << win.err;
+  EXPECT_EQ(win.err.find("validation"), std::string::npos) << win.err;
+  EXPECT_NE(win.err.find("swapchain made"), std::string::npos) << win.err;
+  EXPECT_EQ(win.err.find("swapchain made 1 times"), std::string::npos) << "the resize recreates it: " << win.err;
+  const auto rows = frame_rows(dir.file("win/frames.csv"));
+  ASSERT_EQ(rows.size(), frame_rows(dir.file("off/frames.csv")).size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const std::string name = "frame_000" + std::to_string(i) + ".png";
+    EXPECT_EQ(test::read_text(dir.file("win/" + name)), test::read_text(dir.file("off/" + name))) << name;
+  }
+  EXPECT_EQ(test::read_text(dir.file("win_shot_1.exr")), test::read_text(dir.file("off_shot_1.exr")));
+}
+
+TEST(View, NoDisplayIsOneClearLineBeforeAnythingLoads) {
+  const auto r = test::run_command("env -u DISPLAY -u WAYLAND_DISPLAY " + test::shell_quote(test::cli_path()) +
+                                   " view --volume 'demo:cloud?n=32'");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("vkvol: error: vkvol view: cannot open a window: no display"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("xvfb-run"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+TEST(View, BadInputIsRefused) {
+  test::TempDir dir;
+  std::ofstream(dir.file("bad.json")) << R"({"events": [{"t": 0, "type": "press", "button": "left", "x": 1}]})";
+  const std::string cloud = "demo:cloud?n=32";
+  struct Case {
+    std::vector<std::string> args;
+    int exit_code;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {{"view", "--volume", cloud, "--offscreen"}, 2, "--offscreen needs --events"},
+      {{"view", "--volume", cloud, "--offscreen", "--events", dir.file("bad.json")}, 1, "event 0: \"y\""},
+      {{"view", "--volume", cloud, "--offscreen", "--events", dir.file("none.json")}, 1, "cannot read events file"},
+      {{"view", "--volume", cloud, "--events", dir.file("bad.json"), "--record", dir.file("r.json")}, 2, "give one"},
+      {{"view", "--volume", cloud, "--screenshot", dir.file("shot.png")}, 2, "--screenshot"},
+      {{"view", "--volume", cloud, "--screenshot", dir.file("shot_%d.tiff")}, 2, "unsupported extension"},
+      {{"view", "--volume", cloud, "--frame-budget", "0"}, 2, "--frame-budget: must be > 0"},
+      {{"view", "--volume", cloud, "--interactive-downscale", "5"}, 2, "--interactive-downscale"},
+      {{"view", "--volume", cloud, "-o", dir.file("x.png")}, 2, "unknown"},
+      {{"view", "--volume", cloud, "--orbit", "3"}, 2, "unknown"},
+      {{"view", "--volume", cloud, "--supersample", "2"}, 2, "--supersample"},
+  };
+  for (const Case& c : cases) {
+    const auto r = test::run_vkvol(c.args);
+    EXPECT_EQ(r.exit_code, c.exit_code) << c.args.back() << ": " << r.err;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(fs::exists(dir.file("r.json")));
+}
+
+}  // namespace
+}  // namespace vkvol
