@@ -43,6 +43,9 @@ InputEvent key(const std::string& k) {
 
 ViewState start_state() {
   ViewState s;
+  s.tf.points = {{0.0, {1.0, 0.0, 0.0}, 0.0, std::nullopt},
+                 {0.5, {0.0, 1.0, 0.0}, 0.5, std::nullopt},
+                 {1.0, {0.0, 0.0, 1.0}, 1.0, glm::dvec3(0.2)}};
   s.camera.position = {0.0, 0.0, 4.0};
   s.camera.target = {0.0, 0.0, 0.0};
   s.camera.up = {0.0, 1.0, 0.0};
@@ -62,7 +65,13 @@ ViewController controller(ViewState s = start_state(), bool oriented = false) {
     out.position = c.target + glm::dvec3(v == View::PlusX ? 5.0 : -5.0, 0.0, 0.0);
     return out;
   };
-  return ViewController(std::move(s), for_view, [](const Camera& c, double) { return c; }, oriented);
+  auto preset = [](const std::string& name) -> Result<TransferFunction> {
+    if (name != "grey") return make_error(ErrorCode::InvalidArgument, "unknown preset '" + name + "'");
+    TransferFunction tf;
+    tf.points = {{0.0, glm::dvec3(0.5), 0.0, std::nullopt}, {1.0, glm::dvec3(0.5), 0.3, std::nullopt}};
+    return tf;
+  };
+  return ViewController(std::move(s), for_view, [](const Camera& c, double) { return c; }, oriented, preset);
 }
 
 void drag(ViewController& c, double dx, double dy, Button b = Button::Left, bool shift = false) {
@@ -84,6 +93,23 @@ TEST(ViewEvents, RecordingParsesBackToItself) {
   resize.width = 320;
   resize.height = 200;
   events.push_back(resize);
+  InputEvent edit;
+  edit.type = Type::Edit;
+  edit.what = "tf-point";
+  edit.index = 2;
+  edit.value = 0.25;
+  edit.alpha = 0.125;
+  events.push_back(edit);
+  edit = InputEvent{};
+  edit.type = Type::Edit;
+  edit.what = "light-color";
+  edit.color = {0.1, 0.2, 0.3};
+  events.push_back(edit);
+  edit = InputEvent{};
+  edit.type = Type::Edit;
+  edit.what = "tf-save";
+  edit.name = "my tf.json";
+  events.push_back(edit);
   for (Type t : {Type::Minimize, Type::Restore, Type::Close}) {
     InputEvent e;
     e.type = t;
@@ -104,6 +130,11 @@ TEST(ViewEvents, ErrorsNameTheEventAndTheField) {
       {R"({"events": [{"t": 0, "type": "key", "key": "F13"}]})", "unknown key \"F13\""},
       {R"({"events": [{"t": 0, "type": "resize", "width": 0, "height": 10}]})", "\"width\" and \"height\""},
       {R"({"events": [{"t": 0, "type": "close", "colour": 1}]})", "unknown key \"colour\""},
+      {R"({"events": [{"t": 0, "type": "edit", "what": "tf-wiggle"}]})", "unknown edit \"tf-wiggle\""},
+      {R"({"events": [{"t": 0, "type": "edit", "what": "tf-point", "index": 1, "value": 2}]})", "\"alpha\""},
+      {R"({"events": [{"t": 0, "type": "edit", "what": "tf-remove", "index": -1}]})", "\"index\""},
+      {R"({"events": [{"t": 0, "type": "edit", "what": "light-color", "color": [1, 2]}]})", "\"color\""},
+      {R"({"events": [{"t": 0, "type": "edit", "what": "tf-preset"}]})", "\"name\""},
       {R"({"events": {}})", "\"events\" array"},
       {R"({"events": [)", "not JSON"},
   };
@@ -235,9 +266,95 @@ TEST(ViewController, Keys) {
 
   EXPECT_TRUE(c.apply(key("s")).screenshot);
   EXPECT_TRUE(c.apply(key("q")).quit);
+  EXPECT_TRUE(c.apply(key("h")).toggle_panel);
   InputEvent close;
   close.type = Type::Close;
   EXPECT_TRUE(c.apply(close).quit);
+}
+
+InputEvent edit(const std::string& what, int index = 0, double value = 0.0, double alpha = 0.0,
+                glm::dvec3 color = glm::dvec3(0.0), std::string name = "") {
+  InputEvent e;
+  e.type = Type::Edit;
+  e.what = what;
+  e.index = index;
+  e.value = value;
+  e.alpha = alpha;
+  e.color = color;
+  e.name = std::move(name);
+  return e;
+}
+
+// Each panel edit changes what it names; an edit that cannot apply leaves the state and says why.
+TEST(ViewController, PanelEdits) {
+  auto c = controller();
+  const ViewState before = c.state();
+  EXPECT_TRUE(c.apply(edit("tf-point", 1, 0.7, 0.25)).changed);
+  EXPECT_EQ(c.state().tf.points[1].value, 0.7);
+  EXPECT_EQ(c.state().tf.points[1].alpha, 0.25);
+  c.apply(edit("tf-point", 1, 5.0, 2.0));
+  EXPECT_EQ(c.state().tf.points[1].value, 1.0) << "a point stays between its neighbours";
+  EXPECT_EQ(c.state().tf.points[1].alpha, 1.0);
+
+  auto a = controller();
+  a.apply(edit("tf-add", 0, 0.75, 0.4));
+  ASSERT_EQ(a.state().tf.points.size(), 4u);
+  EXPECT_EQ(a.state().tf.points[2].value, 0.75);
+  EXPECT_EQ(a.state().tf.points[2].color, glm::dvec3(0.0, 0.5, 0.5)) << "the colour the function had there";
+  ASSERT_TRUE(a.state().tf.points[2].transport.has_value());
+  EXPECT_NEAR(a.state().tf.points[2].transport->x, 0.5 * 0.5 + 0.5 * 0.2, 1e-12);
+  a.apply(edit("tf-color", 0, 0, 0, {0.5, 2.0, -1.0}));
+  EXPECT_EQ(a.state().tf.points[0].color, glm::dvec3(0.5, 1.0, 0.0));
+  EXPECT_TRUE(a.apply(edit("tf-remove", 2)).changed);
+  EXPECT_EQ(a.state().tf.points.size(), 3u);
+  EXPECT_EQ(a.state().tf.points[2], before.tf.points[2]);
+  a.apply(edit("tf-remove", 0));
+  const auto refused = a.apply(edit("tf-remove", 0));
+  EXPECT_FALSE(refused.changed);
+  EXPECT_NE(refused.message.find("at least two points"), std::string::npos) << refused.message;
+  const auto no_point = a.apply(edit("tf-point", 7, 0.1, 0.1));
+  EXPECT_FALSE(no_point.changed);
+  EXPECT_NE(no_point.message.find("no control point 7"), std::string::npos) << no_point.message;
+
+  auto p = controller();
+  EXPECT_TRUE(p.apply(edit("tf-preset", 0, 0, 0, {}, "grey")).changed);
+  EXPECT_EQ(p.state().tf.points.size(), 2u);
+  EXPECT_NE(p.apply(edit("tf-preset", 0, 0, 0, {}, "plaid")).message.find("unknown preset"), std::string::npos);
+  const auto save = p.apply(edit("tf-save", 0, 0, 0, {}, "out.json"));
+  EXPECT_FALSE(save.changed);
+  EXPECT_EQ(save.save_tf, std::optional<std::string>("out.json"));
+
+  auto l = controller();
+  l.apply(edit("light-color", 0, 0, 0, {0.1, 0.2, 0.3}));
+  l.apply(edit("light-intensity", 0, 7.5));
+  l.apply(edit("phase-g", 0, 1.5));
+  l.apply(edit("surface-weight", 0, 0.4));
+  l.apply(edit("blur-angle", 0, 30.0));
+  EXPECT_EQ(l.state().lights[0].color, glm::dvec3(0.1, 0.2, 0.3));
+  EXPECT_EQ(l.state().lights[0].intensity, 7.5);
+  EXPECT_EQ(l.state().settings.phase_g, 0.99);
+  EXPECT_EQ(l.state().tf.surface.weight, 0.4);
+  EXPECT_EQ(l.state().tf.indirect.blur_angle_deg, 30.0);
+  ViewState physical = start_state();
+  physical.tf.indirect.model = IndirectModel::Physical;
+  auto ph = controller(physical);
+  EXPECT_FALSE(ph.apply(edit("blur-angle", 0, 30.0)).changed);
+
+  // A clip plane through the target keeps the far side: the eye's half is cut away.
+  auto k = controller();
+  k.apply(edit("clip-add"));
+  ASSERT_EQ(k.state().settings.clip_planes.size(), 1u);
+  const ClipPlane plane = k.state().settings.clip_planes[0];
+  EXPECT_LT(plane.distance(k.state().camera.position), 0.0);
+  EXPECT_GT(plane.distance(glm::dvec3(0.0, 0.0, -1.0)), 0.0);
+  EXPECT_EQ(plane.distance(k.state().camera.target), 0.0);
+  k.apply(edit("clip-offset", 0, 0.5));
+  EXPECT_EQ(k.state().settings.clip_planes[0].offset, 0.5);
+  EXPECT_FALSE(k.apply(edit("clip-offset", 3, 0.5)).changed);
+  k.apply(edit("clip-remove", 0));
+  EXPECT_TRUE(k.state().settings.clip_planes.empty());
+  for (int i = 0; i < RenderSettings::kMaxClipPlanes; ++i) k.apply(edit("clip-add"));
+  EXPECT_FALSE(k.apply(edit("clip-add")).changed);
 }
 
 TEST(ViewController, MovesWithoutAButtonChangeNothing) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "test_support.h"
+#include "vkvol/transfer_function.h"
 
 namespace vkvol {
 namespace {
@@ -21,13 +22,18 @@ namespace fs = std::filesystem;
 const std::vector<std::string> kScene = {"--volume", "demo:cloud?n=32", "--size", "64x48", "--slices", "48",
                                          "--validate", "--interactive-slices", "16"};
 
-// A drag, a light drag, a screenshot, a resize, input while minimised, a restore, a close, and a
-// key after the close that must not count.
+// A drag, panel edits (a transfer-function point added and recoloured, the light brighter, a clip
+// plane), a screenshot, a resize, input while minimised, a restore, a close, and a key after the
+// close that must not count.
 const char* kEvents = R"({"events": [
   {"t": 10, "type": "press", "button": "left", "x": 20, "y": 20},
   {"t": 20, "type": "move", "x": 30, "y": 22},
   {"t": 30, "type": "move", "x": 40, "y": 25},
   {"t": 40, "type": "release", "button": "left", "x": 40, "y": 25},
+  {"t": 450, "type": "edit", "what": "tf-add", "value": 0.5, "alpha": 0.9},
+  {"t": 450, "type": "edit", "what": "tf-color", "index": 0, "color": [0.2, 0.5, 1.0]},
+  {"t": 450, "type": "edit", "what": "light-intensity", "value": 20},
+  {"t": 450, "type": "edit", "what": "clip-add"},
   {"t": 500, "type": "key", "key": "s"},
   {"t": 600, "type": "resize", "width": 80, "height": 40},
   {"t": 900, "type": "minimize"},
@@ -87,9 +93,11 @@ TEST(View, OffscreenReplayRendersReducedWhileInputMovesAndFullOnceItRests) {
   const auto r = view(dir, "frames", false);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::vector<FrameRow> rows = frame_rows(dir.file("frames/frames.csv"));
-  // Full at start; one interactive frame per moving batch; full 200 ms after the drag; the resize
-  // is a change; nothing while minimised; full on restore; nothing after the close.
-  const std::vector<std::string> kinds = {"full", "interactive", "interactive", "full", "interactive", "full", "full"};
+  // Full at start; one interactive frame per moving batch; full 200 ms after the drag; the edits
+  // and the resize are changes (the screenshot is not); nothing while minimised; full on restore;
+  // nothing after the close.
+  const std::vector<std::string> kinds = {"full",        "interactive", "interactive", "full",
+                                          "interactive", "interactive", "full",        "full"};
   ASSERT_EQ(rows.size(), kinds.size()) << test::read_text(dir.file("frames/frames.csv"));
   for (std::size_t i = 0; i < rows.size(); ++i) {
     EXPECT_EQ(rows[i].kind, kinds[i]) << "frame " << i;
@@ -97,11 +105,12 @@ TEST(View, OffscreenReplayRendersReducedWhileInputMovesAndFullOnceItRests) {
     EXPECT_TRUE(fs::exists(dir.file("frames/frame_000" + std::to_string(i) + ".png"))) << i;
   }
   EXPECT_EQ(rows[3].t, 230.0) << "the refinement falls 200 ms after the last move (the release changes nothing)";
-  EXPECT_EQ(rows[4].width, 80);
-  EXPECT_EQ(rows[4].height, 40);
-  EXPECT_EQ(rows[6].t, 1000.0);
-  EXPECT_FALSE(fs::exists(dir.file("frames/frame_0007.png")));
-  EXPECT_NE(r.err.find("3 interactive frames"), std::string::npos) << r.err;
+  EXPECT_EQ(rows[4].width, 64);
+  EXPECT_EQ(rows[5].width, 80);
+  EXPECT_EQ(rows[5].height, 40);
+  EXPECT_EQ(rows[7].t, 1000.0);
+  EXPECT_FALSE(fs::exists(dir.file("frames/frame_0008.png")));
+  EXPECT_NE(r.err.find("4 interactive frames"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("4 full frames"), std::string::npos) << r.err;
 }
 
@@ -116,8 +125,13 @@ TEST(View, ScreenshotIsTheImageVkvolRenderWritesForThePrintedCommand) {
   ASSERT_EQ(rendered.exit_code, 0) << command << "\n" << rendered.err;
   EXPECT_EQ(test::read_text(dir.file("render.exr")), test::read_text(dir.file("frames_shot_1.exr")))
       << "bit for bit: " << command;
-  // The drag moved the camera: the screenshot is not the starting view.
-  EXPECT_NE(command.find("--camera-pos"), std::string::npos);
+  // The drag moved the camera and the panel edited the function, the light and the clipping: the
+  // command says so, with the edited function saved beside the screenshot.
+  for (const char* flag : {"--camera-pos", "--tf", "--light-intensity 20", "--clip"})
+    EXPECT_NE(command.find(flag), std::string::npos) << flag << ": " << command;
+  auto saved = TransferFunction::load(dir.file("frames_shot_1.tf.json"));
+  ASSERT_TRUE(saved.ok()) << saved.error().message;
+  EXPECT_EQ(saved->points.front().color, glm::dvec3(0.2, 0.5, 1.0));
 }
 
 // The same recording in a window: swapchain, blit and present, the window resized, minimised,
@@ -137,6 +151,7 @@ TEST(View, WindowShowsExactlyTheOffscreenFrames) {
   ASSERT_EQ(rows.size(), frame_rows(dir.file("off/frames.csv")).size());
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const std::string name = "frame_000" + std::to_string(i) + ".png";
+    ASSERT_TRUE(fs::exists(dir.file("win/" + name))) << name;
     EXPECT_EQ(test::read_text(dir.file("win/" + name)), test::read_text(dir.file("off/" + name))) << name;
   }
   EXPECT_EQ(test::read_text(dir.file("win_shot_1.exr")), test::read_text(dir.file("off_shot_1.exr")));

@@ -225,3 +225,30 @@ TEST(TransferFunctionJson, LoadReadsAFileAndReportsMissingOnes) {
 
 }  // namespace
 }  // namespace vkvol
+
+namespace vkvol {
+namespace {
+
+// What the viewer saves reads back as the same function, every number to the last bit.
+TEST(TransferFunctionJson, WritesWhatItReadsBack) {
+  TransferFunction tf;
+  tf.reference_length = 1.0 / 3.0;
+  tf.points = {{0.1 + 0.2, {1.0 / 7.0, 0.5, 1.0}, 0.0, std::nullopt},
+               {0.5, {0.25, 2.0 / 3.0, 0.0}, 1e-9, glm::dvec3(0.9, 0.6, 1.0 / 9.0)},
+               {1.0 + 1e-15, {1.0, 1.0, 1.0}, 1.0, std::nullopt}};
+  tf.surface = {0.7, 0.125, 3.5, 0.4, 12.0};
+  tf.indirect = {IndirectModel::Kniss, 33.3, 0.07, BlurRule::PerSlice};
+  auto back = TransferFunction::from_json(tf.to_json(), "saved.json");
+  ASSERT_TRUE(back.ok()) << back.error().message << "\n" << tf.to_json();
+  EXPECT_EQ(*back, tf);
+
+  tf.normalized = true;
+  tf.indirect = IndirectLight{};
+  tf.indirect.model = IndirectModel::Physical;
+  back = TransferFunction::from_json(tf.to_json(), "saved.json");
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_EQ(*back, tf);
+}
+
+}  // namespace
+}  // namespace vkvol

@@ -19,15 +19,42 @@ constexpr TypeName kTypes[] = {{InputEvent::Type::Press, "press"},       {InputE
                                {InputEvent::Type::Move, "move"},         {InputEvent::Type::Scroll, "scroll"},
                                {InputEvent::Type::Key, "key"},           {InputEvent::Type::Resize, "resize"},
                                {InputEvent::Type::Minimize, "minimize"}, {InputEvent::Type::Restore, "restore"},
-                               {InputEvent::Type::Close, "close"}};
+                               {InputEvent::Type::Close, "close"},       {InputEvent::Type::Edit, "edit"}};
 constexpr const char* kButtons[] = {"left", "middle", "right"};
-constexpr const char* kKeys[] = {"1", "2", "3", "4", "5", "6", "t", "p", "+", "-", "s", "r", "q"};
+constexpr const char* kKeys[] = {"1", "2", "3", "4", "5", "6", "t", "p", "+", "-", "s", "r", "q", "h"};
+
+// Each edit kind and the fields it reads.
+struct EditKind {
+  const char* what;
+  bool index, value, alpha, color, name;
+};
+constexpr EditKind kEdits[] = {
+    {"tf-point", true, true, true, false, false},  {"tf-color", true, false, false, true, false},
+    {"tf-add", false, true, true, false, false},   {"tf-remove", true, false, false, false, false},
+    {"tf-preset", false, false, false, false, true}, {"tf-save", false, false, false, false, true},
+    {"light-color", false, false, false, true, false}, {"light-intensity", false, true, false, false, false},
+    {"phase-g", false, true, false, false, false}, {"blur-angle", false, true, false, false, false},
+    {"surface-weight", false, true, false, false, false}, {"clip-add", false, false, false, false, false},
+    {"clip-offset", true, true, false, false, false}, {"clip-remove", true, false, false, false, false},
+};
+constexpr const char* kEditNames[] = {"tf-point",    "tf-color",        "tf-add",      "tf-remove", "tf-preset",
+                                      "tf-save",     "light-color",     "light-intensity", "phase-g",
+                                      "blur-angle",  "surface-weight",  "clip-add",    "clip-offset", "clip-remove"};
+static_assert(std::size(kEditNames) == std::size(kEdits));
+
+const EditKind* edit_kind(const std::string& what) {
+  for (const EditKind& k : kEdits)
+    if (what == k.what) return &k;
+  return nullptr;
+}
 
 bool has_position(InputEvent::Type t) {
   return t == InputEvent::Type::Press || t == InputEvent::Type::Release || t == InputEvent::Type::Move;
 }
 
 }  // namespace
+
+std::span<const char* const> edit_kinds() { return kEditNames; }
 
 const char* to_string(InputEvent::Type type) {
   for (const TypeName& t : kTypes)
@@ -59,7 +86,8 @@ Result<std::vector<InputEvent>> parse_events(const std::string& json_text, const
     };
     InputEvent ev;
     for (const auto& [key, _] : e.items()) {
-      static const char* known[] = {"t", "type", "button", "shift", "x", "y", "scroll", "key", "width", "height"};
+      static const char* known[] = {"t",      "type",  "button", "shift", "x",    "y",    "scroll", "key",
+                                    "width",  "height", "what", "index", "value", "alpha", "color", "name"};
       bool ok = false;
       for (const char* k : known) ok = ok || key == k;
       if (!ok) return bad("unknown key \"" + key + "\"");
@@ -116,6 +144,37 @@ Result<std::vector<InputEvent>> parse_events(const std::string& json_text, const
       ev.width = int(w);
       ev.height = int(h);
     }
+    if (ev.type == InputEvent::Type::Edit) {
+      if (!e.contains("what") || !e["what"].is_string()) return bad("\"what\" must be a string");
+      ev.what = e["what"].get<std::string>();
+      const EditKind* kind = edit_kind(ev.what);
+      if (!kind) {
+        std::string names;
+        for (const char* n : kEditNames) names += (names.empty() ? "" : ", ") + std::string(n);
+        return bad("unknown edit \"" + ev.what + "\" (expected " + names + ")");
+      }
+      if (kind->index) {
+        double i = 0.0;
+        VKVOL_TRY(number("index", i));
+        if (i < 0 || i > 1e6 || i != std::floor(i)) return bad("\"index\" must be a whole number >= 0");
+        ev.index = int(i);
+      }
+      if (kind->value) VKVOL_TRY(number("value", ev.value));
+      if (kind->alpha) VKVOL_TRY(number("alpha", ev.alpha));
+      if (kind->color) {
+        if (!e.contains("color") || !e["color"].is_array() || e["color"].size() != 3) return bad("\"color\" must be [r, g, b]");
+        for (int c = 0; c < 3; ++c) {
+          if (!e["color"][std::size_t(c)].is_number()) return bad("\"color\" must be [r, g, b]");
+          ev.color[c] = e["color"][std::size_t(c)].get<double>();
+          if (!std::isfinite(ev.color[c])) return bad("\"color\" must be finite");
+        }
+      }
+      if (kind->name) {
+        if (!e.contains("name") || !e["name"].is_string() || e["name"].get<std::string>().empty())
+          return bad("\"name\" must be a non-empty string");
+        ev.name = e["name"].get<std::string>();
+      }
+    }
     events.push_back(ev);
   }
   return events;
@@ -150,6 +209,16 @@ std::string events_json(const std::vector<InputEvent>& events) {
     if (ev.type == InputEvent::Type::Resize) {
       e["width"] = ev.width;
       e["height"] = ev.height;
+    }
+    if (ev.type == InputEvent::Type::Edit) {
+      e["what"] = ev.what;
+      if (const EditKind* kind = edit_kind(ev.what)) {
+        if (kind->index) e["index"] = ev.index;
+        if (kind->value) e["value"] = ev.value;
+        if (kind->alpha) e["alpha"] = ev.alpha;
+        if (kind->color) e["color"] = {ev.color.r, ev.color.g, ev.color.b};
+        if (kind->name) e["name"] = ev.name;
+      }
     }
     out += "  " + e.dump() + (i + 1 < events.size() ? ",\n" : "\n");
   }

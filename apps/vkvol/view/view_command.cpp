@@ -18,6 +18,7 @@
 #include "vkvol/engine.h"
 #include "vkvol/image.h"
 #include "vkvol/output.h"
+#include "vkvol/presets.h"
 
 namespace vkvol::cli {
 namespace {
@@ -95,7 +96,7 @@ class Viewer {
   Result<bool> apply(const std::vector<InputEvent>& batch, double t_ms, bool replayed);
   Engine& engine() { return window_ ? window_->engine() : *offscreen_engine_; }
   void update_title(Kind kind, double ms);
-  std::string render_flags(const view::ViewState& s) const;
+  std::string render_flags(const view::ViewState& s, const std::string& tf_file) const;
 
   const ViewOptions& o_;
   LoadedScene* scene_ = nullptr;
@@ -178,8 +179,9 @@ Result<void> Viewer::start() {
     return r.camera;
   };
   const bool oriented = scene_->volume.anatomy.has_value();
-  view::ViewState initial{scene_->resolved.camera, scene_->scene.lights, s};
-  controller_.emplace(initial, camera_for_view, canonical, oriented);
+  auto preset = [this](const std::string& name) -> Result<TransferFunction> { return make_preset(name, scene_->volume); };
+  view::ViewState initial{scene_->resolved.tf, scene_->resolved.camera, scene_->scene.lights, s};
+  controller_.emplace(initial, camera_for_view, canonical, oriented, preset);
   return {};
 }
 
@@ -190,7 +192,7 @@ Result<void> Viewer::choose_reduction() {
   const RenderSettings& full = st.settings;
   const auto timed = [&](const RenderSettings& s, Image* out) -> Result<double> {
     const auto t0 = std::chrono::steady_clock::now();
-    VKVOL_ASSIGN(Image image, engine().render(scene_->resolved.tf, st.camera, st.lights, s));
+    VKVOL_ASSIGN(Image image, engine().render(st.tf, st.camera, st.lights, s));
     if (out) *out = std::move(image);
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   };
@@ -250,9 +252,9 @@ Result<void> Viewer::render(Kind kind, double t_ms) {
   const auto t0 = std::chrono::steady_clock::now();
   std::optional<Image> image;
   if (window_) {
-    VKVOL_ASSIGN(image, window_->show(scene_->resolved.tf, st.camera, st.lights, s, keep, nullptr));
+    VKVOL_ASSIGN(image, window_->show(st.tf, st.camera, st.lights, s, keep, nullptr));
   } else {
-    VKVOL_ASSIGN(Image rendered, engine().render(scene_->resolved.tf, st.camera, st.lights, s));
+    VKVOL_ASSIGN(Image rendered, engine().render(st.tf, st.camera, st.lights, s));
     image = std::move(rendered);
   }
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -271,11 +273,12 @@ Result<void> Viewer::render(Kind kind, double t_ms) {
   return {};
 }
 
-std::string Viewer::render_flags(const view::ViewState& st) const {
+std::string Viewer::render_flags(const view::ViewState& st, const std::string& tf_file) const {
   std::string f;
   const auto add = [&f](const std::string& flag, const std::string& value) {
     f += " " + flag + (value.empty() ? "" : " " + shell_word(value));
   };
+  if (!tf_file.empty()) add("--tf", tf_file);
   const Camera& c = st.camera;
   add("--camera-pos", exact(c.position));
   add("--camera-target", exact(c.target));
@@ -285,12 +288,16 @@ std::string Viewer::render_flags(const view::ViewState& st) const {
     add("--ortho", "");
     add("--ortho-height", exact(c.ortho_height));
   }
-  if (!st.lights.empty()) {
+  const RenderSettings& s = st.settings;
+  if (!st.lights.empty() && is_lit(s.technique)) {
     const Light& l = st.lights.front();
     if (l.type == LightType::Point) add("--light-pos", exact(l.position));
     else add(l.space == LightSpace::Camera ? "--light-camera-dir" : "--light-dir", exact(l.direction));
+    add("--light-color", exact(l.color));
+    add("--light-intensity", exact(l.intensity));
+    add("--phase-g", exact(s.phase_g));
   }
-  const RenderSettings& s = st.settings;
+  for (const ClipPlane& p : s.clip_planes) add("--clip", exact(p.normal) + "," + exact(p.offset));
   add("--size", std::to_string(s.width) + "x" + std::to_string(s.height));
   add("--technique", to_string(s.technique));
   add("--precision", to_string(s.precision));
@@ -303,14 +310,35 @@ Result<void> Viewer::screenshot() {
   const view::ViewState& st = controller_->state();
   VKVOL_ASSIGN(const std::string path, frame_path(o_.screenshot, ++screenshots_));
   VKVOL_TRY(check_output_path(path));
-  VKVOL_ASSIGN(Image image, engine().render(scene_->resolved.tf, st.camera, st.lights, st.settings));
+  VKVOL_ASSIGN(Image image, engine().render(st.tf, st.camera, st.lights, st.settings));
+  // An edited transfer function goes beside the image, so the command below can name it.
+  const bool edited = !(st.tf == scene_->resolved.tf);
+  const std::string tf_file = edited ? (fs::path(path).replace_extension(".tf.json")).string() : "";
+  if (edited) VKVOL_TRY(write_text_file(tf_file, st.tf.to_json()));
   const std::string paths[] = {path};
   VKVOL_TRY(write_images(paths, image, scene_->scene.exr_float ? ExrPixelType::Float : ExrPixelType::Half));
+  // The scene's words, less those the state now says: the transfer function's when it was edited
+  // (the saved file holds all of it) and the clip planes (repeatable: they would add up).
+  std::vector<std::string> kept;
+  const auto restated = [&](const std::string& name) {
+    if (name == "--clip") return true;
+    return edited && (name == "--tf" || name == "--window" || name == "--level" || name == "--surface" ||
+                      name == "--indirect");
+  };
+  for (std::size_t i = 0; i < o_.render_args.size(); ++i) {
+    const std::string& a = o_.render_args[i];
+    const std::string name = a.substr(0, a.find('='));
+    if (restated(name)) {
+      if (name == a) ++i;  // its value is the next word
+      continue;
+    }
+    kept.push_back(a);
+  }
   std::string args;
-  for (const std::string& a : o_.render_args) args += " " + shell_word(a);
+  for (const std::string& a : kept) args += " " + shell_word(a);
   // stdout, one line: the command that writes this image (the same engine, camera and settings).
-  std::cout << "screenshot " << path << ": vkvol render" << args << render_flags(st) << " -o " << shell_word(path)
-            << std::endl;
+  std::cout << "screenshot " << path << ": vkvol render" << args << render_flags(st, tf_file) << " -o "
+            << shell_word(path) << std::endl;
   return {};
 }
 
@@ -330,6 +358,11 @@ Result<bool> Viewer::apply(const std::vector<InputEvent>& batch, double t_ms, bo
       minimized_ = *effect.minimized;
     }
     if (effect.screenshot) VKVOL_TRY(screenshot());
+    if (effect.save_tf) {
+      VKVOL_TRY(write_text_file(*effect.save_tf, controller_->state().tf.to_json()));
+      if (!o_.render.quiet) std::cerr << "vkvol: wrote the transfer function to " << *effect.save_tf << "\n";
+    }
+    if (!effect.message.empty() && effect.message.find(" refused: ") != std::string::npos) warn(effect.message);
     if (effect.quit) return false;
   }
   if (restored) {

@@ -42,12 +42,91 @@ View view_for_key(int key, bool oriented) {
 }
 
 ViewController::ViewController(ViewState initial, std::function<Result<Camera>(View, const Camera&)> camera_for_view,
-                               std::function<Camera(const Camera&, double)> canonical, bool oriented)
+                               std::function<Camera(const Camera&, double)> canonical, bool oriented,
+                               std::function<Result<TransferFunction>(const std::string&)> preset)
     : initial_(std::move(initial)),
       state_(initial_),
       camera_for_view_(std::move(camera_for_view)),
       canonical_(std::move(canonical)),
-      oriented_(oriented) {}
+      oriented_(oriented),
+      preset_(std::move(preset)) {}
+
+std::string ViewController::edit(const InputEvent& e, Effect& effect) {
+  TransferFunction& tf = state_.tf;
+  std::vector<ControlPoint>& pts = tf.points;
+  RenderSettings& s = state_.settings;
+  const auto point_index = [&]() -> bool { return e.index >= 0 && std::size_t(e.index) < pts.size(); };
+  const auto unit = [](glm::dvec3 c) { return glm::clamp(c, glm::dvec3(0.0), glm::dvec3(1.0)); };
+  const std::string& w = e.what;
+  if (w == "tf-point" || w == "tf-color" || w == "tf-remove") {
+    if (!point_index()) return "no control point " + std::to_string(e.index) + " (there are " + std::to_string(pts.size()) + ")";
+    ControlPoint& p = pts[std::size_t(e.index)];
+    if (w == "tf-point") {
+      // A point moves between its neighbours: the function stays sorted.
+      const double lo = e.index > 0 ? pts[std::size_t(e.index) - 1].value : -1e300;
+      const double hi = std::size_t(e.index) + 1 < pts.size() ? pts[std::size_t(e.index) + 1].value : 1e300;
+      p.value = std::clamp(e.value, lo, hi);
+      p.alpha = std::clamp(e.alpha, 0.0, 1.0);
+    } else if (w == "tf-color") {
+      p.color = unit(e.color);
+    } else {
+      if (pts.size() <= 2) return "a transfer function keeps at least two points";
+      pts.erase(pts.begin() + e.index);
+    }
+  } else if (w == "tf-add") {
+    // The new point takes the colour (and transport) the function has there.
+    const auto after = std::upper_bound(pts.begin(), pts.end(), e.value,
+                                        [](double v, const ControlPoint& p) { return v < p.value; });
+    ControlPoint p;
+    p.value = e.value;
+    p.alpha = std::clamp(e.alpha, 0.0, 1.0);
+    if (after == pts.begin() || after == pts.end()) {
+      const ControlPoint& nearest = after == pts.begin() ? pts.front() : pts.back();
+      p.color = nearest.color;
+      p.transport = nearest.transport;
+    } else {
+      const ControlPoint &a = *(after - 1), &b = *after;
+      const double f = b.value > a.value ? (e.value - a.value) / (b.value - a.value) : 0.0;
+      p.color = glm::mix(a.color, b.color, f);
+      if (a.transport || b.transport)
+        p.transport = glm::mix(a.transport.value_or(glm::dvec3(1.0 - a.alpha)), b.transport.value_or(glm::dvec3(1.0 - b.alpha)), f);
+    }
+    pts.insert(after, p);
+  } else if (w == "tf-preset") {
+    if (!preset_) return "no presets here";
+    auto made = preset_(e.name);
+    if (!made.ok()) return made.error().message;
+    tf = *made;
+  } else if (w == "tf-save") {
+    effect.save_tf = e.name;
+  } else if (w == "light-color" || w == "light-intensity") {
+    if (state_.lights.empty()) return "there is no light (a lit technique has one)";
+    Light& l = state_.lights.front();
+    if (w == "light-color") l.color = unit(e.color);
+    else l.intensity = std::clamp(e.value, 0.0, 1e6);
+  } else if (w == "phase-g") {
+    s.phase_g = std::clamp(e.value, -0.99, 0.99);
+  } else if (w == "blur-angle") {
+    if (tf.indirect.model == IndirectModel::Physical) return "the physical model derives its blur from the medium";
+    tf.indirect.blur_angle_deg = std::clamp(e.value, 0.0, 179.0);
+  } else if (w == "surface-weight") {
+    tf.surface.weight = std::clamp(e.value, 0.0, 1.0);
+  } else if (w == "clip-add") {
+    if (int(s.clip_planes.size()) >= RenderSettings::kMaxClipPlanes)
+      return "at most " + std::to_string(RenderSettings::kMaxClipPlanes) + " clip planes";
+    // Through the target, keeping the far side: the near half is cut away, the inside shows.
+    const glm::dvec3 n = state_.camera.view_dir();
+    s.clip_planes.push_back({n, -glm::dot(n, state_.camera.target)});
+  } else if (w == "clip-offset" || w == "clip-remove") {
+    if (e.index < 0 || std::size_t(e.index) >= s.clip_planes.size()) return "no clip plane " + std::to_string(e.index);
+    if (w == "clip-offset") s.clip_planes[std::size_t(e.index)].offset = e.value;
+    else s.clip_planes.erase(s.clip_planes.begin() + e.index);
+  } else {
+    return "unknown edit " + w;
+  }
+  effect.message = w;
+  return "";
+}
 
 void ViewController::canonicalise() {
   state_.camera = canonical_(state_.camera, double(state_.settings.width) / double(state_.settings.height));
@@ -149,6 +228,17 @@ Effect ViewController::apply(const InputEvent& e) {
     case InputEvent::Type::Minimize: effect.minimized = true; break;
     case InputEvent::Type::Restore: effect.minimized = false; break;
     case InputEvent::Type::Close: effect.quit = true; break;
+    case InputEvent::Type::Edit: {
+      const ViewState kept = state_;
+      if (std::string refused = edit(e, effect); !refused.empty()) {
+        state_ = kept;
+        effect.message = e.what + " refused: " + refused;
+      } else if (auto valid = state_.tf.validate(); !valid.ok()) {
+        state_ = kept;
+        effect.message = e.what + " refused: " + valid.error().message;
+      }
+      break;
+    }
     case InputEvent::Type::Key: {
       const std::string& k = e.key;
       RenderSettings& s = state_.settings;
@@ -187,6 +277,8 @@ Effect ViewController::apply(const InputEvent& e) {
         effect.message = "reset";
       } else if (k == "q") {
         effect.quit = true;
+      } else if (k == "h") {
+        effect.toggle_panel = true;
       }
       break;
     }

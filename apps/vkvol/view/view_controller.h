@@ -14,10 +14,12 @@
 #include "vkvol/math.h"
 #include "vkvol/render_settings.h"
 #include "vkvol/scene.h"
+#include "vkvol/transfer_function.h"
 
 namespace vkvol::cli::view {
 
 struct ViewState {
+  TransferFunction tf;
   Camera camera;
   std::vector<Light> lights;  // the first one is the one a light drag moves
   RenderSettings settings;    // the full (refined) frame's; width x height is the window's size
@@ -30,6 +32,8 @@ struct Effect {
   bool screenshot = false;  // write the full frame to the screenshot file
   bool quit = false;
   std::optional<bool> minimized;  // the window was minimised (true) or restored (false)
+  std::optional<std::string> save_tf;  // write the transfer function to this path
+  bool toggle_panel = false;
   std::string message;            // what changed, for the status line ("technique half-angle")
 };
 
@@ -38,8 +42,10 @@ class ViewController {
   // `camera_for_view` gives the camera looking at one side (keys 1-6); `canonical` returns the
   // camera `vkvol render` makes from the same position, target, up and framing (so a screenshot's
   // command line reproduces the frame bit for bit).
+  // `preset` makes a named preset for the volume (the panel's preset list).
   ViewController(ViewState initial, std::function<Result<Camera>(View, const Camera&)> camera_for_view,
-                 std::function<Camera(const Camera&, double aspect)> canonical, bool oriented);
+                 std::function<Camera(const Camera&, double aspect)> canonical, bool oriented,
+                 std::function<Result<TransferFunction>(const std::string&)> preset = {});
 
   Effect apply(const InputEvent& event);
   const ViewState& state() const { return state_; }
@@ -56,11 +62,14 @@ class ViewController {
   void pan(double dx, double dy);
   void zoom(double factor);
   void canonicalise();
+  // A panel edit; the message says why one was refused (and the state is left as it was).
+  std::string edit(const InputEvent& e, Effect& effect);
 
   ViewState initial_, state_;
   std::function<Result<Camera>(View, const Camera&)> camera_for_view_;
   std::function<Camera(const Camera&, double)> canonical_;
   bool oriented_;
+  std::function<Result<TransferFunction>(const std::string&)> preset_;
   std::optional<Button> dragging_;
   bool light_drag_ = false;
   double last_x_ = 0.0, last_y_ = 0.0;

@@ -168,7 +168,7 @@ Result<void> GlfwWindow::create(const WindowOptions& options) {
     self(w)->push(e);
   });
   glfwSetCharCallback(window_, [](GLFWwindow* w, unsigned int c) {
-    static const std::string kKeys = "123456tp+-srq";
+    static const std::string kKeys = "123456tp+-srqh";
     char k = char(c < 128 ? std::tolower(int(c)) : 0);
     if (k == '=') k = '+';  // the unshifted "+" key
     if (k == 0 || kKeys.find(k) == std::string::npos) return;

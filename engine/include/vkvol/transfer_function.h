@@ -108,6 +108,8 @@ class TransferFunction {
 
   // Parses the JSON form (see docs/FORMATS.md). `source` names the file in error messages.
   static Result<TransferFunction> from_json(std::string_view text, std::string_view source);
+  // The JSON form from_json reads back to an equal function (numbers to the last bit).
+  std::string to_json() const;
   // Reads a file in any form vkvol reads (docs/FORMATS.md): its own JSON, a ParaView
   // colour/opacity preset (.json), a 3D Slicer volume property (.vp) or presets file (.xml); an
   // entry of a file holding several is chosen as FILE#NAME. What the file asks for that vkvol does

@@ -204,6 +204,35 @@ Result<TransferFunction> TransferFunction::from_json(std::string_view text, std:
   return transfer_function_from_json(j, json_util::Where{source, ""});
 }
 
+std::string TransferFunction::to_json() const {
+  json_util::Json j;
+  j["reference_length"] = reference_length;
+  j["value_space"] = normalized ? "normalized" : "data";
+  j["points"] = json_util::Json::array();
+  for (const ControlPoint& p : points) {
+    json_util::Json pj;
+    pj["value"] = p.value;
+    pj["color"] = {p.color.r, p.color.g, p.color.b};
+    pj["alpha"] = p.alpha;
+    if (p.transport) pj["transport"] = {p.transport->r, p.transport->g, p.transport->b};
+    j["points"].push_back(pj);
+  }
+  j["surface"] = {{"weight", surface.weight},
+                  {"gradient_low", surface.gradient_low},
+                  {"gradient_high", surface.gradient_high},
+                  {"specular", surface.specular},
+                  {"shininess", surface.shininess}};
+  json_util::Json ind;
+  ind["model"] = indirect.model == IndirectModel::Physical ? "physical" : "kniss";
+  if (indirect.model == IndirectModel::Kniss) {
+    ind["blur_angle_deg"] = indirect.blur_angle_deg;
+    ind["blur_reference_distance"] = indirect.blur_reference_distance;
+    ind["blur_rule"] = indirect.rule == BlurRule::PerSlice ? "per-slice" : "distance";
+  }
+  j["indirect"] = ind;
+  return j.dump(2) + "\n";
+}
+
 Result<TransferFunction> TransferFunction::load(const std::string& spec, std::vector<std::string>* warnings) {
   // FILE, or FILE#NAME for one entry of a presets file (a file named with a '#' is taken whole).
   std::string path = spec, entry;
