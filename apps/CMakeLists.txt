@@ -5,14 +5,19 @@ list(REMOVE_ITEM VKVOL_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/vkvol/main.cpp)
 add_library(vkvol_cli STATIC ${VKVOL_CLI_SOURCES})
 target_include_directories(vkvol_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/vkvol)
 target_link_libraries(vkvol_cli PUBLIC vkvol::engine PRIVATE vkvol_warnings nlohmann_json::nlohmann_json)
-# The viewer's window (vkvol view): GLFW and the Vulkan swapchain. Without GLFW the viewer still
+# The viewer's window (vkvol view): GLFW, the Vulkan swapchain and a Dear ImGui panel (Debian's
+# libimgui-dev, a static library with its GLFW and Vulkan backends). Without them the viewer still
 # replays offscreen, and a window is refused with a clear error.
 find_package(glfw3 3.3 QUIET)
-if(glfw3_FOUND)
-  target_link_libraries(vkvol_cli PRIVATE glfw Vulkan::Vulkan)
-  target_compile_definitions(vkvol_cli PRIVATE VKVOL_HAVE_GLFW=1)
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(IMGUI QUIET IMPORTED_TARGET imgui)
+endif()
+if(glfw3_FOUND AND IMGUI_FOUND)
+  target_link_libraries(vkvol_cli PRIVATE glfw Vulkan::Vulkan PkgConfig::IMGUI)
+  target_compile_definitions(vkvol_cli PRIVATE VKVOL_HAVE_WINDOW=1)
 else()
-  message(STATUS "GLFW not found: vkvol view is built without a window (offscreen replay only)")
+  message(STATUS "GLFW or Dear ImGui not found: vkvol view is built without a window (offscreen replay only)")
 endif()
 
 add_executable(vkvol vkvol/main.cpp)

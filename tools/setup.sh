@@ -8,7 +8,7 @@ packages=(
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools glslang-tools
   libglm-dev libopenexr-dev libpng-dev zlib1g-dev nlohmann-json3-dev libvtk9-dev libgtest-dev valgrind
   python3-dev python3-venv
-  libglfw3-dev xvfb xauth
+  libglfw3-dev libimgui-dev xvfb xauth xdotool
 )
 
 missing=()

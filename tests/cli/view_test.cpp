@@ -157,6 +157,40 @@ TEST(View, WindowShowsExactlyTheOffscreenFrames) {
   EXPECT_EQ(test::read_text(dir.file("win_shot_1.exr")), test::read_text(dir.file("off_shot_1.exr")));
 }
 
+// A live session: real X input (xdotool) on the window, recorded; replaying the recording
+// offscreen gives the same screenshot, bit for bit.
+TEST(View, LiveInputRecordsAndReplaysToTheSameImage) {
+  ASSERT_EQ(test::run_command("command -v xvfb-run && command -v xdotool").exit_code, 0)
+      << "xvfb-run and xdotool are needed (tools/setup.sh installs them)";
+  test::TempDir dir;
+  const std::string vkvol = test::shell_quote(test::cli_path());
+  const std::string scene = " --volume 'demo:cloud?n=32' --size 480x320 --slices 48";
+  // The drag starts right of the panel (it covers the window's left 330 pixels).
+  const std::string session =
+      vkvol + " view" + scene + " --validate --record " + test::shell_quote(dir.file("rec.json")) + " --screenshot " +
+      test::shell_quote(dir.file("live_%d.png")) + " >" + test::shell_quote(dir.file("live.out")) + " 2>" +
+      test::shell_quote(dir.file("live.err")) +
+      " & pid=$!; win=$(xdotool search --sync --name 'vkvol view'); "
+      "xdotool mousemove --window $win 400 150 mousedown 1 mousemove --window $win 430 160 "
+      "mousemove --window $win 450 170 mouseup 1; sleep 0.5; xdotool key --window $win s; sleep 0.5; "
+      "xdotool key --window $win q; wait $pid";
+  const auto live = test::run_command("xvfb-run -a -s '-screen 0 640x480x24' sh -c " + test::shell_quote(session));
+  ASSERT_EQ(live.exit_code, 0) << live.err << test::read_text(dir.file("live.err"));
+  ASSERT_TRUE(fs::exists(dir.file("live_1.png"))) << test::read_text(dir.file("live.err"));
+  const std::string recording = test::read_text(dir.file("rec.json"));
+  EXPECT_NE(recording.find("\"type\":\"press\""), std::string::npos) << recording;
+  EXPECT_NE(recording.find("\"key\":\"s\""), std::string::npos) << recording;
+
+  const auto replay = test::run_command(vkvol + " view --quiet" + scene + " --offscreen --events " +
+                                        test::shell_quote(dir.file("rec.json")) + " --screenshot " +
+                                        test::shell_quote(dir.file("replay_%d.png")));
+  ASSERT_EQ(replay.exit_code, 0) << replay.err;
+  EXPECT_EQ(test::read_text(dir.file("replay_1.png")), test::read_text(dir.file("live_1.png")));
+  // The drag turned the view: the screenshot is not the starting view's image.
+  ASSERT_EQ(test::run_command(vkvol + " render --quiet" + scene + " -o " + test::shell_quote(dir.file("start.png"))).exit_code, 0);
+  EXPECT_NE(test::read_text(dir.file("start.png")), test::read_text(dir.file("live_1.png")));
+}
+
 TEST(View, NoDisplayIsOneClearLineBeforeAnythingLoads) {
   const auto r = test::run_command("env -u DISPLAY -u WAYLAND_DISPLAY " + test::shell_quote(test::cli_path()) +
                                    " view --volume 'demo:cloud?n=32'");

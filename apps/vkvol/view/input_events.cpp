@@ -154,10 +154,10 @@ Result<std::vector<InputEvent>> parse_events(const std::string& json_text, const
         return bad("unknown edit \"" + ev.what + "\" (expected " + names + ")");
       }
       if (kind->index) {
-        double i = 0.0;
-        VKVOL_TRY(number("index", i));
-        if (i < 0 || i > 1e6 || i != std::floor(i)) return bad("\"index\" must be a whole number >= 0");
-        ev.index = int(i);
+        double index = 0.0;
+        VKVOL_TRY(number("index", index));
+        if (index < 0 || index > 1e6 || index != std::floor(index)) return bad("\"index\" must be a whole number >= 0");
+        ev.index = int(index);
       }
       if (kind->value) VKVOL_TRY(number("value", ev.value));
       if (kind->alpha) VKVOL_TRY(number("alpha", ev.alpha));

@@ -12,6 +12,7 @@
 #include "exit_status.h"
 #include "plan_report.h"
 #include "view/input_events.h"
+#include "view/panel.h"
 #include "view/view_controller.h"
 #include "view/window.h"
 #include "vkvol/diagnostics.h"
@@ -96,6 +97,8 @@ class Viewer {
   Result<bool> apply(const std::vector<InputEvent>& batch, double t_ms, bool replayed);
   Engine& engine() { return window_ ? window_->engine() : *offscreen_engine_; }
   void update_title(Kind kind, double ms);
+  // Shows the last frame with the panel over it; the panel's edits wait in pending_edits_.
+  Result<void> present();
   std::string render_flags(const view::ViewState& s, const std::string& tf_file) const;
 
   const ViewOptions& o_;
@@ -112,6 +115,10 @@ class Viewer {
   std::vector<double> interactive_ms_, refined_ms_;
   std::string frames_csv_ = "frame,t_ms,kind,width,height,slices,render_ms\n";
   std::vector<InputEvent> recorded_;
+  std::optional<view::Panel> panel_;
+  std::vector<InputEvent> pending_edits_;
+  std::string status_, plan_text_;
+  bool presented_ = true;  // the window shows the last frame rendered
 };
 
 Result<void> Viewer::open_display(const Scene& scene) {
@@ -179,6 +186,11 @@ Result<void> Viewer::start() {
     return r.camera;
   };
   const bool oriented = scene_->volume.anatomy.has_value();
+  if (window_) {
+    std::vector<std::string> names;
+    for (const Preset& p : presets()) names.emplace_back(p.name);
+    panel_.emplace(Histogram::of(scene_->volume), std::move(names));
+  }
   auto preset = [this](const std::string& name) -> Result<TransferFunction> { return make_preset(name, scene_->volume); };
   view::ViewState initial{scene_->resolved.tf, scene_->resolved.camera, scene_->scene.lights, s};
   controller_.emplace(initial, camera_for_view, canonical, oriented, preset);
@@ -241,7 +253,16 @@ void Viewer::update_title(Kind kind, double ms) {
     << " slices, " << to_string(s.technique) << ", " << long(ms) << " ms";
   if (kind == Kind::Interactive && reduction_difference_ >= 0.0)
     t << ", ~" << format_number(std::round(reduction_difference_ * 1000.0) / 10.0) << " % from full";
+  status_ = t.str().substr(t.str().find("| ") + 2);
   window_->set_title(t.str());
+}
+
+Result<void> Viewer::present() {
+  presented_ = true;
+  return window_->present([this] {
+    std::vector<InputEvent> edits = panel_->build(controller_->state(), status_, plan_text_);
+    pending_edits_.insert(pending_edits_.end(), edits.begin(), edits.end());
+  });
 }
 
 Result<void> Viewer::render(Kind kind, double t_ms) {
@@ -252,13 +273,20 @@ Result<void> Viewer::render(Kind kind, double t_ms) {
   const auto t0 = std::chrono::steady_clock::now();
   std::optional<Image> image;
   if (window_) {
-    VKVOL_ASSIGN(image, window_->show(st.tf, st.camera, st.lights, s, keep, nullptr));
+    VKVOL_ASSIGN(image, window_->render(st.tf, st.camera, st.lights, s, keep, nullptr));
+    presented_ = false;
   } else {
     VKVOL_ASSIGN(Image rendered, engine().render(st.tf, st.camera, st.lights, s));
     image = std::move(rendered);
   }
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   (kind == Kind::Refined ? refined_ms_ : interactive_ms_).push_back(ms);
+  if (window_ && kind == Kind::Refined) {
+    // The panel's plan: what this frame did, as --explain prints it.
+    std::ostringstream text;
+    if (auto plan = engine().plan(st.tf, st.camera, st.lights, s); plan.ok()) print_plan(text, *plan);
+    plan_text_ = text.str();
+  }
   update_title(kind, ms);
   if (keep) {
     char name[32];
@@ -358,6 +386,10 @@ Result<bool> Viewer::apply(const std::vector<InputEvent>& batch, double t_ms, bo
       minimized_ = *effect.minimized;
     }
     if (effect.screenshot) VKVOL_TRY(screenshot());
+    if (effect.toggle_panel && panel_) {
+      panel_->visible = !panel_->visible;
+      presented_ = false;
+    }
     if (effect.save_tf) {
       VKVOL_TRY(write_text_file(*effect.save_tf, controller_->state().tf.to_json()));
       if (!o_.render.quiet) std::cerr << "vkvol: wrote the transfer function to " << *effect.save_tf << "\n";
@@ -388,6 +420,7 @@ int Viewer::run(LoadedScene& loaded) {
   if (auto r = start(); !r.ok()) return fail(r.error());
   const auto run_session = [&]() -> Result<void> {
     VKVOL_TRY(render(Kind::Refined, 0.0));
+    if (window_) VKVOL_TRY(present());
     VKVOL_TRY(choose_reduction());
     const double idle = o_.refine_after_ms;
     if (o_.events) {
@@ -398,12 +431,17 @@ int Viewer::run(LoadedScene& loaded) {
         if (refine_due_ && last_change_ms_ + idle <= t) {
           refine_due_ = false;
           VKVOL_TRY(render(Kind::Refined, last_change_ms_ + idle));
+          if (window_) VKVOL_TRY(present());
           continue;
         }
         std::vector<InputEvent> batch;
         while (i < replay.size() && replay[i].t_ms == t) batch.push_back(replay[i++]);
         VKVOL_ASSIGN(const bool go_on, apply(batch, t, true));
-        if (window_) window_->poll(0.0, t, false);
+        if (window_) {
+          window_->poll(0.0, t, false);
+          pending_edits_.clear();  // a replay's edits are in the recording, none come from the panel
+          VKVOL_TRY(present());
+        }
         if (!go_on || (window_ && window_->close_requested())) return {};
       }
       if (refine_due_) VKVOL_TRY(render(Kind::Refined, last_change_ms_ + idle));
@@ -414,8 +452,12 @@ int Viewer::run(LoadedScene& loaded) {
       return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     };
     while (true) {
-      const double wait_ms = refine_due_ ? std::max(0.0, last_change_ms_ + idle - now_ms()) : 250.0;
+      const double wait_ms = !pending_edits_.empty() ? 0.0
+                             : refine_due_         ? std::max(0.0, last_change_ms_ + idle - now_ms())
+                                                   : 250.0;
       std::vector<InputEvent> batch = window_->poll(wait_ms / 1000.0, now_ms(), true);
+      batch.insert(batch.end(), pending_edits_.begin(), pending_edits_.end());
+      pending_edits_.clear();
       const double t = now_ms();
       for (InputEvent& e : batch) e.t_ms = t;  // one batch, one time: it replays as one frame
       recorded_.insert(recorded_.end(), batch.begin(), batch.end());
@@ -425,7 +467,10 @@ int Viewer::run(LoadedScene& loaded) {
         refine_due_ = false;
         VKVOL_TRY(render(Kind::Refined, now_ms()));
       }
+      // The panel needs a frame for every input (hover, typing), the view only for a new image.
+      if (!batch.empty() || !presented_) VKVOL_TRY(present());
     }
+    return {};
   };
   const Result<void> session = run_session();
   // What was recorded is kept even when the session ended on an error: it replays the error.
@@ -471,9 +516,11 @@ Command view_command(ViewOptions& o) {
       "An interactive viewer on the same engine, scene and flags as vkvol render: left-drag orbits, shift+left-drag "
       "moves the light, middle-drag pans, right-drag or the wheel zooms; keys 1-6 look at the six sides (the "
       "patient's for an oriented volume), t cycles the technique, p the precision, + and - change the slice count, "
-      "s writes a screenshot (and prints the vkvol render command that writes the same image), r resets, q or Esc "
-      "quits. While input moves, frames are rendered reduced to fit --frame-budget; --refine-after later the full "
-      "frame follows. The window's title shows the frame time.";
+      "s writes a screenshot (and prints the vkvol render command that writes the same image), r resets, h hides "
+      "the panel, q or Esc quits. The panel shows the histogram under the transfer function (click adds a point, "
+      "drag moves it, right-click removes it), presets and save, the light, phase g, translucency's blur, clip "
+      "planes and the render plan. While input moves, frames are rendered reduced to fit --frame-budget; "
+      "--refine-after later the full frame follows. The title shows the frame time.";
   for (FlagGroup& g : c.groups)
     std::erase_if(g.flags, [](const Flag& f) {
       return std::find(std::begin(kNotForView), std::end(kNotForView), f.name) != std::end(kNotForView);

@@ -1,13 +1,17 @@
 #include "view/window.h"
 
-#if VKVOL_HAVE_GLFW
+#if VKVOL_HAVE_WINDOW
 
 #define GLFW_INCLUDE_VULKAN
 #include <GLFW/glfw3.h>
+#include <backends/imgui_impl_glfw.h>
+#include <backends/imgui_impl_vulkan.h>
+#include <imgui.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <iostream>
 #include <thread>
@@ -42,8 +46,9 @@ class GlfwWindow final : public Window {
 
   Engine& engine() override { return *engine_; }
   std::vector<InputEvent> poll(double timeout_s, double now_ms, bool record_input) override;
-  Result<std::optional<Image>> show(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
-                                    const RenderSettings& settings, bool readback, RenderStats* stats) override;
+  Result<std::optional<Image>> render(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
+                                      const RenderSettings& settings, bool readback, RenderStats* stats) override;
+  Result<void> present(const std::function<void()>& ui) override;
   void set_title(const std::string& title) override { glfwSetWindowTitle(window_, title.c_str()); }
   Result<void> resize(int width, int height) override;
   void minimize(bool minimized) override {
@@ -57,6 +62,9 @@ class GlfwWindow final : public Window {
  private:
   Result<void> pick_device(const std::string& wanted);
   Result<void> create_swapchain();
+  Result<void> create_panel_renderer();
+  Result<void> ensure_framebuffers();
+  Result<void> submit_once(const std::function<void(VkCommandBuffer)>& record);
   void destroy_swapchain(VkSwapchainKHR keep_for_retire = VK_NULL_HANDLE);
   Result<void> ensure_frame_image(int width, int height);
   Result<std::uint32_t> memory_type(std::uint32_t bits, VkMemoryPropertyFlags flags) const;
@@ -80,6 +88,8 @@ class GlfwWindow final : public Window {
   VkExtent2D extent_{};
   std::vector<VkImage> swap_images_;
   std::vector<VkSemaphore> present_ready_;  // one per swapchain image: a present may still wait on it
+  std::vector<VkImageView> swap_views_;
+  std::vector<VkFramebuffer> framebuffers_;  // the panel's pass over each swapchain image
   bool swapchain_stale_ = false;
   int recreations_ = 0;
 
@@ -88,6 +98,14 @@ class GlfwWindow final : public Window {
   VkFence fence_ = VK_NULL_HANDLE;
   VkSemaphore acquired_ = VK_NULL_HANDLE, rendered_ = VK_NULL_HANDLE, blitted_ = VK_NULL_HANDLE;
   bool blitted_pending_ = false;  // blitted_ signalled and not yet waited on by a render
+  bool rendered_pending_ = false;  // rendered_ signalled and not yet waited on by a present
+  bool has_frame_ = false;         // frame_ holds a finished render
+
+  // The panel: Dear ImGui's GLFW input and Vulkan drawing, in a render pass over the swapchain
+  // image after the blit.
+  bool imgui_context_ = false, imgui_glfw_ = false, imgui_vulkan_ = false;
+  VkRenderPass panel_pass_ = VK_NULL_HANDLE;
+  VkDescriptorPool panel_descriptors_ = VK_NULL_HANDLE;
 
   // The frame the engine renders into (32-bit float: the exact values of Engine::render) and a
   // host buffer for reading it back.
@@ -103,7 +121,7 @@ class GlfwWindow final : public Window {
   double now_ms_ = 0.0;
   std::vector<InputEvent> input_;
   std::optional<InputEvent> pending_move_;
-  bool shift_ = false;
+  double cursor_x_ = 0.0, cursor_y_ = 0.0;
 };
 
 constexpr VkFormat kFrameFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
@@ -136,23 +154,39 @@ Result<void> GlfwWindow::create(const WindowOptions& options) {
   window_ = glfwCreateWindow(options.width, options.height, options.title.c_str(), nullptr, nullptr);
   if (!window_) return make_error(ErrorCode::Unsupported, "vkvol view: cannot create a window on this display");
   glfwSetWindowUserPointer(window_, this);
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  imgui_context_ = true;
+  ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini left in the user's directory
+  ImGui::StyleColorsDark();
+  // The swapchain is sRGB, so what the panel draws is taken as linear and encoded: its style's
+  // colours, written for an sRGB target, are decoded once here to look as designed.
+  for (ImVec4& c : ImGui::GetStyle().Colors)
+    for (float* channel : {&c.x, &c.y, &c.z})
+      *channel = *channel <= 0.04045f ? *channel / 12.92f : std::pow((*channel + 0.055f) / 1.055f, 2.4f);
+  imgui_glfw_ = ImGui_ImplGlfw_InitForVulkan(window_, false);  // the callbacks below forward to it
 
+  // Every input goes to the panel first; what it takes (a click on a widget, typing in a field)
+  // is not the view's.
   glfwSetMouseButtonCallback(window_, [](GLFWwindow* w, int button, int action, int mods) {
+    ImGui_ImplGlfw_MouseButtonCallback(w, button, action, mods);
     GlfwWindow* s = self(w);
-    double x = 0.0, y = 0.0;
-    glfwGetCursorPos(w, &x, &y);
+    if (action == GLFW_PRESS && ImGui::GetIO().WantCaptureMouse) return;
     InputEvent e;
     e.type = action == GLFW_PRESS ? InputEvent::Type::Press : InputEvent::Type::Release;
     e.button = button == GLFW_MOUSE_BUTTON_RIGHT ? Button::Right
                : button == GLFW_MOUSE_BUTTON_MIDDLE ? Button::Middle
                                                     : Button::Left;
     e.shift = (mods & GLFW_MOD_SHIFT) != 0;
-    e.x = x;
-    e.y = y;
+    // Where the cursor was when the button went down, not where it is when the events are read.
+    e.x = s->cursor_x_;
+    e.y = s->cursor_y_;
     s->push(e);
   });
   glfwSetCursorPosCallback(window_, [](GLFWwindow* w, double x, double y) {
     GlfwWindow* s = self(w);
+    s->cursor_x_ = x;
+    s->cursor_y_ = y;
     if (!s->recording_) return;
     InputEvent e;
     e.type = InputEvent::Type::Move;
@@ -161,13 +195,17 @@ Result<void> GlfwWindow::create(const WindowOptions& options) {
     e.y = y;
     s->pending_move_ = e;
   });
-  glfwSetScrollCallback(window_, [](GLFWwindow* w, double, double dy) {
+  glfwSetScrollCallback(window_, [](GLFWwindow* w, double dx, double dy) {
+    ImGui_ImplGlfw_ScrollCallback(w, dx, dy);
+    if (ImGui::GetIO().WantCaptureMouse) return;
     InputEvent e;
     e.type = InputEvent::Type::Scroll;
     e.scroll = dy;
     self(w)->push(e);
   });
   glfwSetCharCallback(window_, [](GLFWwindow* w, unsigned int c) {
+    ImGui_ImplGlfw_CharCallback(w, c);
+    if (ImGui::GetIO().WantCaptureKeyboard) return;
     static const std::string kKeys = "123456tp+-srqh";
     char k = char(c < 128 ? std::tolower(int(c)) : 0);
     if (k == '=') k = '+';  // the unshifted "+" key
@@ -177,7 +215,9 @@ Result<void> GlfwWindow::create(const WindowOptions& options) {
     e.key = std::string(1, k);
     self(w)->push(e);
   });
-  glfwSetKeyCallback(window_, [](GLFWwindow* w, int key, int, int action, int) {
+  glfwSetKeyCallback(window_, [](GLFWwindow* w, int key, int scancode, int action, int mods) {
+    ImGui_ImplGlfw_KeyCallback(w, key, scancode, action, mods);
+    if (ImGui::GetIO().WantCaptureKeyboard) return;
     if (key == GLFW_KEY_ESCAPE && action == GLFW_PRESS) {
       InputEvent e;
       e.type = InputEvent::Type::Key;
@@ -284,7 +324,85 @@ Result<void> GlfwWindow::create(const WindowOptions& options) {
   // A frame smaller than the window (interactive) is scaled up smoothly where the device filters floats.
   if (frame_props.optimalTilingFeatures & VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT)
     blit_filter_ = VK_FILTER_LINEAR;
-  return create_swapchain();
+  VKVOL_TRY(create_swapchain());
+  return create_panel_renderer();
+}
+
+Result<void> GlfwWindow::submit_once(const std::function<void(VkCommandBuffer)>& record) {
+  VIEW_CHECK(vkResetCommandBuffer(cmd_, 0));
+  VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+  begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+  VIEW_CHECK(vkBeginCommandBuffer(cmd_, &begin));
+  record(cmd_);
+  VIEW_CHECK(vkEndCommandBuffer(cmd_));
+  VkCommandBufferSubmitInfo cmd_info{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
+  cmd_info.commandBuffer = cmd_;
+  VkSubmitInfo2 submit{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
+  submit.commandBufferInfoCount = 1;
+  submit.pCommandBufferInfos = &cmd_info;
+  VIEW_CHECK(vkQueueSubmit2(queue_, 1, &submit, fence_));
+  VIEW_CHECK(vkWaitForFences(device_, 1, &fence_, VK_TRUE, UINT64_MAX));
+  VIEW_CHECK(vkResetFences(device_, 1, &fence_));
+  return {};
+}
+
+Result<void> GlfwWindow::create_panel_renderer() {
+  if (swap_format_ == VK_FORMAT_UNDEFINED)
+    return make_error(ErrorCode::Vulkan, "vkvol view: the window opened minimised; there is no swapchain to draw on");
+  // Drawn after the blit, over it: the attachment is loaded, and left ready to present.
+  VkAttachmentDescription attachment{};
+  attachment.format = swap_format_;
+  attachment.samples = VK_SAMPLE_COUNT_1_BIT;
+  attachment.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;
+  attachment.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+  attachment.stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+  attachment.stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+  attachment.initialLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+  attachment.finalLayout = VK_IMAGE_LAYOUT_PRESENT_SRC_KHR;
+  VkAttachmentReference ref{0, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
+  VkSubpassDescription subpass{};
+  subpass.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
+  subpass.colorAttachmentCount = 1;
+  subpass.pColorAttachments = &ref;
+  VkSubpassDependency after_blit{};
+  after_blit.srcSubpass = VK_SUBPASS_EXTERNAL;
+  after_blit.dstSubpass = 0;
+  after_blit.srcStageMask = VK_PIPELINE_STAGE_TRANSFER_BIT;
+  after_blit.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+  after_blit.dstStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
+  after_blit.dstAccessMask = VK_ACCESS_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
+  VkRenderPassCreateInfo rp{VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO};
+  rp.attachmentCount = 1;
+  rp.pAttachments = &attachment;
+  rp.subpassCount = 1;
+  rp.pSubpasses = &subpass;
+  rp.dependencyCount = 1;
+  rp.pDependencies = &after_blit;
+  VIEW_CHECK(vkCreateRenderPass(device_, &rp, nullptr, &panel_pass_));
+
+  const VkDescriptorPoolSize sizes{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 16};
+  VkDescriptorPoolCreateInfo dp{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+  dp.flags = VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT;
+  dp.maxSets = 16;
+  dp.poolSizeCount = 1;
+  dp.pPoolSizes = &sizes;
+  VIEW_CHECK(vkCreateDescriptorPool(device_, &dp, nullptr, &panel_descriptors_));
+
+  ImGui_ImplVulkan_InitInfo info{};
+  info.Instance = instance_;
+  info.PhysicalDevice = physical_;
+  info.Device = device_;
+  info.QueueFamily = family_;
+  info.Queue = queue_;
+  info.DescriptorPool = panel_descriptors_;
+  info.MinImageCount = std::max<std::uint32_t>(2, std::uint32_t(swap_images_.size()));
+  info.ImageCount = std::max<std::uint32_t>(2, std::uint32_t(swap_images_.size()));
+  info.MSAASamples = VK_SAMPLE_COUNT_1_BIT;
+  if (!ImGui_ImplVulkan_Init(&info, panel_pass_)) return make_error(ErrorCode::Vulkan, "vkvol view: the panel's renderer failed to start");
+  imgui_vulkan_ = true;
+  VKVOL_TRY(submit_once([](VkCommandBuffer cmd) { ImGui_ImplVulkan_CreateFontsTexture(cmd); }));
+  ImGui_ImplVulkan_DestroyFontUploadObjects();
+  return {};
 }
 
 Result<void> GlfwWindow::pick_device(const std::string& wanted) {
@@ -326,8 +444,9 @@ Result<void> GlfwWindow::create_swapchain() {
   if (w <= 0 || h <= 0) return {};  // minimised: made again once there is something to show
   VkSurfaceCapabilitiesKHR caps;
   VIEW_CHECK(vkGetPhysicalDeviceSurfaceCapabilitiesKHR(physical_, surface_, &caps));
-  if (!(caps.supportedUsageFlags & VK_IMAGE_USAGE_TRANSFER_DST_BIT))
-    return make_error(ErrorCode::Vulkan, "vkvol view: the swapchain's images cannot be blitted to");
+  const VkImageUsageFlags usage = VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
+  if ((caps.supportedUsageFlags & usage) != usage)
+    return make_error(ErrorCode::Vulkan, "vkvol view: the swapchain's images cannot be blitted to and drawn on");
   std::uint32_t count = 0;
   VIEW_CHECK(vkGetPhysicalDeviceSurfaceFormatsKHR(physical_, surface_, &count, nullptr));
   std::vector<VkSurfaceFormatKHR> formats(count);
@@ -354,7 +473,7 @@ Result<void> GlfwWindow::create_swapchain() {
   info.imageColorSpace = chosen.colorSpace;
   info.imageExtent = extent;
   info.imageArrayLayers = 1;
-  info.imageUsage = VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+  info.imageUsage = usage;
   info.imageSharingMode = VK_SHARING_MODE_EXCLUSIVE;
   info.preTransform = caps.currentTransform;
   info.compositeAlpha = VK_COMPOSITE_ALPHA_OPAQUE_BIT_KHR;
@@ -363,6 +482,8 @@ Result<void> GlfwWindow::create_swapchain() {
   info.presentMode = VK_PRESENT_MODE_FIFO_KHR;  // the one every device has
   info.clipped = VK_TRUE;
   info.oldSwapchain = swapchain_;
+  if (panel_pass_ && chosen.format != swap_format_)
+    return make_error(ErrorCode::Vulkan, "vkvol view: the window's new swapchain changed its format");
   VkSwapchainKHR made = VK_NULL_HANDLE;
   VIEW_CHECK(vkCreateSwapchainKHR(device_, &info, nullptr, &made));
   destroy_swapchain();
@@ -375,6 +496,16 @@ Result<void> GlfwWindow::create_swapchain() {
   VkSemaphoreCreateInfo sem{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
   present_ready_.assign(count, VK_NULL_HANDLE);
   for (VkSemaphore& s : present_ready_) VIEW_CHECK(vkCreateSemaphore(device_, &sem, nullptr, &s));
+  for (VkImage image : swap_images_) {
+    VkImageViewCreateInfo v{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+    v.image = image;
+    v.viewType = VK_IMAGE_VIEW_TYPE_2D;
+    v.format = swap_format_;
+    v.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+    VkImageView view = VK_NULL_HANDLE;
+    VIEW_CHECK(vkCreateImageView(device_, &v, nullptr, &view));
+    swap_views_.push_back(view);
+  }
   swapchain_stale_ = false;
   return {};
 }
@@ -384,6 +515,10 @@ void GlfwWindow::destroy_swapchain(VkSwapchainKHR) {
   vkDeviceWaitIdle(device_);  // every present and blit of the old chain has finished
   for (VkSemaphore s : present_ready_) vkDestroySemaphore(device_, s, nullptr);
   present_ready_.clear();
+  for (VkFramebuffer f : framebuffers_) vkDestroyFramebuffer(device_, f, nullptr);
+  framebuffers_.clear();
+  for (VkImageView v : swap_views_) vkDestroyImageView(device_, v, nullptr);
+  swap_views_.clear();
   if (swapchain_) vkDestroySwapchainKHR(device_, swapchain_, nullptr);
   swapchain_ = VK_NULL_HANDLE;
   swap_images_.clear();
@@ -468,17 +603,90 @@ Result<void> GlfwWindow::resize(int width, int height) {
   }
 }
 
-Result<std::optional<Image>> GlfwWindow::show(const TransferFunction& tf, const Camera& camera,
-                                              std::span<const Light> lights, const RenderSettings& settings,
-                                              bool readback, RenderStats* stats) {
+Result<std::optional<Image>> GlfwWindow::render(const TransferFunction& tf, const Camera& camera,
+                                                std::span<const Light> lights, const RenderSettings& settings,
+                                                bool readback, RenderStats* stats) {
+  VKVOL_TRY(ensure_frame_image(settings.width, settings.height));
+  // The previous present's blit read this image: the write waits for it.
+  VulkanImageTarget target{frame_, kFrameFormat, settings.width, settings.height, VK_IMAGE_LAYOUT_UNDEFINED,
+                           VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, blitted_pending_ ? blitted_ : VK_NULL_HANDLE,
+                           readback ? VK_NULL_HANDLE : rendered_};
+  has_frame_ = false;
+  VKVOL_TRY(render_to_image(*engine_, tf, camera, lights, settings, target, stats));
+  blitted_pending_ = false;
+  has_frame_ = true;
+  if (!readback) {
+    rendered_pending_ = true;
+    return std::optional<Image>{};
+  }
+  // Read back on the same queue after the engine's fence: the copy is ordered after its write.
+  VKVOL_TRY(submit_once([&](VkCommandBuffer cmd) {
+    VkBufferImageCopy copy{};
+    copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    copy.imageExtent = {std::uint32_t(settings.width), std::uint32_t(settings.height), 1};
+    VkImageMemoryBarrier2 written{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
+    written.srcStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+    written.srcAccessMask = VK_ACCESS_2_MEMORY_WRITE_BIT;
+    written.dstStageMask = VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_BLIT_BIT;  // this copy, the next blit
+    written.dstAccessMask = VK_ACCESS_2_TRANSFER_READ_BIT;
+    written.oldLayout = written.newLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+    written.image = frame_;
+    written.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+    dep.imageMemoryBarrierCount = 1;
+    dep.pImageMemoryBarriers = &written;
+    vkCmdPipelineBarrier2(cmd, &dep);
+    vkCmdCopyImageToBuffer(cmd, frame_, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback_, 1, &copy);
+    VkMemoryBarrier2 to_host{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+    to_host.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
+    to_host.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
+    to_host.dstStageMask = VK_PIPELINE_STAGE_2_HOST_BIT;
+    to_host.dstAccessMask = VK_ACCESS_2_HOST_READ_BIT;
+    VkDependencyInfo host{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+    host.memoryBarrierCount = 1;
+    host.pMemoryBarriers = &to_host;
+    vkCmdPipelineBarrier2(cmd, &host);
+  }));
+  Image image(settings.width, settings.height);
+  void* mapped = nullptr;
+  VIEW_CHECK(vkMapMemory(device_, readback_memory_, 0, VK_WHOLE_SIZE, 0, &mapped));
+  std::memcpy(image.rgba.data(), mapped, image.rgba.size() * sizeof(float));
+  vkUnmapMemory(device_, readback_memory_);
+  return std::optional<Image>(std::move(image));
+}
+
+Result<void> GlfwWindow::ensure_framebuffers() {
+  if (framebuffers_.size() == swap_views_.size()) return {};
+  for (VkImageView view : swap_views_) {
+    VkFramebufferCreateInfo f{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
+    f.renderPass = panel_pass_;
+    f.attachmentCount = 1;
+    f.pAttachments = &view;
+    f.width = extent_.width;
+    f.height = extent_.height;
+    f.layers = 1;
+    VkFramebuffer fb = VK_NULL_HANDLE;
+    VIEW_CHECK(vkCreateFramebuffer(device_, &f, nullptr, &fb));
+    framebuffers_.push_back(fb);
+  }
+  return {};
+}
+
+Result<void> GlfwWindow::present(const std::function<void()>& ui) {
+  // The panel's frame is built even when nothing is shown, so its input state stays current.
+  ImGui_ImplVulkan_NewFrame();
+  ImGui_ImplGlfw_NewFrame();
+  ImGui::NewFrame();
+  if (ui) ui();
+  ImGui::Render();
   int fw = 0, fh = 0;
   glfwGetFramebufferSize(window_, &fw, &fh);
-  if (fw <= 0 || fh <= 0) return make_error(ErrorCode::InvalidArgument, "vkvol view: the window is minimised");
+  if (fw <= 0 || fh <= 0) return {};  // minimised
   if (swapchain_stale_ || !swapchain_ || extent_.width != std::uint32_t(fw) || extent_.height != std::uint32_t(fh)) {
     VKVOL_TRY(create_swapchain());
     ++recreations_;
   }
-  VKVOL_TRY(ensure_frame_image(settings.width, settings.height));
+  VKVOL_TRY(ensure_framebuffers());
 
   std::uint32_t index = 0;
   for (int attempt = 0;; ++attempt) {
@@ -488,14 +696,8 @@ Result<std::optional<Image>> GlfwWindow::show(const TransferFunction& tf, const 
       return make_error(ErrorCode::Vulkan, "vkAcquireNextImageKHR failed: " + vk_text(r));
     VKVOL_TRY(create_swapchain());
     ++recreations_;
+    VKVOL_TRY(ensure_framebuffers());
   }
-
-  VulkanImageTarget target{frame_, kFrameFormat, settings.width, settings.height, VK_IMAGE_LAYOUT_UNDEFINED,
-                           VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, blitted_pending_ ? blitted_ : VK_NULL_HANDLE,
-                           rendered_};
-  const auto rendered = render_to_image(*engine_, tf, camera, lights, settings, target, stats);
-  bool rendered_ok = rendered.ok();
-  if (rendered_ok) blitted_pending_ = false;
 
   VIEW_CHECK(vkResetCommandBuffer(cmd_, 0));
   VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
@@ -514,10 +716,10 @@ Result<std::optional<Image>> GlfwWindow::show(const TransferFunction& tf, const 
   dep.imageMemoryBarrierCount = 1;
   dep.pImageMemoryBarriers = &to_dst;
   vkCmdPipelineBarrier2(cmd_, &dep);
-  if (rendered_ok) {
+  if (has_frame_) {
     VkImageBlit2 region{VK_STRUCTURE_TYPE_IMAGE_BLIT_2};
     region.srcSubresource = region.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-    region.srcOffsets[1] = {settings.width, settings.height, 1};
+    region.srcOffsets[1] = {frame_w_, frame_h_, 1};
     region.dstOffsets[1] = {std::int32_t(extent_.width), std::int32_t(extent_.height), 1};
     VkBlitImageInfo2 blit{VK_STRUCTURE_TYPE_BLIT_IMAGE_INFO_2};
     blit.srcImage = frame_;
@@ -528,40 +730,26 @@ Result<std::optional<Image>> GlfwWindow::show(const TransferFunction& tf, const 
     blit.pRegions = &region;
     blit.filter = blit_filter_;
     vkCmdBlitImage2(cmd_, &blit);
-    if (readback) {
-      VkBufferImageCopy copy{};
-      copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-      copy.imageExtent = {std::uint32_t(settings.width), std::uint32_t(settings.height), 1};
-      vkCmdCopyImageToBuffer(cmd_, frame_, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback_, 1, &copy);
-    }
   } else {
-    // The frame failed (its error is returned below); the acquired image is still presented, cleared.
     const VkClearColorValue black{};
     vkCmdClearColorImage(cmd_, swap_images_[index], VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &black, 1, &whole);
   }
-  VkImageMemoryBarrier2 to_present = to_dst;
-  to_present.srcStageMask = VK_PIPELINE_STAGE_2_BLIT_BIT | VK_PIPELINE_STAGE_2_CLEAR_BIT;
-  to_present.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
-  to_present.dstStageMask = VK_PIPELINE_STAGE_2_NONE;
-  to_present.dstAccessMask = VK_ACCESS_2_NONE;
-  to_present.oldLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
-  to_present.newLayout = VK_IMAGE_LAYOUT_PRESENT_SRC_KHR;
-  VkMemoryBarrier2 to_host{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
-  to_host.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
-  to_host.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
-  to_host.dstStageMask = VK_PIPELINE_STAGE_2_HOST_BIT;
-  to_host.dstAccessMask = VK_ACCESS_2_HOST_READ_BIT;
-  dep.pImageMemoryBarriers = &to_present;
-  dep.memoryBarrierCount = rendered_ok && readback ? 1 : 0;
-  dep.pMemoryBarriers = &to_host;
-  vkCmdPipelineBarrier2(cmd_, &dep);
+  VkRenderPassBeginInfo pass{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
+  pass.renderPass = panel_pass_;
+  pass.framebuffer = framebuffers_[index];
+  pass.renderArea.extent = extent_;
+  vkCmdBeginRenderPass(cmd_, &pass, VK_SUBPASS_CONTENTS_INLINE);
+  ImGui_ImplVulkan_RenderDrawData(ImGui::GetDrawData(), cmd_);
+  vkCmdEndRenderPass(cmd_);
   VIEW_CHECK(vkEndCommandBuffer(cmd_));
 
+  // Waits: the acquire, and the engine's write of the frame when one is new. Signals: the present,
+  // and (once) the next render's wait for this blit's read.
   VkSemaphoreSubmitInfo waits[2]{{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO}, {VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO}};
   waits[0].semaphore = acquired_;
   waits[0].stageMask = VK_PIPELINE_STAGE_2_BLIT_BIT;
   waits[1].semaphore = rendered_;
-  waits[1].stageMask = VK_PIPELINE_STAGE_2_BLIT_BIT | VK_PIPELINE_STAGE_2_COPY_BIT;
+  waits[1].stageMask = VK_PIPELINE_STAGE_2_BLIT_BIT;
   VkSemaphoreSubmitInfo signals[2]{{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO}, {VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO}};
   signals[0].semaphore = present_ready_[index];
   signals[0].stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
@@ -570,14 +758,14 @@ Result<std::optional<Image>> GlfwWindow::show(const TransferFunction& tf, const 
   VkCommandBufferSubmitInfo cmd_info{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
   cmd_info.commandBuffer = cmd_;
   VkSubmitInfo2 submit{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
-  submit.waitSemaphoreInfoCount = rendered_ok ? 2 : 1;
+  submit.waitSemaphoreInfoCount = rendered_pending_ ? 2 : 1;
   submit.pWaitSemaphoreInfos = waits;
   submit.commandBufferInfoCount = 1;
   submit.pCommandBufferInfos = &cmd_info;
-  // The next render waits for this blit's read of the frame image before writing it again.
-  submit.signalSemaphoreInfoCount = rendered_ok && !blitted_pending_ ? 2 : 1;
+  submit.signalSemaphoreInfoCount = has_frame_ && !blitted_pending_ ? 2 : 1;
   submit.pSignalSemaphoreInfos = signals;
   VIEW_CHECK(vkQueueSubmit2(queue_, 1, &submit, fence_));
+  rendered_pending_ = false;
   if (submit.signalSemaphoreInfoCount == 2) blitted_pending_ = true;
 
   VkPresentInfoKHR present{VK_STRUCTURE_TYPE_PRESENT_INFO_KHR};
@@ -590,23 +778,17 @@ Result<std::optional<Image>> GlfwWindow::show(const TransferFunction& tf, const 
   VIEW_CHECK(vkWaitForFences(device_, 1, &fence_, VK_TRUE, UINT64_MAX));
   VIEW_CHECK(vkResetFences(device_, 1, &fence_));
   if (presented == VK_ERROR_OUT_OF_DATE_KHR || presented == VK_SUBOPTIMAL_KHR) swapchain_stale_ = true;
-  else if (presented != VK_SUCCESS)
-    return make_error(ErrorCode::Vulkan, "vkQueuePresentKHR failed: " + vk_text(presented));
-  if (!rendered_ok) return rendered.error();
-  if (!readback) return std::optional<Image>{};
-
-  Image image(settings.width, settings.height);
-  void* mapped = nullptr;
-  VIEW_CHECK(vkMapMemory(device_, readback_memory_, 0, VK_WHOLE_SIZE, 0, &mapped));
-  std::memcpy(image.rgba.data(), mapped, image.rgba.size() * sizeof(float));
-  vkUnmapMemory(device_, readback_memory_);
-  return std::optional<Image>(std::move(image));
+  else if (presented != VK_SUCCESS) return make_error(ErrorCode::Vulkan, "vkQueuePresentKHR failed: " + vk_text(presented));
+  return {};
 }
 
 GlfwWindow::~GlfwWindow() {
   if (device_) {
     vkDeviceWaitIdle(device_);
     engine_.reset();  // before the device it lives on
+    if (imgui_vulkan_) ImGui_ImplVulkan_Shutdown();
+    if (panel_pass_) vkDestroyRenderPass(device_, panel_pass_, nullptr);
+    if (panel_descriptors_) vkDestroyDescriptorPool(device_, panel_descriptors_, nullptr);
     destroy_swapchain();
     if (frame_) vkDestroyImage(device_, frame_, nullptr);
     if (frame_memory_) vkFreeMemory(device_, frame_memory_, nullptr);
@@ -625,6 +807,8 @@ GlfwWindow::~GlfwWindow() {
     if (destroy) destroy(instance_, messenger_, nullptr);
   }
   if (instance_) vkDestroyInstance(instance_, nullptr);
+  if (imgui_glfw_) ImGui_ImplGlfw_Shutdown();
+  if (imgui_context_) ImGui::DestroyContext();
   if (window_) glfwDestroyWindow(window_);
   glfwTerminate();
 }
@@ -639,12 +823,12 @@ Result<std::unique_ptr<Window>> Window::open(const WindowOptions& options) {
 
 }  // namespace vkvol::cli::view
 
-#else  // built without GLFW
+#else  // built without GLFW or Dear ImGui
 
 namespace vkvol::cli::view {
 Result<std::unique_ptr<Window>> Window::open(const WindowOptions&) {
   return make_error(ErrorCode::Unsupported,
-                    "vkvol view: this build has no window support (GLFW was not found); replay with --offscreen");
+                    "vkvol view: this build has no window (GLFW or Dear ImGui was not found); replay with --offscreen");
 }
 }  // namespace vkvol::cli::view
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -36,10 +37,14 @@ class Window {
   // are coalesced into the last position (what the frame will show). `record_input` false: only
   // the window's own changes are handled (a replay drives the input).
   virtual std::vector<InputEvent> poll(double timeout_s, double now_ms, bool record_input) = 0;
-  // Renders the frame into the window; with `readback`, also returns it as an Image.
-  virtual Result<std::optional<Image>> show(const TransferFunction& tf, const Camera& camera,
-                                            std::span<const Light> lights, const RenderSettings& settings,
-                                            bool readback, RenderStats* stats) = 0;
+  // Renders a frame into the window's frame image, shown by the next present(); with `readback`,
+  // also returns it as an Image (the pixels Engine::render returns).
+  virtual Result<std::optional<Image>> render(const TransferFunction& tf, const Camera& camera,
+                                              std::span<const Light> lights, const RenderSettings& settings,
+                                              bool readback, RenderStats* stats) = 0;
+  // Shows the last frame scaled to the window, with what `ui` draws over it (Dear ImGui calls,
+  // made between the window's NewFrame and Render). Nothing while minimised.
+  virtual Result<void> present(const std::function<void()>& ui) = 0;
   virtual void set_title(const std::string& title) = 0;
   // What a replayed event does to the window itself. resize() waits until the window has the size.
   virtual Result<void> resize(int width, int height) = 0;
