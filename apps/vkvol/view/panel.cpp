@@ -18,6 +18,15 @@ InputEvent edit(const char* what) {
   return e;
 }
 
+// An sRGB colour (0..255) as the linear value the sRGB swapchain encodes back to it.
+ImU32 srgb(int r, int g, int b) {
+  const auto linear = [](int v) {
+    const float c = float(v) / 255.0f;
+    return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
+  };
+  return ImGui::ColorConvertFloat4ToU32(ImVec4(linear(r), linear(g), linear(b), 1.0f));
+}
+
 ImU32 colour(glm::dvec3 c, float alpha = 1.0f) {
   // Linear colours shown on an sRGB swapchain: the blit encodes, ImGui draws them as given.
   return ImGui::ColorConvertFloat4ToU32(ImVec4(float(c.r), float(c.g), float(c.b), alpha));
@@ -61,7 +70,7 @@ void Panel::transfer_function_editor(const ViewState& state, std::vector<InputEv
   ImDrawList* draw = ImGui::GetWindowDrawList();
   const auto x_of = [&](double value) { return origin.x + float((to_data(value) - lo) / (hi - lo)) * size.x; };
   const auto y_of = [&](double alpha) { return origin.y + (1.0f - float(alpha)) * size.y; };
-  draw->AddRectFilled(origin, ImVec2(origin.x + size.x, origin.y + size.y), IM_COL32(30, 30, 34, 255));
+  draw->AddRectFilled(origin, ImVec2(origin.x + size.x, origin.y + size.y), srgb(30, 30, 34));
   // Histogram, log counts, over the data's span.
   const float x0 = origin.x + float((data_low_ - lo) / (hi - lo)) * size.x;
   const float x1 = origin.x + float((data_high_ - lo) / (hi - lo)) * size.x;
@@ -70,16 +79,16 @@ void Panel::transfer_function_editor(const ViewState& state, std::vector<InputEv
     if (log_counts_[i] <= 0.0f) continue;
     const float x = x0 + float(i) * column;
     draw->AddRectFilled(ImVec2(x, origin.y + size.y * (1.0f - log_counts_[i])),
-                        ImVec2(x + std::max(column, 1.0f), origin.y + size.y), IM_COL32(90, 90, 100, 255));
+                        ImVec2(x + std::max(column, 1.0f), origin.y + size.y), srgb(90, 90, 100));
   }
   // Opacity curve and the points in their colours.
   for (std::size_t i = 0; i + 1 < tf.points.size(); ++i)
     draw->AddLine(ImVec2(x_of(tf.points[i].value), y_of(tf.points[i].alpha)),
-                  ImVec2(x_of(tf.points[i + 1].value), y_of(tf.points[i + 1].alpha)), IM_COL32(230, 230, 230, 255), 1.5f);
+                  ImVec2(x_of(tf.points[i + 1].value), y_of(tf.points[i + 1].alpha)), srgb(230, 230, 230), 1.5f);
   for (std::size_t i = 0; i < tf.points.size(); ++i) {
     const ImVec2 c(x_of(tf.points[i].value), y_of(tf.points[i].alpha));
     draw->AddCircleFilled(c, 5.0f, colour(tf.points[i].color));
-    draw->AddCircle(c, 5.0f, int(i) == selected_ ? IM_COL32(255, 255, 0, 255) : IM_COL32(255, 255, 255, 200));
+    draw->AddCircle(c, 5.0f, int(i) == selected_ ? srgb(255, 220, 0) : srgb(255, 255, 255));
   }
 
   const ImVec2 mouse = ImGui::GetIO().MousePos;
@@ -122,7 +131,9 @@ void Panel::transfer_function_editor(const ViewState& state, std::vector<InputEv
   }
   if (!ImGui::IsMouseDown(ImGuiMouseButton_Left)) dragging_ = false;
   if (selected_ >= int(tf.points.size())) selected_ = -1;
-  ImGui::TextDisabled("click: add a point, drag: move it, right-click: remove");
+  ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyle().Colors[ImGuiCol_TextDisabled]);
+  ImGui::TextWrapped("click: add a point, drag: move it, right-click: remove");
+  ImGui::PopStyleColor();
 
   if (selected_ >= 0) {
     const ControlPoint& p = tf.points[std::size_t(selected_)];
@@ -172,14 +183,15 @@ std::vector<InputEvent> Panel::build(const ViewState& state, const std::string& 
   std::vector<InputEvent> edits;
   if (!visible) return edits;
   ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(320, 0), ImGuiCond_FirstUseEver);
+  // As tall as its open sections, never taller than the window.
+  ImGui::SetNextWindowSize(ImVec2(280, 0), ImGuiCond_Always);  // 0: fit the height to the content
   ImGui::SetNextWindowBgAlpha(0.85f);
   ImGui::Begin("vkvol (h hides)");
   ImGui::TextWrapped("%s", status.c_str());
   if (ImGui::CollapsingHeader("Transfer function", ImGuiTreeNodeFlags_DefaultOpen))
     transfer_function_editor(state, edits);
   if (is_lit(state.settings.technique) && !state.lights.empty() &&
-      ImGui::CollapsingHeader("Light", ImGuiTreeNodeFlags_DefaultOpen)) {
+      ImGui::CollapsingHeader("Light")) {
     const Light& l = state.lights.front();
     float c[3] = {float(l.color.r), float(l.color.g), float(l.color.b)};
     if (ImGui::ColorEdit3("light colour", c)) {
@@ -206,6 +218,7 @@ std::vector<InputEvent> Panel::build(const ViewState& state, const std::string& 
     for (std::size_t i = 0; i < planes.size(); ++i) {
       ImGui::PushID(int(i));
       float offset = float(planes[i].offset);
+      ImGui::SetNextItemWidth(150.0f);
       const double reach = 2.0 * glm::length(state.camera.target - state.camera.position) + 1.0;
       if (ImGui::SliderFloat("offset", &offset, float(-reach), float(reach))) {
         InputEvent e = edit("clip-offset");
@@ -224,7 +237,15 @@ std::vector<InputEvent> Panel::build(const ViewState& state, const std::string& 
     if (int(planes.size()) < RenderSettings::kMaxClipPlanes && ImGui::Button("cut away the near half"))
       edits.push_back(edit("clip-add"));
   }
-  if (ImGui::CollapsingHeader("Render plan")) ImGui::TextUnformatted(plan.c_str());
+  if (ImGui::CollapsingHeader("Render plan")) {
+    ImGui::BeginChild("plan", ImVec2(0, 240), true, ImGuiWindowFlags_HorizontalScrollbar);
+    ImGui::TextUnformatted(plan.c_str());
+    ImGui::EndChild();
+  }
+  // An auto-sized window takes its new size a frame after its content changed.
+  const float content_end = ImGui::GetCursorPosY();
+  settling = content_end != last_content_end_;
+  last_content_end_ = content_end;
   ImGui::End();
   return edits;
 }

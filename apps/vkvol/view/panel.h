@@ -20,6 +20,7 @@ class Panel {
   // Call between ImGui::NewFrame and ImGui::Render.
   std::vector<InputEvent> build(const ViewState& state, const std::string& status, const std::string& plan);
   bool visible = true;
+  bool settling = false;  // its content changed height this frame: draw another to fit it
 
  private:
   void transfer_function_editor(const ViewState& state, std::vector<InputEvent>& edits);
@@ -30,6 +31,7 @@ class Panel {
   int selected_ = -1;              // the control point the colour editor shows
   bool dragging_ = false;
   char save_path_[256] = "transfer_function.json";
+  float last_content_end_ = 0.0f;
 };
 
 }  // namespace vkvol::cli::view

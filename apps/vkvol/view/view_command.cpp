@@ -91,6 +91,9 @@ class Viewer {
   enum class Kind { Refined, Interactive };
   Result<void> start();
   Result<void> choose_reduction();
+  // Keeps interactive frames in the budget when the machine's load changes: fewer slices (then a
+  // smaller image) after a frame over it, back towards the chosen reduction after fast ones.
+  void adapt_reduction(double ms);
   Result<void> render(Kind kind, double t_ms);
   Result<void> screenshot();
   // Applies one batch of events (one time); returns whether the session goes on.
@@ -106,7 +109,9 @@ class Viewer {
   std::unique_ptr<view::Window> window_;
   std::optional<Engine> offscreen_engine_;
   std::optional<view::ViewController> controller_;
-  Reduction reduction_;
+  Reduction reduction_, chosen_reduction_;
+  bool adaptive_ = false;  // the reduction was chosen from the budget, not given
+  int slow_frames_ = 0;    // interactive frames over the budget in a row
   double reduction_difference_ = -1.0;  // relative RMSE of the interactive frame against the full one at start
   bool minimized_ = false;
   bool refine_due_ = false;
@@ -212,21 +217,37 @@ Result<void> Viewer::choose_reduction() {
   VKVOL_ASSIGN(const double full_ms, timed(full, &full_image));  // warm: the first frame compiled the pipelines
   reduction_.slices = o_.interactive_slices.value_or(0);
   reduction_.downscale = o_.interactive_downscale.value_or(1);
-  if (!o_.interactive_slices && !o_.interactive_downscale && full_ms > o_.budget_ms) {
-    // Cost is about proportional to slices x pixels; aim at 80 % of the budget.
-    const double want = 0.8 * o_.budget_ms / full_ms;
-    const int slices = std::max(32, int(std::floor(full.slices * want)));
-    reduction_.slices = std::min(slices, full.slices);
+  const bool choose = !o_.interactive_slices && !o_.interactive_downscale;
+  // Cost is about proportional to slices x pixels: aim at 70 % of the budget, leaving room for the
+  // present and for a loaded machine.
+  const double aim = 0.7 * o_.budget_ms;
+  if (choose && full_ms > aim) {
+    const double want = aim / full_ms;
+    reduction_.slices = std::min(full.slices, std::max(32, int(std::floor(full.slices * want))));
     const double left = want * full.slices / reduction_.slices;
     reduction_.downscale = std::clamp(int(std::ceil(std::sqrt(1.0 / left) - 1e-9)), 1, 4);
   }
+  // Measured (the slower of two renders) and corrected while over 80 % of the budget: fewer
+  // slices while they stay above 16, then a smaller image.
   Image small;
-  VKVOL_ASSIGN(double small_ms, timed(reduced(full, reduction_), &small));
-  // One correction if the model was optimistic (a light pass or termination that does not scale).
-  if (!o_.interactive_slices && !o_.interactive_downscale && small_ms > o_.budget_ms && reduction_.downscale < 4) {
-    ++reduction_.downscale;
-    VKVOL_ASSIGN(small_ms, timed(reduced(full, reduction_), &small));
+  double small_ms = 0.0;
+  const auto measure = [&]() -> Result<void> {
+    VKVOL_ASSIGN(const double first, timed(reduced(full, reduction_), &small));
+    VKVOL_ASSIGN(const double second, timed(reduced(full, reduction_), nullptr));
+    small_ms = std::max(first, second);
+    return {};
+  };
+  VKVOL_TRY(measure());
+  for (int step = 0; choose && step < 4 && small_ms > 0.8 * o_.budget_ms; ++step) {
+    const int slices = reduced(full, reduction_).slices;
+    const int fewer = int(std::floor(slices * aim / small_ms));
+    if (fewer >= 16) reduction_.slices = fewer;
+    else if (reduction_.downscale < 4) ++reduction_.downscale;
+    else break;
+    VKVOL_TRY(measure());
   }
+  chosen_reduction_ = reduction_;
+  adaptive_ = choose;
   const int d = reduction_.downscale;
   if (full.width % d == 0 && full.height % d == 0)
     reduction_difference_ = compare_images(small, d > 1 ? box_filtered(full_image, d) : full_image).relative_rmse;
@@ -243,6 +264,24 @@ Result<void> Viewer::choose_reduction() {
   return {};
 }
 
+void Viewer::adapt_reduction(double ms) {
+  const int slices = reduced(controller_->state().settings, reduction_).slices;
+  const double aim = 0.7 * o_.budget_ms;
+  // One slow frame is often a one-off (a shader variant compiled for a new term): two in a row
+  // are the machine.
+  slow_frames_ = ms > o_.budget_ms ? slow_frames_ + 1 : 0;
+  if (slow_frames_ >= 2) {
+    slow_frames_ = 0;
+    const int fewer = int(std::floor(slices * aim / ms));
+    if (fewer >= 16) reduction_.slices = fewer;
+    else if (reduction_.downscale < 4) ++reduction_.downscale;
+  } else if (ms < 0.5 * o_.budget_ms) {
+    if (reduction_.downscale > chosen_reduction_.downscale) --reduction_.downscale;
+    else if (chosen_reduction_.slices > 0 && slices < chosen_reduction_.slices)
+      reduction_.slices = std::min(chosen_reduction_.slices, int(std::ceil(slices * 1.25)));
+  }
+}
+
 void Viewer::update_title(Kind kind, double ms) {
   if (!window_) return;
   const view::ViewState& st = controller_->state();
@@ -250,7 +289,7 @@ void Viewer::update_title(Kind kind, double ms) {
   std::ostringstream t;
   t << "vkvol view: " << fs::path(scene_->scene.volume).filename().string() << " | "
     << (kind == Kind::Refined ? "full" : "interactive") << " " << s.width << "x" << s.height << ", " << s.slices
-    << " slices, " << to_string(s.technique) << ", " << long(ms) << " ms";
+    << " slices, " << to_string(s.technique) << ", rendered in " << long(ms) << " ms";
   if (kind == Kind::Interactive && reduction_difference_ >= 0.0)
     t << ", ~" << format_number(std::round(reduction_difference_ * 1000.0) / 10.0) << " % from full";
   status_ = t.str().substr(t.str().find("| ") + 2);
@@ -259,10 +298,16 @@ void Viewer::update_title(Kind kind, double ms) {
 
 Result<void> Viewer::present() {
   presented_ = true;
-  return window_->present([this] {
-    std::vector<InputEvent> edits = panel_->build(controller_->state(), status_, plan_text_);
-    pending_edits_.insert(pending_edits_.end(), edits.begin(), edits.end());
-  });
+  // Two panel frames at least: a click whose press and release came in one batch of events is
+  // a release Dear ImGui sees only in the frame after the press (headers and buttons act on it).
+  for (int frame = 0; frame < 3; ++frame) {
+    VKVOL_TRY(window_->present([this] {
+      std::vector<InputEvent> edits = panel_->build(controller_->state(), status_, plan_text_);
+      pending_edits_.insert(pending_edits_.end(), edits.begin(), edits.end());
+    }));
+    if (frame >= 1 && !panel_->settling) break;
+  }
+  return {};
 }
 
 Result<void> Viewer::render(Kind kind, double t_ms) {
@@ -271,23 +316,29 @@ Result<void> Viewer::render(Kind kind, double t_ms) {
   const RenderSettings s = kind == Kind::Refined ? st.settings : reduced(st.settings, reduction_);
   const bool keep = o_.frames.has_value();
   const auto t0 = std::chrono::steady_clock::now();
+  const auto since = [](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+  };
   std::optional<Image> image;
   if (window_) {
     VKVOL_ASSIGN(image, window_->render(st.tf, st.camera, st.lights, s, keep, nullptr));
-    presented_ = false;
   } else {
     VKVOL_ASSIGN(Image rendered, engine().render(st.tf, st.camera, st.lights, s));
     image = std::move(rendered);
   }
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  (kind == Kind::Refined ? refined_ms_ : interactive_ms_).push_back(ms);
+  const double render_ms = since(t0);
   if (window_ && kind == Kind::Refined) {
     // The panel's plan: what this frame did, as --explain prints it.
     std::ostringstream text;
     if (auto plan = engine().plan(st.tf, st.camera, st.lights, s); plan.ok()) print_plan(text, *plan);
     plan_text_ = text.str();
   }
-  update_title(kind, ms);
+  update_title(kind, render_ms);  // before the present, so the panel describes the frame under it
+  if (window_) VKVOL_TRY(present());
+  // A window's frame time is the user's: the render and its present (blit and panel).
+  const double ms = since(t0);
+  (kind == Kind::Refined ? refined_ms_ : interactive_ms_).push_back(ms);
+  if (kind == Kind::Interactive && adaptive_) adapt_reduction(ms);
   if (keep) {
     char name[32];
     std::snprintf(name, sizeof name, "frame_%04d.png", frame_);
@@ -420,7 +471,6 @@ int Viewer::run(LoadedScene& loaded) {
   if (auto r = start(); !r.ok()) return fail(r.error());
   const auto run_session = [&]() -> Result<void> {
     VKVOL_TRY(render(Kind::Refined, 0.0));
-    if (window_) VKVOL_TRY(present());
     VKVOL_TRY(choose_reduction());
     const double idle = o_.refine_after_ms;
     if (o_.events) {
@@ -431,7 +481,6 @@ int Viewer::run(LoadedScene& loaded) {
         if (refine_due_ && last_change_ms_ + idle <= t) {
           refine_due_ = false;
           VKVOL_TRY(render(Kind::Refined, last_change_ms_ + idle));
-          if (window_) VKVOL_TRY(present());
           continue;
         }
         std::vector<InputEvent> batch;
@@ -440,7 +489,7 @@ int Viewer::run(LoadedScene& loaded) {
         if (window_) {
           window_->poll(0.0, t, false);
           pending_edits_.clear();  // a replay's edits are in the recording, none come from the panel
-          VKVOL_TRY(present());
+          if (!presented_) VKVOL_TRY(present());
         }
         if (!go_on || (window_ && window_->close_requested())) return {};
       }
@@ -461,14 +510,15 @@ int Viewer::run(LoadedScene& loaded) {
       const double t = now_ms();
       for (InputEvent& e : batch) e.t_ms = t;  // one batch, one time: it replays as one frame
       recorded_.insert(recorded_.end(), batch.begin(), batch.end());
+      const int frames_before = frame_;
       VKVOL_ASSIGN(const bool go_on, apply(batch, t, false));
       if (!go_on || window_->close_requested()) return {};
       if (refine_due_ && now_ms() >= last_change_ms_ + idle) {
         refine_due_ = false;
         VKVOL_TRY(render(Kind::Refined, now_ms()));
       }
-      // The panel needs a frame for every input (hover, typing), the view only for a new image.
-      if (!batch.empty() || !presented_) VKVOL_TRY(present());
+      // The panel needs a frame for every input (hover, typing); a new image was presented already.
+      if (frame_ == frames_before && (!batch.empty() || !presented_)) VKVOL_TRY(present());
     }
     return {};
   };
@@ -489,7 +539,9 @@ int Viewer::run(LoadedScene& loaded) {
     std::cerr << "vkvol: " << interactive_ms_.size() << " interactive frames, median "
               << long(median(interactive_ms_)) << " ms, max "
               << long(interactive_ms_.empty() ? 0.0 : *std::max_element(interactive_ms_.begin(), interactive_ms_.end()))
-              << " ms (budget " << format_number(o_.budget_ms) << " ms); " << refined_ms_.size()
+              << " ms, " << std::count_if(interactive_ms_.begin(), interactive_ms_.end(),
+                                          [&](double ms) { return ms > o_.budget_ms; })
+              << " over the budget of " << format_number(o_.budget_ms) << " ms; " << refined_ms_.size()
               << " full frames, median " << long(median(refined_ms_)) << " ms";
     if (window_) std::cerr << "; swapchain made " << window_->swapchain_recreations() + 1 << " times";
     std::cerr << "\n";

@@ -7,6 +7,7 @@
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_vulkan.h>
 #include <imgui.h>
+#include <imgui_internal.h>
 
 #include <algorithm>
 #include <atomic>
@@ -31,6 +32,16 @@ std::string vk_text(VkResult r) { return "VkResult " + std::to_string(int(r)); }
   } while (0)
 
 std::atomic<std::uint64_t> g_messages{0};
+
+// Whether a press at (x, y) belongs to the panel: over one of Dear ImGui's windows as last drawn
+// (a drop-down included), or wanted by it. WantCaptureMouse alone lags a frame behind a cursor
+// that jumps onto the panel and presses in the same batch of events.
+bool panel_takes(double x, double y) {
+  if (ImGui::GetIO().WantCaptureMouse) return true;
+  for (const ImGuiWindow* w : ImGui::GetCurrentContext()->Windows)
+    if (w->WasActive && !w->Hidden && w->Rect().Contains(ImVec2(float(x), float(y)))) return true;
+  return false;
+}
 
 VKAPI_ATTR VkBool32 VKAPI_CALL on_message(VkDebugUtilsMessageSeverityFlagBitsEXT, VkDebugUtilsMessageTypeFlagsEXT,
                                           const VkDebugUtilsMessengerCallbackDataEXT* data, void*) {
@@ -171,7 +182,7 @@ Result<void> GlfwWindow::create(const WindowOptions& options) {
   glfwSetMouseButtonCallback(window_, [](GLFWwindow* w, int button, int action, int mods) {
     ImGui_ImplGlfw_MouseButtonCallback(w, button, action, mods);
     GlfwWindow* s = self(w);
-    if (action == GLFW_PRESS && ImGui::GetIO().WantCaptureMouse) return;
+    if (action == GLFW_PRESS && panel_takes(s->cursor_x_, s->cursor_y_)) return;
     InputEvent e;
     e.type = action == GLFW_PRESS ? InputEvent::Type::Press : InputEvent::Type::Release;
     e.button = button == GLFW_MOUSE_BUTTON_RIGHT ? Button::Right
@@ -197,7 +208,7 @@ Result<void> GlfwWindow::create(const WindowOptions& options) {
   });
   glfwSetScrollCallback(window_, [](GLFWwindow* w, double dx, double dy) {
     ImGui_ImplGlfw_ScrollCallback(w, dx, dy);
-    if (ImGui::GetIO().WantCaptureMouse) return;
+    if (panel_takes(self(w)->cursor_x_, self(w)->cursor_y_)) return;
     InputEvent e;
     e.type = InputEvent::Type::Scroll;
     e.scroll = dy;
@@ -479,7 +490,16 @@ Result<void> GlfwWindow::create_swapchain() {
   info.compositeAlpha = VK_COMPOSITE_ALPHA_OPAQUE_BIT_KHR;
   if (!(caps.supportedCompositeAlpha & VK_COMPOSITE_ALPHA_OPAQUE_BIT_KHR))
     info.compositeAlpha = VkCompositeAlphaFlagBitsKHR(caps.supportedCompositeAlpha & -caps.supportedCompositeAlpha);
-  info.presentMode = VK_PRESENT_MODE_FIFO_KHR;  // the one every device has
+  // A viewer draws only when something changed, so the last image presented must be the one on
+  // screen: IMMEDIATE or MAILBOX where offered (a FIFO queue may hold the last image back until
+  // the next present, as Mesa's X11 presentation does), else FIFO, which every device has.
+  std::uint32_t mode_count = 0;
+  VIEW_CHECK(vkGetPhysicalDeviceSurfacePresentModesKHR(physical_, surface_, &mode_count, nullptr));
+  std::vector<VkPresentModeKHR> modes(mode_count);
+  VIEW_CHECK(vkGetPhysicalDeviceSurfacePresentModesKHR(physical_, surface_, &mode_count, modes.data()));
+  info.presentMode = VK_PRESENT_MODE_FIFO_KHR;
+  for (VkPresentModeKHR wanted : {VK_PRESENT_MODE_MAILBOX_KHR, VK_PRESENT_MODE_IMMEDIATE_KHR})
+    if (std::find(modes.begin(), modes.end(), wanted) != modes.end()) info.presentMode = wanted;
   info.clipped = VK_TRUE;
   info.oldSwapchain = swapchain_;
   if (panel_pass_ && chosen.format != swap_format_)
