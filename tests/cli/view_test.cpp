@@ -22,7 +22,7 @@ namespace fs = std::filesystem;
 const std::vector<std::string> kScene = {"--volume", "demo:cloud?n=32", "--size", "64x48", "--slices", "48",
                                          "--validate", "--interactive-slices", "16"};
 
-// A drag, panel edits (a transfer-function point added and recoloured, the light brighter, a clip
+// A drag, a light drag, panel edits (a transfer-function point added and recoloured, the light brighter, a clip
 // plane), a screenshot, a resize, input while minimised, a restore, a close, and a key after the
 // close that must not count.
 const char* kEvents = R"({"events": [
@@ -30,6 +30,10 @@ const char* kEvents = R"({"events": [
   {"t": 20, "type": "move", "x": 30, "y": 22},
   {"t": 30, "type": "move", "x": 40, "y": 25},
   {"t": 40, "type": "release", "button": "left", "x": 40, "y": 25},
+  {"t": 250, "type": "press", "button": "left", "x": 30, "y": 20, "shift": true},
+  {"t": 260, "type": "move", "x": 20, "y": 25},
+  {"t": 270, "type": "move", "x": 10, "y": 30},
+  {"t": 280, "type": "release", "button": "left", "x": 10, "y": 30},
   {"t": 450, "type": "edit", "what": "tf-add", "value": 0.5, "alpha": 0.9},
   {"t": 450, "type": "edit", "what": "tf-color", "index": 0, "color": [0.2, 0.5, 1.0]},
   {"t": 450, "type": "edit", "what": "light-intensity", "value": 20},
@@ -93,11 +97,11 @@ TEST(View, OffscreenReplayRendersReducedWhileInputMovesAndFullOnceItRests) {
   const auto r = view(dir, "frames", false);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::vector<FrameRow> rows = frame_rows(dir.file("frames/frames.csv"));
-  // Full at start; one interactive frame per moving batch; full 200 ms after the drag; the edits
-  // and the resize are changes (the screenshot is not); nothing while minimised; full on restore;
-  // nothing after the close.
-  const std::vector<std::string> kinds = {"full",        "interactive", "interactive", "full",
-                                          "interactive", "interactive", "full",        "full"};
+  // Full at start; one interactive frame per moving batch; full 200 ms after the drag; the light
+  // drag, the edits and the resize are changes (the screenshot is not), each sooner than 200 ms
+  // after the one before; nothing while minimised; full on restore; nothing after the close.
+  const std::vector<std::string> kinds = {"full",        "interactive", "interactive", "full",        "interactive",
+                                          "interactive", "interactive", "interactive", "full",        "full"};
   ASSERT_EQ(rows.size(), kinds.size()) << test::read_text(dir.file("frames/frames.csv"));
   for (std::size_t i = 0; i < rows.size(); ++i) {
     EXPECT_EQ(rows[i].kind, kinds[i]) << "frame " << i;
@@ -105,12 +109,14 @@ TEST(View, OffscreenReplayRendersReducedWhileInputMovesAndFullOnceItRests) {
     EXPECT_TRUE(fs::exists(dir.file("frames/frame_000" + std::to_string(i) + ".png"))) << i;
   }
   EXPECT_EQ(rows[3].t, 230.0) << "the refinement falls 200 ms after the last move (the release changes nothing)";
-  EXPECT_EQ(rows[4].width, 64);
-  EXPECT_EQ(rows[5].width, 80);
-  EXPECT_EQ(rows[5].height, 40);
-  EXPECT_EQ(rows[7].t, 1000.0);
-  EXPECT_FALSE(fs::exists(dir.file("frames/frame_0008.png")));
-  EXPECT_NE(r.err.find("4 interactive frames"), std::string::npos) << r.err;
+  EXPECT_EQ(rows[4].t, 260.0);
+  EXPECT_EQ(rows[6].width, 64);
+  EXPECT_EQ(rows[7].width, 80);
+  EXPECT_EQ(rows[7].height, 40);
+  EXPECT_EQ(rows[8].t, 800.0);
+  EXPECT_EQ(rows[9].t, 1000.0);
+  EXPECT_FALSE(fs::exists(dir.file("frames/frame_0010.png")));
+  EXPECT_NE(r.err.find("6 interactive frames"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("4 full frames"), std::string::npos) << r.err;
 }
 
