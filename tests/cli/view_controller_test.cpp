@@ -121,6 +121,22 @@ TEST(ViewEvents, RecordingParsesBackToItself) {
   EXPECT_EQ(*parsed, events);
 }
 
+// Every edit kind writes the fields it reads and parses back to itself.
+TEST(ViewEvents, EveryEditKindRoundTrips) {
+  std::vector<InputEvent> events;
+  for (const char* what : edit_kinds()) {
+    InputEvent e;
+    e.type = Type::Edit;
+    e.what = what;
+    e.name = "x";  // the kinds that read a name need one
+    events.push_back(e);
+  }
+  auto parsed = parse_events(events_json(events), "edits.json");
+  ASSERT_TRUE(parsed.ok()) << parsed.error().message << "\n" << events_json(events);
+  ASSERT_EQ(parsed->size(), events.size());
+  for (std::size_t i = 0; i < events.size(); ++i) EXPECT_EQ((*parsed)[i].what, events[i].what);
+}
+
 TEST(ViewEvents, ErrorsNameTheEventAndTheField) {
   const std::pair<const char*, const char*> cases[] = {
       {R"({"events": [{"t": 0, "type": "wiggle"}]})", "event 0: unknown type \"wiggle\""},
@@ -335,10 +351,13 @@ TEST(ViewController, PanelEdits) {
   EXPECT_EQ(l.state().settings.phase_g, 0.99);
   EXPECT_EQ(l.state().tf.surface.weight, 0.4);
   EXPECT_EQ(l.state().tf.indirect.blur_angle_deg, 30.0);
-  ViewState physical = start_state();
-  physical.tf.indirect.model = IndirectModel::Physical;
-  auto ph = controller(physical);
-  EXPECT_FALSE(ph.apply(edit("blur-angle", 0, 30.0)).changed);
+  l.apply(edit("tf-transport", 1, 0, 0, {0.9, 0.5, 1.5}));
+  EXPECT_EQ(l.state().tf.points[1].transport, std::optional<glm::dvec3>(glm::dvec3(0.9, 0.5, 1.0)));
+  EXPECT_TRUE(l.apply(edit("indirect-model", 0, 0, 0, {}, "physical")).changed);
+  EXPECT_EQ(l.state().tf.indirect.model, IndirectModel::Physical);
+  EXPECT_EQ(l.state().tf.indirect.blur_angle_deg, 0.0) << "the physical model takes no hand-set blur";
+  EXPECT_FALSE(l.apply(edit("blur-angle", 0, 30.0)).changed);
+  EXPECT_FALSE(l.apply(edit("indirect-model", 0, 0, 0, {}, "magic")).changed);
 
   // A clip plane through the target keeps the far side: the eye's half is cut away.
   auto k = controller();

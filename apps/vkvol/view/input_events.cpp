@@ -36,12 +36,8 @@ constexpr EditKind kEdits[] = {
     {"phase-g", false, true, false, false, false}, {"blur-angle", false, true, false, false, false},
     {"surface-weight", false, true, false, false, false}, {"clip-add", false, false, false, false, false},
     {"clip-offset", true, true, false, false, false}, {"clip-remove", true, false, false, false, false},
+    {"tf-transport", true, false, false, true, false}, {"indirect-model", false, false, false, false, true},
 };
-constexpr const char* kEditNames[] = {"tf-point",    "tf-color",        "tf-add",      "tf-remove", "tf-preset",
-                                      "tf-save",     "light-color",     "light-intensity", "phase-g",
-                                      "blur-angle",  "surface-weight",  "clip-add",    "clip-offset", "clip-remove"};
-static_assert(std::size(kEditNames) == std::size(kEdits));
-
 const EditKind* edit_kind(const std::string& what) {
   for (const EditKind& k : kEdits)
     if (what == k.what) return &k;
@@ -54,7 +50,14 @@ bool has_position(InputEvent::Type t) {
 
 }  // namespace
 
-std::span<const char* const> edit_kinds() { return kEditNames; }
+std::span<const char* const> edit_kinds() {
+  static const std::vector<const char*> names = [] {
+    std::vector<const char*> n;
+    for (const EditKind& k : kEdits) n.push_back(k.what);
+    return n;
+  }();
+  return names;
+}
 
 const char* to_string(InputEvent::Type type) {
   for (const TypeName& t : kTypes)
@@ -150,7 +153,7 @@ Result<std::vector<InputEvent>> parse_events(const std::string& json_text, const
       const EditKind* kind = edit_kind(ev.what);
       if (!kind) {
         std::string names;
-        for (const char* n : kEditNames) names += (names.empty() ? "" : ", ") + std::string(n);
+        for (const char* n : edit_kinds()) names += (names.empty() ? "" : ", ") + std::string(n);
         return bad("unknown edit \"" + ev.what + "\" (expected " + names + ")");
       }
       if (kind->index) {

@@ -27,7 +27,8 @@ struct InputEvent {
   int width = 0, height = 0;  // Resize: the new window size in pixels
   // Edit: a change made in the panel, as what it changes rather than the clicks that made it, so
   // it replays without the panel. `what` (with the fields it reads):
-  //   tf-point (index, value, alpha)  tf-color (index, color)  tf-add (value, alpha)  tf-remove (index)
+  //   tf-point (index, value, alpha)  tf-color (index, color)  tf-transport (index, color)
+  //   tf-add (value, alpha)  tf-remove (index)  indirect-model (name: kniss or physical)
   //   tf-preset (name)  tf-save (name: a path)  light-color (color)  light-intensity (value)
   //   phase-g (value)  blur-angle (value, degrees)  surface-weight (value)
   //   clip-add (a plane through the target, facing the eye)  clip-offset (index, value)  clip-remove (index)

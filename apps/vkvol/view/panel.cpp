@@ -169,7 +169,26 @@ void Panel::transfer_function_editor(const ViewState& state, std::vector<InputEv
     e.value = weight;
     edits.push_back(e);
   }
-  if (state.settings.technique == Technique::Translucent && tf.indirect.model == IndirectModel::Kniss) {
+  if (state.settings.technique != Technique::Translucent) return;
+  // Translucency: the indirect model, Kniss's blur and the selected point's transport colour.
+  int model = tf.indirect.model == IndirectModel::Physical ? 1 : 0;
+  if (ImGui::Combo("indirect", &model, "kniss\0physical\0")) {
+    InputEvent e = edit("indirect-model");
+    e.name = model == 1 ? "physical" : "kniss";
+    edits.push_back(e);
+  }
+  if (selected_ >= 0 && tf.indirect.model == IndirectModel::Kniss) {
+    const ControlPoint& p = tf.points[std::size_t(selected_)];
+    const glm::dvec3 t = p.transport.value_or(glm::dvec3(1.0 - p.alpha));
+    float c[3] = {float(t.r), float(t.g), float(t.b)};
+    if (ImGui::ColorEdit3("transport", c)) {
+      InputEvent e = edit("tf-transport");
+      e.index = selected_;
+      e.color = {c[0], c[1], c[2]};
+      edits.push_back(e);
+    }
+  }
+  if (tf.indirect.model == IndirectModel::Kniss) {
     float angle = float(tf.indirect.blur_angle_deg);
     if (ImGui::SliderFloat("blur angle", &angle, 0.0f, 90.0f, "%.1f deg")) {
       InputEvent e = edit("blur-angle");

@@ -29,10 +29,11 @@ using view::InputEvent;
 
 // Render flags that make no sense for an interactive session: outputs and turntables (the viewer
 // writes screenshots and frames), the CPU renderers, and the one-shot plan and error modes.
-constexpr const char* kNotForView[] = {"-o",          "--orbit",       "--orbit-axis", "--orbit-fixed-lights",
-                                       "--orbit-degrees", "--reference", "--reference-step",
-                                       "--reference-light-rays", "--path-trace", "--path-depth",
-                                       "--explain-only", "--error",     "--progress"};
+constexpr const char* kNotForView[] = {"-o",          "--orbit",          "--orbit-axis",
+                                       "--orbit-fixed-lights", "--orbit-degrees", "--reference",
+                                       "--reference-step",     "--reference-light-rays", "--path-trace",
+                                       "--path-depth",         "--explain-only",   "--error",
+                                       "--progress"};
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -88,7 +89,7 @@ class Viewer {
   int run(LoadedScene& loaded);
 
  private:
-  enum class Kind { Refined, Interactive };
+  enum class Kind { Full, Interactive };
   Result<void> start();
   Result<void> choose_reduction();
   // Keeps interactive frames in the budget when the machine's load changes: fewer slices (then a
@@ -117,8 +118,8 @@ class Viewer {
   bool refine_due_ = false;
   double last_change_ms_ = 0.0;
   int frame_ = 0, screenshots_ = 0;
-  std::vector<double> interactive_ms_, refined_ms_;
-  std::string frames_csv_ = "frame,t_ms,kind,width,height,slices,render_ms\n";
+  std::vector<double> interactive_ms_, full_ms_;
+  std::string frames_csv_ = "frame,t_ms,kind,width,height,slices,frame_ms\n";
   std::vector<InputEvent> recorded_;
   std::optional<view::Panel> panel_;
   std::vector<InputEvent> pending_edits_;
@@ -285,10 +286,10 @@ void Viewer::adapt_reduction(double ms) {
 void Viewer::update_title(Kind kind, double ms) {
   if (!window_) return;
   const view::ViewState& st = controller_->state();
-  const RenderSettings s = kind == Kind::Refined ? st.settings : reduced(st.settings, reduction_);
+  const RenderSettings s = kind == Kind::Full ? st.settings : reduced(st.settings, reduction_);
   std::ostringstream t;
   t << "vkvol view: " << fs::path(scene_->scene.volume).filename().string() << " | "
-    << (kind == Kind::Refined ? "full" : "interactive") << " " << s.width << "x" << s.height << ", " << s.slices
+    << (kind == Kind::Full ? "full" : "interactive") << " " << s.width << "x" << s.height << ", " << s.slices
     << " slices, " << to_string(s.technique) << ", rendered in " << long(ms) << " ms";
   if (kind == Kind::Interactive && reduction_difference_ >= 0.0)
     t << ", ~" << format_number(std::round(reduction_difference_ * 1000.0) / 10.0) << " % from full";
@@ -313,7 +314,7 @@ Result<void> Viewer::present() {
 Result<void> Viewer::render(Kind kind, double t_ms) {
   if (minimized_) return {};
   const view::ViewState& st = controller_->state();
-  const RenderSettings s = kind == Kind::Refined ? st.settings : reduced(st.settings, reduction_);
+  const RenderSettings s = kind == Kind::Full ? st.settings : reduced(st.settings, reduction_);
   const bool keep = o_.frames.has_value();
   const auto t0 = std::chrono::steady_clock::now();
   const auto since = [](std::chrono::steady_clock::time_point t) {
@@ -327,7 +328,7 @@ Result<void> Viewer::render(Kind kind, double t_ms) {
     image = std::move(rendered);
   }
   const double render_ms = since(t0);
-  if (window_ && kind == Kind::Refined) {
+  if (window_ && kind == Kind::Full) {
     // The panel's plan: what this frame did, as --explain prints it.
     std::ostringstream text;
     if (auto plan = engine().plan(st.tf, st.camera, st.lights, s); plan.ok()) print_plan(text, *plan);
@@ -337,14 +338,14 @@ Result<void> Viewer::render(Kind kind, double t_ms) {
   if (window_) VKVOL_TRY(present());
   // A window's frame time is the user's: the render and its present (blit and panel).
   const double ms = since(t0);
-  (kind == Kind::Refined ? refined_ms_ : interactive_ms_).push_back(ms);
+  (kind == Kind::Full ? full_ms_ : interactive_ms_).push_back(ms);
   if (kind == Kind::Interactive && adaptive_) adapt_reduction(ms);
   if (keep) {
     char name[32];
     std::snprintf(name, sizeof name, "frame_%04d.png", frame_);
     VKVOL_TRY(write_image((fs::path(*o_.frames) / name).string(), *image));
     std::ostringstream line;
-    line << frame_ << "," << format_number(t_ms) << "," << (kind == Kind::Refined ? "full" : "interactive") << ","
+    line << frame_ << "," << format_number(t_ms) << "," << (kind == Kind::Full ? "full" : "interactive") << ","
          << s.width << "," << s.height << "," << s.slices << "," << format_number(std::round(ms * 10.0) / 10.0) << "\n";
     frames_csv_ += line.str();
   }
@@ -451,7 +452,7 @@ Result<bool> Viewer::apply(const std::vector<InputEvent>& batch, double t_ms, bo
   if (restored) {
     // Back from minimised: the full frame of whatever changed meanwhile.
     refine_due_ = false;
-    VKVOL_TRY(render(Kind::Refined, t_ms));
+    VKVOL_TRY(render(Kind::Full, t_ms));
   } else if (changed && !minimized_) {
     VKVOL_TRY(render(Kind::Interactive, t_ms));
     refine_due_ = true;
@@ -470,7 +471,7 @@ int Viewer::run(LoadedScene& loaded) {
   }
   if (auto r = start(); !r.ok()) return fail(r.error());
   const auto run_session = [&]() -> Result<void> {
-    VKVOL_TRY(render(Kind::Refined, 0.0));
+    VKVOL_TRY(render(Kind::Full, 0.0));
     VKVOL_TRY(choose_reduction());
     const double idle = o_.refine_after_ms;
     if (o_.events) {
@@ -480,7 +481,7 @@ int Viewer::run(LoadedScene& loaded) {
         const double t = replay[i].t_ms;
         if (refine_due_ && last_change_ms_ + idle <= t) {
           refine_due_ = false;
-          VKVOL_TRY(render(Kind::Refined, last_change_ms_ + idle));
+          VKVOL_TRY(render(Kind::Full, last_change_ms_ + idle));
           continue;
         }
         std::vector<InputEvent> batch;
@@ -493,7 +494,7 @@ int Viewer::run(LoadedScene& loaded) {
         }
         if (!go_on || (window_ && window_->close_requested())) return {};
       }
-      if (refine_due_) VKVOL_TRY(render(Kind::Refined, last_change_ms_ + idle));
+      if (refine_due_) VKVOL_TRY(render(Kind::Full, last_change_ms_ + idle));
       return {};
     }
     const auto start = std::chrono::steady_clock::now();
@@ -515,7 +516,7 @@ int Viewer::run(LoadedScene& loaded) {
       if (!go_on || window_->close_requested()) return {};
       if (refine_due_ && now_ms() >= last_change_ms_ + idle) {
         refine_due_ = false;
-        VKVOL_TRY(render(Kind::Refined, now_ms()));
+        VKVOL_TRY(render(Kind::Full, now_ms()));
       }
       // The panel needs a frame for every input (hover, typing); a new image was presented already.
       if (frame_ == frames_before && (!batch.empty() || !presented_)) VKVOL_TRY(present());
@@ -541,8 +542,8 @@ int Viewer::run(LoadedScene& loaded) {
               << long(interactive_ms_.empty() ? 0.0 : *std::max_element(interactive_ms_.begin(), interactive_ms_.end()))
               << " ms, " << std::count_if(interactive_ms_.begin(), interactive_ms_.end(),
                                           [&](double ms) { return ms > o_.budget_ms; })
-              << " over the budget of " << format_number(o_.budget_ms) << " ms; " << refined_ms_.size()
-              << " full frames, median " << long(median(refined_ms_)) << " ms";
+              << " over the budget of " << format_number(o_.budget_ms) << " ms; " << full_ms_.size()
+              << " full frames, median " << long(median(full_ms_)) << " ms";
     if (window_) std::cerr << "; swapchain made " << window_->swapchain_recreations() + 1 << " times";
     std::cerr << "\n";
   }

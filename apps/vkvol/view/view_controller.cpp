@@ -58,7 +58,7 @@ std::string ViewController::edit(const InputEvent& e, Effect& effect) {
   const auto point_index = [&]() -> bool { return e.index >= 0 && std::size_t(e.index) < pts.size(); };
   const auto unit = [](glm::dvec3 c) { return glm::clamp(c, glm::dvec3(0.0), glm::dvec3(1.0)); };
   const std::string& w = e.what;
-  if (w == "tf-point" || w == "tf-color" || w == "tf-remove") {
+  if (w == "tf-point" || w == "tf-color" || w == "tf-transport" || w == "tf-remove") {
     if (!point_index()) return "no control point " + std::to_string(e.index) + " (there are " + std::to_string(pts.size()) + ")";
     ControlPoint& p = pts[std::size_t(e.index)];
     if (w == "tf-point") {
@@ -69,6 +69,8 @@ std::string ViewController::edit(const InputEvent& e, Effect& effect) {
       p.alpha = std::clamp(e.alpha, 0.0, 1.0);
     } else if (w == "tf-color") {
       p.color = unit(e.color);
+    } else if (w == "tf-transport") {
+      p.transport = unit(e.color);
     } else {
       if (pts.size() <= 2) return "a transfer function keeps at least two points";
       pts.erase(pts.begin() + e.index);
@@ -109,6 +111,10 @@ std::string ViewController::edit(const InputEvent& e, Effect& effect) {
   } else if (w == "blur-angle") {
     if (tf.indirect.model == IndirectModel::Physical) return "the physical model derives its blur from the medium";
     tf.indirect.blur_angle_deg = std::clamp(e.value, 0.0, 179.0);
+  } else if (w == "indirect-model") {
+    if (e.name != "kniss" && e.name != "physical") return "the indirect model is kniss or physical, not " + e.name;
+    tf.indirect = IndirectLight{};  // the physical model takes no hand-set blur
+    tf.indirect.model = e.name == "physical" ? IndirectModel::Physical : IndirectModel::Kniss;
   } else if (w == "surface-weight") {
     tf.surface.weight = std::clamp(e.value, 0.0, 1.0);
   } else if (w == "clip-add") {

@@ -22,7 +22,7 @@ struct ViewState {
   TransferFunction tf;
   Camera camera;
   std::vector<Light> lights;  // the first one is the one a light drag moves
-  RenderSettings settings;    // the full (refined) frame's; width x height is the window's size
+  RenderSettings settings;    // the full frame's; width x height is the window's size
   bool operator==(const ViewState&) const = default;
 };
 

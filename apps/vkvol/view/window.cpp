@@ -76,7 +76,7 @@ class GlfwWindow final : public Window {
   Result<void> create_panel_renderer();
   Result<void> ensure_framebuffers();
   Result<void> submit_once(const std::function<void(VkCommandBuffer)>& record);
-  void destroy_swapchain(VkSwapchainKHR keep_for_retire = VK_NULL_HANDLE);
+  void destroy_swapchain();
   Result<void> ensure_frame_image(int width, int height);
   Result<std::uint32_t> memory_type(std::uint32_t bits, VkMemoryPropertyFlags flags) const;
   void push(InputEvent e);
@@ -530,7 +530,7 @@ Result<void> GlfwWindow::create_swapchain() {
   return {};
 }
 
-void GlfwWindow::destroy_swapchain(VkSwapchainKHR) {
+void GlfwWindow::destroy_swapchain() {
   if (!device_) return;
   vkDeviceWaitIdle(device_);  // every present and blit of the old chain has finished
   for (VkSemaphore s : present_ready_) vkDestroySemaphore(device_, s, nullptr);
