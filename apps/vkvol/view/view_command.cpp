@@ -566,8 +566,8 @@ Command view_command(ViewOptions& o) {
   c.name = "view";
   c.usage = "vkvol view [SCENE.json|VOLUME] [options]";
   c.summary =
-      "An interactive viewer on the same engine, scene and flags as vkvol render: left-drag orbits, shift+left-drag "
-      "moves the light, middle-drag pans, right-drag or the wheel zooms; keys 1-6 look at the six sides (the "
+      "An interactive viewer on the same engine, scene and flags as vkvol render, in a window with a panel. "
+      "Left-drag orbits, shift+left-drag moves the light, middle-drag pans, right-drag or the wheel zooms; keys 1-6 look at the six sides (the "
       "patient's for an oriented volume), t cycles the technique, p the precision, + and - change the slice count, "
       "s writes a screenshot (and prints the vkvol render command that writes the same image), r resets, h hides "
       "the panel, q or Esc quits. The panel shows the histogram under the transfer function (click adds a point, "
