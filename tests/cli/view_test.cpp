@@ -5,6 +5,8 @@
 // errors.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -12,6 +14,7 @@
 #include <vector>
 
 #include "test_support.h"
+#include "vkvol/image.h"
 #include "vkvol/transfer_function.h"
 
 namespace vkvol {
@@ -195,6 +198,45 @@ TEST(View, LiveInputRecordsAndReplaysToTheSameImage) {
   // The drag turned the view: the screenshot is not the starting view's image.
   ASSERT_EQ(test::run_command(vkvol + " render --quiet" + scene + " -o " + test::shell_quote(dir.file("start.png"))).exit_code, 0);
   EXPECT_NE(test::read_text(dir.file("start.png")), test::read_text(dir.file("live_1.png")));
+}
+
+// What the status line predicts for the full frame (its slicing error, estimated at start from
+// frames at n/4, n/2 and n slices) is near its measured error against a 1024-slice frame.
+TEST(View, PredictedErrorOfTheFullFrameIsNearTheMeasuredOne) {
+  test::TempDir dir;
+  std::ofstream(dir.file("close.json")) << R"({"events": [{"t": 0, "type": "close"}]})";
+  const std::vector<std::string> scene = {"--volume", "demo:cloud?n=32", "--size", "64x48", "--precision", "32f"};
+  const auto render = [&](int slices, const std::string& name) {
+    std::vector<std::string> args = {"render", "--quiet", "--exr-float", "--slices", std::to_string(slices), "-o",
+                                     dir.file(name)};
+    args.insert(args.end(), scene.begin(), scene.end());
+    EXPECT_EQ(test::run_vkvol(args).exit_code, 0);
+    return *read_exr(dir.file(name));
+  };
+  const Image converged = render(1024, "converged.exr");
+  for (int slices : {64, 128}) {
+    std::vector<std::string> args = {"view", "--offscreen", "--events", dir.file("close.json"), "--slices",
+                                     std::to_string(slices)};
+    args.insert(args.end(), scene.begin(), scene.end());
+    const auto r = test::run_vkvol(args);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::string key = "slicing error is about ";
+    const std::size_t at = r.err.find(key);
+    ASSERT_NE(at, std::string::npos) << r.err;
+    const double predicted = std::stod(r.err.substr(at + key.size())) / 100.0;
+    const Image image = render(slices, "n.exr");
+    double err = 0.0, ref = 0.0;
+    for (std::size_t i = 0; i < image.rgba.size(); ++i) {
+      if (i % 4 == 3) continue;
+      err += std::pow(double(image.rgba[i]) - double(converged.rgba[i]), 2.0);
+      ref += std::pow(double(converged.rgba[i]), 2.0);
+    }
+    const double measured = std::sqrt(err / ref);
+    std::printf("[measured] %d slices: predicted %.2f %%, measured against 1024 slices %.2f %%\n", slices,
+                100.0 * predicted, 100.0 * measured);
+    EXPECT_GT(predicted, measured / 2.0) << slices;
+    EXPECT_LT(predicted, measured * 2.0) << slices;
+  }
 }
 
 TEST(View, NoDisplayIsOneClearLineBeforeAnythingLoads) {

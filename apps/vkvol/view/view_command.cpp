@@ -71,6 +71,22 @@ std::string exact(double v) {
 }
 std::string exact(glm::dvec3 v) { return exact(v.x) + "," + exact(v.y) + "," + exact(v.z); }
 
+// Relative RMSE over the colour channels: what the eye sees (compare_images's alpha, 1 wherever
+// the background is opaque, would dilute it).
+double colour_error(const Image& test, const Image& reference) {
+  double err = 0.0, ref = 0.0;
+  for (std::size_t i = 0; i < reference.rgba.size(); ++i) {
+    if (i % 4 == 3) continue;
+    const double d = double(test.rgba[i]) - double(reference.rgba[i]);
+    err += d * d;
+    ref += double(reference.rgba[i]) * double(reference.rgba[i]);
+  }
+  return ref > 0.0 ? std::sqrt(err / ref) : 0.0;
+}
+
+// 0.0123 -> "1.2".
+std::string percent(double fraction) { return format_number(std::round(fraction * 1000.0) / 10.0); }
+
 std::string shell_word(const std::string& w) {
   if (!w.empty() && w.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-+=.,/:%") ==
                         std::string::npos)
@@ -113,7 +129,8 @@ class Viewer {
   Reduction reduction_, chosen_reduction_;
   bool adaptive_ = false;  // the reduction was chosen from the budget, not given
   int slow_frames_ = 0;    // interactive frames over the budget in a row
-  double reduction_difference_ = -1.0;  // relative RMSE of the interactive frame against the full one at start
+  double reduction_difference_ = -1.0;  // colour relative RMSE of the interactive frame against the full one at start
+  double full_slicing_error_ = -1.0;    // the full frame's slicing error, estimated at start (Richardson)
   bool minimized_ = false;
   bool refine_due_ = false;
   double last_change_ms_ = 0.0;
@@ -251,15 +268,30 @@ Result<void> Viewer::choose_reduction() {
   adaptive_ = choose;
   const int d = reduction_.downscale;
   if (full.width % d == 0 && full.height % d == 0)
-    reduction_difference_ = compare_images(small, d > 1 ? box_filtered(full_image, d) : full_image).relative_rmse;
+    reduction_difference_ = colour_error(small, d > 1 ? box_filtered(full_image, d) : full_image);
+  // The full frame's slicing error against the converged image, as the error-target planner
+  // estimates it: from the frames at n/4, n/2 and n slices, d_k = ||I_k - I_2k||, the order p from
+  // their ratio and e_n = d_{n/2} / (2^p - 1). Light-buffer and precision error are not in it.
+  if (full.slices >= 32 && full.sample_distance_world == 0.0) {
+    RenderSettings half = full, quarter = full;
+    half.slices = full.slices / 2;
+    quarter.slices = full.slices / 4;
+    VKVOL_ASSIGN(const Image half_image, engine().render(st.tf, st.camera, st.lights, half));
+    VKVOL_ASSIGN(const Image quarter_image, engine().render(st.tf, st.camera, st.lights, quarter));
+    const double d_half = colour_error(half_image, full_image);
+    const double d_quarter = colour_error(quarter_image, half_image);
+    const double p = d_half > 0.0 && d_quarter > 0.0 ? std::clamp(std::log2(d_quarter / d_half), 0.5, 3.0) : 1.0;
+    full_slicing_error_ = d_half / (std::pow(2.0, p) - 1.0);
+  }
   if (!o_.render.quiet) {
     std::cerr << "vkvol: full frame " << full.width << "x" << full.height << ", " << full.slices << " slices: "
               << long(full_ms) << " ms; interactive frame " << full.width / d << "x" << full.height / d << ", "
               << reduced(full, reduction_).slices << " slices: " << long(small_ms) << " ms (budget "
               << format_number(o_.budget_ms) << " ms)";
     if (reduction_difference_ >= 0.0)
-      std::cerr << ", " << format_number(std::round(reduction_difference_ * 1000.0) / 10.0)
-                << " % relative RMSE from the full frame";
+      std::cerr << ", " << percent(reduction_difference_) << " % relative RMSE from the full frame";
+    if (full_slicing_error_ >= 0.0)
+      std::cerr << "; the full frame's slicing error is about " << percent(full_slicing_error_) << " %";
     std::cerr << "\n";
   }
   return {};
@@ -291,8 +323,10 @@ void Viewer::update_title(Kind kind, double ms) {
   t << "vkvol view: " << fs::path(scene_->scene.volume).filename().string() << " | "
     << (kind == Kind::Full ? "full" : "interactive") << " " << s.width << "x" << s.height << ", " << s.slices
     << " slices, " << to_string(s.technique) << ", rendered in " << long(ms) << " ms";
-  if (kind == Kind::Interactive && reduction_difference_ >= 0.0)
-    t << ", ~" << format_number(std::round(reduction_difference_ * 1000.0) / 10.0) << " % from full";
+  // The predicted error of what is on screen: the full frame's slicing error, plus (reduced) how
+  // far the reduced frame was from the full one, both measured at start.
+  const double error = full_slicing_error_ + (kind == Kind::Interactive ? std::max(reduction_difference_, 0.0) : 0.0);
+  if (full_slicing_error_ >= 0.0) t << ", error ~" << percent(error) << " %";
   status_ = t.str().substr(t.str().find("| ") + 2);
   window_->set_title(t.str());
 }
