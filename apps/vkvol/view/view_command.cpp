@@ -84,6 +84,24 @@ double colour_error(const Image& test, const Image& reference) {
   return ref > 0.0 ? std::sqrt(err / ref) : 0.0;
 }
 
+// `image` scaled to width x height by bilinear interpolation between pixel centres, clamped at the
+// edges: what a linear blit to the window shows of a reduced frame.
+Image upscaled(const Image& image, int width, int height) {
+  if (image.width == width && image.height == height) return image;
+  Image out(width, height);
+  const auto at = [&](int x, int y) { return image.pixel(std::clamp(x, 0, image.width - 1), std::clamp(y, 0, image.height - 1)); };
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const double u = (x + 0.5) * image.width / width - 0.5, v = (y + 0.5) * image.height / height - 0.5;
+      const int x0 = int(std::floor(u)), y0 = int(std::floor(v));
+      const float fx = float(u - x0), fy = float(v - y0);
+      const glm::vec4 top = glm::mix(at(x0, y0), at(x0 + 1, y0), fx);
+      const glm::vec4 bottom = glm::mix(at(x0, y0 + 1), at(x0 + 1, y0 + 1), fx);
+      out.set_pixel(x, y, glm::mix(top, bottom, fy));
+    }
+  return out;
+}
+
 // 0.0123 -> "1.2".
 std::string percent(double fraction) { return format_number(std::round(fraction * 1000.0) / 10.0); }
 
@@ -129,6 +147,7 @@ class Viewer {
   Reduction reduction_, chosen_reduction_;
   bool adaptive_ = false;  // the reduction was chosen from the budget, not given
   int slow_frames_ = 0;    // interactive frames over the budget in a row
+  double present_ms_ = 0.0;  // a window's blit and panel, measured at start
   double reduction_difference_ = -1.0;  // colour relative RMSE of the interactive frame against the full one at start
   double full_slicing_error_ = -1.0;    // the full frame's slicing error, estimated at start (Richardson)
   bool minimized_ = false;
@@ -233,42 +252,64 @@ Result<void> Viewer::choose_reduction() {
   };
   Image full_image;
   VKVOL_ASSIGN(const double full_ms, timed(full, &full_image));  // warm: the first frame compiled the pipelines
-  reduction_.slices = o_.interactive_slices.value_or(0);
-  reduction_.downscale = o_.interactive_downscale.value_or(1);
   const bool choose = !o_.interactive_slices && !o_.interactive_downscale;
-  // Cost is about proportional to slices x pixels: aim at 70 % of the budget, leaving room for the
-  // present and for a loaded machine.
-  const double aim = 0.7 * o_.budget_ms;
-  if (choose && full_ms > aim) {
-    const double want = aim / full_ms;
-    reduction_.slices = std::min(full.slices, std::max(32, int(std::floor(full.slices * want))));
-    const double left = want * full.slices / reduction_.slices;
-    reduction_.downscale = std::clamp(int(std::ceil(std::sqrt(1.0 / left) - 1e-9)), 1, 4);
+  // A window's frame also blits and draws the panel: that time, measured, comes off the budget.
+  double present_ms = 0.0;
+  if (window_) {
+    const auto t0 = std::chrono::steady_clock::now();
+    VKVOL_TRY(present());
+    present_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   }
-  // Measured (the slower of two renders) and corrected while over 80 % of the budget: fewer
-  // slices while they stay above 16, then a smaller image.
-  Image small;
-  double small_ms = 0.0;
-  const auto measure = [&]() -> Result<void> {
-    VKVOL_ASSIGN(const double first, timed(reduced(full, reduction_), &small));
-    VKVOL_ASSIGN(const double second, timed(reduced(full, reduction_), nullptr));
-    small_ms = std::max(first, second);
-    return {};
+  present_ms_ = present_ms;
+  // Cost is about proportional to slices x pixels: aim at 70 % of what is left of the budget, for
+  // a loaded machine.
+  const double aim = 0.7 * std::max(o_.budget_ms - present_ms, 0.2 * o_.budget_ms);
+
+  // A candidate reduction, measured (the slower of two renders) and corrected while over 80 % of
+  // the budget; its error is what the screen shows: the reduced frame scaled up as the blit does,
+  // against the full frame.
+  struct Candidate {
+    Reduction reduction;
+    double ms = 0.0, error = 0.0;
   };
-  VKVOL_TRY(measure());
-  for (int step = 0; choose && step < 4 && small_ms > 0.8 * o_.budget_ms; ++step) {
-    const int slices = reduced(full, reduction_).slices;
-    const int fewer = int(std::floor(slices * aim / small_ms));
-    if (fewer >= 16) reduction_.slices = fewer;
-    else if (reduction_.downscale < 4) ++reduction_.downscale;
-    else break;
-    VKVOL_TRY(measure());
+  const auto measure = [&](Reduction r) -> Result<Candidate> {
+    Image small;
+    double ms = 0.0;
+    for (int step = 0;; ++step) {
+      VKVOL_ASSIGN(const double first, timed(reduced(full, r), &small));
+      VKVOL_ASSIGN(const double second, timed(reduced(full, r), nullptr));
+      ms = std::max(first, second);
+      const int slices = reduced(full, r).slices;
+      const int fewer = int(std::floor(slices * aim / ms));
+      if (!choose || step >= 4 || ms + present_ms <= 0.8 * o_.budget_ms || fewer < 16) break;
+      r.slices = fewer;
+    }
+    return Candidate{r, ms, colour_error(upscaled(small, full.width, full.height), full_image)};
+  };
+  Candidate best;
+  if (!choose) {
+    VKVOL_ASSIGN(best, measure({o_.interactive_slices.value_or(0), o_.interactive_downscale.value_or(1)}));
+  } else if (full_ms <= aim) {
+    best = Candidate{{}, full_ms, 0.0};  // the full frame fits: nothing to reduce
+  } else {
+    // Fewer slices at full size, or a quarter of the pixels with four times as many slices (up to
+    // the full count): whichever the screen shows closer to the full frame within the budget.
+    bool have = false;
+    for (int d : {1, 2}) {
+      const double want = aim / full_ms * d * d;
+      Reduction r{std::min(full.slices, std::max(16, int(std::floor(full.slices * want)))), d};
+      VKVOL_ASSIGN(const Candidate c, measure(r));
+      const bool fits = c.ms + present_ms <= o_.budget_ms;
+      const bool best_fits = best.ms + present_ms <= o_.budget_ms;
+      if (!have || (fits && (!best_fits || c.error < best.error)) || (!fits && !best_fits && c.ms < best.ms)) best = c;
+      have = true;
+    }
   }
-  chosen_reduction_ = reduction_;
+  reduction_ = chosen_reduction_ = best.reduction;
+  reduction_difference_ = best.error;
   adaptive_ = choose;
   const int d = reduction_.downscale;
-  if (full.width % d == 0 && full.height % d == 0)
-    reduction_difference_ = colour_error(small, d > 1 ? box_filtered(full_image, d) : full_image);
+  const double small_ms = best.ms;
   // The full frame's slicing error against the converged image, as the error-target planner
   // estimates it: from the frames at n/4, n/2 and n slices, d_k = ||I_k - I_2k||, the order p from
   // their ratio and e_n = d_{n/2} / (2^p - 1). Light-buffer and precision error are not in it.
@@ -299,7 +340,7 @@ Result<void> Viewer::choose_reduction() {
 
 void Viewer::adapt_reduction(double ms) {
   const int slices = reduced(controller_->state().settings, reduction_).slices;
-  const double aim = 0.7 * o_.budget_ms;
+  const double aim = 0.7 * std::max(o_.budget_ms - present_ms_, 0.2 * o_.budget_ms);
   // One slow frame is often a one-off (a shader variant compiled for a new term): two in a row
   // are the machine.
   slow_frames_ = ms > o_.budget_ms ? slow_frames_ + 1 : 0;
