@@ -5,6 +5,9 @@
 // errors.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -84,6 +87,13 @@ std::string render_command_of(const std::string& out, const std::string& new_out
          test::shell_quote(new_output);
 }
 
+// xvfb-run with a private display and a screen larger than any size a recording asks for. Its
+// search for a free display starts at a number of this process's own, so two test processes that
+// start at once (ctest -j) do not race for the same one.
+std::string xvfb_run() {
+  return "xvfb-run -a -n " + std::to_string(100 + ::getpid() % 800) + " -s '-screen 0 640x480x24' ";
+}
+
 test::CommandResult view(const test::TempDir& dir, const std::string& frames, bool window) {
   std::ofstream(dir.file("events.json")) << kEvents;
   std::string line = test::shell_quote(test::cli_path()) + " view";
@@ -91,8 +101,7 @@ test::CommandResult view(const test::TempDir& dir, const std::string& frames, bo
   line += " --events " + test::shell_quote(dir.file("events.json")) + " --frames " + test::shell_quote(dir.file(frames)) +
           " --screenshot " + test::shell_quote(dir.file(frames + "_shot_%d.exr")) + " --exr-float";
   if (!window) return test::run_command(line + " --offscreen");
-  // A screen larger than any size the recording asks for, and a private display.
-  return test::run_command("xvfb-run -a -s '-screen 0 640x480x24' " + line);
+  return test::run_command(xvfb_run() + line);
 }
 
 TEST(View, OffscreenReplayRendersReducedWhileInputMovesAndFullOnceItRests) {
@@ -183,7 +192,7 @@ TEST(View, LiveInputRecordsAndReplaysToTheSameImage) {
       "xdotool mousemove --window $win 400 150 mousedown 1 mousemove --window $win 430 160 "
       "mousemove --window $win 450 170 mouseup 1; sleep 0.5; xdotool key --window $win s; sleep 0.5; "
       "xdotool key --window $win q; wait $pid";
-  const auto live = test::run_command("xvfb-run -a -s '-screen 0 640x480x24' sh -c " + test::shell_quote(session));
+  const auto live = test::run_command(xvfb_run() + "sh -c " + test::shell_quote(session));
   ASSERT_EQ(live.exit_code, 0) << live.err << test::read_text(dir.file("live.err"));
   ASSERT_TRUE(fs::exists(dir.file("live_1.png"))) << test::read_text(dir.file("live.err"));
   const std::string recording = test::read_text(dir.file("rec.json"));
