@@ -327,15 +327,15 @@ TEST(ViewController, PanelEdits) {
   a.apply(edit("tf-remove", 0));
   const auto refused = a.apply(edit("tf-remove", 0));
   EXPECT_FALSE(refused.changed);
-  EXPECT_NE(refused.message.find("at least two points"), std::string::npos) << refused.message;
+  EXPECT_NE(refused.refused.find("at least two points"), std::string::npos) << refused.refused;
   const auto no_point = a.apply(edit("tf-point", 7, 0.1, 0.1));
   EXPECT_FALSE(no_point.changed);
-  EXPECT_NE(no_point.message.find("no control point 7"), std::string::npos) << no_point.message;
+  EXPECT_NE(no_point.refused.find("no control point 7"), std::string::npos) << no_point.refused;
 
   auto p = controller();
   EXPECT_TRUE(p.apply(edit("tf-preset", 0, 0, 0, {}, "grey")).changed);
   EXPECT_EQ(p.state().tf.points.size(), 2u);
-  EXPECT_NE(p.apply(edit("tf-preset", 0, 0, 0, {}, "plaid")).message.find("unknown preset"), std::string::npos);
+  EXPECT_NE(p.apply(edit("tf-preset", 0, 0, 0, {}, "plaid")).refused.find("unknown preset"), std::string::npos);
   const auto save = p.apply(edit("tf-save", 0, 0, 0, {}, "out.json"));
   EXPECT_FALSE(save.changed);
   EXPECT_EQ(save.save_tf, std::optional<std::string>("out.json"));

@@ -257,6 +257,24 @@ TEST(View, NoDisplayIsOneClearLineBeforeAnythingLoads) {
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
 }
 
+// In a session, a file that cannot be written and an edit that cannot apply are warnings: the
+// session goes on.
+TEST(View, FailedSaveAndRefusedEditDoNotEndTheSession) {
+  test::TempDir dir;
+  std::ofstream(dir.file("events.json")) << R"({"events": [
+    {"t": 10, "type": "edit", "what": "tf-save", "name": "/nonexistent-dir/tf.json"},
+    {"t": 20, "type": "edit", "what": "tf-remove", "index": 99},
+    {"t": 30, "type": "edit", "what": "tf-save", "name": ")" + dir.file("saved.json") + R"("},
+    {"t": 40, "type": "close"}]})";
+  const auto r = test::run_vkvol({"view", "--volume", "demo:cloud?n=32", "--size", "64x48", "--slices", "32",
+                                  "--offscreen", "--events", dir.file("events.json")});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: transfer function not saved"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("warning: edit refused: tf-remove: no control point 99"), std::string::npos) << r.err;
+  auto saved = TransferFunction::load(dir.file("saved.json"));
+  EXPECT_TRUE(saved.ok()) << "the session went on to the next save";
+}
+
 TEST(View, BadInputIsRefused) {
   test::TempDir dir;
   std::ofstream(dir.file("bad.json")) << R"({"events": [{"t": 0, "type": "press", "button": "left", "x": 1}]})";

@@ -238,10 +238,10 @@ Effect ViewController::apply(const InputEvent& e) {
       const ViewState kept = state_;
       if (std::string refused = edit(e, effect); !refused.empty()) {
         state_ = kept;
-        effect.message = e.what + " refused: " + refused;
+        effect.refused = e.what + ": " + refused;
       } else if (auto valid = state_.tf.validate(); !valid.ok()) {
         state_ = kept;
-        effect.message = e.what + " refused: " + valid.error().message;
+        effect.refused = e.what + ": " + valid.error().message;
       }
       break;
     }

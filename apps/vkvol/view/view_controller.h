@@ -35,6 +35,7 @@ struct Effect {
   std::optional<std::string> save_tf;  // write the transfer function to this path
   bool toggle_panel = false;
   std::string message;            // what changed, for the status line ("technique half-angle")
+  std::string refused;            // why an edit could not apply (the state is unchanged)
 };
 
 class ViewController {

@@ -33,8 +33,8 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-// The frame shown while input moves: fewer slices and, past what slices can save, a smaller image
-// (and light buffer) scaled up to the window.
+// The frame shown while input moves: fewer slices, a smaller image (and light buffer) scaled up to
+// the window, or both.
 struct Reduction {
   int slices = 0;     // 0: the full frame's
   int downscale = 1;  // image and light buffer sides divided by this
@@ -504,16 +504,21 @@ Result<bool> Viewer::apply(const std::vector<InputEvent>& batch, double t_ms, bo
       restored = restored || (minimized_ && !*effect.minimized);
       minimized_ = *effect.minimized;
     }
-    if (effect.screenshot) VKVOL_TRY(screenshot());
+    // A file that cannot be written is said and the session goes on: a typo in a path must not
+    // close the user's window.
+    if (effect.screenshot)
+      if (auto r = screenshot(); !r.ok()) warn("screenshot not written: " + r.error().message);
     if (effect.toggle_panel && panel_) {
       panel_->visible = !panel_->visible;
       presented_ = false;
     }
     if (effect.save_tf) {
-      VKVOL_TRY(write_text_file(*effect.save_tf, controller_->state().tf.to_json()));
-      if (!o_.render.quiet) std::cerr << "vkvol: wrote the transfer function to " << *effect.save_tf << "\n";
+      if (auto r = write_text_file(*effect.save_tf, controller_->state().tf.to_json()); !r.ok())
+        warn("transfer function not saved: " + r.error().message);
+      else if (!o_.render.quiet)
+        std::cerr << "vkvol: wrote the transfer function to " << *effect.save_tf << "\n";
     }
-    if (!effect.message.empty() && effect.message.find(" refused: ") != std::string::npos) warn(effect.message);
+    if (!effect.refused.empty()) warn("edit refused: " + effect.refused);
     if (effect.quit) return false;
   }
   if (restored) {
