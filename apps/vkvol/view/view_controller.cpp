@@ -82,7 +82,9 @@ std::string ViewController::edit(const InputEvent& e, Effect& effect) {
     ControlPoint p;
     p.value = e.value;
     p.alpha = std::clamp(e.alpha, 0.0, 1.0);
-    if (after == pts.begin() || after == pts.end()) {
+    if (pts.empty()) {
+      // Nothing to take a colour from: the default white.
+    } else if (after == pts.begin() || after == pts.end()) {
       const ControlPoint& nearest = after == pts.begin() ? pts.front() : pts.back();
       p.color = nearest.color;
       p.transport = nearest.transport;
