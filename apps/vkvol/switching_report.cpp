@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include "exit_status.h"
+#include "measures.h"
 #include "transfer_flags.h"
 #include "vkvol/engine.h"
 #include "vkvol/image.h"
@@ -66,12 +67,6 @@ void paste(Image& strip, const Image& image, int col, int row) {
   for (int y = 0; y < image.height; ++y)
     for (int x = 0; x < image.width; ++x)
       strip.set_pixel(col * image.width + x, row * image.height + y, image.pixel(x, y));
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <map>
 #include <optional>
 
+#include "measures.h"
 #include "progress.h"
 #include "bench/reference_cache.h"
 #include "vkvol/error_target.h"
@@ -60,19 +61,6 @@ namespace {
 constexpr int kMultipleScattering = 3;
 int error_model(Technique t, const BenchOptions& o) {
   return o.multiple_scattering() && lit(t) ? kMultipleScattering : reference_model(t);
-}
-
-// Relative RMSE over RGB: multiple scattering's noise estimate is over RGB, and the coverage
-// (alpha) is the same in every lit model.
-double relative_rmse_rgb(const Image& test, const Image& reference) {
-  double err = 0.0, ref = 0.0;
-  for (std::size_t i = 0; i < reference.rgba.size() && i < test.rgba.size(); ++i) {
-    if (i % 4 == 3) continue;
-    const double d = double(test.rgba[i]) - double(reference.rgba[i]);
-    err += std::isfinite(d) ? d * d : INFINITY;
-    ref += double(reference.rgba[i]) * double(reference.rgba[i]);
-  }
-  return ref > 0.0 ? std::sqrt(err / ref) : (err > 0.0 ? INFINITY : 0.0);
 }
 }  // namespace
 

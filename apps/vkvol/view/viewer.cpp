@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "exit_status.h"
+#include "measures.h"
 #include "plan_report.h"
 #include "view/input_events.h"
 #include "view/panel.h"
@@ -26,12 +27,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using view::InputEvent;
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
 
 // The frame shown while input moves: fewer slices, a smaller image (and light buffer) scaled up to
 // the window, or both.
@@ -62,19 +57,6 @@ std::string exact(double v) {
   return std::string(buffer, end);
 }
 std::string exact(glm::dvec3 v) { return exact(v.x) + "," + exact(v.y) + "," + exact(v.z); }
-
-// Relative RMSE over the colour channels: what the eye sees (compare_images's alpha, 1 wherever
-// the background is opaque, would dilute it).
-double colour_error(const Image& test, const Image& reference) {
-  double err = 0.0, ref = 0.0;
-  for (std::size_t i = 0; i < reference.rgba.size(); ++i) {
-    if (i % 4 == 3) continue;
-    const double d = double(test.rgba[i]) - double(reference.rgba[i]);
-    err += d * d;
-    ref += double(reference.rgba[i]) * double(reference.rgba[i]);
-  }
-  return ref > 0.0 ? std::sqrt(err / ref) : 0.0;
-}
 
 // `image` scaled to width x height by bilinear interpolation between pixel centres, clamped at the
 // edges: what a linear blit to the window shows of a reduced frame.
@@ -276,7 +258,7 @@ Result<void> Viewer::choose_reduction() {
       if (!choose || step >= 4 || ms + present_ms <= 0.8 * o_.budget_ms || fewer < 16) break;
       r.slices = fewer;
     }
-    return Candidate{r, ms, colour_error(upscaled(small, full.width, full.height), full_image)};
+    return Candidate{r, ms, relative_rmse_rgb(upscaled(small, full.width, full.height), full_image)};
   };
   Candidate best;
   if (!choose) {
@@ -311,8 +293,8 @@ Result<void> Viewer::choose_reduction() {
     quarter.slices = full.slices / 4;
     VKVOL_ASSIGN(const Image half_image, engine().render(st.tf, st.camera, st.lights, half));
     VKVOL_ASSIGN(const Image quarter_image, engine().render(st.tf, st.camera, st.lights, quarter));
-    const double d_half = colour_error(half_image, full_image);
-    const double d_quarter = colour_error(quarter_image, half_image);
+    const double d_half = relative_rmse_rgb(half_image, full_image);
+    const double d_quarter = relative_rmse_rgb(quarter_image, half_image);
     const double p = d_half > 0.0 && d_quarter > 0.0 ? std::clamp(std::log2(d_quarter / d_half), 0.5, 3.0) : 1.0;
     full_slicing_error_ = d_half / (std::pow(2.0, p) - 1.0);
   }
@@ -610,12 +592,12 @@ int Viewer::run(LoadedScene& loaded) {
   if (!session.ok()) return fail(session.error());
   if (!o_.render.quiet) {
     std::cerr << "vkvol: " << interactive_ms_.size() << " interactive frames, median "
-              << long(median(interactive_ms_)) << " ms, max "
+              << long(interactive_ms_.empty() ? 0.0 : median(interactive_ms_)) << " ms, max "
               << long(interactive_ms_.empty() ? 0.0 : *std::max_element(interactive_ms_.begin(), interactive_ms_.end()))
               << " ms, " << std::count_if(interactive_ms_.begin(), interactive_ms_.end(),
                                           [&](double ms) { return ms > o_.budget_ms; })
               << " over the budget of " << format_number(o_.budget_ms) << " ms; " << full_ms_.size()
-              << " full frames, median " << long(median(full_ms_)) << " ms";
+              << " full frames, median " << long(full_ms_.empty() ? 0.0 : median(full_ms_)) << " ms";
     if (window_) std::cerr << "; swapchain made " << window_->swapchain_recreations() + 1 << " times";
     std::cerr << "\n";
   }
