@@ -27,6 +27,7 @@ float phase(float cos_theta, float g) {
 }
 
 void main() {
+  if (outside_brick(world)) discard;
   vec3 eye_dir = kPerspectiveEye ? normalize(world - params.eye_perspective.xyz) : params.view_axis.xyz;
   float len = kept_path(world, eye_dir);
   // (c, σ) of the centre sample, or the slab's ((σc)‾, σ̄); either way (c·α, α) below.

@@ -9,6 +9,7 @@ layout(location = 1) in vec3 texel;  // slice_light.vert
 layout(location = 0) out vec4 out_opacity;
 
 void main() {
+  if (outside_brick(world)) discard;
   vec3 l = light_direction(world);
   // Pre-integrated: the slab's mean σ along the light's own path through it.
   float sigma = kPreintegrated ? classify_slab(world, l, light_slab_path(l)).a : classify_texel(texel).a;

@@ -19,6 +19,7 @@ layout(location = 0) in vec3 world;
 layout(location = 0) out vec4 out_color;
 
 void main() {
+  if (outside_brick(world)) discard;
   vec3 tex = world * params.world_to_texel_scale.xyz + params.world_to_texel_offset.xyz;
   // Under perspective the ray crosses the gap between two planes at an angle: d / cos θ.
   vec3 ray = kPerspectiveEye ? normalize(world - params.eye_perspective.xyz) : params.axis_spacing.xyz;

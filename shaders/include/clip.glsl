@@ -24,4 +24,14 @@ float kept_fraction(vec3 p, vec3 dir, float path) {
   return kept;
 }
 
+// A brick of a larger volume (vkvol/bricks.h) draws the whole volume's slice polygons and keeps
+// the samples in its half-open box. Every brick interpolates the same polygons, so a sample's
+// position has the same bits in each and exactly one brick takes it, even on a shared face; the
+// renders then compose to the single-process image. Off: a frame of the whole volume.
+layout(constant_id = 5) const bool kBrickPart = false;
+
+bool outside_brick(vec3 p) {
+  return kBrickPart && (any(lessThan(p, VKVOL_CLIP.brick_min.xyz)) || any(greaterThanEqual(p, VKVOL_CLIP.brick_max.xyz)));
+}
+
 #endif

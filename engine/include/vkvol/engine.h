@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "vkvol/bricks.h"
 #include "vkvol/camera.h"
 #include "vkvol/device.h"
 #include "vkvol/image.h"
@@ -111,6 +112,20 @@ class Engine {
   // width x height. On an error nothing is written.
   Result<void> render(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
                       const RenderSettings& settings, const PixelBuffer& out, RenderStats* stats = nullptr);
+
+  // A brick of a larger volume (vkvol/bricks.h): the current volume holds the brick's stored
+  // voxels; the frame is planned for `brick.whole` and keeps the brick's samples. The image is
+  // premultiplied RGBA over transparent black (no background), for compositing. With `light_out`
+  // a half-angle frame draws the last slice's light pass too and returns the light leaving the
+  // brick: brick.light_in (or 1) times the brick's transmittance. View-aligned and half-angle;
+  // no replay, early termination, tight bounds or pre-integration (each would differ per brick).
+  Result<Image> render_brick(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
+                             const RenderSettings& settings, const BrickFrame& brick, LightMap* light_out = nullptr,
+                             RenderStats* stats = nullptr);
+  // Half-angle: the brick's light passes alone, returning the light leaving it as render_brick's
+  // light_out does (with light_in empty: the brick's own transmittance map).
+  Result<LightMap> brick_light(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
+                               const RenderSettings& settings, const BrickFrame& brick, RenderStats* stats = nullptr);
 
   // The same render on a thread of its own, returned at once: progress by chunk, cancel, wait.
   // The arguments are copied. The Engine must outlive the task (or its wait()); calls on the

@@ -47,15 +47,30 @@ struct Engine::Impl {
   render::ImageOutput image_output;         // render_to_image
   FrameReplay replay;
 
+  // A brick's frame (render_brick, brick_light): what it keeps, where its light starts, and what
+  // it returns of the light.
+  struct BrickPass {
+    const BrickFrame& frame;
+    bool light_only = false;
+    LightMap* light_out = nullptr;
+  };
+  // The volume a frame is planned for: the whole one for a brick, else the current one.
+  plan::VolumeDesc frame_volume(const BrickPass* brick) const {
+    if (!brick) return volume->desc();
+    return {brick->frame.whole.bounds, brick->frame.whole.dims, volume->desc().format};
+  }
+
   // The settings a frame records with: Precision::Auto made concrete for this device
   // (plan::choose_precision), and the size it renders at, the output's times the supersampling,
   // with the light buffer's default taken from the output's size.
-  plan::PrecisionChoice resolve_settings(const RenderSettings& settings, std::span<const Light> world_lights) const {
-    plan::PrecisionChoice chosen = plan::choose_precision(settings, ctx->info().type == "cpu", volume->desc().bounds);
+  plan::PrecisionChoice resolve_settings(const RenderSettings& settings, std::span<const Light> world_lights,
+                                         const BrickPass* brick = nullptr) const {
+    const plan::VolumeDesc desc = frame_volume(brick);
+    plan::PrecisionChoice chosen = plan::choose_precision(settings, ctx->info().type == "cpu", desc.bounds);
     RenderSettings& s = chosen.settings;
     if (s.supersample > 1) {
       if (is_lit(s.technique) && !world_lights.empty()) {
-        const plan::LightBufferSize light = plan::light_buffer_size(s, volume->desc(), world_lights[0]);
+        const plan::LightBufferSize light = plan::light_buffer_size(s, desc, world_lights[0]);
         s.light_buffer_width = light.width, s.light_buffer_height = light.height;
         chosen.light_buffer_reason = light.why + " (of the output, before supersampling)";
       }
@@ -67,7 +82,7 @@ struct Engine::Impl {
   // `chosen`: the settings from resolve_settings() and the reasons for what it chose.
   Result<plan::FramePlan> make_plan(const TransferFunction& tf, const TransferTable& baked, const Camera& camera,
                                     const CameraMatrices& matrices, std::span<const Light> lights,
-                                    const plan::PrecisionChoice& chosen);
+                                    const plan::PrecisionChoice& chosen, const BrickPass* brick = nullptr);
   // Builds every derived resource the plan lists and the frame does not have yet.
   Result<void> prepare(const TransferTable& baked, const plan::FramePlan& plan);
   Result<render::PassTimer*> pass_timer();
@@ -81,11 +96,12 @@ struct Engine::Impl {
   using EyeRead = std::function<Result<void>(const render::EyeTarget&)>;
   Result<void> render(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
                       const RenderSettings& settings, RenderStats* stats, const EyeRead& read,
-                      const Chunking* chunking = nullptr);
+                      const Chunking* chunking = nullptr, const BrickPass* brick = nullptr);
   // Plans, prepares, records and submits one frame; returns what it reports.
   Result<FrameReplay::Results> record_frame(const TransferFunction& tf, const Camera& camera,
                                             std::span<const Light> lights, const plan::PrecisionChoice& chosen,
-                                            render::PassTimer* timer, const Chunking* chunking);
+                                            render::PassTimer* timer, const Chunking* chunking,
+                                            const BrickPass* brick);
   // Submits the recorded (or replayed) frame whole, or chunk by chunk.
   Result<void> submit_frame(bool again, const Chunking* chunking);
 };
@@ -172,13 +188,25 @@ Result<void> Engine::set_volume(const VolumeView& volume) {
 Result<plan::FramePlan> Engine::Impl::make_plan(const TransferFunction& tf, const TransferTable& baked,
                                                 const Camera& camera, const CameraMatrices& matrices,
                                                 std::span<const Light> lights,
-                                                const plan::PrecisionChoice& chosen) {
-  const slicing::SliceRegion region = volume->draw_region(baked, tuning);
+                                                const plan::PrecisionChoice& chosen, const BrickPass* brick) {
   const VkFormat mask = render::termination_mask_format(*ctx);
+  const std::optional<plan::TexelFormat> mask_format =
+      mask == VK_FORMAT_UNDEFINED ? std::nullopt : render::texel_format(mask);
+  if (brick) {
+    // Every brick plans the whole volume's frame from the same inputs, so all draw the same
+    // polygons: no tight bounds or brick skipping (they follow each brick's data), and no early
+    // termination (a pixel saturated in one brick is not saturated in the image).
+    const plan::VolumeDesc whole = frame_volume(brick);
+    plan::PlanInputs in{tf, baked, lights, chosen.settings, camera, matrices, whole, whole.bounds, nullptr, false,
+                        tuning.prune, false, mask_format, nullptr, false, chosen.reason, chosen.light_buffer_reason};
+    in.brick = brick->frame.owned;
+    in.light_only = brick->light_only;
+    return plan::derive_plan(in);
+  }
+  const slicing::SliceRegion region = volume->draw_region(baked, tuning);
   return plan::derive_plan({tf, baked, lights, chosen.settings, camera, matrices, volume->desc(), region,
                             volume->bounds(tuning), tuning.brick_skipping, tuning.prune, tuning.early_termination,
-                            mask == VK_FORMAT_UNDEFINED ? std::nullopt : render::texel_format(mask),
-                            &volume->coarse(), tuning.force_early_termination, chosen.reason,
+                            mask_format, &volume->coarse(), tuning.force_early_termination, chosen.reason,
                             chosen.light_buffer_reason});
 }
 
@@ -252,6 +280,38 @@ Result<void> Engine::render(const TransferFunction& tf, const Camera& camera, st
   return impl_->render(tf, camera, lights, settings, stats, [&](const render::EyeTarget& eye) {
     return eye.read(*impl_->ctx, settings.background, out, settings.supersample);
   });
+}
+
+Result<Image> Engine::render_brick(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
+                                   const RenderSettings& settings, const BrickFrame& brick, LightMap* light_out,
+                                   RenderStats* stats) {
+  if (!impl_) return moved_from("render_brick");
+  std::lock_guard lock(impl_->mutex);
+  Image image;
+  const Impl::BrickPass pass{brick, false, light_out};
+  // Transparent black under the brick: the background goes under the composited image once.
+  VKVOL_TRY(impl_->render(
+      tf, camera, lights, settings, stats,
+      [&](const render::EyeTarget& eye) -> Result<void> {
+        VKVOL_ASSIGN(image, eye.read(*impl_->ctx, glm::dvec4(0.0), settings.supersample));
+        return {};
+      },
+      nullptr, &pass));
+  return image;
+}
+
+Result<LightMap> Engine::brick_light(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
+                                     const RenderSettings& settings, const BrickFrame& brick, RenderStats* stats) {
+  if (!impl_) return moved_from("brick_light");
+  std::lock_guard lock(impl_->mutex);
+  if (settings.technique != Technique::HalfAngle)
+    return make_error(ErrorCode::InvalidArgument, "Engine::brick_light: a brick's light is half-angle slicing's");
+  LightMap light;
+  const Impl::BrickPass pass{brick, true, &light};
+  VKVOL_TRY(impl_->render(
+      tf, camera, lights, settings, stats, [](const render::EyeTarget&) -> Result<void> { return {}; }, nullptr,
+      &pass));
+  return light;
 }
 
 // ---- render_async ----------------------------------------------------------------------------
@@ -353,19 +413,24 @@ Result<Image> RenderTask::wait() {
 
 Result<void> Engine::Impl::render(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
                                   const RenderSettings& given, RenderStats* stats, const EyeRead& read,
-                                  const Chunking* chunking) {
+                                  const Chunking* chunking, const BrickPass* brick) {
   const auto host_start = std::chrono::steady_clock::now();
   if (!volume) return make_error(ErrorCode::InvalidArgument, "Engine::render called before set_volume");
-  VKVOL_TRY(validate_frame(volume->desc().bounds, tf, camera, lights, given));
+  VKVOL_TRY(validate_frame(frame_volume(brick).bounds, tf, camera, lights, given));
   const std::vector<Light> world_lights = lights_in_world(lights, camera);
-  const plan::PrecisionChoice chosen = resolve_settings(given, world_lights);
+  const plan::PrecisionChoice chosen = resolve_settings(given, world_lights, brick);
   const RenderSettings& settings = chosen.settings;
 
   FrameReplay::Inputs inputs{tf, camera, world_lights, settings, tuning};
   VKVOL_ASSIGN(render::PassTimer* frame_timer, pass_timer());
   // A recording in fewer chunks than asked for is recorded again, so progress has its steps.
   const bool chunks_suffice = !chunking || frame_commands.chunk_count() >= chunking->chunks;
-  if (tuning.replay && chunks_suffice && replay.can_replay(inputs)) {
+  FrameReplay::Results brick_results;
+  if (brick) {
+    // A brick's frame depends on inputs replay does not compare (its box, its incoming light).
+    replay.forget();
+    VKVOL_ASSIGN(brick_results, record_frame(tf, camera, world_lights, chosen, frame_timer, chunking, brick));
+  } else if (tuning.replay && chunks_suffice && replay.can_replay(inputs)) {
     // Nothing the recording depends on changed, and the images start where the last frame left
     // them: submit the same commands again.
     if (auto r = submit_frame(true, chunking); !r.ok()) {
@@ -376,14 +441,14 @@ Result<void> Engine::Impl::render(const TransferFunction& tf, const Camera& came
   } else {
     const bool same = replay.same_as_last(inputs);
     replay.recording();
-    auto results = record_frame(tf, camera, world_lights, chosen, frame_timer, chunking);
+    auto results = record_frame(tf, camera, world_lights, chosen, frame_timer, chunking, nullptr);
     if (!results.ok()) {
       replay.forget();
       return results.error();
     }
     replay.recorded(std::move(inputs), *results, same);
   }
-  const FrameReplay::Results& frame = replay.results();
+  const FrameReplay::Results& frame = brick ? brick_results : replay.results();
   if (auto r = read(eye); !r.ok()) {
     if (r.error().code == ErrorCode::InvalidArgument && !world_lights.empty() && is_lit(settings.technique)) {
       // Name the input most likely to blame: the light's radiance.
@@ -412,7 +477,7 @@ Result<void> Engine::Impl::render(const TransferFunction& tf, const Camera& came
     stats->technique = frame.technique;
     stats->light_passes = frame.light_passes_drawn;
     stats->replayed = replay.replaying();
-    const glm::dvec3 full = volume->desc().bounds.size(), drawn = glm::max(frame.draw_box.size(), glm::dvec3(0.0));
+    const glm::dvec3 full = frame_volume(brick).bounds.size(), drawn = glm::max(frame.draw_box.size(), glm::dvec3(0.0));
     const double full_volume = full.x * full.y * full.z;
     stats->drawn_box_fraction = full_volume > 0.0 ? drawn.x * drawn.y * drawn.z / full_volume : 1.0;
   }
@@ -422,16 +487,28 @@ Result<void> Engine::Impl::render(const TransferFunction& tf, const Camera& came
 Result<FrameReplay::Results> Engine::Impl::record_frame(const TransferFunction& tf, const Camera& camera,
                                                         std::span<const Light> lights,
                                                         const plan::PrecisionChoice& chosen,
-                                                        render::PassTimer* pass_timer, const Chunking* chunking) {
+                                                        render::PassTimer* pass_timer, const Chunking* chunking,
+                                                        const BrickPass* brick) {
   const RenderSettings& settings = chosen.settings;
   render::VolumeTexture& texture = volume->texture();
-  const TransferTable baked = tf.bake(texture.value_min(), texture.value_max());
+  // A brick bakes the table over the whole volume's range and views the whole box, as every
+  // other brick does.
+  const TransferTable baked = brick ? tf.bake(brick->frame.whole.value_min, brick->frame.whole.value_max)
+                                    : tf.bake(texture.value_min(), texture.value_max());
   VKVOL_TRY(table.update(*ctx, commands, baked));
-  const CameraMatrices matrices =
-      camera_matrices(camera, texture.bounds(), double(settings.width) / double(settings.height));
+  const CameraMatrices matrices = camera_matrices(camera, brick ? brick->frame.whole.bounds : texture.bounds(),
+                                                  double(settings.width) / double(settings.height));
   VKVOL_TRY(eye.ensure(*ctx, settings.width, settings.height, render::eye_format(settings.precision)));
-  VKVOL_ASSIGN(const plan::FramePlan plan, make_plan(tf, baked, camera, matrices, lights, chosen));
+  VKVOL_ASSIGN(plan::FramePlan plan, make_plan(tf, baked, camera, matrices, lights, chosen, brick));
+  plan.light_to_end = brick && brick->light_out;
+  if (brick && brick->light_out && plan.technique != Technique::HalfAngle)
+    return make_error(ErrorCode::InvalidArgument, "a brick's light is half-angle slicing's");
   VKVOL_TRY(prepare(baked, plan));
+  if (brick && !brick->frame.light_in.empty() && plan.technique == Technique::HalfAngle) {
+    VKVOL_ASSIGN(render::HalfAngle * half_angle, techniques.half_angle(*ctx));
+    VKVOL_TRY(half_angle->preload_light(*ctx, commands, *plan.resource(plan::Resource::LightBuffer),
+                                        brick->frame.light_in));
+  }
   // The plan's technique records: translucency without its extra terms runs as half-angle.
   RenderSettings planned = settings;
   planned.technique = plan.technique;
@@ -452,6 +529,11 @@ Result<FrameReplay::Results> Engine::Impl::record_frame(const TransferFunction& 
   eye.record_readback(frame.cmd);
   frame_commands.write_end_timestamp();
   VKVOL_TRY(submit_frame(false, chunking));
+  if (brick && brick->light_out) {
+    VKVOL_ASSIGN(render::HalfAngle * half_angle, techniques.half_angle(*ctx));
+    VKVOL_ASSIGN(brick->light_out->transmittance, half_angle->read_transmittance(*ctx, commands));
+    brick->light_out->width = plan.light_view.width, brick->light_out->height = plan.light_view.height;
+  }
   return FrameReplay::Results{plan.slices,   plan.slice_spacing_world, plan.fragments, frame.light_passes_drawn,
                               plan.draw_box, plan.technique};
 }

@@ -28,6 +28,8 @@ Result<void> Techniques::record(vk::Context& ctx, render::Frame& frame, const pl
   return make_error(ErrorCode::Internal, "the plan names no technique");
 }
 
+Result<render::HalfAngle*> Techniques::half_angle(vk::Context& ctx) { return lazily(ctx, half_angle_); }
+
 Result<void> Techniques::record_probe(vk::Context& ctx, render::Frame& frame, const plan::FramePlan& plan,
                                       ProbeShader shader) {
   VKVOL_ASSIGN(auto* t, lazily(ctx, view_aligned_));

@@ -89,6 +89,10 @@ void plan_preintegration(const PlanInputs& in, FramePlan& plan) {
     why = "not implemented for translucency's indirect light";
   } else if (asked == Preintegration::Off) {
     why = "not asked for (RenderSettings::preintegration)";
+  } else if (in.brick) {
+    // A slab's two samples reach half a slice spacing beyond the sample, further than a brick's
+    // ghost voxels (derive_plan refuses On).
+    why = "auto: off for a brick of a larger volume";
   } else if (asked == Preintegration::On) {
     on = true;
     why = "asked for (RenderSettings::preintegration)";
@@ -362,6 +366,22 @@ Result<FramePlan> derive_plan(const PlanInputs& given) {
                                                       std::to_string(in.lights.size()) + ")");
   const Box box = in.volume.bounds;
   plan.draw_box = in.draw_region.box;
+  if (in.brick) {
+    if (s.technique != Technique::ViewAligned && s.technique != Technique::HalfAngle)
+      return make_error(ErrorCode::InvalidArgument, std::string("a brick of a larger volume renders view-aligned or "
+                                                                "half-angle slicing, not ") + to_string(s.technique));
+    if (s.preintegration == Preintegration::On)
+      return make_error(ErrorCode::InvalidArgument,
+                        "pre-integrated classification is not available for a brick of a larger volume");
+    plan.brick = in.brick;
+    plan.light_only = in.light_only;
+    const glm::dvec3 lo = in.brick->min, hi = in.brick->max;
+    r.terms.push_back({"brick", true,
+                       "keeps the samples in [" + short_number(lo.x) + ", " + short_number(hi.x) + ") x [" +
+                           short_number(lo.y) + ", " + short_number(hi.y) + ") x [" + short_number(lo.z) + ", " +
+                           short_number(hi.z) + ") of the whole volume's slices" +
+                           (in.light_only ? "; light passes only (its transmittance map)" : "")});
+  }
 
   // Terms. Without pruning every term of the requested technique is on (the full model).
   plan_terms(in, plan);

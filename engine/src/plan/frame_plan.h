@@ -109,6 +109,15 @@ struct FramePlan {
   std::optional<TerminationSchedule> termination;
   Box draw_box;                   // the tight box the polygons are clipped to (and the crop box)
   std::vector<ClipPlane> clips;   // RenderSettings::clip_half_spaces: what every pass keeps
+  // A brick of a larger volume (vkvol/bricks.h): the frame draws the whole volume's slices and
+  // keeps the samples in this half-open box (min <= p < max; infinite sides on the volume's faces).
+  std::optional<Box> brick;
+  // Half-angle slicing of a brick: only the light passes, every slice's, so the light buffer ends
+  // holding the brick's whole attenuation (its transmittance map, vkvol/bricks.h).
+  bool light_only = false;
+  // Half-angle: the last slice's light pass is drawn too, so the light buffer ends holding the
+  // light that leaves the volume (a brick's light for the bricks behind it).
+  bool light_to_end = false;
   int slices = 0;                 // planned
   double slice_spacing_world = 0.0;
   double fragments = 0.0;         // estimated shaded fragments, eye and light passes together
@@ -142,6 +151,10 @@ struct PlanInputs {
   // Why the light buffer has settings' size when the engine chose it (supersampling sizes it
   // from the output before the image is scaled); empty: light_buffer_size() says.
   std::string light_buffer_choice;
+  // A brick of `volume` (the whole one): the samples the frame keeps, and whether it records only
+  // the light passes (FramePlan::brick, light_only).
+  std::optional<Box> brick;
+  bool light_only = false;
 };
 
 // Precision::Auto made concrete (the rule is at Precision's declaration): `settings` with a named

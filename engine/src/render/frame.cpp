@@ -1,5 +1,7 @@
 #include "render/frame.h"
 
+#include <cfloat>
+
 namespace vkvol::render {
 
 glm::vec4 table_map(const Frame& frame) {
@@ -15,6 +17,14 @@ Result<gpu::ClipParams> clip_params(const plan::FramePlan& plan) {
     return make_error(ErrorCode::Internal, "more clip half-spaces than the shaders hold");
   for (std::size_t i = 0; i < plan.clips.size(); ++i)
     clip.planes[i] = glm::vec4(glm::vec3(plan.clips[i].normal), float(plan.clips[i].offset));
+  if (plan.brick) {
+    // Infinite sides become the largest float: a uniform holds no infinity on every driver.
+    const auto to_float = [](glm::dvec3 v) {
+      return glm::vec4(glm::vec3(glm::clamp(v, -double(FLT_MAX), double(FLT_MAX))), 0.0f);
+    };
+    clip.brick_min = to_float(plan.brick->min);
+    clip.brick_max = to_float(plan.brick->max);
+  }
   return clip;
 }
 
@@ -22,7 +32,8 @@ FragmentConstants::FragmentConstants(const Frame& frame, const plan::FramePlan& 
     : data_{own_switch ? VK_TRUE : VK_FALSE, std::int32_t(plan.clips.size()), plan.preintegrated ? VK_TRUE : VK_FALSE,
             frame.camera.projection == Projection::Perspective ? VK_TRUE : VK_FALSE,
             is_lit(plan.technique) && !frame.lights.empty() && frame.lights[0].type == LightType::Point ? VK_TRUE
-                                                                                                   : VK_FALSE} {}
+                                                                                                   : VK_FALSE,
+            plan.brick ? VK_TRUE : VK_FALSE} {}
 
 VkSpecializationInfo FragmentConstants::info() const {
   return {std::uint32_t(entries_.size()), entries_.data(), sizeof(Data), &data_};

@@ -68,7 +68,8 @@ Result<gpu::ClipParams> clip_params(const plan::FramePlan& plan);
 // The slice fragment shaders' specialization constants: 0, a technique's own switch
 // (translucency's surface shading); 1, how many clip half-spaces apply, so a frame without
 // clipping compiles none of it; 2, pre-integrated classification; 3, a perspective eye; 4, a point
-// light (lit techniques; shaders/include/frame_constants.glsl). info() points into this object,
+// light (lit techniques; shaders/include/frame_constants.glsl); 5, a brick of a larger volume
+// (shaders/include/clip.glsl). info() points into this object,
 // which must outlive its use.
 class FragmentConstants {
  public:
@@ -84,12 +85,14 @@ class FragmentConstants {
     VkBool32 preintegrated;
     VkBool32 perspective_eye;
     VkBool32 point_light;
+    VkBool32 brick;
   } data_;
-  std::array<VkSpecializationMapEntry, 5> entries_{{{0, offsetof(Data, own), sizeof(VkBool32)},
+  std::array<VkSpecializationMapEntry, 6> entries_{{{0, offsetof(Data, own), sizeof(VkBool32)},
                                                     {1, offsetof(Data, clip_half_spaces), sizeof(std::int32_t)},
                                                     {2, offsetof(Data, preintegrated), sizeof(VkBool32)},
                                                     {3, offsetof(Data, perspective_eye), sizeof(VkBool32)},
-                                                    {4, offsetof(Data, point_light), sizeof(VkBool32)}}};
+                                                    {4, offsetof(Data, point_light), sizeof(VkBool32)},
+                                                    {5, offsetof(Data, brick), sizeof(VkBool32)}}};
 };
 
 }  // namespace vkvol::render

@@ -2,13 +2,22 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <utility>
+
+#include <glm/gtc/packing.hpp>
 
 #include "render/early_termination.h"
 #include "render/formats.h"
 #include "render/rendering_scope.h"
+#include "vk/upload.h"
 #include "vkvol_shaders.h"
 
 namespace vkvol::render {
+
+// Copies in and out serve a brick's incoming light and its transmittance map (vkvol/bricks.h).
+constexpr VkImageUsageFlags kLightBufferUsage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT |
+                                                VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
 
 Result<gpu::HalfAngleParams> half_angle_params(const Frame& frame, const plan::FramePlan& plan) {
   const Light& light = frame.lights[0];
@@ -54,7 +63,7 @@ Result<void> HalfAngle::record(Frame& frame, const plan::FramePlan& plan) {
   const slicing::SliceTriangles& slices = plan.eye;        // cut to the visible data's region
   const slicing::SliceTriangles& light_slices = plan.light;  // grown by a light texel; none without light passes
   VKVOL_TRY(ensure_image(ctx, *plan.resource(plan::Resource::LightBuffer),
-                         VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT, light_));
+                         kLightBufferUsage, light_));
   VKVOL_ASSIGN(EarlyTermination termination, EarlyTermination::start(frame, plan));
 
   const VkPipelineLayout layout = bindings_.layout.get();
@@ -103,17 +112,22 @@ Result<void> HalfAngle::record(Frame& frame, const plan::FramePlan& plan) {
   const VkBuffer vb = bindings_.vertices.get();
 
   // Start: eye buffer cleared by its first pass, light buffer cleared to "no attenuation".
+  // A brick's light buffer may start from the light that reached it (preload_light).
+  const bool preloaded = std::exchange(preloaded_, false);
   vk::BarrierBatch start;
   start.transition_discarding(frame.eye.image(), vk::ImageUse::ColorAttachment);  // both are cleared
-  start.transition_discarding(light_, vk::ImageUse::ColorAttachment);
+  if (preloaded) start.transition(light_, vk::ImageUse::ColorAttachment);
+  else start.transition_discarding(light_, vk::ImageUse::ColorAttachment);
   if (termination.active()) start.transition_discarding(frame.eye.termination_mask(), vk::ImageUse::StencilAttachment);
   start.transition(frame.volume.image(), vk::ImageUse::SampledFragment);
   start.transition(frame.table.image(), vk::ImageUse::SampledFragment);
   if (gradient) start.transition(gradient->image(), vk::ImageUse::SampledFragment);
   start.transition(frame.preintegrated->image(), vk::ImageUse::SampledFragment);
   start.record(cmd);
-  begin_scope(cmd, light_, VK_ATTACHMENT_LOAD_OP_CLEAR);
-  end_scope(cmd);
+  if (!preloaded) {
+    begin_scope(cmd, light_, VK_ATTACHMENT_LOAD_OP_CLEAR);
+    end_scope(cmd);
+  }
   begin_scope(cmd, frame.eye.image(), VK_ATTACHMENT_LOAD_OP_CLEAR, {{0.0f, 0.0f, 0.0f, 0.0f}}, termination.mask());
   end_scope(cmd);
 
@@ -124,7 +138,7 @@ Result<void> HalfAngle::record(Frame& frame, const plan::FramePlan& plan) {
     cmd = frame.cmd;
     // Eye pass: slice i lit by the light that passed slices 0..i−1. A slice that misses the tight
     // box has nothing to draw: its scope and barriers are skipped.
-    if (slices.count[i] > 0) {
+    if (slices.count[i] > 0 && !plan.light_only) {
       vk::BarrierBatch to_eye;
       to_eye.transition(light_, vk::ImageUse::SampledFragment);
       to_eye.transition(frame.eye.image(), vk::ImageUse::ColorAttachment);  // orders blends across scopes
@@ -136,7 +150,8 @@ Result<void> HalfAngle::record(Frame& frame, const plan::FramePlan& plan) {
       termination.after_eye_pass(cmd, i + 1 < n);  // every few slices: stop the saturated pixels
     }
 
-    if (i + 1 == n) break;  // nothing reads the light buffer after the last slice
+    // Nothing reads the light buffer after the last slice, except a brick's transmittance map.
+    if (i + 1 == n && !plan.light_only && !plan.light_to_end) break;
     if (!plan.light_passes || light_slices.count[i] == 0) continue;
     // Light pass: slice i attenuates the light for the slices behind it.
     vk::BarrierBatch to_light;
@@ -156,6 +171,62 @@ Result<void> HalfAngle::record(Frame& frame, const plan::FramePlan& plan) {
     end.record(cmd);
   }
   return {};
+}
+
+namespace {
+
+// Light-buffer texels of `format` from values in [0, 1].
+Result<std::vector<std::byte>> to_light_texels(VkFormat format, std::span<const float> values) {
+  std::vector<std::byte> texels;
+  const auto put = [&](auto v) {
+    const auto* b = reinterpret_cast<const std::byte*>(&v);
+    texels.insert(texels.end(), b, b + sizeof(v));
+  };
+  for (float v : values) {
+    switch (format) {
+      case VK_FORMAT_R32_SFLOAT: put(v); break;
+      case VK_FORMAT_R16_SFLOAT: put(std::uint16_t(glm::packHalf1x16(v))); break;
+      case VK_FORMAT_R8_UNORM: put(std::uint8_t(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f))); break;
+      default: return make_error(ErrorCode::Internal, "half-angle: no conversion to the light buffer's format");
+    }
+  }
+  return texels;
+}
+
+}  // namespace
+
+Result<void> HalfAngle::preload_light(vk::Context& ctx, vk::Commands& commands, const plan::ResourceNeed& need,
+                                      std::span<const float> transmittance) {
+  if (transmittance.size() != std::size_t(need.width) * std::size_t(need.height))
+    return make_error(ErrorCode::InvalidArgument,
+                      "the incoming light has " + std::to_string(transmittance.size()) + " texels, the light buffer " +
+                          std::to_string(need.width) + "x" + std::to_string(need.height));
+  VKVOL_TRY(ensure_image(ctx, need, kLightBufferUsage, light_));
+  std::vector<float> attenuation(transmittance.size());  // the buffer holds 1 − T
+  for (std::size_t i = 0; i < attenuation.size(); ++i) attenuation[i] = 1.0f - transmittance[i];
+  VKVOL_ASSIGN(const std::vector<std::byte> texels, to_light_texels(light_.format(), attenuation));
+  VKVOL_TRY(vk::upload_image(ctx, commands, light_, texels, vk::ImageUse::ColorAttachment));
+  preloaded_ = true;
+  return {};
+}
+
+Result<std::vector<float>> HalfAngle::read_transmittance(vk::Context& ctx, vk::Commands& commands) {
+  if (!light_.get()) return make_error(ErrorCode::InvalidArgument, "no half-angle render has run yet");
+  const VkExtent3D e = light_.extent();
+  VKVOL_ASSIGN(vk::Buffer readback, vk::download_image(ctx, commands, light_, vk::ImageUse::SampledFragment));
+  const std::size_t n = std::size_t(e.width) * e.height;
+  std::vector<float> t(n);
+  const void* texels = readback.mapped();
+  for (std::size_t i = 0; i < n; ++i) {
+    float attenuation = 0.0f;
+    switch (light_.format()) {
+      case VK_FORMAT_R16_SFLOAT: attenuation = glm::unpackHalf1x16(static_cast<const std::uint16_t*>(texels)[i]); break;
+      case VK_FORMAT_R8_UNORM: attenuation = float(static_cast<const std::uint8_t*>(texels)[i]) / 255.0f; break;
+      default: attenuation = static_cast<const float*>(texels)[i]; break;
+    }
+    t[i] = 1.0f - attenuation;
+  }
+  return t;
 }
 
 }  // namespace vkvol::render

@@ -3,6 +3,9 @@
 // and a light pass that attenuates it.
 #pragma once
 
+#include <span>
+#include <vector>
+
 #include "half_angle_params.h"
 #include "plan/frame_plan.h"
 #include "render/frame.h"
@@ -24,9 +27,18 @@ class HalfAngle {
   // StencilAttachment) and the eye buffer SampledFragment in between.
   Result<void> record(Frame& frame, const plan::FramePlan& plan);
 
+  // A brick of a larger volume (vkvol/bricks.h): the light transmittance that reached it, one
+  // value per texel of the plan's light buffer, which the next record() starts from instead of
+  // "fully lit". Leaves the light buffer ColorAttachment.
+  Result<void> preload_light(vk::Context& ctx, vk::Commands& commands, const plan::ResourceNeed& light_buffer,
+                             std::span<const float> transmittance);
+  // The light buffer as transmittance (after a light-only brick frame: the brick's map).
+  Result<std::vector<float>> read_transmittance(vk::Context& ctx, vk::Commands& commands);
+
  private:
   TechniqueBindings bindings_;
   vk::Image light_;
+  bool preloaded_ = false;
 };
 
 }  // namespace vkvol::render

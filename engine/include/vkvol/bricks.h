@@ -1,0 +1,126 @@
+// Sort-last rendering of a volume split into bricks on a regular grid: each brick is rendered
+// alone and the images are composited in visibility order. One device renders the bricks in turn
+// (render_bricked: a volume over the 3D image limit or the memory); many processes render one
+// each (vkvol/distributed.h). Both follow the same rules:
+//
+//   - Every brick draws the whole volume's slice polygons and keeps the samples in its half-open
+//     box (owned_box). All bricks interpolate the same polygons, so each sample of the
+//     single-process render is taken by exactly one brick, on a shared face too.
+//   - A brick stores its voxels and a ghost layer around them (ghost_voxels), so its trilinear
+//     samples, and its gradients where surfaces are shaded, equal the whole volume's.
+//   - The eye images are premultiplied RGBA over transparent black, composited front to back
+//     with "over" (eye_order); the background goes under once, after compositing.
+//   - Half-angle shadows: the light reaching a brick is the product of the transmittance maps of
+//     the bricks before it in the light's order (light_order), per light-buffer texel; the brick's
+//     light buffer starts from it instead of "fully lit". This is exact for a sample whose light
+//     lookup stays within its own brick's light rays; the bilinear lookup of a sample within a
+//     light texel of an inner face also reads rays that are, at its plane, in the neighbouring
+//     brick, and those carry that brick's whole attenuation or none of it (docs/DISTRIBUTED.md
+//     states the resulting error).
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "vkvol/camera.h"
+#include "vkvol/image.h"
+#include "vkvol/light.h"
+#include "vkvol/math.h"
+#include "vkvol/render_settings.h"
+#include "vkvol/result.h"
+#include "vkvol/transfer_function.h"
+#include "vkvol/volume.h"
+#include "vkvol/volume_view.h"
+
+namespace vkvol {
+
+class Engine;
+struct RenderStats;
+
+// One brick, in the whole volume's voxel indices.
+struct Brick {
+  glm::ivec3 index{0};  // its place in the grid
+  // The voxel coordinates it owns, first <= x < end per axis (the cells between the voxels; the
+  // last brick of an axis owns the volume's far face too).
+  glm::ivec3 first{0}, end{0};
+  // The voxels it stores: first − ghost ..< end + 1 + ghost, within the volume.
+  glm::ivec3 stored_first{0}, stored_end{0};
+  std::uint64_t stored_voxels() const;
+};
+
+struct BrickGrid {
+  glm::ivec3 counts{1};
+  glm::ivec3 dims{0};
+  std::vector<Brick> bricks;  // x fastest, then y, then z
+};
+
+// Splits `dims` voxels into counts.x × counts.y × counts.z bricks of equal cell counts (±1).
+// Fails where an axis has fewer cells than bricks.
+Result<BrickGrid> split_volume(glm::ivec3 dims, glm::ivec3 counts, int ghost);
+// `n` bricks as a grid, its factors given to the axes with the most voxels per brick.
+glm::ivec3 brick_counts_for(int n, glm::ivec3 dims);
+// The ghost layer a frame needs: one voxel for trilinear samples at the faces, two where the
+// gradient volume (surface shading) is sampled, whose central differences reach one further.
+int ghost_voxels(const TransferFunction& tf, const RenderSettings& settings);
+
+// The part of `whole` a brick stores, as a view into the same memory (no copy).
+VolumeView brick_view(const VolumeView& whole, const Brick& brick);
+
+// What a brick's frame needs to know of the whole volume: where it is, its grid and the value
+// range the transfer function is baked over.
+struct WholeVolume {
+  Box bounds;
+  glm::ivec3 dims{0};
+  glm::dvec3 origin{0.0}, spacing{1.0};
+  double value_min = 0.0, value_max = 0.0;
+};
+// Scans `whole` once for its finite value range.
+WholeVolume describe_whole(const VolumeView& whole);
+
+// The world box whose samples a brick takes: min <= p < max per axis, infinite on the sides
+// where the brick lies on the volume's faces (the light passes' margin samples beyond the box).
+Box owned_box(const Brick& brick, const BrickGrid& grid, glm::dvec3 origin, glm::dvec3 spacing);
+// Every brick's owned box, in the grid's order.
+std::vector<Box> owned_boxes(const BrickGrid& grid, const WholeVolume& whole);
+// Bricks per axis so that none stores more than `limit` voxels along an axis (the device's 3D
+// image limit), at least `counts`.
+glm::ivec3 bricks_within(glm::ivec3 dims, int limit, int ghost, glm::ivec3 counts = glm::ivec3(1));
+
+// A frame of one brick (Engine::render_brick).
+struct BrickFrame {
+  WholeVolume whole;
+  Box owned;
+  // Half-angle: the light's transmittance reaching the brick, one value per light-buffer texel
+  // (row-major; light_map_size); empty: fully lit.
+  std::span<const float> light_in;
+};
+
+// Transmittance per light-buffer texel.
+struct LightMap {
+  int width = 0, height = 0;
+  std::vector<float> transmittance;
+};
+
+// The bricks front to back as the eye sees them: for every eye ray, a brick it meets comes after
+// every brick it met before. From the grid and the eye position (perspective) or view direction
+// (orthographic), the distance in brick layers from the eye's layer on each axis.
+std::vector<int> eye_order(const BrickGrid& grid, std::span<const Box> owned, const Camera& camera);
+// The bricks in the order the light crosses them (the same rule for the light's direction or
+// position). `light` in world space (lights_in_world).
+std::vector<int> light_order(const BrickGrid& grid, std::span<const Box> owned, const Light& light);
+
+// front = front over back (premultiplied RGBA, the same size).
+void composite_over(Image& front, const Image& back);
+// The background (straight RGBA, RenderSettings::background) under a composited image, as
+// Engine::render adds it.
+void add_background(Image& image, glm::dvec4 background);
+
+// One device, many bricks: renders `volume` split into `counts` bricks, uploading one brick at a
+// time, and composites them; Engine::render's image of the whole volume up to float
+// reassociation (and the light lookups at inner faces, above). Leaves the engine's volume
+// holding the last brick (set_volume before the next render). View-aligned and half-angle slicing.
+Result<Image> render_bricked(Engine& engine, const VolumeView& volume, glm::ivec3 counts, const TransferFunction& tf,
+                             const Camera& camera, std::span<const Light> lights, const RenderSettings& settings,
+                             RenderStats* stats = nullptr);
+
+}  // namespace vkvol

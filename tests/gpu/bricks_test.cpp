@@ -1,0 +1,117 @@
+// Sort-last rendering on one device (vkvol/bricks.h): bricks rendered in turn and composited
+// equal the whole volume's render.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "test_support.h"
+#include "test_volumes.h"
+#include "vkvol/bricks.h"
+
+namespace vkvol {
+namespace {
+
+using test::GpuTest;
+
+TEST(BrickGrid, SplitsCellsAndKeepsGhosts) {
+  auto grid = split_volume({33, 17, 9}, {2, 1, 3}, 1);
+  ASSERT_TRUE(grid.ok()) << grid.error().message;
+  ASSERT_EQ(grid->bricks.size(), 6u);
+  const Brick& b = grid->bricks[1];  // x = 1, y = 0, z = 0
+  EXPECT_EQ(b.index, glm::ivec3(1, 0, 0));
+  EXPECT_EQ(b.first.x, 16);
+  EXPECT_EQ(b.end.x, 32);
+  EXPECT_EQ(b.stored_first.x, 15);  // one ghost voxel
+  EXPECT_EQ(b.stored_end.x, 33);    // the far voxel, clamped
+  // Every cell belongs to exactly one brick on each axis.
+  int cells_z = 0;
+  for (const Brick& k : grid->bricks)
+    if (k.index.x == 0 && k.index.y == 0) cells_z += k.end.z - k.first.z;
+  EXPECT_EQ(cells_z, 8);
+  EXPECT_FALSE(split_volume({3, 3, 3}, {3, 1, 1}, 1).ok());  // two cells, three bricks
+  EXPECT_EQ(brick_counts_for(8, {64, 64, 64}), glm::ivec3(2, 2, 2));
+  EXPECT_EQ(brick_counts_for(2, {16, 64, 32}), glm::ivec3(1, 2, 1));
+}
+
+TEST(BrickGrid, OwnedBoxesShareFacesAndOpenOnTheVolumesFaces) {
+  auto grid = split_volume({9, 9, 9}, {2, 1, 1}, 1);
+  ASSERT_TRUE(grid.ok());
+  const Box a = owned_box(grid->bricks[0], *grid, glm::dvec3(0.0), glm::dvec3(0.25));
+  const Box b = owned_box(grid->bricks[1], *grid, glm::dvec3(0.0), glm::dvec3(0.25));
+  EXPECT_EQ(a.max.x, b.min.x);
+  EXPECT_EQ(a.max.x, 1.0);
+  EXPECT_TRUE(std::isinf(a.min.x) && std::isinf(b.max.x) && std::isinf(a.min.y) && std::isinf(a.max.z));
+}
+
+TEST(BrickGrid, OrdersFollowTheRays) {
+  auto grid = split_volume({9, 9, 9}, {2, 2, 1}, 1);
+  ASSERT_TRUE(grid.ok());
+  std::vector<Box> owned;
+  for (const Brick& b : grid->bricks) owned.push_back(owned_box(b, *grid, glm::dvec3(0.0), glm::dvec3(1.0)));
+  Light light;
+  light.direction = {-1.0, 0.5, 0.0};  // towards −x, +y: brick (1, 0) first, (0, 1) last
+  const std::vector<int> order = light_order(*grid, owned, light);
+  EXPECT_EQ(order.front(), 1);
+  EXPECT_EQ(order.back(), 2);
+  Light point;
+  point.type = LightType::Point;
+  point.position = {2.0, 6.0, 4.0};  // in brick (0, 1)
+  EXPECT_EQ(light_order(*grid, owned, point).front(), 2);
+  EXPECT_EQ(light_order(*grid, owned, point).back(), 1);
+}
+
+class Bricked : public GpuTest {
+ protected:
+  void SetUp() override {
+    GpuTest::SetUp();
+    volume_ = test::smooth_blobs(32);
+    settings_.width = settings_.height = 64;
+    settings_.slices = 96;
+    settings_.precision = Precision::Float32;
+    settings_.background = {0.1, 0.2, 0.3, 1.0};
+    tf_ = test::ramp_tf(0.6, 0.05);
+  }
+  // The bricked render's relative RMSE against the whole volume's, both from the same engine.
+  double error(glm::ivec3 counts, const Camera& camera, const Light* light) {
+    std::span<const Light> lights = light ? std::span<const Light>(light, 1) : std::span<const Light>();
+    EXPECT_TRUE(engine().set_volume(volume_).ok());
+    auto whole = engine().render(tf_, camera, lights, settings_);
+    EXPECT_TRUE(whole.ok()) << whole.error().message;
+    auto bricked = render_bricked(engine(), volume_, counts, tf_, camera, lights, settings_);
+    EXPECT_TRUE(bricked.ok()) << bricked.error().message;
+    if (!whole.ok() || !bricked.ok()) return INFINITY;
+    EXPECT_TRUE(bricked->all_finite());
+    return compare_images(*bricked, *whole).relative_rmse;
+  }
+  Volume volume_;
+  RenderSettings settings_;
+  TransferFunction tf_;
+};
+
+TEST_F(Bricked, ViewAlignedEqualsTheWholeRender) {
+  settings_.technique = Technique::ViewAligned;
+  for (glm::dvec3 view : {glm::dvec3(0.3, -0.4, -1.0), glm::dvec3(1.0, 0.0, 0.0), glm::dvec3(-0.7, 0.7, 0.2)})
+    for (auto projection : {Projection::Orthographic, Projection::Perspective}) {
+      const Camera camera = Camera::fit(volume_.bounds(), view, projection, 1.0);
+      for (glm::ivec3 counts : {glm::ivec3(2, 1, 1), glm::ivec3(1, 2, 2), glm::ivec3(2, 2, 2)})
+        EXPECT_LT(error(counts, camera, nullptr), 1e-5) << counts.x << counts.y << counts.z;
+    }
+}
+
+// The light scan is exact per light ray; what is left is the bilinear light lookup of samples
+// within a light texel of an inner face (vkvol/bricks.h), largest for a light along the faces.
+TEST_F(Bricked, HalfAngleShadowsAcrossBricksWithinTheFaceBound) {
+  settings_.technique = Technique::HalfAngle;
+  const Camera camera = Camera::fit(volume_.bounds(), {0.3, -0.4, -1.0}, Projection::Orthographic, 1.0);
+  for (glm::dvec3 dir : {glm::dvec3(0.2, -1.0, 0.1), glm::dvec3(1.0, 0.0, 0.0), glm::dvec3(-0.6, 0.3, 0.9)}) {
+    Light light;
+    light.direction = dir;
+    light.intensity = 12.0;
+    for (glm::ivec3 counts : {glm::ivec3(2, 1, 1), glm::ivec3(2, 2, 2)})
+      EXPECT_LT(error(counts, camera, &light), 1e-2) << dir.x << " " << dir.y << " " << dir.z;
+  }
+}
+
+}  // namespace
+}  // namespace vkvol
