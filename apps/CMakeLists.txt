@@ -20,6 +20,11 @@ else()
   message(STATUS "GLFW or Dear ImGui not found: vkvol view is built without a window (offscreen replay only)")
 endif()
 
+if(TARGET vkvol_distributed)
+  target_link_libraries(vkvol_cli PRIVATE vkvol::distributed)
+  target_compile_definitions(vkvol_cli PRIVATE VKVOL_HAVE_MPI=1)
+endif()
+
 add_executable(vkvol vkvol/main.cpp)
 target_link_libraries(vkvol PRIVATE vkvol_cli vkvol::engine vkvol_warnings)
 set_target_properties(vkvol PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

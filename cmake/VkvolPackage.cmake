@@ -7,6 +7,14 @@ install(TARGETS vkvol_engine EXPORT vkvolTargets
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/engine/include/vkvol DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
         FILES_MATCHING PATTERN "*.h")
+if(TARGET vkvol_distributed)
+  install(TARGETS vkvol_distributed EXPORT vkvolTargets
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(FILES ${PROJECT_SOURCE_DIR}/engine/distributed/include/vkvol/distributed.h
+          DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/vkvol)
+endif()
 install(FILES ${VKVOL_GENERATED_INCLUDE}/vkvol/version.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/vkvol)
 install(EXPORT vkvolTargets NAMESPACE vkvol:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vkvol)
 

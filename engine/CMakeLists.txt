@@ -69,3 +69,25 @@ target_link_libraries(vkvol_engine
   PUBLIC glm::glm
   PRIVATE vkvol_shaders Vulkan::Vulkan nlohmann_json::nlohmann_json OpenEXR::OpenEXR PNG::PNG ZLIB::ZLIB
           Threads::Threads ${VTK_LIBRARIES})
+
+# vkvol::distributed (vkvol/distributed.h): sort-last rendering on MPI, an optional component
+# built where MPI is found.
+# The C API from C++: MPI_CXX_SKIP_MPICXX leaves out the deprecated C++ bindings and their library.
+set(MPI_CXX_SKIP_MPICXX ON)
+find_package(MPI COMPONENTS CXX QUIET)
+if(MPI_CXX_FOUND)
+  add_library(vkvol_distributed SHARED distributed/src/distributed.cpp distributed/src/radix_k.cpp)
+  add_library(vkvol::distributed ALIAS vkvol_distributed)
+  set_target_properties(vkvol_distributed PROPERTIES
+    EXPORT_NAME distributed
+    VERSION ${PROJECT_VERSION}
+    SOVERSION ${PROJECT_VERSION_MAJOR})
+  target_include_directories(vkvol_distributed
+    PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/distributed/include>
+           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(vkvol_distributed PUBLIC vkvol_engine MPI::MPI_CXX PRIVATE vkvol_warnings)
+  set(VKVOL_HAVE_DISTRIBUTED ON CACHE INTERNAL "")
+else()
+  message(STATUS "MPI not found: vkvol::distributed and vkvol render --distributed are not built")
+  set(VKVOL_HAVE_DISTRIBUTED OFF CACHE INTERNAL "")
+endif()

@@ -34,6 +34,9 @@ file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(vkvol_cli_tests ${CLI_SOURCES})
 target_link_libraries(vkvol_cli_tests PRIVATE vkvol_test_support vkvol_cli GTest::gtest_main ZLIB::ZLIB nlohmann_json::nlohmann_json)
 add_dependencies(vkvol_cli_tests vkvol)
+if(TARGET vkvol_distributed)
+  target_compile_definitions(vkvol_cli_tests PRIVATE VKVOL_HAVE_MPI=1)  # mpirun tests (distributed_test.cpp)
+endif()
 gtest_discover_tests(vkvol_cli_tests PROPERTIES LABELS cli DISCOVERY_TIMEOUT 60)
 
 # Embedding: install into a staging prefix, then build and run apps/embed_example against it

@@ -9,6 +9,7 @@ packages=(
   libglm-dev libopenexr-dev libpng-dev zlib1g-dev nlohmann-json3-dev libvtk9-dev libgtest-dev valgrind
   python3-dev python3-venv
   libglfw3-dev libimgui-dev xvfb xauth xdotool
+  libopenmpi-dev openmpi-bin
 )
 
 missing=()

@@ -331,6 +331,7 @@ int render(const RenderOptions& o) {
   std::string where;
   double gpu_ms = 0.0;
   std::optional<Engine> engine;
+  std::optional<glm::ivec3> bricks;  // sort-last on this device (vkvol/bricks.h)
   std::atomic<std::uint64_t> messages{0};
   std::mutex print_mutex;
   std::function<Result<Image>(int)> render_frame;
@@ -378,7 +379,16 @@ int render(const RenderOptions& o) {
     auto created = Engine::create(engine_options);
     if (!created.ok()) return fail(created.error());
     engine.emplace(std::move(created).value());
-    if (auto r = engine->set_volume(volume); !r.ok()) return fail(r.error());
+    // Bricks where asked for, or where the volume exceeds the 3D image limit (no brick stores more).
+    const int limit = int(std::min<std::uint64_t>(engine->device().max_image_dimension_3d,
+                                                   std::uint64_t(o.texture_limit.value_or(1 << 30))));
+    bricks = bricks_within(volume.dims(), limit, ghost_voxels(tf, settings), o.bricks.value_or(glm::ivec3(1)));
+    if (*bricks == glm::ivec3(1)) bricks.reset();
+    if (bricks && verbose)
+      std::cerr << "vkvol: " << bricks->x << "x" << bricks->y << "x" << bricks->z << " bricks of at most " << limit
+                << " voxels a side, rendered in turn\n";
+    if (!bricks)
+      if (auto r = engine->set_volume(volume); !r.ok()) return fail(r.error());
     EngineTuning tuning;
     tuning.prune = !o.no_prune;
     set_tuning(*engine, tuning);
@@ -411,7 +421,9 @@ int render(const RenderOptions& o) {
     render_frame = [&](int k) -> Result<Image> {
       RenderStats stats;
       Image image;
-      if (frames == 1 && !o.quiet) {
+      if (bricks) {
+        VKVOL_ASSIGN(image, render_bricked(*engine, volume, *bricks, tf, camera_of(k), lights_of(k), settings, &stats));
+      } else if (frames == 1 && !o.quiet) {
         // One frame: rendered in chunks so a long one shows its progress (an orbit reports frames).
         Progress chunks("render", 1.0, {.delay_seconds = o.progress_now ? 0.0 : 0.5});
         AsyncRenderOptions async;
@@ -785,6 +797,27 @@ Command render_command(RenderOptions& o) {
        {
            flag::device(o.device),
            flag::on("--validate", "Khronos validation; any message fails the run", o.validate),
+           {"--bricks", "X,Y,Z",
+            "split the volume into X*Y*Z bricks, rendered one after another and composited in visibility order "
+            "(view-aligned and half-angle; docs/DISTRIBUTED.md); with --distributed, one brick per MPI rank",
+            "one brick, or as many as --texture-limit needs (with --distributed: the rank count, factored)",
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(const std::vector<std::int64_t> n, value::integers("--bricks", v, 3, 1, 4096));
+              o.bricks = glm::ivec3(int(n[0]), int(n[1]), int(n[2]));
+              return {};
+            }},
+           {"--texture-limit", "N",
+            "no brick larger than N voxels along an axis: a volume over it is split into bricks (as --bricks)",
+            "the device's 3D image limit",
+            [&o](std::string_view v) -> Result<void> {
+              VKVOL_ASSIGN(const std::int64_t n, value::integer("--texture-limit", v, 8, 1 << 20));
+              o.texture_limit = int(n);
+              return {};
+            }},
+           flag::on("--distributed",
+                    "render on the ranks of an MPI job, one brick each: mpirun -np N vkvol render --distributed ...; "
+                    "rank 0 writes the output",
+                    o.distributed),
            flag::on("--reference", "render with the CPU reference instead of the GPU (no Vulkan needed)", o.reference),
            flag::reference_step("reference ray-march step, world units", "0 (a quarter voxel)", o.reference_step),
            flag::reference_light_rays(o.reference_light_rays),
@@ -840,6 +873,12 @@ int run_render(std::span<const std::string> args) {
   if (o.path_trace && (o.reference || o.error_target))
     return fail("--path-trace is a renderer of its own: it excludes --reference and --error", kExitUsage);
   if (o.path_depth && !o.path_trace) return fail("--path-depth needs --path-trace", kExitUsage);
+  const bool bricked = o.bricks || o.texture_limit || o.distributed;
+  if (bricked && (o.reference || o.path_trace || o.error_target || o.orbit || o.explain))
+    return fail("--bricks, --texture-limit and --distributed render on the GPU, one frame: they exclude --reference, "
+                "--path-trace, --error, --orbit and --explain",
+                kExitUsage);
+  if (o.distributed) return render_distributed_job(o);
   return render(o);
 }
 

@@ -40,6 +40,9 @@ struct RenderOptions {
   bool exr_float = false;
   std::string device;                          // empty: the engine's choice
   bool validate = false;
+  std::optional<glm::ivec3> bricks;            // --bricks: sort-last, brick after brick (or per rank)
+  std::optional<int> texture_limit;            // --texture-limit: bricks no larger than this a side
+  bool distributed = false;                    // --distributed: one brick per MPI rank
   bool reference = false;                      // the CPU renderer instead of the GPU
   double reference_step = 0.0;                 // 0: the reference's default
   int reference_light_rays = ReferenceOptions{}.light_rays;
@@ -95,5 +98,7 @@ Result<std::string> frame_path(const std::string& pattern, int frame);
 // The flag table, bound to `options`.
 Command render_command(RenderOptions& options);
 int run_render(std::span<const std::string> args);
+// vkvol render --distributed: this process's part of an MPI job (distributed_command.cpp).
+int render_distributed_job(const RenderOptions& options);
 
 }  // namespace vkvol::cli

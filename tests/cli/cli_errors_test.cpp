@@ -80,7 +80,6 @@ DeviceInfo first_device() {
   }();
   return info;
 }
-std::uint32_t max_3d() { return first_device().max_image_dimension_3d; }
 
 const std::string kDemo = "demo:shell?n=16";
 const std::string kNrrdHeader = "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 4 4\nencoding: raw\n\n";
@@ -100,10 +99,6 @@ std::vector<ErrorCase> cases() {
       {"TruncatedMha", [](const fs::path& d) { write_file(d / "t.mha", "ObjectType = Image\nNDims = 3\nDimSize = 4 4 4\nElementType = MET_UCHAR\nElementDataFile = LOCAL\n0123456789"); return Args{"render", "--volume", (d / "t.mha").string(), "-o", "{out}"}; }, 1, "t.mha"},
       {"TruncatedVti", [](const fs::path& d) { write_file(d / "t.vti", "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"1.0\" byte_order=\"LittleEndian\">\n<ImageData WholeExtent=\"0 3 0 3 0 3\" Origin=\"0 0 0\" Spacing=\"1 1 1\">\n<Piece Extent=\"0 3 0 3 0 3\">\n<PointData Scalars=\"s\">\n<DataArray type=\"UInt8\" Name=\"s\" format=\"ascii\">\n1 2 3"); return Args{"render", "--volume", (d / "t.vti").string(), "-o", "{out}"}; }, 1, "t.vti"},
       {"GarbageVti", [](const fs::path& d) { write_file(d / "g.vti", std::string("\x89\x01garbage\0\xff", 11)); return Args{"render", "--volume", (d / "g.vti").string(), "-o", "{out}"}; }, 1, "g.vti"},
-      {"VolumeOverThe3DImageLimit", [](const fs::path& d) {
-         const std::uint32_t n = max_3d() + 1;
-         write_file(d / "wide.raw", std::string(n, '\1'));
-         return Args{"render", "--quiet", "--volume", (d / "wide.raw").string(), "--raw-dims", std::to_string(n) + ",1,1", "--raw-type", "uint8", "-o", "{out}"}; }, 1, "limit"},
       {"UnknownSceneKey", [](const fs::path& d) { write_file(d / "s.json", R"({"volume": "demo:shell?n=16", "slcies": 3})"); return Args{"render", (d / "s.json").string(), "-o", "{out}"}; }, 1, "unknown key 'slcies'"},
       {"WrongSceneValueType", [](const fs::path& d) { write_file(d / "s.json", R"({"volume": "demo:shell?n=16", "image": {"width": "wide"}})"); return Args{"render", (d / "s.json").string(), "-o", "{out}"}; }, 1, "'image.width' must be an integer"},
       {"SceneSlicesOutOfRange", [](const fs::path& d) { write_file(d / "s.json", R"({"volume": "demo:shell?n=16", "slices": 0})"); return Args{"render", (d / "s.json").string(), "-o", "{out}"}; }, 1, "'slices' must be in [1, 16384]"},

@@ -1,0 +1,100 @@
+// Sort-last rendering on MPI (vkvol/distributed.h): each rank's brick, the light scan and the
+// compositor.
+#include "vkvol/distributed.h"
+
+#include <algorithm>
+#include <chrono>
+#include <string>
+
+namespace vkvol {
+namespace {
+
+double ms_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+template <class T>
+Result<void> status_of(const Result<T>& r) {
+  if (r.ok()) return {};
+  return r.error();
+}
+
+}  // namespace
+
+Result<void> agree_on(MPI_Comm comm, const Result<void>& mine) {
+  int rank = 0, size = 0;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &size);
+  int failed = mine.ok() ? size : rank, first = size;
+  MPI_Allreduce(&failed, &first, 1, MPI_INT, MPI_MIN, comm);
+  if (first == size) return {};
+  std::string message = rank == first ? mine.error().message : std::string();
+  int length = int(message.size());
+  MPI_Bcast(&length, 1, MPI_INT, first, comm);
+  message.resize(std::size_t(length));
+  MPI_Bcast(message.data(), length, MPI_CHAR, first, comm);
+  int code = rank == first ? int(mine.error().code) : 0;
+  MPI_Bcast(&code, 1, MPI_INT, first, comm);
+  return make_error(ErrorCode(code), "rank " + std::to_string(first) + ": " + message);
+}
+
+Result<Image> render_distributed(Engine& engine, MPI_Comm comm, const BrickGrid& grid, const VolumeView& brick_voxels,
+                                 const WholeVolume& whole, const TransferFunction& tf, const Camera& camera,
+                                 std::span<const Light> lights, const RenderSettings& settings,
+                                 Compositor& compositor, DistributedStats* stats) {
+  int rank = 0, size = 0;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &size);
+  VKVOL_TRY(agree_on(comm, grid.bricks.size() == std::size_t(size)
+                            ? Result<void>{}
+                            : Result<void>(make_error(ErrorCode::InvalidArgument,
+                                                      std::to_string(grid.bricks.size()) + " bricks for " +
+                                                          std::to_string(size) + " ranks: one brick per rank"))));
+  const Brick& brick = grid.bricks[std::size_t(rank)];
+  const std::vector<Box> owned = owned_boxes(grid, whole);
+  const BrickFrame frame_of_brick{whole, owned[std::size_t(rank)], {}};
+  DistributedStats local;
+  local.brick_voxels = brick.stored_voxels();
+  VKVOL_TRY(agree_on(comm, engine.set_volume(brick_voxels)));
+
+  // Half-angle: the light reaching this brick, the product of the maps of the ranks before it
+  // in the light's order (one exclusive scan over a communicator in that order).
+  std::vector<float> incoming;
+  const bool lit = settings.technique == Technique::HalfAngle;
+  if (lit) {
+    auto map = engine.brick_light(tf, camera, lights, settings, frame_of_brick, &local.brick);
+    VKVOL_TRY(agree_on(comm, status_of(map)));
+    const auto scan_start = std::chrono::steady_clock::now();
+    const std::vector<Light> world_lights = lights_in_world(lights, camera);
+    const std::vector<int> order = light_order(grid, owned, world_lights[0]);
+    const int position = int(std::find(order.begin(), order.end(), rank) - order.begin());
+    MPI_Comm light_comm = MPI_COMM_NULL;
+    MPI_Comm_split(comm, 0, position, &light_comm);
+    incoming.assign(map->transmittance.size(), 1.0f);
+    MPI_Exscan(map->transmittance.data(), incoming.data(), int(incoming.size()), MPI_FLOAT, MPI_PROD, light_comm);
+    if (position == 0) std::fill(incoming.begin(), incoming.end(), 1.0f);  // Exscan leaves the first undefined
+    MPI_Comm_free(&light_comm);
+    local.light_exchange_ms = ms_since(scan_start);
+  }
+  BrickFrame frame = frame_of_brick;
+  frame.light_in = incoming;
+  RenderStats eye_stats;
+  auto eye = engine.render_brick(tf, camera, lights, settings, frame, nullptr, &eye_stats);
+  VKVOL_TRY(agree_on(comm, status_of(eye)));
+  local.brick.gpu_ms += eye_stats.gpu_ms;
+  local.brick.host_ms += eye_stats.host_ms;
+  local.brick.slices = eye_stats.slices;
+  local.brick.device_bytes = std::max(local.brick.device_bytes, eye_stats.device_bytes);
+  local.brick.technique = eye_stats.technique;
+
+  const std::vector<int> front_to_back = eye_order(grid, owned, camera);
+  auto composited = compositor.composite(std::move(eye).value(), front_to_back, comm);
+  VKVOL_TRY(agree_on(comm, status_of(composited)));
+  local.composite = compositor.stats;
+  if (stats) *stats = local;
+  Image image = std::move(composited).value();
+  if (rank == 0) add_background(image, settings.background);
+  return image;
+}
+
+}  // namespace vkvol

@@ -1,0 +1,154 @@
+// vkvol render --bricks (one process, bricks in turn) and --distributed (one brick per MPI rank,
+// mpirun): equal to the single-process render, failures ending the job with one line from rank 0
+// and no output.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "test_support.h"
+#include "vkvol/image.h"
+
+namespace vkvol {
+namespace {
+
+namespace fs = std::filesystem;
+using Args = std::vector<std::string>;
+
+// A lit cloud, small enough for eight ranks on two cores; 32f buffers, no early termination (a
+// brick renders without it, so the single-process image must too) and float EXR output.
+Args scene(const std::string& technique) {
+  return {"render", "--volume", "demo:cloud?n=40", "--size", "72x64", "--slices", "96", "--technique", technique,
+          "--precision", "32f", "--termination-opacity", "1", "--exr-float", "--quiet"};
+}
+
+Args with(Args a, const Args& more) {
+  a.insert(a.end(), more.begin(), more.end());
+  return a;
+}
+
+double relative_rmse(const std::string& test, const std::string& reference) {
+  auto a = read_exr(test), b = read_exr(reference);
+  EXPECT_TRUE(a.ok() && b.ok()) << test << " / " << reference;
+  if (!a.ok() || !b.ok()) return INFINITY;
+  EXPECT_TRUE(a->all_finite());
+  return compare_images(*a, *b).relative_rmse;
+}
+
+TEST(Bricks, OneProcessViewAlignedEqualsTheWholeRender) {
+  test::TempDir dir;
+  ASSERT_EQ(test::run_vkvol(with(scene("view-aligned"), {"-o", dir.file("whole.exr")})).exit_code, 0);
+  for (const std::string bricks : {"2,1,1", "1,2,2", "2,2,2"}) {
+    const auto r = test::run_vkvol(with(scene("view-aligned"), {"--bricks", bricks, "-o", dir.file("b.exr")}));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_LT(relative_rmse(dir.file("b.exr"), dir.file("whole.exr")), 1e-5) << bricks;
+  }
+}
+
+// A volume over the texture limit (forced low here) is split into bricks, not refused.
+TEST(Bricks, VolumeOverTheTextureLimitIsBricked) {
+  test::TempDir dir;
+  ASSERT_EQ(test::run_vkvol(with(scene("view-aligned"), {"-o", dir.file("whole.exr")})).exit_code, 0);
+  Args over = with(scene("view-aligned"), {"--texture-limit", "16", "-o", dir.file("limited.exr")});
+  over.erase(std::find(over.begin(), over.end(), "--quiet"));
+  const auto r = test::run_vkvol(over);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("3x3x3 bricks of at most 16 voxels a side"), std::string::npos) << r.err;
+  EXPECT_LT(relative_rmse(dir.file("limited.exr"), dir.file("whole.exr")), 1e-5);
+}
+
+// Half-angle across bricks: the light scan is exact per light ray, but a sample within a light
+// texel of an inner face filters light rays that are, at its plane, in the neighbouring brick
+// (docs/DISTRIBUTED.md). The error that leaves is bounded here, including a light along the
+// faces (the worst case) and past the 90° flip.
+TEST(Bricks, OneProcessHalfAngleErrorIsBounded) {
+  test::TempDir dir;
+  for (const std::string light : {"0.3,-1,0.2", "1,0,0", "-0.2,0.4,1"}) {
+    const Args lit = with(scene("half-angle"), {"--light-dir", light});
+    ASSERT_EQ(test::run_vkvol(with(lit, {"-o", dir.file("whole.exr")})).exit_code, 0);
+    for (const std::string bricks : {"2,1,1", "2,2,2"}) {
+      const auto r = test::run_vkvol(with(lit, {"--bricks", bricks, "-o", dir.file("b.exr")}));
+      ASSERT_EQ(r.exit_code, 0) << r.err;
+      EXPECT_LT(relative_rmse(dir.file("b.exr"), dir.file("whole.exr")), 1e-2) << light << " " << bricks;
+    }
+  }
+}
+
+#ifdef VKVOL_HAVE_MPI
+
+// mpirun, allowed to run as root (CI containers) and to put more ranks than cores on a machine.
+std::string mpirun(int ranks) {
+  std::string cmd = "mpirun --oversubscribe -np " + std::to_string(ranks);
+  if (geteuid() == 0) cmd += " --allow-run-as-root";
+  return cmd;
+}
+std::string command_line(const Args& args) {
+  std::string cmd = test::shell_quote(test::cli_path());
+  for (const std::string& a : args) cmd += " " + test::shell_quote(a);
+  return cmd;
+}
+
+TEST(Distributed, RanksEqualTheSingleProcessRender) {
+  test::TempDir dir;
+  for (const std::string technique : {"view-aligned", "half-angle"}) {
+    const Args base = with(scene(technique), {"--light-dir", "0.3,-1,0.2"});
+    // View-aligned: against the whole render; half-angle: against the same bricks in one
+    // process, which the scan and compositor must reproduce up to reassociation.
+    for (const auto& [ranks, bricks] : std::vector<std::pair<int, std::string>>{{2, "2,1,1"}, {4, "1,2,2"}, {8, "2,2,2"}}) {
+      const Args single = technique == "view-aligned" ? base : with(base, {"--bricks", bricks});
+      ASSERT_EQ(test::run_vkvol(with(single, {"-o", dir.file("single.exr")})).exit_code, 0);
+      const auto r = test::run_command(mpirun(ranks) + " " +
+                                       command_line(with(base, {"--distributed", "--bricks", bricks, "-o", dir.file("d.exr")})));
+      ASSERT_EQ(r.exit_code, 0) << r.err;
+      EXPECT_LT(relative_rmse(dir.file("d.exr"), dir.file("single.exr")), 1e-5) << technique << " " << bricks;
+    }
+  }
+}
+
+TEST(Distributed, FailingRankEndsTheJobWithOneLineAndNoOutput) {
+  test::TempDir dir;
+  const std::string out = dir.file("d.exr");
+  // Rank 1 asks for a device that does not exist; rank 0 is fine and must not write.
+  const Args ok = with(scene("view-aligned"), {"--distributed", "-o", out});
+  const auto r = test::run_command(mpirun(1) + " " + command_line(ok) + " : -np 1 " +
+                                   command_line(with(ok, {"--device", "no-such-device"})));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_NE(r.err.find("vkvol: error: rank 1: "), std::string::npos) << r.err;
+  std::size_t lines = 0;
+  for (std::size_t at = r.err.find("vkvol:"); at != std::string::npos; at = r.err.find("vkvol:", at + 1)) ++lines;
+  EXPECT_EQ(lines, 1u) << r.err;
+}
+
+TEST(Distributed, KilledRankEndsTheJobWithNoOutput) {
+  test::TempDir dir;
+  const std::string out = dir.file("d.exr");
+  // A render long enough to be killed in (seconds on two cores); rank 1 is killed once running.
+  const Args slow = {"render", "--volume", "demo:cloud?n=96", "--size", "512x512", "--slices", "2048",
+                     "--technique", "half-angle", "--distributed", "--quiet", "-o", out};
+  const std::string script = "{ (" + mpirun(2) + " " + command_line(slow) + "; echo \"rc=$?\") & sleep 3; " +
+                             "pkill -9 -n -f -- '--distributed --quiet -o " + out + "'; wait; }";
+  const auto r = test::run_command(script);
+  const std::string said = r.out + r.err;
+  EXPECT_EQ(said.find("rc=0"), std::string::npos) << said;
+  EXPECT_NE(said.find("rc="), std::string::npos) << said;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+#else
+
+TEST(Distributed, RefusedWithoutMpi) {
+  test::TempDir dir;
+  const auto r = test::run_vkvol(with(scene("view-aligned"), {"--distributed", "-o", dir.file("d.exr")}));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("built without MPI"), std::string::npos) << r.err;
+}
+
+#endif
+
+}  // namespace
+}  // namespace vkvol
