@@ -16,6 +16,7 @@ layout(constant_id = 0) const bool kSurface = false;  // off: no gradient fetch,
 layout(location = 0) in vec3 world;
 layout(location = 1) in vec4 light_clip;  // slice_half_eye.vert
 layout(location = 2) in vec3 texel;
+layout(location = 3) flat in int slice;
 layout(location = 0) out vec4 out_color;
 
 const float kInvFourPi = 0.07957747154594767;
@@ -38,7 +39,8 @@ void main() {
 
   vec3 l = light_direction(world);
   vec2 light_uv = light_clip.xy / light_clip.w * 0.5 + 0.5;
-  float reached = 1.0 - texture(light_tex, light_uv).r;
+  float reached = 1.0 - (kLightHistory ? texture(light_history, vec3(light_uv, float(slice))).r
+                                       : texture(light_tex, light_uv).r);
   float transmittance = clamp(reached, 0.0, 1.0) * exp(-0.5 * sigma * kept_light_path(world, l));
 
   vec3 radiance = params.light_radiance_phase_g.rgb;

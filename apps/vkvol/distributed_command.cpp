@@ -122,12 +122,14 @@ int render_distributed_job(const RenderOptions& given) {
     if (auto r = write_images(outputs, *image, exr_type); !r.ok()) return fail(r.error());
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     if (!o.quiet)
-      std::cerr << "vkvol: rendered " << settings.width << "x" << settings.height << ", " << stats.brick.slices
+      std::cerr << "vkvol: rendered " << settings.width << "x" << settings.height << ", " << settings.slices
                 << " slices, " << to_string(settings.technique) << " on " << size << " ranks (" << counts.x << "x"
                 << counts.y << "x" << counts.z << " bricks) in " << static_cast<long>(ms) << " ms; radix-k "
                 << stats.composite.rounds << " round(s), " << static_cast<long>(slowest_composite)
-                << " ms, at most " << bytes_text(most[2]) << " exchanged per rank; peak memory per rank at most "
-                << bytes_text(most[0]) << " (host), " << bytes_text(most[1]) << " (device)\n";
+                << " ms, at most " << bytes_text(most[2]) << " exchanged per rank"
+                << (stats.history_bytes ? "; light history of " + bytes_text(stats.history_bytes) + " summed" : "")
+                << "; peak memory per rank at most " << bytes_text(most[0]) << " (host), " << bytes_text(most[1])
+                << " (device)\n";
   }
   MPI_Bcast(&written, 1, MPI_INT, 0, MPI_COMM_WORLD);
   return kExitOk;

@@ -423,6 +423,9 @@ int render(const RenderOptions& o) {
       Image image;
       if (bricks) {
         VKVOL_ASSIGN(image, render_bricked(*engine, volume, *bricks, tf, camera_of(k), lights_of(k), settings, &stats));
+        if (verbose)
+          std::cerr << "vkvol: bricks rendered in turn, at most " << bytes_text(stats.device_bytes)
+                    << " of device memory allocated at once\n";
       } else if (frames == 1 && !o.quiet) {
         // One frame: rendered in chunks so a long one shows its progress (an orbit reports frames).
         Progress chunks("render", 1.0, {.delay_seconds = o.progress_now ? 0.0 : 0.5});

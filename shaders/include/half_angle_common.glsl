@@ -14,6 +14,10 @@ layout(set = 0, binding = 2, std140) uniform Params { HalfAngleParams params; };
 layout(set = 0, binding = 3) uniform sampler2D light_tex;  // eye pass only
 layout(set = 0, binding = 4) uniform sampler3D gradient_tex;  // (∇f, |∇f|); eye pass, bound only with surfaces
 layout(set = 0, binding = 5) uniform sampler2D preint_tex;     // bound when kPreintegrated
+// A brick's eye passes with the light history (vkvol/bricks.h): layer i is the light buffer every
+// brick's light passes left before slice i, so lookups at inner faces read the neighbours' light.
+layout(set = 0, binding = 6) uniform sampler2DArray light_history;
+layout(constant_id = 6) const bool kLightHistory = false;
 
 // (rgb reflective colour, σ extinction per world unit) at a volume texture coordinate, or at a
 // world position.

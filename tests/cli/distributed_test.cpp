@@ -61,11 +61,8 @@ TEST(Bricks, VolumeOverTheTextureLimitIsBricked) {
   EXPECT_LT(relative_rmse(dir.file("limited.exr"), dir.file("whole.exr")), 1e-5);
 }
 
-// Half-angle across bricks: the light scan is exact per light ray, but a sample within a light
-// texel of an inner face filters light rays that are, at its plane, in the neighbouring brick
-// (docs/DISTRIBUTED.md). The error that leaves is bounded here, including a light along the
-// faces (the worst case) and past the 90° flip.
-TEST(Bricks, OneProcessHalfAngleErrorIsBounded) {
+// Half-angle across bricks, lights along the faces and past the 90° flip included.
+TEST(Bricks, OneProcessHalfAngleEqualsTheWholeRender) {
   test::TempDir dir;
   for (const std::string light : {"0.3,-1,0.2", "1,0,0", "-0.2,0.4,1"}) {
     const Args lit = with(scene("half-angle"), {"--light-dir", light});
@@ -73,7 +70,7 @@ TEST(Bricks, OneProcessHalfAngleErrorIsBounded) {
     for (const std::string bricks : {"2,1,1", "2,2,2"}) {
       const auto r = test::run_vkvol(with(lit, {"--bricks", bricks, "-o", dir.file("b.exr")}));
       ASSERT_EQ(r.exit_code, 0) << r.err;
-      EXPECT_LT(relative_rmse(dir.file("b.exr"), dir.file("whole.exr")), 1e-2) << light << " " << bricks;
+      EXPECT_LT(relative_rmse(dir.file("b.exr"), dir.file("whole.exr")), 1e-5) << light << " " << bricks;
     }
   }
 }
@@ -94,19 +91,19 @@ std::string command_line(const Args& args) {
 
 TEST(Distributed, RanksEqualTheSingleProcessRender) {
   test::TempDir dir;
-  for (const std::string technique : {"view-aligned", "half-angle"}) {
-    const Args base = with(scene(technique), {"--light-dir", "0.3,-1,0.2"});
-    // View-aligned: against the whole render; half-angle: against the same bricks in one
-    // process, which the scan and compositor must reproduce up to reassociation.
-    for (const auto& [ranks, bricks] : std::vector<std::pair<int, std::string>>{{2, "2,1,1"}, {4, "1,2,2"}, {8, "2,2,2"}}) {
-      const Args single = technique == "view-aligned" ? base : with(base, {"--bricks", bricks});
-      ASSERT_EQ(test::run_vkvol(with(single, {"-o", dir.file("single.exr")})).exit_code, 0);
-      const auto r = test::run_command(mpirun(ranks) + " " +
-                                       command_line(with(base, {"--distributed", "--bricks", bricks, "-o", dir.file("d.exr")})));
-      ASSERT_EQ(r.exit_code, 0) << r.err;
-      EXPECT_LT(relative_rmse(dir.file("d.exr"), dir.file("single.exr")), 1e-5) << technique << " " << bricks;
+  for (const std::string technique : {"view-aligned", "half-angle"})
+    for (const std::string light : {"0.3,-1,0.2", "0,0,1"}) {  // the second along two brick faces
+      const Args base = with(scene(technique), {"--light-dir", light});
+      ASSERT_EQ(test::run_vkvol(with(base, {"-o", dir.file("single.exr")})).exit_code, 0);
+      for (const auto& [ranks, bricks] :
+           std::vector<std::pair<int, std::string>>{{2, "2,1,1"}, {4, "1,2,2"}, {8, "2,2,2"}}) {
+        const auto r = test::run_command(
+            mpirun(ranks) + " " + command_line(with(base, {"--distributed", "--bricks", bricks, "-o", dir.file("d.exr")})));
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+        EXPECT_LT(relative_rmse(dir.file("d.exr"), dir.file("single.exr")), 1e-5) << technique << " " << light << " " << bricks;
+      }
+      if (technique == "view-aligned") break;  // no light
     }
-  }
 }
 
 TEST(Distributed, FailingRankEndsTheJobWithOneLineAndNoOutput) {

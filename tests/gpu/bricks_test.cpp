@@ -99,18 +99,45 @@ TEST_F(Bricked, ViewAlignedEqualsTheWholeRender) {
     }
 }
 
-// The light scan is exact per light ray; what is left is the bilinear light lookup of samples
-// within a light texel of an inner face (vkvol/bricks.h), largest for a light along the faces.
-TEST_F(Bricked, HalfAngleShadowsAcrossBricksWithinTheFaceBound) {
+// Half-angle shadows across bricks: the light scan in the light's order and the eye passes lit
+// from the bricks' summed light histories read, at inner faces too, the light of the whole render.
+// Lights from several directions: along the brick faces, past the 90° half-angle flip (the eye
+// passes then run back to front), a point light; orthographic and perspective eyes.
+TEST_F(Bricked, HalfAngleEqualsTheWholeRender) {
   settings_.technique = Technique::HalfAngle;
-  const Camera camera = Camera::fit(volume_.bounds(), {0.3, -0.4, -1.0}, Projection::Orthographic, 1.0);
-  for (glm::dvec3 dir : {glm::dvec3(0.2, -1.0, 0.1), glm::dvec3(1.0, 0.0, 0.0), glm::dvec3(-0.6, 0.3, 0.9)}) {
+  const glm::dvec3 view(0.3, -0.4, -1.0);
+  std::vector<Light> lights;
+  for (glm::dvec3 dir : {glm::dvec3(0.2, -1.0, 0.1), glm::dvec3(1.0, 0.0, 0.0), glm::dvec3(-0.6, 0.3, 0.9),
+                         -view + glm::dvec3(0.05, 0.0, 0.0)}) {
     Light light;
     light.direction = dir;
     light.intensity = 12.0;
-    for (glm::ivec3 counts : {glm::ivec3(2, 1, 1), glm::ivec3(2, 2, 2)})
-      EXPECT_LT(error(counts, camera, &light), 1e-2) << dir.x << " " << dir.y << " " << dir.z;
+    lights.push_back(light);
   }
+  Light point;
+  point.type = LightType::Point;
+  point.position = volume_.bounds().center() + glm::dvec3(1.5, 2.0, 0.5);
+  point.intensity = 40.0;
+  lights.push_back(point);
+  for (auto projection : {Projection::Orthographic, Projection::Perspective}) {
+    const Camera camera = Camera::fit(volume_.bounds(), view, projection, 1.0);
+    for (const Light& light : lights)
+      for (glm::ivec3 counts : {glm::ivec3(2, 1, 1), glm::ivec3(1, 2, 2), glm::ivec3(2, 2, 2)})
+        EXPECT_LT(error(counts, camera, &light), 1e-5)
+            << (light.type == LightType::Point ? "point" : "directional") << " (" << light.direction.x << " "
+            << light.direction.y << " " << light.direction.z << ") bricks " << counts.x << counts.y << counts.z;
+  }
+}
+
+// The history's light is the light buffer's own: 32f, and not for view-aligned slicing.
+TEST_F(Bricked, HalfAngleNeedsThirtyTwoBitLight) {
+  settings_.technique = Technique::HalfAngle;
+  settings_.precision = Precision::Float16;
+  Light light;
+  const Camera camera = Camera::fit(volume_.bounds(), {0, 0, -1}, Projection::Orthographic, 1.0);
+  auto image = render_bricked(engine(), volume_, {2, 1, 1}, tf_, camera, {&light, 1}, settings_);
+  ASSERT_FALSE(image.ok());
+  EXPECT_NE(image.error().message.find("32f"), std::string::npos) << image.error().message;
 }
 
 }  // namespace

@@ -57,12 +57,16 @@ Result<Image> render_distributed(Engine& engine, MPI_Comm comm, const BrickGrid&
   local.brick_voxels = brick.stored_voxels();
   VKVOL_TRY(agree_on(comm, engine.set_volume(brick_voxels)));
 
-  // Half-angle: the light reaching this brick, the product of the maps of the ranks before it
-  // in the light's order (one exclusive scan over a communicator in that order).
-  std::vector<float> incoming;
+  // Half-angle, exact at inner faces too (vkvol/bricks.h): the light reaching this brick is the
+  // product of the maps of the ranks before it in the light's order (one exclusive scan over a
+  // communicator in that order); from it the brick's light history, and the eye passes lit from
+  // the sum of every rank's history.
   const bool lit = settings.technique == Technique::HalfAngle;
+  RenderSettings s = settings;
+  if (lit && s.precision == Precision::Auto) s.precision = Precision::Float32;  // the history is 32f
+  BrickFrame frame = frame_of_brick;
   if (lit) {
-    auto map = engine.brick_light(tf, camera, lights, settings, frame_of_brick, &local.brick);
+    auto map = engine.brick_light(tf, camera, lights, s, frame_of_brick, nullptr, &local.brick);
     VKVOL_TRY(agree_on(comm, status_of(map)));
     const auto scan_start = std::chrono::steady_clock::now();
     const std::vector<Light> world_lights = lights_in_world(lights, camera);
@@ -70,16 +74,30 @@ Result<Image> render_distributed(Engine& engine, MPI_Comm comm, const BrickGrid&
     const int position = int(std::find(order.begin(), order.end(), rank) - order.begin());
     MPI_Comm light_comm = MPI_COMM_NULL;
     MPI_Comm_split(comm, 0, position, &light_comm);
-    incoming.assign(map->transmittance.size(), 1.0f);
+    std::vector<float> incoming(map->transmittance.size(), 1.0f);
     MPI_Exscan(map->transmittance.data(), incoming.data(), int(incoming.size()), MPI_FLOAT, MPI_PROD, light_comm);
     if (position == 0) std::fill(incoming.begin(), incoming.end(), 1.0f);  // Exscan leaves the first undefined
     MPI_Comm_free(&light_comm);
     local.light_exchange_ms = ms_since(scan_start);
+
+    BrickFrame from_incoming = frame_of_brick;
+    from_incoming.light_in = incoming;
+    LightHistory history;
+    RenderStats history_stats;
+    auto through = engine.brick_light(tf, camera, lights, s, from_incoming, &history, &history_stats);
+    VKVOL_TRY(agree_on(comm, status_of(through)));
+    local.brick.gpu_ms += history_stats.gpu_ms;
+    local.brick.host_ms += history_stats.host_ms;
+    const auto sum_start = std::chrono::steady_clock::now();
+    // Each texel of a layer is one rank's and 0 in the others: the sum is exact.
+    MPI_Allreduce(MPI_IN_PLACE, history.attenuation.data(), int(history.attenuation.size()), MPI_FLOAT, MPI_SUM, comm);
+    local.light_exchange_ms += ms_since(sum_start);
+    local.history_bytes = history.attenuation.size() * sizeof(float);
+    VKVOL_TRY(agree_on(comm, engine.set_light_history(history)));
+    frame.light_from_history = true;
   }
-  BrickFrame frame = frame_of_brick;
-  frame.light_in = incoming;
   RenderStats eye_stats;
-  auto eye = engine.render_brick(tf, camera, lights, settings, frame, nullptr, &eye_stats);
+  auto eye = engine.render_brick(tf, camera, lights, s, frame, nullptr, &eye_stats);
   VKVOL_TRY(agree_on(comm, status_of(eye)));
   local.brick.gpu_ms += eye_stats.gpu_ms;
   local.brick.host_ms += eye_stats.host_ms;

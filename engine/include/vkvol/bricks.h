@@ -12,11 +12,11 @@
 //     with "over" (eye_order); the background goes under once, after compositing.
 //   - Half-angle shadows: the light reaching a brick is the product of the transmittance maps of
 //     the bricks before it in the light's order (light_order), per light-buffer texel; the brick's
-//     light buffer starts from it instead of "fully lit". This is exact for a sample whose light
-//     lookup stays within its own brick's light rays; the bilinear lookup of a sample within a
-//     light texel of an inner face also reads rays that are, at its plane, in the neighbouring
-//     brick, and those carry that brick's whole attenuation or none of it (docs/DISTRIBUTED.md
-//     states the resulting error).
+//     light buffer starts from it instead of "fully lit". That is exact along every light ray,
+//     but a sample within a light texel of an inner face filters rays that are, at its plane, in
+//     the neighbouring brick. Exact at faces too: each brick records its light history (the
+//     light before every slice at the texels it takes), the histories are added, and the eye
+//     passes read the sum (docs/DISTRIBUTED.md).
 #pragma once
 
 #include <span>
@@ -93,7 +93,23 @@ struct BrickFrame {
   // Half-angle: the light's transmittance reaching the brick, one value per light-buffer texel
   // (row-major; light_map_size); empty: fully lit.
   std::span<const float> light_in;
+  // Half-angle: the eye passes read their light from the engine's light history
+  // (Engine::set_light_history) and no light passes are drawn; light_in is then unused.
+  bool light_from_history = false;
 };
+
+// A brick's light history (half-angle, exact at inner faces): before each slice, the light
+// buffer's 1 − T at the texels whose sample of that slice the brick takes, and 0 elsewhere;
+// layer i is slice i, layer-major (at least two layers). The bricks' histories add up to the
+// whole volume's light buffer before every slice at every texel a light pass draws, so eye
+// passes lit from their sum (BrickFrame::light_from_history) read, at inner faces too, the
+// light the single-process render reads.
+struct LightHistory {
+  int width = 0, height = 0, layers = 0;
+  std::vector<float> attenuation;
+};
+// sum += brick (the same size; an empty sum takes the brick's).
+Result<void> add_history(LightHistory& sum, const LightHistory& brick);
 
 // Transmittance per light-buffer texel.
 struct LightMap {
@@ -117,8 +133,10 @@ void add_background(Image& image, glm::dvec4 background);
 
 // One device, many bricks: renders `volume` split into `counts` bricks, uploading one brick at a
 // time, and composites them; Engine::render's image of the whole volume up to float
-// reassociation (and the light lookups at inner faces, above). Leaves the engine's volume
-// holding the last brick (set_volume before the next render). View-aligned and half-angle slicing.
+// reassociation. Half-angle: two frames per brick, its light history in the light's order, then
+// its eye passes lit from the histories' sum (32f precision; the history holds a light buffer
+// per slice). Leaves the engine's volume holding the last brick (set_volume before the next
+// render). View-aligned and half-angle slicing.
 Result<Image> render_bricked(Engine& engine, const VolumeView& volume, glm::ivec3 counts, const TransferFunction& tf,
                              const Camera& camera, std::span<const Light> lights, const RenderSettings& settings,
                              RenderStats* stats = nullptr);

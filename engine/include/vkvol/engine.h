@@ -123,9 +123,14 @@ class Engine {
                              const RenderSettings& settings, const BrickFrame& brick, LightMap* light_out = nullptr,
                              RenderStats* stats = nullptr);
   // Half-angle: the brick's light passes alone, returning the light leaving it as render_brick's
-  // light_out does (with light_in empty: the brick's own transmittance map).
+  // light_out does (with light_in empty: the brick's own transmittance map). With `history`, the
+  // brick's light history too (vkvol/bricks.h; 32f precision).
   Result<LightMap> brick_light(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
-                               const RenderSettings& settings, const BrickFrame& brick, RenderStats* stats = nullptr);
+                               const RenderSettings& settings, const BrickFrame& brick,
+                               LightHistory* history = nullptr, RenderStats* stats = nullptr);
+  // The light history eye frames of bricks read (BrickFrame::light_from_history), kept on the
+  // device until replaced.
+  Result<void> set_light_history(const LightHistory& history);
 
   // The same render on a thread of its own, returned at once: progress by chunk, cancel, wait.
   // The arguments are copied. The Engine must outlive the task (or its wait()); calls on the

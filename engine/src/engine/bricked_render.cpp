@@ -24,6 +24,19 @@ void add_background(Image& image, glm::dvec4 background) {
   }
 }
 
+Result<void> add_history(LightHistory& sum, const LightHistory& brick) {
+  if (sum.attenuation.empty()) {
+    sum = brick;
+    return {};
+  }
+  if (sum.width != brick.width || sum.height != brick.height || sum.layers != brick.layers ||
+      sum.attenuation.size() != brick.attenuation.size())
+    return make_error(ErrorCode::InvalidArgument, "add_history: the light histories differ in size");
+  // Each texel of a layer is one brick's, the others hold 0: the sum is exact.
+  for (std::size_t i = 0; i < sum.attenuation.size(); ++i) sum.attenuation[i] += brick.attenuation[i];
+  return {};
+}
+
 Result<Image> render_bricked(Engine& engine, const VolumeView& volume, glm::ivec3 counts, const TransferFunction& tf,
                              const Camera& camera, std::span<const Light> lights, const RenderSettings& settings,
                              RenderStats* stats) {
@@ -35,33 +48,48 @@ Result<Image> render_bricked(Engine& engine, const VolumeView& volume, glm::ivec
   const WholeVolume whole = describe_whole(volume);
   const std::vector<Box> owned = owned_boxes(grid, whole);
   const bool lit = settings.technique == Technique::HalfAngle;
+  RenderSettings s32 = settings;
+  if (lit && s32.precision == Precision::Auto) s32.precision = Precision::Float32;  // the history is 32f
   const std::vector<Light> world_lights = lights_in_world(lights, camera);
   if (lit && world_lights.size() != 1)
     return make_error(ErrorCode::InvalidArgument, "half-angle slicing needs exactly one light");
 
-  // In the light's order each brick starts from the light the bricks before it let through and
-  // hands on what it lets through: one upload and one frame per brick.
-  const std::vector<int> order = lit ? light_order(grid, owned, world_lights[0]) : eye_order(grid, owned, camera);
+  // Half-angle, in the light's order: each brick's light history, starting from the light the
+  // bricks before it let through; then every brick's eye passes, lit from the histories' sum.
   std::vector<Image> images(grid.bricks.size());
-  LightMap light;
   RenderStats total;
-  for (int i : order) {
-    const auto k = std::size_t(i);
+  const auto count = [&](const RenderStats& s) {
+    total.slices = s.slices;
+    total.sample_distance_world = s.sample_distance_world;
+    total.gpu_ms += s.gpu_ms;
+    total.host_ms += s.host_ms;
+    total.device_bytes = std::max(total.device_bytes, s.device_bytes);
+    total.fragments += s.fragments;
+    total.technique = s.technique;
+    total.light_passes += s.light_passes;
+  };
+  if (lit) {
+    LightMap light;
+    LightHistory sum;
+    for (int i : light_order(grid, owned, world_lights[0])) {
+      const auto k = std::size_t(i);
+      VKVOL_TRY(engine.set_volume(brick_view(volume, grid.bricks[k])));
+      LightHistory history;
+      RenderStats s;
+      VKVOL_ASSIGN(light, engine.brick_light(tf, camera, lights, s32, {whole, owned[k], light.transmittance},
+                                             &history, &s));
+      VKVOL_TRY(add_history(sum, history));
+      count(s);
+    }
+    VKVOL_TRY(engine.set_light_history(sum));
+  }
+  for (std::size_t k = 0; k < grid.bricks.size(); ++k) {
     VKVOL_TRY(engine.set_volume(brick_view(volume, grid.bricks[k])));
-    const BrickFrame frame{whole, owned[k], light.transmittance};
-    LightMap leaving;
-    RenderStats brick_stats;
-    VKVOL_ASSIGN(images[k], engine.render_brick(tf, camera, lights, settings, frame, lit ? &leaving : nullptr,
-                                                &brick_stats));
-    if (lit) light = std::move(leaving);
-    total.slices = brick_stats.slices;
-    total.sample_distance_world = brick_stats.sample_distance_world;
-    total.gpu_ms += brick_stats.gpu_ms;
-    total.host_ms += brick_stats.host_ms;
-    total.device_bytes = std::max(total.device_bytes, brick_stats.device_bytes);
-    total.fragments += brick_stats.fragments;
-    total.technique = brick_stats.technique;
-    total.light_passes += brick_stats.light_passes;
+    BrickFrame frame{whole, owned[k], {}};
+    frame.light_from_history = lit;
+    RenderStats s;
+    VKVOL_ASSIGN(images[k], engine.render_brick(tf, camera, lights, s32, frame, nullptr, &s));
+    count(s);
   }
   const std::vector<int> front_to_back = eye_order(grid, owned, camera);
   Image image = std::move(images[std::size_t(front_to_back[0])]);

@@ -53,6 +53,7 @@ struct Engine::Impl {
     const BrickFrame& frame;
     bool light_only = false;
     LightMap* light_out = nullptr;
+    LightHistory* history_out = nullptr;  // a light-only frame's light history
   };
   // The volume a frame is planned for: the whole one for a brick, else the current one.
   plan::VolumeDesc frame_volume(const BrickPass* brick) const {
@@ -301,17 +302,26 @@ Result<Image> Engine::render_brick(const TransferFunction& tf, const Camera& cam
 }
 
 Result<LightMap> Engine::brick_light(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
-                                     const RenderSettings& settings, const BrickFrame& brick, RenderStats* stats) {
+                                     const RenderSettings& settings, const BrickFrame& brick, LightHistory* history,
+                                     RenderStats* stats) {
   if (!impl_) return moved_from("brick_light");
   std::lock_guard lock(impl_->mutex);
   if (settings.technique != Technique::HalfAngle)
     return make_error(ErrorCode::InvalidArgument, "Engine::brick_light: a brick's light is half-angle slicing's");
   LightMap light;
-  const Impl::BrickPass pass{brick, true, &light};
+  const Impl::BrickPass pass{brick, true, &light, history};
   VKVOL_TRY(impl_->render(
       tf, camera, lights, settings, stats, [](const render::EyeTarget&) -> Result<void> { return {}; }, nullptr,
       &pass));
   return light;
+}
+
+Result<void> Engine::set_light_history(const LightHistory& history) {
+  if (!impl_) return moved_from("set_light_history");
+  std::lock_guard lock(impl_->mutex);
+  impl_->replay.forget();
+  VKVOL_ASSIGN(render::HalfAngle * half_angle, impl_->techniques.half_angle(*impl_->ctx));
+  return half_angle->set_history(*impl_->ctx, impl_->commands, history);
 }
 
 // ---- render_async ----------------------------------------------------------------------------
@@ -501,8 +511,12 @@ Result<FrameReplay::Results> Engine::Impl::record_frame(const TransferFunction& 
   VKVOL_TRY(eye.ensure(*ctx, settings.width, settings.height, render::eye_format(settings.precision)));
   VKVOL_ASSIGN(plan::FramePlan plan, make_plan(tf, baked, camera, matrices, lights, chosen, brick));
   plan.light_to_end = brick && brick->light_out;
-  if (brick && brick->light_out && plan.technique != Technique::HalfAngle)
+  plan.record_history = brick && brick->history_out;
+  plan.light_from_history = brick && brick->frame.light_from_history;
+  if (brick && (brick->light_out || plan.light_from_history) && plan.technique != Technique::HalfAngle)
     return make_error(ErrorCode::InvalidArgument, "a brick's light is half-angle slicing's");
+  if ((plan.record_history || plan.light_from_history) && settings.precision != Precision::Float32)
+    return make_error(ErrorCode::InvalidArgument, "a brick's light history needs 32f precision");
   VKVOL_TRY(prepare(baked, plan));
   if (brick && !brick->frame.light_in.empty() && plan.technique == Technique::HalfAngle) {
     VKVOL_ASSIGN(render::HalfAngle * half_angle, techniques.half_angle(*ctx));
@@ -533,6 +547,10 @@ Result<FrameReplay::Results> Engine::Impl::record_frame(const TransferFunction& 
     VKVOL_ASSIGN(render::HalfAngle * half_angle, techniques.half_angle(*ctx));
     VKVOL_ASSIGN(brick->light_out->transmittance, half_angle->read_transmittance(*ctx, commands));
     brick->light_out->width = plan.light_view.width, brick->light_out->height = plan.light_view.height;
+  }
+  if (brick && brick->history_out) {
+    VKVOL_ASSIGN(render::HalfAngle * half_angle, techniques.half_angle(*ctx));
+    VKVOL_ASSIGN(*brick->history_out, half_angle->read_history(*ctx, commands));
   }
   return FrameReplay::Results{plan.slices,   plan.slice_spacing_world, plan.fragments, frame.light_passes_drawn,
                               plan.draw_box, plan.technique};

@@ -476,6 +476,17 @@ Result<FramePlan> derive_plan(const PlanInputs& given) {
       break;
     }
   }
+  if (plan.brick) {
+    // Its infinite sides end where the polygons do: the box, grown by the light passes' margin.
+    const auto within = [&](double grow) {
+      return Box{glm::max(plan.brick->min, box.min - grow), glm::min(plan.brick->max, box.max + grow)};
+    };
+    plan.brick_eye_rect = slicing::project_box_rect(in.matrices.view_proj, within(0.0), s.width, s.height, 1.0);
+    if (is_lit(plan.technique))
+      plan.brick_light_rect = slicing::project_box_rect(plan.light_view.matrices.view_proj,
+                                                        within(plan.light_view.grow_world), plan.light_view.width,
+                                                        plan.light_view.height, 1.0);
+  }
   const glm::dvec3 full = box.size(), drawn = glm::max(plan.draw_box.size(), glm::dvec3(0.0));
   const double full_volume = full.x * full.y * full.z;
   r.drawn_box_fraction = full_volume > 0.0 ? drawn.x * drawn.y * drawn.z / full_volume : 1.0;

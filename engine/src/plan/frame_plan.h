@@ -112,12 +112,19 @@ struct FramePlan {
   // A brick of a larger volume (vkvol/bricks.h): the frame draws the whole volume's slices and
   // keeps the samples in this half-open box (min <= p < max; infinite sides on the volume's faces).
   std::optional<Box> brick;
+  // Where a brick's samples can fall: its box (within the volume's, grown for the light passes)
+  // projected to the eye image and to the light buffer; its draws are scissored to these.
+  slicing::PixelRect brick_eye_rect, brick_light_rect;
   // Half-angle slicing of a brick: only the light passes, every slice's, so the light buffer ends
   // holding the brick's whole attenuation (its transmittance map, vkvol/bricks.h).
   bool light_only = false;
   // Half-angle: the last slice's light pass is drawn too, so the light buffer ends holding the
   // light that leaves the volume (a brick's light for the bricks behind it).
   bool light_to_end = false;
+  // A brick's light history (vkvol/bricks.h): a light-only frame records, before every slice's
+  // light pass, the light at the texels that pass takes; an eye frame reads its light from the
+  // history instead and draws no light passes.
+  bool record_history = false, light_from_history = false;
   int slices = 0;                 // planned
   double slice_spacing_world = 0.0;
   double fragments = 0.0;         // estimated shaded fragments, eye and light passes together

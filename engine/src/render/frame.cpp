@@ -1,5 +1,6 @@
 #include "render/frame.h"
 
+#include <algorithm>
 #include <cfloat>
 
 namespace vkvol::render {
@@ -8,6 +9,12 @@ glm::vec4 table_map(const Frame& frame) {
   const glm::dvec2 to_table = TransferTexture::value_to_texcoord(frame.table_data);
   return glm::vec4(float(frame.volume.sample_scale() * to_table.x),
                    float(frame.volume.sample_bias() * to_table.x + to_table.y), 0.0f, 0.0f);
+}
+
+const VkRect2D* brick_scissor(const plan::FramePlan& plan, const slicing::PixelRect& rect, VkRect2D& storage) {
+  if (!plan.brick) return nullptr;
+  storage = {{rect.x, rect.y}, {std::uint32_t(std::max(rect.width, 0)), std::uint32_t(std::max(rect.height, 0))}};
+  return &storage;
 }
 
 Result<gpu::ClipParams> clip_params(const plan::FramePlan& plan) {
@@ -33,7 +40,7 @@ FragmentConstants::FragmentConstants(const Frame& frame, const plan::FramePlan& 
             frame.camera.projection == Projection::Perspective ? VK_TRUE : VK_FALSE,
             is_lit(plan.technique) && !frame.lights.empty() && frame.lights[0].type == LightType::Point ? VK_TRUE
                                                                                                    : VK_FALSE,
-            plan.brick ? VK_TRUE : VK_FALSE} {}
+            plan.brick ? VK_TRUE : VK_FALSE, plan.light_from_history ? VK_TRUE : VK_FALSE} {}
 
 VkSpecializationInfo FragmentConstants::info() const {
   return {std::uint32_t(entries_.size()), entries_.data(), sizeof(Data), &data_};

@@ -62,6 +62,10 @@ struct Frame {
 // (texel value → data value → table, folded in double).
 glm::vec4 table_map(const Frame& frame);
 
+// A brick's scissor rectangle (FramePlan::brick_eye_rect, brick_light_rect); null for a frame
+// of the whole volume. Points into `storage`.
+const VkRect2D* brick_scissor(const plan::FramePlan& plan, const slicing::PixelRect& rect, VkRect2D& storage);
+
 // The plan's clip half-spaces as the slice shaders read them (shaders/include/clip.glsl).
 Result<gpu::ClipParams> clip_params(const plan::FramePlan& plan);
 
@@ -69,7 +73,7 @@ Result<gpu::ClipParams> clip_params(const plan::FramePlan& plan);
 // (translucency's surface shading); 1, how many clip half-spaces apply, so a frame without
 // clipping compiles none of it; 2, pre-integrated classification; 3, a perspective eye; 4, a point
 // light (lit techniques; shaders/include/frame_constants.glsl); 5, a brick of a larger volume
-// (shaders/include/clip.glsl). info() points into this object,
+// (shaders/include/clip.glsl); 6, a brick's eye passes lit from its light history. info() points into this object,
 // which must outlive its use.
 class FragmentConstants {
  public:
@@ -86,13 +90,15 @@ class FragmentConstants {
     VkBool32 perspective_eye;
     VkBool32 point_light;
     VkBool32 brick;
+    VkBool32 light_history;
   } data_;
-  std::array<VkSpecializationMapEntry, 6> entries_{{{0, offsetof(Data, own), sizeof(VkBool32)},
+  std::array<VkSpecializationMapEntry, 7> entries_{{{0, offsetof(Data, own), sizeof(VkBool32)},
                                                     {1, offsetof(Data, clip_half_spaces), sizeof(std::int32_t)},
                                                     {2, offsetof(Data, preintegrated), sizeof(VkBool32)},
                                                     {3, offsetof(Data, perspective_eye), sizeof(VkBool32)},
                                                     {4, offsetof(Data, point_light), sizeof(VkBool32)},
-                                                    {5, offsetof(Data, brick), sizeof(VkBool32)}}};
+                                                    {5, offsetof(Data, brick), sizeof(VkBool32)},
+                                                    {6, offsetof(Data, light_history), sizeof(VkBool32)}}};
 };
 
 }  // namespace vkvol::render

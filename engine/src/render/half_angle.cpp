@@ -49,9 +49,10 @@ Result<gpu::HalfAngleParams> half_angle_params(const Frame& frame, const plan::F
 
 Result<HalfAngle> HalfAngle::create(vk::Context& ctx) {
   HalfAngle t;
-  // Bindings 3, 4 and 5: the light buffer, the gradient volume (read only with surface shading),
-  // the pre-integrated table (read only when pre-integrating).
-  VKVOL_ASSIGN(t.bindings_, TechniqueBindings::create(ctx, {.extra_textures = 3,
+  // Bindings 3, 4, 5 and 6: the light buffer, the gradient volume (read only with surface
+  // shading), the pre-integrated table (read only when pre-integrating), a brick's light history
+  // (read only by its eye frames).
+  VKVOL_ASSIGN(t.bindings_, TechniqueBindings::create(ctx, {.extra_textures = 4,
                                                             .params_bytes = sizeof(gpu::HalfAngleParams),
                                                             .params_name = "half-angle parameters"}));
   return t;
@@ -91,6 +92,29 @@ Result<void> HalfAngle::record(Frame& frame, const plan::FramePlan& plan) {
   light_desc.fragment_specialization = &specialization;
   VKVOL_ASSIGN(VkPipeline light_pass, frame.pipelines.slice(ctx, light_desc));
 
+  // A brick's light history: recorded by a light-only frame, read by an eye frame (which then
+  // draws no light passes); otherwise a stand-in fills its binding.
+  const std::size_t n_slices = plan.half_angle.offsets.size();
+  const plan::ResourceNeed& light_need = *plan.resource(plan::Resource::LightBuffer);
+  if (plan.record_history) {
+    VKVOL_TRY(ensure_image(ctx, light_need, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                           export_));
+    VKVOL_TRY(ensure_history(ctx, light_.format(), light_need.width, light_need.height, n_slices));
+  } else if (plan.light_from_history) {
+    const VkExtent3D e = history_.extent();
+    if (!history_.get() || int(e.width) != light_need.width || int(e.height) != light_need.height ||
+        history_.layers() < n_slices)
+      return make_error(ErrorCode::InvalidArgument, "the light history does not match this frame's light buffer and slices");
+  }
+  if (!history_.get()) VKVOL_TRY(ensure_history(ctx, light_.format(), 1, 1, 2));
+  vk::SlicePipelineDesc export_desc = light_desc;
+  export_desc.fragment_spirv = shaders::slice_half_export_frag();
+  export_desc.color_format = light_.format();
+  VkPipeline export_pass = VK_NULL_HANDLE;
+  if (plan.record_history) {
+    VKVOL_ASSIGN(export_pass, frame.pipelines.slice(ctx, export_desc));
+  }
+
   VKVOL_ASSIGN(const gpu::HalfAngleParams params, half_angle_params(frame, plan));
   VKVOL_TRY(bindings_.write_params(ctx, params));
   // Eye polygons first, the grown light polygons after them, in one buffer.
@@ -108,6 +132,7 @@ Result<void> HalfAngle::record(Frame& frame, const plan::FramePlan& plan) {
       // Without surfaces the gradient binding is unused; the volume fills it so the set is complete.
       .sampled_image(4, sampler, gradient ? gradient->image().view() : frame.volume.image().view())
       .sampled_image(5, sampler, frame.preintegrated->image().view())
+      .sampled_image(6, sampler, history_.view())
       .update(ctx.device(), set);
   const VkBuffer vb = bindings_.vertices.get();
 
@@ -123,7 +148,15 @@ Result<void> HalfAngle::record(Frame& frame, const plan::FramePlan& plan) {
   start.transition(frame.table.image(), vk::ImageUse::SampledFragment);
   if (gradient) start.transition(gradient->image(), vk::ImageUse::SampledFragment);
   start.transition(frame.preintegrated->image(), vk::ImageUse::SampledFragment);
+  if (plan.record_history) start.transition_discarding(history_, vk::ImageUse::TransferDst);
+  else start.transition(history_, vk::ImageUse::SampledFragment);
   start.record(cmd);
+  if (plan.record_history) {
+    // Texels no slice of this brick takes stay 0, so bricks' histories add up.
+    const VkClearColorValue zero{{0.0f, 0.0f, 0.0f, 0.0f}};
+    const VkImageSubresourceRange all{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, history_.layers()};
+    vkCmdClearColorImage(cmd, history_.get(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &zero, 1, &all);
+  }
   if (!preloaded) {
     begin_scope(cmd, light_, VK_ATTACHMENT_LOAD_OP_CLEAR);
     end_scope(cmd);
@@ -132,6 +165,9 @@ Result<void> HalfAngle::record(Frame& frame, const plan::FramePlan& plan) {
   end_scope(cmd);
 
   PassTimer* timer = frame.timer;
+  VkRect2D eye_rect, light_rect;
+  const VkRect2D* eye_scissor = brick_scissor(plan, plan.brick_eye_rect, eye_rect);
+  const VkRect2D* light_scissor = brick_scissor(plan, plan.brick_light_rect, light_rect);
   const std::size_t n = plan.half_angle.offsets.size();
   for (std::size_t i = 0; i < n; ++i) {
     VKVOL_TRY(frame.slice_done(i, n));
@@ -145,23 +181,54 @@ Result<void> HalfAngle::record(Frame& frame, const plan::FramePlan& plan) {
       termination.to_eye_pass(to_eye);
       to_eye.record(cmd);
       if (timer) timer->begin(cmd, PassKind::Eye);
-      draw_in_scope(cmd, frame.eye.image(), {eye, layout, set, vb, slices.first[i], slices.count[i]}, termination.mask());
+      draw_in_scope(cmd, frame.eye.image(),
+                    {eye, layout, set, vb, slices.first[i], slices.count[i], eye_scissor, std::uint32_t(i)},
+                    termination.mask());
       if (timer) timer->end(cmd);
       termination.after_eye_pass(cmd, i + 1 < n);  // every few slices: stop the saturated pixels
     }
 
-    // Nothing reads the light buffer after the last slice, except a brick's transmittance map.
+    if (plan.record_history && light_slices.count[i] > 0) {
+      // The light before slice i at the texels this brick's slice-i samples fall on: drawn with
+      // the light pass's own polygons, so it keeps exactly the texels that pass will.
+      vk::BarrierBatch to_export;
+      to_export.transition(light_, vk::ImageUse::SampledFragment);
+      to_export.transition_discarding(export_, vk::ImageUse::ColorAttachment);
+      to_export.record(cmd);
+      begin_scope(cmd, export_, VK_ATTACHMENT_LOAD_OP_CLEAR);
+      record_draw(cmd, {export_pass, layout, set, vb, std::uint32_t(eye_vertices) + light_slices.first[i],
+                        light_slices.count[i], light_scissor});
+      end_scope(cmd);
+      vk::BarrierBatch to_copy;
+      to_copy.transition(export_, vk::ImageUse::TransferSrc);
+      to_copy.transition(history_, vk::ImageUse::TransferDst);
+      to_copy.record(cmd);
+      VkImageCopy region{};
+      region.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+      region.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, std::uint32_t(i), 1};
+      region.extent = export_.extent();
+      vkCmdCopyImage(cmd, export_.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, history_.get(),
+                     VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+    }
+    // Nothing reads the light buffer after the last slice, except a brick's transmittance map;
+    // an eye frame lit from the history draws no light passes.
     if (i + 1 == n && !plan.light_only && !plan.light_to_end) break;
-    if (!plan.light_passes || light_slices.count[i] == 0) continue;
+    if (!plan.light_passes || light_slices.count[i] == 0 || plan.light_from_history) continue;
     // Light pass: slice i attenuates the light for the slices behind it.
     vk::BarrierBatch to_light;
     to_light.transition(light_, vk::ImageUse::ColorAttachment);
     to_light.record(cmd);
     if (timer) timer->begin(cmd, PassKind::Light);
     draw_in_scope(cmd, light_,
-                  {light_pass, layout, set, vb, std::uint32_t(eye_vertices) + light_slices.first[i], light_slices.count[i]});
+                  {light_pass, layout, set, vb, std::uint32_t(eye_vertices) + light_slices.first[i], light_slices.count[i],
+                   light_scissor});
     ++frame.light_passes_drawn;
     if (timer) timer->end(cmd);
+  }
+  if (plan.record_history) {
+    vk::BarrierBatch done;
+    done.transition(history_, vk::ImageUse::SampledFragment);
+    done.record(cmd);
   }
   // Leave the eye buffer ordered after the last pass for the readback transition (a saturation
   // pass may have followed the last drawn eye pass).
@@ -208,6 +275,61 @@ Result<void> HalfAngle::preload_light(vk::Context& ctx, vk::Commands& commands, 
   VKVOL_TRY(vk::upload_image(ctx, commands, light_, texels, vk::ImageUse::ColorAttachment));
   preloaded_ = true;
   return {};
+}
+
+Result<void> HalfAngle::ensure_history(vk::Context& ctx, VkFormat format, int width, int height, std::size_t slices) {
+  // Two layers at least: a one-layer image would get a 2D view, the shader reads an array.
+  const auto layers = std::uint32_t(std::max<std::size_t>(slices, 2));
+  const VkExtent3D e = history_.extent();
+  if (history_.get() && history_.format() == format && int(e.width) == width && int(e.height) == height &&
+      history_.layers() == layers)
+    return {};
+  vk::ImageDesc desc;
+  desc.format = format;
+  desc.extent = {std::uint32_t(width), std::uint32_t(height), 1};
+  desc.layers = layers;
+  desc.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+  desc.what = "light history";
+  history_ = vk::Image();  // free the old one first
+  VKVOL_ASSIGN(history_, vk::Image::create(ctx, desc));
+  return {};
+}
+
+Result<LightHistory> HalfAngle::read_history(vk::Context& ctx, vk::Commands& commands) {
+  if (!history_.get() || history_.format() != VK_FORMAT_R32_SFLOAT)
+    return make_error(ErrorCode::InvalidArgument, "a light history is kept at 32f light precision");
+  const VkExtent3D e = history_.extent();
+  const VkDeviceSize layer_bytes = VkDeviceSize(e.width) * e.height * sizeof(float);
+  VKVOL_ASSIGN(vk::Buffer readback, vk::Buffer::create(ctx, layer_bytes * history_.layers(), VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                                       vk::BufferKind::Readback, "light history readback"));
+  VKVOL_ASSIGN(VkCommandBuffer cmd, commands.begin());
+  vk::BarrierBatch to_src;
+  to_src.transition(history_, vk::ImageUse::TransferSrc);
+  to_src.record(cmd);
+  VkBufferImageCopy region{};
+  region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, history_.layers()};
+  region.imageExtent = e;
+  vkCmdCopyImageToBuffer(cmd, history_.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback.get(), 1, &region);
+  vk::BarrierBatch after;
+  after.transition(history_, vk::ImageUse::SampledFragment);
+  after.buffer_to_host(readback.get());
+  after.record(cmd);
+  VKVOL_TRY(commands.submit_and_wait());
+  VKVOL_TRY(readback.invalidate(ctx));
+  LightHistory h;
+  h.width = int(e.width), h.height = int(e.height), h.layers = int(history_.layers());
+  const auto* src = static_cast<const float*>(readback.mapped());
+  h.attenuation.assign(src, src + std::size_t(layer_bytes / sizeof(float)) * history_.layers());
+  return h;
+}
+
+Result<void> HalfAngle::set_history(vk::Context& ctx, vk::Commands& commands, const LightHistory& history) {
+  const std::size_t texels = std::size_t(history.width) * std::size_t(history.height) * std::size_t(history.layers);
+  if (history.width < 1 || history.height < 1 || history.layers < 2 || history.attenuation.size() != texels)
+    return make_error(ErrorCode::InvalidArgument, "a light history needs width x height x layers (>= 2) values");
+  VKVOL_TRY(ensure_history(ctx, VK_FORMAT_R32_SFLOAT, history.width, history.height, std::size_t(history.layers)));
+  const auto* bytes = reinterpret_cast<const std::byte*>(history.attenuation.data());
+  return vk::upload_image(ctx, commands, history_, {bytes, texels * sizeof(float)}, vk::ImageUse::SampledFragment);
 }
 
 Result<std::vector<float>> HalfAngle::read_transmittance(vk::Context& ctx, vk::Commands& commands) {

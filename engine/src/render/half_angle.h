@@ -10,6 +10,7 @@
 #include "plan/frame_plan.h"
 #include "render/frame.h"
 #include "render/technique_bindings.h"
+#include "vkvol/bricks.h"
 
 namespace vkvol::render {
 
@@ -34,11 +35,19 @@ class HalfAngle {
                              std::span<const float> transmittance);
   // The light buffer as transmittance (after a light-only brick frame: the brick's map).
   Result<std::vector<float>> read_transmittance(vk::Context& ctx, vk::Commands& commands);
+  // A brick's light history (vkvol/bricks.h): the one the last light-only frame recorded, and the
+  // one the next eye frame lit from the history reads.
+  Result<LightHistory> read_history(vk::Context& ctx, vk::Commands& commands);
+  Result<void> set_history(vk::Context& ctx, vk::Commands& commands, const LightHistory& history);
 
  private:
+  Result<void> ensure_history(vk::Context& ctx, VkFormat format, int width, int height, std::size_t slices);
+
   TechniqueBindings bindings_;
   vk::Image light_;
   bool preloaded_ = false;
+  vk::Image export_;   // one slice's light at the brick's texels, copied into the history
+  vk::Image history_;  // a layer per slice (a 1x1 stand-in until a brick's frame needs one)
 };
 
 }  // namespace vkvol::render

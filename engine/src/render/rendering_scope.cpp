@@ -61,7 +61,8 @@ void record_draw(VkCommandBuffer cmd, const SliceDraw& draw) {
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, draw.layout, 0, 1, &draw.set, 0, nullptr);
   const VkDeviceSize offset = 0;
   vkCmdBindVertexBuffers(cmd, 0, 1, &draw.vertices, &offset);
-  vkCmdDraw(cmd, draw.count, 1, draw.first, 0);
+  if (draw.scissor) vkCmdSetScissor(cmd, 0, 1, draw.scissor);
+  vkCmdDraw(cmd, draw.count, 1, draw.first, draw.first_instance);
 }
 
 void draw_in_scope(VkCommandBuffer cmd, const vk::Image& image, const SliceDraw& draw, const vk::Image* stencil) {

@@ -24,6 +24,9 @@ struct SliceDraw {
   VkDescriptorSet set;
   VkBuffer vertices;
   std::uint32_t first, count;
+  // Set: only these pixels (a brick's rectangle); fragments elsewhere would be discarded anyway.
+  const VkRect2D* scissor = nullptr;
+  std::uint32_t first_instance = 0;  // the shaders' gl_InstanceIndex (a half-angle eye pass: its slice)
 };
 // Binds and draws, inside a scope already begun.
 void record_draw(VkCommandBuffer cmd, const SliceDraw& draw);

@@ -99,12 +99,14 @@ Result<void> ViewAligned::record(Frame& frame, const plan::FramePlan& plan, Shad
 
   const VkBuffer vb = bindings_.vertices.get();
   const VkPipelineLayout layout = bindings_.layout.get();
+  VkRect2D brick_rect;
+  const VkRect2D* scissor = brick_scissor(plan, plan.brick_eye_rect, brick_rect);
   if (!termination.active() && (!frame.chunked || frame.chunks <= 1)) {
     if (frame.timer) frame.timer->begin(cmd, PassKind::Eye);
     begin_scope(cmd, target.image(), VK_ATTACHMENT_LOAD_OP_CLEAR);
     // One draw for all slices: primitives blend in submission order, so back-to-front holds.
     if (!slices.vertices.empty())
-      record_draw(cmd, {pipeline, layout, set, vb, 0, std::uint32_t(slices.vertices.size())});
+      record_draw(cmd, {pipeline, layout, set, vb, 0, std::uint32_t(slices.vertices.size()), scissor});
     end_scope(cmd);
     if (frame.timer) frame.timer->end(cmd);
     return {};
@@ -127,7 +129,7 @@ Result<void> ViewAligned::record(Frame& frame, const plan::FramePlan& plan, Shad
         order.transition(target.image(), vk::ImageUse::ColorAttachment);  // orders blends across scopes
         order.record(cmd);
         if (frame.timer) frame.timer->begin(cmd, PassKind::Eye);
-        draw_in_scope(cmd, target.image(), {pipeline, layout, set, vb, chunk_first, chunk_end - chunk_first});
+        draw_in_scope(cmd, target.image(), {pipeline, layout, set, vb, chunk_first, chunk_end - chunk_first, scissor});
         if (frame.timer) frame.timer->end(cmd);
       }
       VKVOL_TRY(frame.slice_done(i, n));

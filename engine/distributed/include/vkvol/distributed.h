@@ -46,7 +46,8 @@ std::unique_ptr<Compositor> make_radix_k_compositor();
 struct DistributedStats {
   RenderStats brick;             // this rank's brick frames
   Compositor::Stats composite;   // this rank's compositing
-  double light_exchange_ms = 0.0;  // half-angle: the scan of transmittance maps
+  double light_exchange_ms = 0.0;  // half-angle: the scan of transmittance maps and the history sum
+  std::uint64_t history_bytes = 0;  // half-angle: the light history each rank sums (all layers)
   std::uint64_t brick_voxels = 0;  // stored by this rank, ghosts included
 };
 
@@ -57,10 +58,11 @@ Result<void> agree_on(MPI_Comm comm, const Result<void>& mine);
 
 // Renders the volume `whole` describes, split as `grid` (split_volume) with one brick per rank:
 // rank r renders grid.bricks[r] from `brick_voxels`, the voxels that brick stores (brick_view of
-// a loaded volume, or a sub-extent read: no rank needs the whole volume). Half-angle: each rank
-// first renders its brick's transmittance map; an exclusive product scan over the ranks in the
-// light's order gives each the light reaching its brick. Collective; an error on any rank is
-// returned on every rank, naming the rank and its error.
+// a loaded volume, or a sub-extent read: no rank needs the whole volume). Half-angle (at 32f):
+// each rank renders its brick's transmittance map; an exclusive product scan over the ranks in
+// the light's order gives each the light reaching its brick, from which it records its light
+// history; the histories are summed over the ranks and every brick's eye passes read the sum.
+// Collective; an error on any rank is returned on every rank, naming the rank and its error.
 Result<Image> render_distributed(Engine& engine, MPI_Comm comm, const BrickGrid& grid, const VolumeView& brick_voxels,
                                  const WholeVolume& whole, const TransferFunction& tf, const Camera& camera,
                                  std::span<const Light> lights, const RenderSettings& settings,
