@@ -39,7 +39,8 @@ void main() {
 
   vec3 l = light_direction(world);
   vec2 light_uv = light_clip.xy / light_clip.w * 0.5 + 0.5;
-  float reached = 1.0 - (kLightHistory ? texture(light_history, vec3(light_uv, float(slice))).r
+  float reached = 1.0 - (kLightHistory ? texture(light_history, vec3(light_uv * params.history_map.xy + params.history_map.zw,
+                                                                     float(slice) - params.history_slice.x)).r
                                        : texture(light_tex, light_uv).r);
   float transmittance = clamp(reached, 0.0, 1.0) * exp(-0.5 * sigma * kept_light_path(world, l));
 

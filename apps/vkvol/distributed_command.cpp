@@ -110,10 +110,11 @@ int render_distributed_job(const RenderOptions& given) {
   }
 
   // What the job cost, the largest over the ranks.
-  const std::uint64_t mine[3] = {peak_rss_bytes(), stats.brick.device_bytes,
-                                 stats.composite.bytes_sent + stats.composite.bytes_received};
-  std::uint64_t most[3] = {0, 0, 0};
-  MPI_Reduce(mine, most, 3, MPI_UINT64_T, MPI_MAX, 0, MPI_COMM_WORLD);
+  const std::uint64_t mine[5] = {peak_rss_bytes(), stats.brick.device_bytes,
+                                 stats.composite.bytes_sent + stats.composite.bytes_received, stats.history_bytes,
+                                 stats.history_bytes_exchanged};
+  std::uint64_t most[5] = {0, 0, 0, 0, 0};
+  MPI_Reduce(mine, most, 5, MPI_UINT64_T, MPI_MAX, 0, MPI_COMM_WORLD);
   double composite_ms = stats.composite.ms, slowest_composite = 0.0;
   MPI_Reduce(&composite_ms, &slowest_composite, 1, MPI_DOUBLE, MPI_MAX, 0, MPI_COMM_WORLD);
   int written = 1;
@@ -127,7 +128,9 @@ int render_distributed_job(const RenderOptions& given) {
                 << counts.y << "x" << counts.z << " bricks) in " << static_cast<long>(ms) << " ms; radix-k "
                 << stats.composite.rounds << " round(s), " << static_cast<long>(slowest_composite)
                 << " ms, at most " << bytes_text(most[2]) << " exchanged per rank"
-                << (stats.history_bytes ? "; light history of " + bytes_text(stats.history_bytes) + " summed" : "")
+                << (most[3] ? "; light history at most " + bytes_text(most[3]) + " a rank, " + bytes_text(most[4]) +
+                                  " exchanged"
+                            : "")
                 << "; peak memory per rank at most " << bytes_text(most[0]) << " (host), " << bytes_text(most[1])
                 << " (device)\n";
   }

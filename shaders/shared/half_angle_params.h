@@ -19,12 +19,14 @@ struct HalfAngleParams {
   vec4 surface;                // x: surface weight, y: gradient low, z: gradient high, w: shininess
   vec4 surface_specular;       // x: specular coefficient
   vec4 light_path;             // x: a directional light's path between two slice planes, d/|h·l|
+  vec4 history_map;            // a brick's light history: window coordinate = light uv · xy + zw
+  vec4 history_slice;          // x: the history's first slice
   ClipParams clip;
 };
 
 VKVOL_GPU_NAMESPACE_END
 
 #ifdef __cplusplus
-static_assert(sizeof(vkvol::gpu::HalfAngleParams) == 2 * 64 + 11 * 16 + sizeof(vkvol::gpu::ClipParams));
+static_assert(sizeof(vkvol::gpu::HalfAngleParams) == 2 * 64 + 13 * 16 + sizeof(vkvol::gpu::ClipParams));
 #endif
 #endif

@@ -128,7 +128,7 @@ TEST_F(Translucent, PhysicalModelConvergesToItsReference) {
   // Multiple scattering adds light: brighter than single scattering of the same medium.
   double physical = 0.0, single = 0.0;
   const Image shadows = render(tf, Technique::HalfAngle), diffuse = render(tf);
-  for (std::size_t i = 0; i < diffuse.rgba.size(); ++i) physical += diffuse.rgba[i], single += shadows.rgba[i];
+  for (std::size_t i = 0; i < diffuse.rgba.size(); ++i) physical += double(diffuse.rgba[i]), single += double(shadows.rgba[i]);
   EXPECT_GT(physical, 1.2 * single);
   ASSERT_TRUE(engine().set_volume(make_demo_volume("demo:wax?n=40").value()).ok());
 }

@@ -19,6 +19,61 @@ Result<void> status_of(const Result<T>& r) {
   return r.error();
 }
 
+// A light history's window: texels [x0, x1) × [y0, y1), slices [s0, s1).
+struct Window {
+  int x0, y0, x1, y1, s0, s1;
+  bool empty() const { return x0 >= x1 || y0 >= y1 || s0 >= s1; }
+};
+Window window_of(const LightHistory& h) {
+  return {h.x0, h.y0, h.x0 + h.width, h.y0 + h.height, h.first_slice, h.first_slice + h.layers};
+}
+Window overlap(const Window& a, const Window& b) {
+  return {std::max(a.x0, b.x0), std::max(a.y0, b.y0), std::min(a.x1, b.x1),
+          std::min(a.y1, b.y1), std::max(a.s0, b.s0), std::min(a.s1, b.s1)};
+}
+std::size_t texels(const Window& w) { return std::size_t(w.x1 - w.x0) * std::size_t(w.y1 - w.y0) * std::size_t(w.s1 - w.s0); }
+
+// Adds to this rank's light history what every rank whose window overlaps it recorded there
+// (vkvol/bricks.h: each texel of a slice is one rank's, 0 in the others, so the sum is exact).
+// Windows cover a brick's box seen from the light, so only ranks whose bricks are near in the
+// light's view exchange, each the texels both windows hold.
+Result<void> add_neighbours_histories(MPI_Comm comm, LightHistory& history, DistributedStats& stats) {
+  int rank = 0, size = 0;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &size);
+  const Window mine = window_of(history);
+  std::vector<Window> all(static_cast<std::size_t>(size));
+  MPI_Allgather(&mine, 6, MPI_INT, all.data(), 6, MPI_INT, comm);
+  std::vector<std::vector<float>> out(static_cast<std::size_t>(size)), in(static_cast<std::size_t>(size));
+  std::vector<MPI_Request> requests;
+  for (int r = 0; r < size; ++r) {
+    const Window both = overlap(mine, all[std::size_t(r)]);
+    if (r == rank || both.empty()) continue;
+    std::vector<float>& send = out[std::size_t(r)];
+    send.reserve(texels(both));
+    for (int sl = both.s0; sl < both.s1; ++sl)
+      for (int y = both.y0; y < both.y1; ++y)
+        for (int x = both.x0; x < both.x1; ++x) send.push_back(history.attenuation[history.index(x, y, sl)]);
+    in[std::size_t(r)].resize(send.size());
+    requests.emplace_back();
+    MPI_Isend(send.data(), int(send.size()), MPI_FLOAT, r, 11, comm, &requests.back());
+    requests.emplace_back();
+    MPI_Irecv(in[std::size_t(r)].data(), int(send.size()), MPI_FLOAT, r, 11, comm, &requests.back());
+    stats.history_bytes_exchanged += 2 * send.size() * sizeof(float);
+  }
+  if (MPI_Waitall(int(requests.size()), requests.data(), MPI_STATUSES_IGNORE) != MPI_SUCCESS)
+    return make_error(ErrorCode::Internal, "the light histories' exchange failed");
+  for (int r = 0; r < size; ++r) {
+    const Window both = overlap(mine, all[std::size_t(r)]);
+    if (r == rank || both.empty()) continue;
+    std::size_t i = 0;
+    for (int sl = both.s0; sl < both.s1; ++sl)
+      for (int y = both.y0; y < both.y1; ++y)
+        for (int x = both.x0; x < both.x1; ++x) history.attenuation[history.index(x, y, sl)] += in[std::size_t(r)][i++];
+  }
+  return {};
+}
+
 }  // namespace
 
 Result<void> agree_on(MPI_Comm comm, const Result<void>& mine) {
@@ -89,8 +144,7 @@ Result<Image> render_distributed(Engine& engine, MPI_Comm comm, const BrickGrid&
     local.brick.gpu_ms += history_stats.gpu_ms;
     local.brick.host_ms += history_stats.host_ms;
     const auto sum_start = std::chrono::steady_clock::now();
-    // Each texel of a layer is one rank's and 0 in the others: the sum is exact.
-    MPI_Allreduce(MPI_IN_PLACE, history.attenuation.data(), int(history.attenuation.size()), MPI_FLOAT, MPI_SUM, comm);
+    VKVOL_TRY(agree_on(comm, add_neighbours_histories(comm, history, local)));
     local.light_exchange_ms += ms_since(sum_start);
     local.history_bytes = history.attenuation.size() * sizeof(float);
     VKVOL_TRY(agree_on(comm, engine.set_light_history(history)));

@@ -99,17 +99,24 @@ struct BrickFrame {
 };
 
 // A brick's light history (half-angle, exact at inner faces): before each slice, the light
-// buffer's 1 − T at the texels whose sample of that slice the brick takes, and 0 elsewhere;
-// layer i is slice i, layer-major (at least two layers). The bricks' histories add up to the
-// whole volume's light buffer before every slice at every texel a light pass draws, so eye
-// passes lit from their sum (BrickFrame::light_from_history) read, at inner faces too, the
-// light the single-process render reads.
+// buffer's 1 − T at the texels whose sample of that slice the brick takes, and 0 elsewhere. It
+// covers a window: the light-buffer texels [x0, x0 + width) × [y0, y0 + height) that the brick's
+// box projects to (two texels more, the reach of a bilinear lookup) and the slices
+// [first_slice, first_slice + layers) that meet the box; row-major, slice after slice. The
+// bricks' histories add up (add_history) to the whole volume's light buffer before every slice,
+// so eye passes lit from the sum over their window (BrickFrame::light_from_history) read, at
+// inner faces too, the light the single-process render reads.
 struct LightHistory {
-  int width = 0, height = 0, layers = 0;
+  int x0 = 0, y0 = 0, width = 0, height = 0;
+  int first_slice = 0, layers = 0;
   std::vector<float> attenuation;
+  std::size_t index(int x, int y, int slice) const {
+    return (std::size_t(slice - first_slice) * std::size_t(height) + std::size_t(y - y0)) * std::size_t(width) +
+           std::size_t(x - x0);
+  }
 };
-// sum += brick (the same size; an empty sum takes the brick's).
-Result<void> add_history(LightHistory& sum, const LightHistory& brick);
+// into += from where their windows overlap.
+void add_history(LightHistory& into, const LightHistory& from);
 
 // Transmittance per light-buffer texel.
 struct LightMap {

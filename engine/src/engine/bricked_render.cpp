@@ -24,17 +24,15 @@ void add_background(Image& image, glm::dvec4 background) {
   }
 }
 
-Result<void> add_history(LightHistory& sum, const LightHistory& brick) {
-  if (sum.attenuation.empty()) {
-    sum = brick;
-    return {};
-  }
-  if (sum.width != brick.width || sum.height != brick.height || sum.layers != brick.layers ||
-      sum.attenuation.size() != brick.attenuation.size())
-    return make_error(ErrorCode::InvalidArgument, "add_history: the light histories differ in size");
-  // Each texel of a layer is one brick's, the others hold 0: the sum is exact.
-  for (std::size_t i = 0; i < sum.attenuation.size(); ++i) sum.attenuation[i] += brick.attenuation[i];
-  return {};
+void add_history(LightHistory& into, const LightHistory& from) {
+  const int x0 = std::max(into.x0, from.x0), x1 = std::min(into.x0 + into.width, from.x0 + from.width);
+  const int y0 = std::max(into.y0, from.y0), y1 = std::min(into.y0 + into.height, from.y0 + from.height);
+  const int s0 = std::max(into.first_slice, from.first_slice);
+  const int s1 = std::min(into.first_slice + into.layers, from.first_slice + from.layers);
+  // Each texel of a slice is one brick's, the others hold 0: the sum is exact.
+  for (int s = s0; s < s1; ++s)
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x) into.attenuation[into.index(x, y, s)] += from.attenuation[from.index(x, y, s)];
 }
 
 Result<Image> render_bricked(Engine& engine, const VolumeView& volume, glm::ivec3 counts, const TransferFunction& tf,
@@ -68,25 +66,28 @@ Result<Image> render_bricked(Engine& engine, const VolumeView& volume, glm::ivec
     total.technique = s.technique;
     total.light_passes += s.light_passes;
   };
+  std::vector<LightHistory> histories(lit ? grid.bricks.size() : 0);
   if (lit) {
     LightMap light;
-    LightHistory sum;
     for (int i : light_order(grid, owned, world_lights[0])) {
       const auto k = std::size_t(i);
       VKVOL_TRY(engine.set_volume(brick_view(volume, grid.bricks[k])));
-      LightHistory history;
       RenderStats s;
       VKVOL_ASSIGN(light, engine.brick_light(tf, camera, lights, s32, {whole, owned[k], light.transmittance},
-                                             &history, &s));
-      VKVOL_TRY(add_history(sum, history));
+                                             &histories[k], &s));
       count(s);
     }
-    VKVOL_TRY(engine.set_light_history(sum));
   }
   for (std::size_t k = 0; k < grid.bricks.size(); ++k) {
     VKVOL_TRY(engine.set_volume(brick_view(volume, grid.bricks[k])));
     BrickFrame frame{whole, owned[k], {}};
-    frame.light_from_history = lit;
+    if (lit) {
+      LightHistory sum = histories[k];  // its own window, the neighbours' light added
+      for (std::size_t j = 0; j < histories.size(); ++j)
+        if (j != k) add_history(sum, histories[j]);
+      VKVOL_TRY(engine.set_light_history(sum));
+      frame.light_from_history = true;
+    }
     RenderStats s;
     VKVOL_ASSIGN(images[k], engine.render_brick(tf, camera, lights, s32, frame, nullptr, &s));
     count(s);

@@ -482,10 +482,24 @@ Result<FramePlan> derive_plan(const PlanInputs& given) {
       return Box{glm::max(plan.brick->min, box.min - grow), glm::min(plan.brick->max, box.max + grow)};
     };
     plan.brick_eye_rect = slicing::project_box_rect(in.matrices.view_proj, within(0.0), s.width, s.height, 1.0);
-    if (is_lit(plan.technique))
-      plan.brick_light_rect = slicing::project_box_rect(plan.light_view.matrices.view_proj,
-                                                        within(plan.light_view.grow_world), plan.light_view.width,
-                                                        plan.light_view.height, 1.0);
+    if (is_lit(plan.technique)) {
+      // Two texels more than the box: an eye sample's bilinear light lookup reaches one beyond.
+      const Box lit = within(plan.light_view.grow_world);
+      plan.brick_light_rect = slicing::project_box_rect(plan.light_view.matrices.view_proj, lit,
+                                                        plan.light_view.width, plan.light_view.height, 2.0);
+      const glm::dvec3 h = plan.half_angle.axis;
+      double lo = INFINITY, hi = -INFINITY;
+      for (int c = 0; c < 8; ++c) {
+        const glm::dvec3 corner((c & 1) ? lit.max.x : lit.min.x, (c & 2) ? lit.max.y : lit.min.y,
+                                (c & 4) ? lit.max.z : lit.min.z);
+        lo = std::min(lo, glm::dot(h, corner)), hi = std::max(hi, glm::dot(h, corner));
+      }
+      const std::vector<double>& offsets = plan.half_angle.offsets;
+      const auto first = std::lower_bound(offsets.begin(), offsets.end(), lo - plan.half_angle.spacing_world);
+      const auto end = std::upper_bound(offsets.begin(), offsets.end(), hi + plan.half_angle.spacing_world);
+      plan.brick_first_slice = int(first - offsets.begin());
+      plan.brick_slice_count = int(std::max<std::ptrdiff_t>(end - first, 0));
+    }
   }
   const glm::dvec3 full = box.size(), drawn = glm::max(plan.draw_box.size(), glm::dvec3(0.0));
   const double full_volume = full.x * full.y * full.z;

@@ -115,6 +115,9 @@ struct FramePlan {
   // Where a brick's samples can fall: its box (within the volume's, grown for the light passes)
   // projected to the eye image and to the light buffer; its draws are scissored to these.
   slicing::PixelRect brick_eye_rect, brick_light_rect;
+  // Half-angle: the slices that meet the brick (grown by the light passes' margin), first and
+  // count: the layers of its light history; brick_light_rect is the history's texels.
+  int brick_first_slice = 0, brick_slice_count = 0;
   // Half-angle slicing of a brick: only the light passes, every slice's, so the light buffer ends
   // holding the brick's whole attenuation (its transmittance map, vkvol/bricks.h).
   bool light_only = false;

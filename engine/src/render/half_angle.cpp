@@ -96,15 +96,20 @@ Result<void> HalfAngle::record(Frame& frame, const plan::FramePlan& plan) {
   // draws no light passes); otherwise a stand-in fills its binding.
   const std::size_t n_slices = plan.half_angle.offsets.size();
   const plan::ResourceNeed& light_need = *plan.resource(plan::Resource::LightBuffer);
+  const slicing::PixelRect& window = plan.brick_light_rect;
   if (plan.record_history) {
     VKVOL_TRY(ensure_image(ctx, light_need, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
                            export_));
-    VKVOL_TRY(ensure_history(ctx, light_.format(), light_need.width, light_need.height, n_slices));
+    if (window.width < 1 || window.height < 1)
+      return make_error(ErrorCode::InvalidArgument, "the brick is not in the light's view: it has no light history");
+    VKVOL_TRY(ensure_history(ctx, light_.format(), window.width, window.height, std::size_t(plan.brick_slice_count)));
+    history_x0_ = window.x, history_y0_ = window.y, history_first_slice_ = plan.brick_first_slice;
   } else if (plan.light_from_history) {
     const VkExtent3D e = history_.extent();
-    if (!history_.get() || int(e.width) != light_need.width || int(e.height) != light_need.height ||
-        history_.layers() < n_slices)
-      return make_error(ErrorCode::InvalidArgument, "the light history does not match this frame's light buffer and slices");
+    if (!history_.get() || history_x0_ != window.x || history_y0_ != window.y || int(e.width) != window.width ||
+        int(e.height) != window.height || history_first_slice_ != plan.brick_first_slice ||
+        history_.layers() < std::uint32_t(plan.brick_slice_count))
+      return make_error(ErrorCode::InvalidArgument, "the light history is not this brick's (its window differs)");
   }
   if (!history_.get()) VKVOL_TRY(ensure_history(ctx, light_.format(), 1, 1, 2));
   vk::SlicePipelineDesc export_desc = light_desc;
@@ -115,7 +120,13 @@ Result<void> HalfAngle::record(Frame& frame, const plan::FramePlan& plan) {
     VKVOL_ASSIGN(export_pass, frame.pipelines.slice(ctx, export_desc));
   }
 
-  VKVOL_ASSIGN(const gpu::HalfAngleParams params, half_angle_params(frame, plan));
+  VKVOL_ASSIGN(gpu::HalfAngleParams params, half_angle_params(frame, plan));
+  if (plan.light_from_history) {
+    const VkExtent3D e = history_.extent();
+    params.history_map = glm::vec4(float(light_need.width) / float(e.width), float(light_need.height) / float(e.height),
+                                   -float(history_x0_) / float(e.width), -float(history_y0_) / float(e.height));
+    params.history_slice = glm::vec4(float(history_first_slice_), 0.0f, 0.0f, 0.0f);
+  }
   VKVOL_TRY(bindings_.write_params(ctx, params));
   // Eye polygons first, the grown light polygons after them, in one buffer.
   const std::size_t eye_vertices = slices.vertices.size();
@@ -188,7 +199,8 @@ Result<void> HalfAngle::record(Frame& frame, const plan::FramePlan& plan) {
       termination.after_eye_pass(cmd, i + 1 < n);  // every few slices: stop the saturated pixels
     }
 
-    if (plan.record_history && light_slices.count[i] > 0) {
+    const int layer = int(i) - plan.brick_first_slice;
+    if (plan.record_history && light_slices.count[i] > 0 && layer >= 0 && layer < plan.brick_slice_count) {
       // The light before slice i at the texels this brick's slice-i samples fall on: drawn with
       // the light pass's own polygons, so it keeps exactly the texels that pass will.
       vk::BarrierBatch to_export;
@@ -205,8 +217,9 @@ Result<void> HalfAngle::record(Frame& frame, const plan::FramePlan& plan) {
       to_copy.record(cmd);
       VkImageCopy region{};
       region.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-      region.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, std::uint32_t(i), 1};
-      region.extent = export_.extent();
+      region.srcOffset = {window.x, window.y, 0};
+      region.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, std::uint32_t(layer), 1};
+      region.extent = {std::uint32_t(window.width), std::uint32_t(window.height), 1};
       vkCmdCopyImage(cmd, export_.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, history_.get(),
                      VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
     }
@@ -317,6 +330,7 @@ Result<LightHistory> HalfAngle::read_history(vk::Context& ctx, vk::Commands& com
   VKVOL_TRY(commands.submit_and_wait());
   VKVOL_TRY(readback.invalidate(ctx));
   LightHistory h;
+  h.x0 = history_x0_, h.y0 = history_y0_, h.first_slice = history_first_slice_;
   h.width = int(e.width), h.height = int(e.height), h.layers = int(history_.layers());
   const auto* src = static_cast<const float*>(readback.mapped());
   h.attenuation.assign(src, src + std::size_t(layer_bytes / sizeof(float)) * history_.layers());
@@ -328,6 +342,7 @@ Result<void> HalfAngle::set_history(vk::Context& ctx, vk::Commands& commands, co
   if (history.width < 1 || history.height < 1 || history.layers < 2 || history.attenuation.size() != texels)
     return make_error(ErrorCode::InvalidArgument, "a light history needs width x height x layers (>= 2) values");
   VKVOL_TRY(ensure_history(ctx, VK_FORMAT_R32_SFLOAT, history.width, history.height, std::size_t(history.layers)));
+  history_x0_ = history.x0, history_y0_ = history.y0, history_first_slice_ = history.first_slice;
   const auto* bytes = reinterpret_cast<const std::byte*>(history.attenuation.data());
   return vk::upload_image(ctx, commands, history_, {bytes, texels * sizeof(float)}, vk::ImageUse::SampledFragment);
 }

@@ -42,6 +42,8 @@ class HalfAngle {
 
  private:
   Result<void> ensure_history(vk::Context& ctx, VkFormat format, int width, int height, std::size_t slices);
+  // The window of the light history (LightHistory: texels and slices; sizes in history_).
+  int history_x0_ = 0, history_y0_ = 0, history_first_slice_ = 0;
 
   TechniqueBindings bindings_;
   vk::Image light_;

@@ -47,7 +47,8 @@ struct DistributedStats {
   RenderStats brick;             // this rank's brick frames
   Compositor::Stats composite;   // this rank's compositing
   double light_exchange_ms = 0.0;  // half-angle: the scan of transmittance maps and the history sum
-  std::uint64_t history_bytes = 0;  // half-angle: the light history each rank sums (all layers)
+  std::uint64_t history_bytes = 0;  // half-angle: this rank's light history (its window)
+  std::uint64_t history_bytes_exchanged = 0;  // sent and received to sum it with the others'
   std::uint64_t brick_voxels = 0;  // stored by this rank, ghosts included
 };
 
@@ -61,7 +62,8 @@ Result<void> agree_on(MPI_Comm comm, const Result<void>& mine);
 // a loaded volume, or a sub-extent read: no rank needs the whole volume). Half-angle (at 32f):
 // each rank renders its brick's transmittance map; an exclusive product scan over the ranks in
 // the light's order gives each the light reaching its brick, from which it records its light
-// history; the histories are summed over the ranks and every brick's eye passes read the sum.
+// history; each rank adds the histories of the ranks whose windows overlap its own (bricks near
+// in the light's view) and its eye passes read the sum.
 // Collective; an error on any rank is returned on every rank, naming the rank and its error.
 Result<Image> render_distributed(Engine& engine, MPI_Comm comm, const BrickGrid& grid, const VolumeView& brick_voxels,
                                  const WholeVolume& whole, const TransferFunction& tf, const Camera& camera,
