@@ -77,7 +77,7 @@ TEST(Bench, MultipleScatteringReferenceForTheLitTechniques) {
   const std::string lit = row("half-angle"), unlit = row("view-aligned");
   ASSERT_FALSE(lit.empty() || unlit.empty()) << csv;
   // The last two columns: reference, reference_noise.
-  const auto noise_of = [](const std::string& row) { return std::stod(row.substr(row.rfind(',') + 1)); };
+  const auto noise_of = [](const std::string& line) { return std::stod(line.substr(line.rfind(',') + 1)); };
   EXPECT_NE(lit.find(",ms,"), std::string::npos) << lit;
   EXPECT_GT(noise_of(lit), 0.0) << "a path-traced reference has noise: " << lit;
   EXPECT_NE(unlit.find(",cpu,"), std::string::npos) << unlit;
