@@ -3,6 +3,7 @@
 #include <sys/resource.h>
 
 #include <chrono>
+#include <cmath>
 #include <iostream>
 #include <string>
 
@@ -11,6 +12,8 @@
 #include "render_command.h"
 #include "vkvol/engine.h"
 #include "vkvol/image.h"
+#include "vkvol/scene.h"
+#include "vkvol/volume_io.h"
 #ifdef VKVOL_HAVE_MPI
 #include "vkvol/distributed.h"
 #endif
@@ -74,19 +77,92 @@ int render_distributed_job(const RenderOptions& given) {
     return fail(std::string("--distributed renders view-aligned or half-angle slicing, not ") + to_string(technique),
                 kExitUsage);
 
+  // With the transfer function given, each rank reads only its brick, and what the scene needs of
+  // the whole volume (value range, visible box) is reduced over the ranks; a transfer function
+  // from the data needs the whole histogram, so then every rank loads the whole volume.
   LoadedScene loaded;
-  if (const auto failed = load_scene_volume(o, read, loaded)) return *failed;
-  const Volume& volume = loaded.volume;
+  Volume whole_volume;  // only when the histogram is needed
+  VolumeView brick_voxels;
+  BrickGrid grid;
+  WholeVolume whole;
+  glm::ivec3 counts(1);
+  const auto choose_counts = [&](glm::ivec3 dims) -> Result<void> {
+    counts = o.bricks.value_or(brick_counts_for(size, dims));
+    if (counts.x * counts.y * counts.z != size)
+      return make_error(ErrorCode::InvalidArgument,
+                        "--bricks " + std::to_string(counts.x) + "," + std::to_string(counts.y) + "," +
+                            std::to_string(counts.z) + " makes " + std::to_string(counts.x * counts.y * counts.z) +
+                            " bricks for " + std::to_string(size) + " ranks: one brick per rank");
+    return {};
+  };
+  if (scene_needs_histogram(read)) {
+    if (const auto failed = load_scene_volume(o, read, loaded)) return *failed;
+    whole_volume = std::move(loaded.volume);
+    if (auto r = choose_counts(whole_volume.dims()); !r.ok()) return fail(r.error(), kExitUsage);
+    auto split = split_volume(whole_volume.dims(), counts,
+                              ghost_voxels(loaded.resolved.tf, loaded.scene.render, whole_volume.dims(),
+                                           whole_volume.spacing()));
+    if (!split.ok()) return fail(split.error(), kExitUsage);
+    grid = std::move(split).value();
+    whole = describe_whole(whole_volume);
+    brick_voxels = brick_view(whole_volume, grid.bricks[std::size_t(rank)]);
+  } else {
+    TransferFunction given = *read.transfer_function;
+    if (read.surface) given.surface = *read.surface;
+    LoadOptions load = read.load;
+    load.region = [&](glm::ivec3 dims) -> Result<VoxelRegion> {
+      VKVOL_TRY(choose_counts(dims));
+      // The spacing is not known yet: the slab reach in voxels is taken for cubic voxels.
+      VKVOL_ASSIGN(grid, split_volume(dims, counts, ghost_voxels(given, read.render, dims, glm::dvec3(1.0))));
+      const Brick& b = grid.bricks[std::size_t(rank)];
+      return VoxelRegion{b.stored_first, b.stored_end};
+    };
+    auto brick = load_volume(read.volume, load);
+    if (auto r = agree_on(MPI_COMM_WORLD, brick.ok() ? Result<void>{} : Result<void>(brick.error())); !r.ok())
+      return fail(r.error());
+    loaded.volume = std::move(brick).value();
+    const Brick& mine = grid.bricks[std::size_t(rank)];
+    whole.dims = grid.dims;
+    whole.spacing = loaded.volume.spacing();
+    whole.origin = loaded.volume.origin() - glm::dvec3(mine.stored_first) * whole.spacing;
+    whole.bounds = {whole.origin, whole.origin + glm::dvec3(grid.dims - 1) * whole.spacing};
+    const WholeVolume part = describe_whole(loaded.volume);
+    MPI_Allreduce(&part.value_min, &whole.value_min, 1, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
+    MPI_Allreduce(&part.value_max, &whole.value_max, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+    if (!o.quiet) {
+      const glm::ivec3 d = loaded.volume.dims();
+      std::cerr << "vkvol: loaded " << read.volume << " as " << counts.x << "x" << counts.y << "x" << counts.z
+                << " bricks of " << grid.dims.x << "x" << grid.dims.y << "x" << grid.dims.z << ", rank 0's "
+                << d.x << "x" << d.y << "x" << d.z << "\n";
+    }
+    VolumeFacts facts;
+    facts.bounds = whole.bounds;
+    facts.origin = whole.origin;
+    facts.spacing = whole.spacing;
+    facts.anatomy = loaded.volume.anatomy;
+    // The union of the bricks' visible parts, with the table baked over the whole range: the box
+    // one process finds in the whole volume (every visible voxel is in some brick).
+    facts.visible_bounds = [&](const TransferFunction& tf) {
+      const std::optional<Box> seen = visible_part(loaded.volume, tf, whole.value_min, whole.value_max);
+      const double lo[3] = {seen ? seen->min.x : INFINITY, seen ? seen->min.y : INFINITY, seen ? seen->min.z : INFINITY};
+      const double hi[3] = {seen ? seen->max.x : -INFINITY, seen ? seen->max.y : -INFINITY,
+                            seen ? seen->max.z : -INFINITY};
+      double all_lo[3], all_hi[3];
+      MPI_Allreduce(lo, all_lo, 3, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
+      MPI_Allreduce(hi, all_hi, 3, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+      if (!(all_lo[0] <= all_hi[0])) return whole.bounds;  // nothing visible anywhere
+      return Box{{all_lo[0], all_lo[1], all_lo[2]}, {all_hi[0], all_hi[1], all_hi[2]}};
+    };
+    auto resolved = resolve_scene(read, facts);
+    if (!resolved.ok()) return fail(resolved.error());
+    loaded.resolved = std::move(resolved).value();
+    loaded.scene = read;
+    loaded.scene.lights = loaded.resolved.lights;
+    loaded.scene.render = loaded.resolved.settings;
+    brick_voxels = loaded.volume;
+  }
   const TransferFunction& tf = loaded.resolved.tf;
   const RenderSettings& settings = loaded.scene.render;
-  const glm::ivec3 counts = o.bricks.value_or(brick_counts_for(size, volume.dims()));
-  if (counts.x * counts.y * counts.z != size)
-    return fail("--bricks " + std::to_string(counts.x) + "," + std::to_string(counts.y) + "," +
-                    std::to_string(counts.z) + " makes " + std::to_string(counts.x * counts.y * counts.z) +
-                    " bricks for " + std::to_string(size) + " ranks: one brick per rank",
-                kExitUsage);
-  auto grid = split_volume(volume.dims(), counts, ghost_voxels(tf, settings));
-  if (!grid.ok()) return fail(grid.error(), kExitUsage);
 
   EngineOptions engine_options;
   engine_options.device = o.device;
@@ -95,11 +171,9 @@ int render_distributed_job(const RenderOptions& given) {
   Result<void> created = engine.ok() ? Result<void>{} : Result<void>(engine.error());
   if (auto r = agree_on(MPI_COMM_WORLD, created); !r.ok()) return fail(r.error());
 
-  const WholeVolume whole = describe_whole(volume);
-  const VolumeView brick_voxels = brick_view(volume, grid->bricks[std::size_t(rank)]);
   std::unique_ptr<Compositor> compositor = make_radix_k_compositor();
   DistributedStats stats;
-  auto image = render_distributed(*engine, MPI_COMM_WORLD, *grid, brick_voxels, whole, tf, loaded.resolved.camera,
+  auto image = render_distributed(*engine, MPI_COMM_WORLD, grid, brick_voxels, whole, tf, loaded.resolved.camera,
                                   loaded.scene.lights, settings, *compositor, &stats);
   if (!image.ok()) return fail(image.error());
   if (o.validate) {

@@ -382,7 +382,7 @@ int render(const RenderOptions& o) {
     // Bricks where asked for, or where the volume exceeds the 3D image limit (no brick stores more).
     const int limit = int(std::min<std::uint64_t>(engine->device().max_image_dimension_3d,
                                                    std::uint64_t(o.texture_limit.value_or(1 << 30))));
-    bricks = bricks_within(volume.dims(), limit, ghost_voxels(tf, settings), o.bricks.value_or(glm::ivec3(1)));
+    bricks = bricks_within(volume.dims(), limit, ghost_voxels(tf, settings, volume.dims(), volume.spacing()), o.bricks.value_or(glm::ivec3(1)));
     if (*bricks == glm::ivec3(1)) bricks.reset();
     if (bricks && verbose)
       std::cerr << "vkvol: " << bricks->x << "x" << bricks->y << "x" << bricks->z << " bricks of at most " << limit

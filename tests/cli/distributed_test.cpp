@@ -5,13 +5,16 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "test_support.h"
+#include "volume_files.h"
 #include "vkvol/image.h"
+#include "vkvol/math.h"
 
 namespace vkvol {
 namespace {
@@ -57,7 +60,7 @@ TEST(Bricks, VolumeOverTheTextureLimitIsBricked) {
   over.erase(std::find(over.begin(), over.end(), "--quiet"));
   const auto r = test::run_vkvol(over);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.err.find("3x3x3 bricks of at most 16 voxels a side"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("bricks of at most 16 voxels a side, rendered in turn"), std::string::npos) << r.err;
   EXPECT_LT(relative_rmse(dir.file("limited.exr"), dir.file("whole.exr")), 1e-5);
 }
 
@@ -104,6 +107,35 @@ TEST(Distributed, RanksEqualTheSingleProcessRender) {
       }
       if (technique == "view-aligned") break;  // no light
     }
+}
+
+// With the transfer function given, each rank reads only its brick's voxels from the file (a raw
+// volume here), and the value range and visible box are reduced over the ranks.
+TEST(Distributed, RanksReadOnlyTheirBricks) {
+  test::TempDir dir;
+  std::string raw;
+  const int n = 30;
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const glm::dvec3 p = glm::dvec3(i, j, k) / double(n - 1) * 2.0 - 1.0;
+        const float v = float(std::max(0.0, 0.9 - glm::length(p)) * (1.5 + std::sin(5.0 * p.x)));
+        raw.append(reinterpret_cast<const char*>(&v), sizeof v);
+      }
+  test::write_bytes(dir.file("v.raw"), raw);
+  test::write_bytes(dir.file("tf.json"),
+                   R"({"points": [{"value": 0.0, "color": [1, 0.8, 0.6], "alpha": 0.0},)"
+                   R"( {"value": 0.4, "color": [1, 0.7, 0.5], "alpha": 0.7}, {"value": 2.0, "color": [0.9, 0.9, 1], "alpha": 1}]})");
+  for (const std::string technique : {"view-aligned", "half-angle"}) {
+    const Args base = {"render", "--volume", dir.file("v.raw"), "--raw-dims", "30,30,30", "--raw-type", "float32",
+                       "--tf", dir.file("tf.json"), "--technique", technique, "--size", "64x64", "--slices", "64",
+                       "--precision", "32f", "--termination-opacity", "1", "--exr-float", "--light-dir", "0.2,-1,0.3"};
+    ASSERT_EQ(test::run_vkvol(with(base, {"--quiet", "-o", dir.file("single.exr")})).exit_code, 0);
+    const auto r = test::run_command(mpirun(4) + " " + command_line(with(base, {"--distributed", "-o", dir.file("d.exr")})));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.err.find("as 2x2x1 bricks of 30x30x30, rank 0's 17x17x30"), std::string::npos) << r.err;
+    EXPECT_LT(relative_rmse(dir.file("d.exr"), dir.file("single.exr")), 1e-5) << technique;
+  }
 }
 
 TEST(Distributed, FailingRankEndsTheJobWithOneLineAndNoOutput) {

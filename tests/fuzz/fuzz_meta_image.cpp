@@ -5,6 +5,6 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = vkvol::fuzz::write_input(data, size, ".mha");
-  vkvol::fuzz::check_volume(vkvol::io::load_meta_image(path, size % 2 ? 0 : -1));
+  vkvol::fuzz::check_volume(vkvol::io::load_meta_image(path, vkvol::LoadOptions{.component = size % 2 ? 0 : -1}));
   return 0;
 }

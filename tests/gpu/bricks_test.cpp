@@ -31,6 +31,17 @@ TEST(BrickGrid, SplitsCellsAndKeepsGhosts) {
   EXPECT_EQ(cells_z, 8);
   EXPECT_FALSE(split_volume({3, 3, 3}, {3, 1, 1}, 1).ok());  // two cells, three bricks
   EXPECT_EQ(brick_counts_for(8, {64, 64, 64}), glm::ivec3(2, 2, 2));
+  // Ghosts: one voxel, two with surfaces, and a pre-integrated slab's reach (a slice spacing).
+  RenderSettings s;
+  s.technique = Technique::HalfAngle;
+  s.preintegration = Preintegration::Off;
+  TransferFunction tf;
+  EXPECT_EQ(ghost_voxels(tf, s, {65, 65, 65}, glm::dvec3(1.0)), 1);
+  tf.surface.weight = 0.5;
+  EXPECT_EQ(ghost_voxels(tf, s, {65, 65, 65}, glm::dvec3(1.0)), 2);
+  s.preintegration = Preintegration::Auto;
+  s.slices = 16;  // the diagonal, 110.9 voxels, over 16 slices: 7 voxels
+  EXPECT_EQ(ghost_voxels(tf, s, {65, 65, 65}, glm::dvec3(1.0)), 9);
   EXPECT_EQ(brick_counts_for(2, {16, 64, 32}), glm::ivec3(1, 2, 1));
 }
 
@@ -126,6 +137,19 @@ TEST_F(Bricked, HalfAngleEqualsTheWholeRender) {
         EXPECT_LT(error(counts, camera, &light), 1e-5)
             << (light.type == LightType::Point ? "point" : "directional") << " (" << light.direction.x << " "
             << light.direction.y << " " << light.direction.z << ") bricks " << counts.x << counts.y << counts.z;
+  }
+}
+
+// Pre-integrated slabs reach beyond their sample; the ghost layer holds the reach.
+TEST_F(Bricked, PreintegratedEqualsTheWholeRender) {
+  settings_.preintegration = Preintegration::On;
+  const Camera camera = Camera::fit(volume_.bounds(), {0.3, -0.4, -1.0}, Projection::Perspective, 1.0);
+  Light light;
+  light.direction = {0.2, -1.0, 0.1};
+  light.intensity = 12.0;
+  for (Technique t : {Technique::ViewAligned, Technique::HalfAngle}) {
+    settings_.technique = t;
+    EXPECT_LT(error({2, 2, 1}, camera, t == Technique::HalfAngle ? &light : nullptr), 1e-5) << to_string(t);
   }
 }
 

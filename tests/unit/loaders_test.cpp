@@ -815,5 +815,55 @@ TEST(Loaders, DemoSourcesGoThroughLoadVolume) {
   EXPECT_EQ(v->dims(), glm::ivec3(8));
 }
 
+// A region (a brick, vkvol/bricks.h) equals the same voxels of the whole volume, at the same
+// world positions, in every format: read alone (raw, NRRD, MetaImage, legacy VTK; raw and
+// compressed, flipped axes too) or loaded whole and cut (VTI, NIfTI, demo).
+TEST(Loaders, RegionEqualsThatPartOfTheWholeVolume) {
+  TempDir dir;
+  const glm::ivec3 dims(7, 5, 6);
+  auto image = make_image(dims, VTK_FLOAT);
+  write_vti(dir.file("v.vti"), image);
+  write_legacy(dir.file("v.vtk"), image);
+  write_mha(dir.file("v.mha"), image);
+  std::vector<float> values(std::size_t(dims.x * dims.y * dims.z));
+  for (std::size_t n = 0; n < values.size(); ++n) values[n] = float(pattern(VTK_FLOAT, n, 0));
+  write_bytes(dir.file("v.raw"), raw_bytes(values));
+  const std::string nrrd = "NRRD0004\ntype: float\ndimension: 3\nsizes: 7 5 6\nspace: right-anterior-superior\n"
+                           "space directions: (-0.5,0,0) (0,1.25,0) (0,0,-2)\nspace origin: (1,2,3)\nendian: little\n";
+  write_bytes(dir.file("raw.nrrd"), nrrd + "encoding: raw\n\n" + raw_bytes(values));
+  write_bytes(dir.file("gz.nrrd"), nrrd + "encoding: gzip\n\n" + gzip_of(raw_bytes(values)));
+
+  const VoxelRegion part{{1, 2, 1}, {5, 4, 6}};
+  for (const std::string name : {"v.vti", "v.vtk", "v.mha", "v.raw", "raw.nrrd", "gz.nrrd", "demo:cloud?n=9"}) {
+    LoadOptions options;
+    if (name == "v.raw") options.raw = {dims, "float32"};
+    const std::string source = name.rfind("demo:", 0) == 0 ? name : dir.file(name);
+    auto whole = load_volume(source, options);
+    ASSERT_TRUE(whole.ok()) << whole.error().message;
+    glm::ivec3 seen(0);
+    options.region = [&](glm::ivec3 d) -> Result<VoxelRegion> {
+      seen = d;
+      return part;
+    };
+    auto cut = load_volume(source, options);
+    ASSERT_TRUE(cut.ok()) << name << ": " << cut.error().message;
+    EXPECT_EQ(seen, whole->dims()) << name;
+    ASSERT_EQ(cut->dims(), part.end - part.first) << name;
+    EXPECT_EQ(cut->spacing(), whole->spacing()) << name;
+    const glm::dvec3 at = whole->origin() + glm::dvec3(part.first) * whole->spacing();
+    EXPECT_NEAR(glm::length(cut->origin() - at), 0.0, 1e-12) << name;
+    for (int k = 0; k < cut->dims().z; ++k)
+      for (int j = 0; j < cut->dims().y; ++j)
+        for (int i = 0; i < cut->dims().x; ++i)
+          ASSERT_EQ(cut->value(i, j, k), whole->value(i + part.first.x, j + part.first.y, k + part.first.z))
+              << name << " " << i << "," << j << "," << k;
+  }
+  LoadOptions outside;
+  outside.region = [](glm::ivec3 d) -> Result<VoxelRegion> { return VoxelRegion{{0, 0, 0}, d + 1}; };
+  auto refused = load_volume(dir.file("v.mha"), outside);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message.find("outside"), std::string::npos) << refused.error().message;
+}
+
 }  // namespace
 }  // namespace vkvol

@@ -59,9 +59,11 @@ struct BrickGrid {
 Result<BrickGrid> split_volume(glm::ivec3 dims, glm::ivec3 counts, int ghost);
 // `n` bricks as a grid, its factors given to the axes with the most voxels per brick.
 glm::ivec3 brick_counts_for(int n, glm::ivec3 dims);
-// The ghost layer a frame needs: one voxel for trilinear samples at the faces, two where the
-// gradient volume (surface shading) is sampled, whose central differences reach one further.
-int ghost_voxels(const TransferFunction& tf, const RenderSettings& settings);
+// The ghost layer a frame of a volume of `dims` voxels `spacing` apart needs: one voxel for
+// trilinear samples at the faces, one more where the gradient volume (surface shading) is
+// sampled, whose central differences reach one further, and, unless pre-integration is off, the
+// reach of a slab's two samples (half a path between slices, at most a slice spacing).
+int ghost_voxels(const TransferFunction& tf, const RenderSettings& settings, glm::ivec3 dims, glm::dvec3 spacing);
 
 // The part of `whole` a brick stores, as a view into the same memory (no copy).
 VolumeView brick_view(const VolumeView& whole, const Brick& brick);

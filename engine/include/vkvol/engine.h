@@ -118,7 +118,7 @@ class Engine {
   // premultiplied RGBA over transparent black (no background), for compositing. With `light_out`
   // a half-angle frame draws the last slice's light pass too and returns the light leaving the
   // brick: brick.light_in (or 1) times the brick's transmittance. View-aligned and half-angle;
-  // no replay, early termination, tight bounds or pre-integration (each would differ per brick).
+  // no replay, early termination or tight bounds (each would differ per brick).
   Result<Image> render_brick(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
                              const RenderSettings& settings, const BrickFrame& brick, LightMap* light_out = nullptr,
                              RenderStats* stats = nullptr);

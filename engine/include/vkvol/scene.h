@@ -1,6 +1,7 @@
 // Scene file: everything one render needs, as JSON. CLI flags override its values.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -98,10 +99,29 @@ Result<ResolvedScene> resolve_scene(const Scene& scene, const Volume& volume);
 // which the caller keeps for the next frame: it costs several passes over the voxels).
 Result<ResolvedScene> resolve_scene(const Scene& scene, const VolumeView& volume, const Histogram& histogram);
 
+// What resolving a scene needs of its volume, for one no process holds whole (a brick of it each,
+// vkvol/distributed.h): its box, grid and orientation, its histogram where the scene leaves the
+// transfer function to the data, and the box a transfer function makes visible.
+struct VolumeFacts {
+  Box bounds;
+  glm::dvec3 origin{0.0}, spacing{1.0};
+  std::optional<AnatomicalFrame> anatomy;
+  const Histogram* histogram = nullptr;  // null: the scene must give its transfer function
+  std::function<Box(const TransferFunction&)> visible_bounds;
+};
+Result<ResolvedScene> resolve_scene(const Scene& scene, const VolumeFacts& facts);
+// Whether resolving the scene reads the volume's histogram (a default or data-relative transfer
+// function, or window/level).
+bool scene_needs_histogram(const Scene& scene);
+
 // The part of the volume's box that `tf` makes visible: the voxels with non-zero opacity, grown
 // by one voxel for interpolation; the whole box when none is. One pass over the voxels.
 Box visible_bounds(const Volume& volume, const TransferFunction& tf);
 Box visible_bounds(const VolumeView& volume, const TransferFunction& tf);
+// The same with the transfer function baked over [value_min, value_max] (a brick's, over the
+// whole volume's range), and nothing when no voxel is visible.
+std::optional<Box> visible_part(const VolumeView& volume, const TransferFunction& tf, double value_min,
+                                double value_max);
 
 // Parses a scene. Relative paths inside it are resolved against `base_dir`. Unknown keys and bad
 // values are errors naming the key and `source`.

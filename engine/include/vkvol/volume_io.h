@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -24,9 +25,20 @@ struct RawLayout {
   std::uint64_t header_bytes = 0;  // bytes to skip before the data
 };
 
+// Voxels [first, end) of a volume, in the loaded volume's indices (after orientation).
+struct VoxelRegion {
+  glm::ivec3 first{0}, end{0};
+};
+
 struct LoadOptions {
   RawLayout raw;        // used for .raw files (and any file when raw.dims is set)
   int component = -1;   // multi-component data: which one; -1 requires a single component
+  // Part of the volume to keep, chosen once the file says how large it is (a brick of it,
+  // vkvol/bricks.h): the loaded volume is that part, its origin at the part's first voxel. Raw,
+  // NRRD, MetaImage and legacy VTK files hold only the part in memory, and read only its bytes
+  // where the samples are raw (compressed and ASCII data are decoded whole, the rest dropped as it
+  // streams by); VTI, NIfTI, DICOM and demo volumes are loaded whole and then cut.
+  std::function<Result<VoxelRegion>(glm::ivec3 dims)> region;
 };
 
 // `source` is a file path or a built-in name "demo:NAME[?n=N]". Formats by extension: .vti,

@@ -42,7 +42,7 @@ Result<Image> render_bricked(Engine& engine, const VolumeView& volume, glm::ivec
   if (settings.technique != Technique::ViewAligned && settings.technique != Technique::HalfAngle)
     return make_error(ErrorCode::InvalidArgument, std::string("bricked rendering draws view-aligned or half-angle "
                                                               "slicing, not ") + to_string(settings.technique));
-  VKVOL_ASSIGN(const BrickGrid grid, split_volume(volume.dims, counts, ghost_voxels(tf, settings)));
+  VKVOL_ASSIGN(const BrickGrid grid, split_volume(volume.dims, counts, ghost_voxels(tf, settings, volume.dims, volume.spacing)));
   const WholeVolume whole = describe_whole(volume);
   const std::vector<Box> owned = owned_boxes(grid, whole);
   const bool lit = settings.technique == Technique::HalfAngle;

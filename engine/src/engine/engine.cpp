@@ -7,6 +7,7 @@
 #include <atomic>
 #include <chrono>
 #include <functional>
+#include <limits>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -103,6 +104,33 @@ struct Engine::Impl {
                                             std::span<const Light> lights, const plan::PrecisionChoice& chosen,
                                             render::PassTimer* timer, const Chunking* chunking,
                                             const BrickPass* brick);
+  // A brick's pre-integrated slabs sample half a path between slices beyond each sample: the
+  // stored voxels around its box must hold that reach (ghost_voxels), else it is refused.
+  Result<void> check_slab_reach(const plan::FramePlan& plan, const Camera& camera, const RenderSettings& s,
+                                const Box& owned) {
+    // The path between slices is longest on the rays furthest from the slice normal: the image's
+    // corners under perspective, and for half-angle slicing up to 45° more (1/0.7).
+    double cos_min = 1.0;
+    if (camera.projection == Projection::Perspective) {
+      const double t = std::tan(glm::radians(camera.fov_y_deg) / 2.0);
+      const double aspect = double(s.width) / double(s.height);
+      cos_min = 1.0 / std::sqrt(1.0 + t * t * (1.0 + aspect * aspect));
+    }
+    if (is_lit(plan.technique)) cos_min *= 0.7;
+    const double reach = 0.5 * plan.slice_spacing_world / cos_min;
+    const Box& stored = volume->texture().bounds();
+    const glm::dvec3 voxel = glm::dvec3(1.0) / volume->texture().inverse_spacing();
+    for (int a = 0; a < 3; ++a) {
+      const double below = std::isinf(owned.min[a]) ? std::numeric_limits<double>::infinity() : owned.min[a] - stored.min[a];
+      const double above = std::isinf(owned.max[a]) ? std::numeric_limits<double>::infinity() : stored.max[a] - owned.max[a] - voxel[a];
+      if (reach > std::min(below, above))
+        return make_error(ErrorCode::InvalidArgument,
+                          "a brick's ghost voxels do not hold the pre-integrated slabs' reach (" +
+                              std::to_string(reach) + " world units): more slices, more ghost voxels "
+                              "(vkvol/bricks.h ghost_voxels) or pre-integration off");
+    }
+    return {};
+  }
   // Submits the recorded (or replayed) frame whole, or chunk by chunk.
   Result<void> submit_frame(bool again, const Chunking* chunking);
 };
@@ -517,6 +545,7 @@ Result<FrameReplay::Results> Engine::Impl::record_frame(const TransferFunction& 
     return make_error(ErrorCode::InvalidArgument, "a brick's light is half-angle slicing's");
   if ((plan.record_history || plan.light_from_history) && settings.precision != Precision::Float32)
     return make_error(ErrorCode::InvalidArgument, "a brick's light history needs 32f precision");
+  if (brick && plan.preintegrated) VKVOL_TRY(check_slab_reach(plan, camera, settings, brick->frame.owned));
   VKVOL_TRY(prepare(baked, plan));
   if (brick && !brick->frame.light_in.empty() && plan.technique == Technique::HalfAngle) {
     VKVOL_ASSIGN(render::HalfAngle * half_angle, techniques.half_angle(*ctx));

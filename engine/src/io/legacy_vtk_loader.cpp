@@ -82,7 +82,8 @@ bool number(const std::string& word, T& out) {
 
 }  // namespace
 
-Result<Volume> load_legacy_vtk(const std::string& path, int component) {
+Result<Volume> load_legacy_vtk(const std::string& path, const LoadOptions& options) {
+  const int component = options.component;
   const auto fail = [&](const std::string& what) { return make_error(ErrorCode::Parse, util::printable(path) + ": " + what); };
   VKVOL_ASSIGN(const util::InputFile file, util::InputFile::open(path, "volume"));
   VKVOL_ASSIGN(const std::string text, file.read_text(0, kMaxHeaderBytes));
@@ -176,7 +177,9 @@ Result<Volume> load_legacy_vtk(const std::string& path, int component) {
     return fail("POINT_DATA " + std::to_string(*points) + " does not match DIMENSIONS (" + std::to_string(voxels) + " points)");
   VKVOL_ASSIGN(const int chosen, choose_component(components, component, path));
   geometry.dims = *dims;
-  VKVOL_ASSIGN(const PlacedGeometry placed, place_axis_aligned(geometry, path));
+  VKVOL_ASSIGN(const PlacedGeometry whole, place_axis_aligned(geometry, path));
+  VKVOL_ASSIGN(const RegionRead part, region_read(whole, options, path));
+  const PlacedGeometry& placed = part.placed;
 
   PayloadLayout layout;
   layout.dims = *dims;
@@ -187,6 +190,7 @@ Result<Volume> load_legacy_vtk(const std::string& path, int component) {
   layout.encoding = binary ? PayloadEncoding::Raw : PayloadEncoding::Ascii;
   layout.offset = lines.offset();
   if (color && !binary) layout.ascii_scale = 255.0;
+  layout.region = part.file;
   VKVOL_ASSIGN(Volume volume, read_payload(file, layout, placed.spacing, placed.origin));
   std::vector<std::string> notes;
   if (components > 1) notes.push_back("component " + std::to_string(chosen) + " of " + std::to_string(components));

@@ -4,6 +4,8 @@
 // fuzz_legacy_vtk.)
 #pragma once
 
+#include "vkvol/volume_io.h"
+
 #include <string>
 
 #include "vkvol/result.h"
@@ -12,6 +14,6 @@
 namespace vkvol::io {
 
 // `component` selects one of several components; -1 requires a single one.
-Result<Volume> load_legacy_vtk(const std::string& path, int component);
+Result<Volume> load_legacy_vtk(const std::string& path, const LoadOptions& options);
 
 }  // namespace vkvol::io

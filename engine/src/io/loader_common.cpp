@@ -5,6 +5,8 @@
 #include <cstring>
 #include <sstream>
 
+#include "util/text.h"
+
 namespace vkvol::io {
 
 std::string dims_string(glm::ivec3 d) {
@@ -163,6 +165,58 @@ Result<void> finish_volume(Volume& volume, const PlacedGeometry& placed, const s
   volume.anatomy = placed.anatomy;
   volume.description = make_description(label, notes);
   return {};
+}
+
+namespace {
+
+Result<VoxelRegion> checked_region(const LoadOptions& options, glm::ivec3 dims, const std::string& name) {
+  VKVOL_ASSIGN(const VoxelRegion r, options.region(dims));
+  if (glm::any(glm::lessThan(r.first, glm::ivec3(0))) || glm::any(glm::greaterThan(r.end, dims)) ||
+      glm::any(glm::lessThanEqual(r.end, r.first)))
+    return make_error(ErrorCode::InvalidArgument, util::printable(name) + ": the region to load lies outside its " +
+                                                      dims_string(dims) + " voxels");
+  return r;
+}
+
+}  // namespace
+
+Result<RegionRead> region_read(const PlacedGeometry& placed, const LoadOptions& options, const std::string& name) {
+  RegionRead read{std::nullopt, placed};
+  if (!options.region) return read;
+  VKVOL_ASSIGN(const VoxelRegion world, checked_region(options, placed.dims, name));
+  VoxelRegion file;
+  for (int w = 0; w < 3; ++w) {
+    const auto s = std::size_t(placed.source_axis[std::size_t(w)]);
+    const int n = placed.dims[w];
+    // A flipped axis runs backwards through the file.
+    file.first[int(s)] = placed.flip[std::size_t(w)] ? n - world.end[w] : world.first[w];
+    file.end[int(s)] = placed.flip[std::size_t(w)] ? n - world.first[w] : world.end[w];
+  }
+  read.file = file;
+  read.placed.dims = world.end - world.first;
+  read.placed.origin = placed.origin + glm::dvec3(world.first) * placed.spacing;
+  return read;
+}
+
+Result<Volume> cut_region(Volume volume, const LoadOptions& options, const std::string& name) {
+  if (!options.region) return volume;
+  VKVOL_ASSIGN(const VoxelRegion r, checked_region(options, volume.dims(), name));
+  const glm::ivec3 d = r.end - r.first;
+  VKVOL_ASSIGN(Volume out, Volume::create(d, volume.type(), volume.spacing(),
+                                          volume.origin() + glm::dvec3(r.first) * volume.spacing()));
+  const std::size_t size = voxel_size_bytes(volume.type());
+  const glm::ivec3 full = volume.dims();
+  for (int z = 0; z < d.z; ++z)
+    for (int y = 0; y < d.y; ++y) {
+      const std::size_t src = ((std::size_t(z + r.first.z) * std::size_t(full.y) + std::size_t(y + r.first.y)) *
+                                   std::size_t(full.x) + std::size_t(r.first.x)) * size;
+      const std::size_t dst = ((std::size_t(z) * std::size_t(d.y) + std::size_t(y)) * std::size_t(d.x)) * size;
+      std::memcpy(out.data() + dst, volume.data() + src, std::size_t(d.x) * size);
+    }
+  out.anatomy = volume.anatomy;
+  out.description = volume.description;
+  out.update_range();
+  return out;
 }
 
 std::string make_description(const std::string& base, const std::vector<std::string>& notes) {

@@ -2,6 +2,8 @@
 // spacing, type conversion and the non-finite voxel rule.
 #pragma once
 
+#include "vkvol/volume_io.h"
+
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -47,6 +49,17 @@ inline constexpr double kMaxRotationDeg = 30.0;
 // kMaxRotationDeg from every axis-aligned one, with Parse for zero or non-finite spacing/origin.
 // `name` is the file, for messages.
 Result<PlacedGeometry> place_axis_aligned(const SourceGeometry& source, const std::string& name);
+
+// LoadOptions::region for a file placed as `placed`: the part to read in the file's axes (none:
+// all of it), and the placed geometry of that part for finish_volume. Fails on a region outside
+// the volume.
+struct RegionRead {
+  std::optional<VoxelRegion> file;
+  PlacedGeometry placed;
+};
+Result<RegionRead> region_read(const PlacedGeometry& placed, const LoadOptions& options, const std::string& name);
+// The region of an already loaded volume, for the formats that cannot read a part alone.
+Result<Volume> cut_region(Volume volume, const LoadOptions& options, const std::string& name);
 
 // Mirrors the voxels of `volume` along `axis` (0 = x).
 void flip_axis(Volume& volume, int axis);

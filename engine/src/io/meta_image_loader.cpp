@@ -140,7 +140,8 @@ std::optional<std::array<glm::dvec3, 3>> anatomical_axes(const std::string& code
 
 }  // namespace
 
-Result<Volume> load_meta_image(const std::string& path, int component) {
+Result<Volume> load_meta_image(const std::string& path, const LoadOptions& options) {
+  const int component = options.component;
   VKVOL_ASSIGN(const util::InputFile file, util::InputFile::open(path, "volume"));
   VKVOL_ASSIGN(const std::string text, file.read_text(0, kMaxHeaderBytes));
   Header h(path);
@@ -215,7 +216,9 @@ Result<Volume> load_meta_image(const std::string& path, int component) {
     for (std::size_t c = 0; c < n && !m.empty(); ++c)
       for (std::size_t r = 0; r < n; ++r) geometry.direction[r * 3 + c] = m[c * n + r];
   }
-  VKVOL_ASSIGN(const PlacedGeometry placed, place_axis_aligned(geometry, path));
+  VKVOL_ASSIGN(const PlacedGeometry whole, place_axis_aligned(geometry, path));
+  VKVOL_ASSIGN(const RegionRead part, region_read(whole, options, path));
+  const PlacedGeometry& placed = part.placed;
 
   PayloadLayout layout;
   layout.dims = dims;
@@ -260,6 +263,7 @@ Result<Volume> load_meta_image(const std::string& path, int component) {
     layout.offset += std::uint64_t(header_size);
   }
 
+  layout.region = part.file;
   VKVOL_ASSIGN(Volume volume, read_payload(data, layout, placed.spacing, placed.origin));
   std::vector<std::string> notes;
   if (channels > 1) notes.push_back("component " + std::to_string(chosen) + " of " + std::to_string(channels));

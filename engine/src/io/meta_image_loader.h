@@ -2,6 +2,8 @@
 // ASCII samples, zlib-compressed or not, interleaved channels, either byte order.
 #pragma once
 
+#include "vkvol/volume_io.h"
+
 #include <string>
 
 #include "vkvol/result.h"
@@ -10,6 +12,6 @@
 namespace vkvol::io {
 
 // `component` selects one of several channels; -1 requires a single one.
-Result<Volume> load_meta_image(const std::string& path, int component);
+Result<Volume> load_meta_image(const std::string& path, const LoadOptions& options);
 
 }  // namespace vkvol::io

@@ -29,7 +29,8 @@ Result<std::uint64_t> skip_lines(const util::InputFile& file, std::uint64_t offs
 
 }  // namespace
 
-Result<Volume> load_nrrd_volume(const std::string& path, int component) {
+Result<Volume> load_nrrd_volume(const std::string& path, const LoadOptions& options) {
+  const int component = options.component;
   VKVOL_ASSIGN(const util::InputFile header_file, util::InputFile::open(path, "volume"));
   VKVOL_ASSIGN(const std::string text, header_file.read_text(0, kMaxHeaderBytes));
   VKVOL_ASSIGN(const NrrdHeader h, parse_nrrd_header(text, path));
@@ -64,7 +65,10 @@ Result<Volume> load_nrrd_volume(const std::string& path, int component) {
     layout.offset += std::uint64_t(h.byte_skip);
   }
 
-  VKVOL_ASSIGN(const PlacedGeometry placed, place_axis_aligned(h.geometry, path));
+  VKVOL_ASSIGN(const PlacedGeometry whole, place_axis_aligned(h.geometry, path));
+  VKVOL_ASSIGN(const RegionRead part, region_read(whole, options, path));
+  const PlacedGeometry& placed = part.placed;
+  layout.region = part.file;
   VKVOL_ASSIGN(Volume volume, read_payload(data, layout, placed.spacing, placed.origin));
   std::vector<std::string> notes;
   if (h.components > 1) notes.push_back("component " + std::to_string(chosen) + " of " + std::to_string(h.components));

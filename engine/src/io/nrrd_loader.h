@@ -2,6 +2,8 @@
 // gzip encoding, either byte order, line and byte skips, a leading component axis.
 #pragma once
 
+#include "vkvol/volume_io.h"
+
 #include <string>
 
 #include "vkvol/result.h"
@@ -10,6 +12,6 @@
 namespace vkvol::io {
 
 // `component` selects one of several components; -1 requires a single one.
-Result<Volume> load_nrrd_volume(const std::string& path, int component);
+Result<Volume> load_nrrd_volume(const std::string& path, const LoadOptions& options);
 
 }  // namespace vkvol::io

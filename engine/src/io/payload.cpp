@@ -87,10 +87,25 @@ SampleDecoder::SampleDecoder(Volume& volume, SampleType type, int components, in
       swap_(big_endian != (std::endian::native == std::endian::big)),
       expected_(std::uint64_t(volume.voxel_count()) * components_) {}
 
+SampleDecoder::SampleDecoder(Volume& volume, SampleType type, int components, int component, bool big_endian,
+                             glm::ivec3 file_dims, const VoxelRegion& region)
+    : SampleDecoder(volume, type, components, component, big_endian) {
+  region_ = region;
+  file_dims_ = file_dims;
+  expected_ = std::uint64_t(file_dims.x) * std::uint64_t(file_dims.y) * std::uint64_t(file_dims.z) * components_;
+}
+
 void SampleDecoder::store(double v) {
   const std::uint64_t sample = samples_++;
   if (sample % components_ != component_) return;
-  const std::size_t i = std::size_t(sample / components_);
+  std::size_t i = std::size_t(sample / components_);
+  if (region_) {
+    const std::uint64_t dx = std::uint64_t(file_dims_.x), dy = std::uint64_t(file_dims_.y);
+    const glm::ivec3 at(int(i % dx), int(i / dx % dy), int(i / (dx * dy)));
+    if (glm::any(glm::lessThan(at, region_->first)) || glm::any(glm::greaterThanEqual(at, region_->end))) return;
+    const glm::ivec3 r = region_->end - region_->first, q = at - region_->first;
+    i = (std::size_t(q.z) * std::size_t(r.y) + std::size_t(q.y)) * std::size_t(r.x) + std::size_t(q.x);
+  }
   std::byte* dst = volume_.data();
   switch (volume_.type()) {
     // Binary samples of these types are exact integers; ASCII text is rounded to the nearest.
@@ -248,7 +263,15 @@ Result<std::uint64_t> payload_values(const PayloadLayout& layout, const std::str
 
 Result<Volume> allocate(const PayloadLayout& layout, glm::dvec3 spacing = glm::dvec3(1.0),
                         glm::dvec3 origin = glm::dvec3(0.0)) {
-  return Volume::create(layout.dims, storage_type(layout.type), spacing, origin);
+  const glm::ivec3 dims = layout.region ? layout.region->end - layout.region->first : layout.dims;
+  return Volume::create(dims, storage_type(layout.type), spacing, origin);
+}
+
+// The decoder for `layout` into `volume`: all voxels, or the layout's region of them.
+SampleDecoder decoder_for(Volume& volume, const PayloadLayout& layout) {
+  if (!layout.region) return SampleDecoder(volume, layout.type, layout.components, layout.component, layout.big_endian);
+  return SampleDecoder(volume, layout.type, layout.components, layout.component, layout.big_endian, layout.dims,
+                       *layout.region);
 }
 
 }  // namespace
@@ -267,10 +290,17 @@ Result<Volume> read_payload(const util::InputFile& file, const PayloadLayout& la
         return parse_error(name, "truncated data, expected " + std::to_string(values) + " values, got " +
                                      std::to_string(length / sample_size(layout.type)));
       VKVOL_ASSIGN(Volume volume, allocate(layout, spacing, origin));
-      SampleDecoder decoder(volume, layout.type, layout.components, layout.component, layout.big_endian);
-      std::vector<std::byte> chunk(std::size_t(std::min<std::uint64_t>(kChunkBytes, bytes)));
-      for (std::uint64_t done = 0; done < bytes;) {
-        const std::size_t n = std::size_t(std::min<std::uint64_t>(chunk.size(), bytes - done));
+      SampleDecoder decoder = decoder_for(volume, layout);
+      // A region reads only the z slab that holds it.
+      std::uint64_t done = 0, end = bytes;
+      if (layout.region) {
+        const std::uint64_t slice = bytes / std::uint64_t(layout.dims.z);
+        done = slice * std::uint64_t(layout.region->first.z), end = slice * std::uint64_t(layout.region->end.z);
+        decoder.start_at(done / sample_size(layout.type));
+      }
+      std::vector<std::byte> chunk(std::size_t(std::min<std::uint64_t>(kChunkBytes, std::max<std::uint64_t>(end - done, 1))));
+      while (done < end) {
+        const std::size_t n = std::size_t(std::min<std::uint64_t>(chunk.size(), end - done));
         VKVOL_TRY(file.read_exact(layout.offset + done, std::span(chunk).first(n)));
         decoder.feed(std::span(chunk).first(n));
         done += n;
@@ -285,7 +315,7 @@ Result<Volume> read_payload(const util::InputFile& file, const PayloadLayout& la
                                      std::to_string(length) + " bytes of data cannot hold them");
       VKVOL_ASSIGN(const std::string text, file.read_text(layout.offset, length));
       VKVOL_ASSIGN(Volume volume, allocate(layout, spacing, origin));
-      SampleDecoder decoder(volume, layout.type, layout.components, layout.component, layout.big_endian);
+      SampleDecoder decoder = decoder_for(volume, layout);
       VKVOL_TRY(decode_ascii(text, layout.ascii_scale, decoder, name));
       volume.update_range();
       return volume;
@@ -297,7 +327,7 @@ Result<Volume> read_payload(const util::InputFile& file, const PayloadLayout& la
                                      " compressed bytes (deflate cannot expand more than 1032:1)");
       if (bytes > kTrustedExpansion * length) VKVOL_TRY(inflate_exactly(file, layout.offset, length, bytes, nullptr));
       VKVOL_ASSIGN(Volume volume, allocate(layout, spacing, origin));
-      SampleDecoder decoder(volume, layout.type, layout.components, layout.component, layout.big_endian);
+      SampleDecoder decoder = decoder_for(volume, layout);
       VKVOL_TRY(inflate_exactly(file, layout.offset, length, bytes,
                                 [&](std::span<const std::byte> chunk) { decoder.feed(chunk); }));
       volume.update_range();
@@ -318,7 +348,7 @@ Result<Volume> decode_payload_bytes(std::span<const std::byte> bytes, const Payl
     return parse_error(name, "truncated data, expected " + std::to_string(need) + " bytes, got " +
                                  std::to_string(available));
   VKVOL_ASSIGN(Volume volume, allocate(layout, spacing, origin));
-  SampleDecoder decoder(volume, layout.type, layout.components, layout.component, layout.big_endian);
+  SampleDecoder decoder = decoder_for(volume, layout);
   decoder.feed(bytes.subspan(std::size_t(layout.offset), std::size_t(need)));
   volume.update_range();
   return volume;

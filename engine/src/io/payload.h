@@ -12,6 +12,7 @@
 #include <string>
 
 #include "util/file_input.h"
+#include "vkvol/volume_io.h"
 #include "vkvol/result.h"
 #include "vkvol/volume.h"
 
@@ -34,6 +35,8 @@ struct PayloadLayout {
   int component = 0;    // the one kept
   bool big_endian = false;
   PayloadEncoding encoding = PayloadEncoding::Raw;
+  // Keep only these voxels (file axes, [first, end)); the volume decoded into has their dims.
+  std::optional<VoxelRegion> region;
   std::uint64_t offset = 0;               // first payload byte in the file
   std::optional<std::uint64_t> length;    // payload bytes (compressed size), if the header says
   double ascii_scale = 1.0;               // ASCII values are multiplied by this (legacy colour scalars: 255)
@@ -43,6 +46,12 @@ struct PayloadLayout {
 class SampleDecoder {
  public:
   SampleDecoder(Volume& volume, SampleType type, int components, int component, bool big_endian);
+  // Decodes the samples of `file_dims` voxels but stores only those in `region` (file axes), into
+  // a volume of the region's dims.
+  SampleDecoder(Volume& volume, SampleType type, int components, int component, bool big_endian,
+                glm::ivec3 file_dims, const VoxelRegion& region);
+  // The next sample fed is sample `sample` of the file (samples before it are skipped unread).
+  void start_at(std::uint64_t sample) { samples_ = sample; }
   void feed(std::span<const std::byte> bytes);
   // One sample given as a number (ASCII payloads), converted as a binary sample of the type would be.
   void feed_value(double value);
@@ -58,6 +67,8 @@ class SampleDecoder {
   std::uint64_t components_, component_;
   bool swap_;
   std::uint64_t samples_ = 0, expected_ = 0;
+  std::optional<VoxelRegion> region_;
+  glm::ivec3 file_dims_{0};
   std::byte partial_[8] = {};
   std::size_t partial_size_ = 0;
 };

@@ -119,14 +119,17 @@ Result<Volume> parse_raw_volume(std::span<const std::byte> bytes, const RawLayou
   return volume;
 }
 
-Result<Volume> load_raw_volume(const std::string& path, const RawLayout& layout) {
+Result<Volume> load_raw_volume(const std::string& path, const RawLayout& layout, const LoadOptions& options) {
   VKVOL_ASSIGN(const std::uint64_t expected, raw_file_bytes(layout, path));
   VKVOL_ASSIGN(const util::InputFile file, util::InputFile::open(path, "volume"));
   // Checking before reading keeps a wrong layout from reading a huge file for nothing.
   if (file.size() != expected) return size_mismatch(path, file.size(), expected, layout);
-  VKVOL_ASSIGN(const PlacedGeometry placed, place_raw(layout, path));
-  VKVOL_ASSIGN(Volume volume, read_payload(file, payload_layout(layout), placed.spacing, placed.origin));
-  VKVOL_TRY(finish_volume(volume, placed, label(path, layout), {}));
+  VKVOL_ASSIGN(const PlacedGeometry whole, place_raw(layout, path));
+  VKVOL_ASSIGN(const RegionRead part, region_read(whole, options, path));
+  PayloadLayout payload = payload_layout(layout);
+  payload.region = part.file;
+  VKVOL_ASSIGN(Volume volume, read_payload(file, payload, part.placed.spacing, part.placed.origin));
+  VKVOL_TRY(finish_volume(volume, part.placed, label(path, layout), {}));
   return volume;
 }
 

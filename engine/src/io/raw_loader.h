@@ -22,6 +22,6 @@ Result<Volume> parse_raw_volume(std::span<const std::byte> bytes, const RawLayou
                                 const std::string& name);
 
 // Reads `path` and decodes it; the size is checked before the file is read.
-Result<Volume> load_raw_volume(const std::string& path, const RawLayout& layout);
+Result<Volume> load_raw_volume(const std::string& path, const RawLayout& layout, const LoadOptions& options = {});
 
 }  // namespace vkvol::io

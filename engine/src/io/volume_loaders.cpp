@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "io/legacy_vtk_loader.h"
+#include "io/loader_common.h"
 #include "io/dicom_series.h"
 #include "io/meta_image_loader.h"
 #include "io/nifti_loader.h"
@@ -43,15 +44,34 @@ std::span<const std::string_view> volume_extensions() { return kExtensions; }
 
 bool is_volume_source(std::string_view source) { return is_demo_source(source) || !volume_extension(source).empty(); }
 
+namespace {
+
+Result<Volume> load_whole_or_part(const std::string& source, const LoadOptions& options);
+
+}  // namespace
+
 Result<Volume> load_volume(const std::string& source, const LoadOptions& options) {
-  if (is_demo_source(source)) return make_demo_volume(source);
+  return load_whole_or_part(source, options);
+}
+
+namespace {
+
+Result<Volume> load_whole_or_part(const std::string& source, const LoadOptions& options) {
+  // The formats that cannot read a part alone load whole and are cut (io::cut_region).
+  if (is_demo_source(source)) {
+    VKVOL_ASSIGN(Volume demo, make_demo_volume(source));
+    return io::cut_region(std::move(demo), options, source);
+  }
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::file_status status = fs::status(source, ec);
   if (ec || !fs::exists(status))
     return make_error(ErrorCode::Io, "cannot open " + source + ": " +
                                          (ec ? ec.message() : std::string("no such file or directory")));
-  if (fs::is_directory(status)) return io::load_dicom_series(source, options.component);
+  if (fs::is_directory(status)) {
+    VKVOL_ASSIGN(Volume series, io::load_dicom_series(source, options.component));
+    return io::cut_region(std::move(series), options, source);
+  }
   // Only regular files are read (a FIFO or a device would block or never end); opening it here
   // also reports an unreadable file before the format is looked at.
   VKVOL_TRY(util::InputFile::open(source, "volume"));
@@ -62,13 +82,19 @@ Result<Volume> load_volume(const std::string& source, const LoadOptions& options
     if (options.raw.dims == glm::ivec3(0) || options.raw.type.empty())
       return make_error(ErrorCode::InvalidArgument,
                         source + ": a raw volume needs its dims and type (--raw-dims, --raw-type)");
-    return io::load_raw_volume(source, options.raw);
+    return io::load_raw_volume(source, options.raw, options);
   }
-  if (ext == ".vti") return io::load_vti(source, options.component);
-  if (ext == ".vtk") return io::load_legacy_vtk(source, options.component);
-  if (ext == ".mha" || ext == ".mhd") return io::load_meta_image(source, options.component);
-  if (ext == ".nrrd" || ext == ".nhdr") return io::load_nrrd_volume(source, options.component);
-  if (ext == ".nii" || ext == ".nii.gz") return io::load_nifti_volume(source, options.component);
+  if (ext == ".vti") {
+    VKVOL_ASSIGN(Volume vti, io::load_vti(source, options.component));
+    return io::cut_region(std::move(vti), options, source);
+  }
+  if (ext == ".vtk") return io::load_legacy_vtk(source, options);
+  if (ext == ".mha" || ext == ".mhd") return io::load_meta_image(source, options);
+  if (ext == ".nrrd" || ext == ".nhdr") return io::load_nrrd_volume(source, options);
+  if (ext == ".nii" || ext == ".nii.gz") {
+    VKVOL_ASSIGN(Volume nifti, io::load_nifti_volume(source, options.component));
+    return io::cut_region(std::move(nifti), options, source);
+  }
   std::string supported;
   for (std::string_view e : kExtensions) supported += std::string(e) + " ";
   return make_error(ErrorCode::InvalidArgument,
@@ -76,5 +102,7 @@ Result<Volume> load_volume(const std::string& source, const LoadOptions& options
                         util::printable(fs::path(source).extension().string()) + "'; supported: " + supported +
                         "a DICOM directory, or demo:NAME");
 }
+
+}  // namespace
 
 }  // namespace vkvol

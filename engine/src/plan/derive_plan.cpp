@@ -89,10 +89,7 @@ void plan_preintegration(const PlanInputs& in, FramePlan& plan) {
     why = "not implemented for translucency's indirect light";
   } else if (asked == Preintegration::Off) {
     why = "not asked for (RenderSettings::preintegration)";
-  } else if (in.brick) {
-    // A slab's two samples reach half a slice spacing beyond the sample, further than a brick's
-    // ghost voxels (derive_plan refuses On).
-    why = "auto: off for a brick of a larger volume";
+
   } else if (asked == Preintegration::On) {
     on = true;
     why = "asked for (RenderSettings::preintegration)";
@@ -370,9 +367,6 @@ Result<FramePlan> derive_plan(const PlanInputs& given) {
     if (s.technique != Technique::ViewAligned && s.technique != Technique::HalfAngle)
       return make_error(ErrorCode::InvalidArgument, std::string("a brick of a larger volume renders view-aligned or "
                                                                 "half-angle slicing, not ") + to_string(s.technique));
-    if (s.preintegration == Preintegration::On)
-      return make_error(ErrorCode::InvalidArgument,
-                        "pre-integrated classification is not available for a brick of a larger volume");
     plan.brick = in.brick;
     plan.light_only = in.light_only;
     const glm::dvec3 lo = in.brick->min, hi = in.brick->max;

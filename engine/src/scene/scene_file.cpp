@@ -356,21 +356,38 @@ Result<ResolvedScene> resolve_scene(const Scene& scene, const Volume& volume) {
 
 Result<ResolvedScene> resolve_scene(const Scene& scene, const VolumeView& volume, const Histogram& histogram) {
   VKVOL_TRY(volume.validate());
+  VolumeFacts facts;
+  facts.bounds = volume.bounds();
+  facts.origin = volume.origin;
+  facts.spacing = volume.spacing;
+  facts.anatomy = volume.anatomy;
+  facts.histogram = &histogram;
+  facts.visible_bounds = [&](const TransferFunction& tf) { return visible_bounds(volume, tf); };
+  return resolve_scene(scene, facts);
+}
+
+bool scene_needs_histogram(const Scene& scene) { return !scene.transfer_function || scene.window_level.has_value(); }
+
+Result<ResolvedScene> resolve_scene(const Scene& scene, const VolumeFacts& volume) {
+  if (scene_needs_histogram(scene) && !volume.histogram)
+    return make_error(ErrorCode::InvalidArgument,
+                      "resolve_scene: the scene's transfer function comes from the data, but its histogram is not given");
+  const Histogram* histogram = volume.histogram;  // set wherever it is read (checked above)
   ResolvedScene r;
   if (scene.transfer_function) {
     r.tf = *scene.transfer_function;
     r.tf_source = "the scene's transfer function";
   } else if (!scene.preset.empty()) {
-    VKVOL_ASSIGN(r.tf, make_preset(scene.preset, histogram, volume.spacing));
+    VKVOL_ASSIGN(r.tf, make_preset(scene.preset, *histogram, volume.spacing));
     r.tf_source = "preset " + scene.preset;
   } else {
-    DefaultTransfer d = default_transfer_function(histogram, volume.spacing);
+    DefaultTransfer d = default_transfer_function(*histogram, volume.spacing);
     r.tf = std::move(d.tf);
     r.tf_source = "default " + d.preset + ": " + d.reason;
   }
   if (scene.window_level) {
-    VKVOL_ASSIGN(r.tf, r.tf.windowed(scene.window_level->x, scene.window_level->y, histogram.value_min(),
-                                     histogram.value_max()));
+    VKVOL_ASSIGN(r.tf, r.tf.windowed(scene.window_level->x, scene.window_level->y, histogram->value_min(),
+                                     histogram->value_max()));
     r.tf_source += ", window " + number_text(scene.window_level->x) + " at level " + number_text(scene.window_level->y);
   }
   if (scene.indirect_model && *scene.indirect_model != r.tf.indirect.model) {
@@ -393,7 +410,7 @@ Result<ResolvedScene> resolve_scene(const Scene& scene, const VolumeView& volume
   const double aspect = double(scene.render.width) / double(scene.render.height);
   // The camera frames what shows: the visible box, within the crop box when there is one (clip
   // planes leave the framing alone, so moving one does not move the camera).
-  Box framed = visible_bounds(volume, r.tf);
+  Box framed = volume.visible_bounds ? volume.visible_bounds(r.tf) : volume.bounds;
   if (r.settings.crop) {
     const Box cut{glm::max(framed.min, r.settings.crop->min), glm::min(framed.max, r.settings.crop->max)};
     if (glm::all(glm::lessThan(cut.min, cut.max))) framed = cut;

@@ -11,10 +11,17 @@ Box visible_bounds(const Volume& volume, const TransferFunction& tf) { return vi
 
 Box visible_bounds(const VolumeView& view, const TransferFunction& tf) {
   if (!view.validate().ok()) return view.bounds();
+  const VoxelRows rows(view);
+  return visible_part(view, tf, rows.range().min, rows.range().max).value_or(view.bounds());
+}
+
+std::optional<Box> visible_part(const VolumeView& view, const TransferFunction& tf, double value_min,
+                                double value_max) {
+  if (!view.validate().ok()) return view.bounds();
   const glm::ivec3 d = view.dims;
   // The values as the renderer sees them (non-finite ones as the extremes), in its table.
   const VoxelRows rows(view);
-  const TransferTable table = tf.bake(rows.range().min, rows.range().max);
+  const TransferTable table = tf.bake(value_min, value_max);
   const std::size_t n = table.entries.size();
   if (n < 2) return view.bounds();
   // Which table entries carry opacity; a value between two entries is visible when either is,
@@ -36,7 +43,7 @@ Box visible_bounds(const VolumeView& view, const TransferFunction& tf) {
         hi = glm::max(hi, glm::ivec3(i, j, k));
       }
     }
-  if (hi.x < 0) return view.bounds();
+  if (hi.x < 0) return std::nullopt;
   // One voxel more on each side: trilinear samples reach into the neighbouring cell.
   lo = glm::max(lo - 1, glm::ivec3(0));
   hi = glm::min(hi + 1, d - 1);

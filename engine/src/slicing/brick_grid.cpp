@@ -78,8 +78,17 @@ glm::ivec3 brick_counts_for(int n, glm::ivec3 dims) {
   return counts;
 }
 
-int ghost_voxels(const TransferFunction& tf, const RenderSettings& settings) {
-  return is_lit(settings.technique) && tf.surface.weight > 0.0 ? 2 : 1;
+int ghost_voxels(const TransferFunction& tf, const RenderSettings& settings, glm::ivec3 dims, glm::dvec3 spacing) {
+  int ghost = is_lit(settings.technique) && tf.surface.weight > 0.0 ? 2 : 1;
+  if (settings.preintegration != Preintegration::Off) {
+    // The slice spacing is at most the box's diagonal over the slices.
+    const glm::dvec3 size = glm::dvec3(glm::max(dims - 1, glm::ivec3(1))) * glm::abs(spacing);
+    const double step = settings.sample_distance_world > 0.0 ? settings.sample_distance_world
+                                                             : glm::length(size) / double(std::max(settings.slices, 1));
+    const double voxel = std::min({std::abs(spacing.x), std::abs(spacing.y), std::abs(spacing.z)});
+    ghost += int(std::ceil(step / voxel));
+  }
+  return ghost;
 }
 
 VolumeView brick_view(const VolumeView& whole, const Brick& brick) {
