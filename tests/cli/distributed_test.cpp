@@ -95,7 +95,8 @@ std::string command_line(const Args& args) {
 TEST(Distributed, RanksEqualTheSingleProcessRender) {
   test::TempDir dir;
   for (const std::string technique : {"view-aligned", "half-angle"})
-    for (const std::string light : {"0.3,-1,0.2", "0,0,1"}) {  // the second along two brick faces
+    // The second light runs along two brick faces and towards the eye (past the 90° flip).
+    for (const std::string light : {"0.3,-1,0.2", "0,0,1"}) {
       const Args base = with(scene(technique), {"--light-dir", light});
       ASSERT_EQ(test::run_vkvol(with(base, {"-o", dir.file("single.exr")})).exit_code, 0);
       for (const auto& [ranks, bricks] :
