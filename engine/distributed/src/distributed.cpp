@@ -151,7 +151,7 @@ Result<Image> render_distributed(Engine& engine, MPI_Comm comm, const BrickGrid&
     frame.light_from_history = true;
   }
   RenderStats eye_stats;
-  auto eye = engine.render_brick(tf, camera, lights, s, frame, nullptr, &eye_stats);
+  auto eye = engine.render_brick(tf, camera, lights, s, frame, &eye_stats);
   VKVOL_TRY(agree_on(comm, status_of(eye)));
   local.brick.gpu_ms += eye_stats.gpu_ms;
   local.brick.host_ms += eye_stats.host_ms;

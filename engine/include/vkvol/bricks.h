@@ -7,7 +7,8 @@
 //     box (owned_box). All bricks interpolate the same polygons, so each sample of the
 //     single-process render is taken by exactly one brick, on a shared face too.
 //   - A brick stores its voxels and a ghost layer around them (ghost_voxels), so its trilinear
-//     samples, and its gradients where surfaces are shaded, equal the whole volume's.
+//     samples, its gradients where surfaces are shaded and its pre-integrated slabs equal the
+//     whole volume's.
 //   - The eye images are premultiplied RGBA over transparent black, composited front to back
 //     with "over" (eye_order); the background goes under once, after compositing.
 //   - Half-angle shadows: the light reaching a brick is the product of the transmittance maps of
@@ -143,9 +144,9 @@ void add_background(Image& image, glm::dvec4 background);
 // One device, many bricks: renders `volume` split into `counts` bricks, uploading one brick at a
 // time, and composites them; Engine::render's image of the whole volume up to float
 // reassociation. Half-angle: two frames per brick, its light history in the light's order, then
-// its eye passes lit from the histories' sum (32f precision; the history holds a light buffer
-// per slice). Leaves the engine's volume holding the last brick (set_volume before the next
-// render). View-aligned and half-angle slicing.
+// its eye passes lit from the histories' sum (32f precision; a history holds the light buffer
+// over the brick's window for every slice that meets it). Leaves the engine's volume holding the
+// last brick (set_volume before the next render). View-aligned and half-angle slicing.
 Result<Image> render_bricked(Engine& engine, const VolumeView& volume, glm::ivec3 counts, const TransferFunction& tf,
                              const Camera& camera, std::span<const Light> lights, const RenderSettings& settings,
                              RenderStats* stats = nullptr);

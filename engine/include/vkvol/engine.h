@@ -115,16 +115,13 @@ class Engine {
 
   // A brick of a larger volume (vkvol/bricks.h): the current volume holds the brick's stored
   // voxels; the frame is planned for `brick.whole` and keeps the brick's samples. The image is
-  // premultiplied RGBA over transparent black (no background), for compositing. With `light_out`
-  // a half-angle frame draws the last slice's light pass too and returns the light leaving the
-  // brick: brick.light_in (or 1) times the brick's transmittance. View-aligned and half-angle;
-  // no replay, early termination or tight bounds (each would differ per brick).
+  // premultiplied RGBA over transparent black (no background), for compositing. View-aligned and
+  // half-angle; no replay, early termination or tight bounds (each would differ per brick).
   Result<Image> render_brick(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
-                             const RenderSettings& settings, const BrickFrame& brick, LightMap* light_out = nullptr,
-                             RenderStats* stats = nullptr);
-  // Half-angle: the brick's light passes alone, returning the light leaving it as render_brick's
-  // light_out does (with light_in empty: the brick's own transmittance map). With `history`, the
-  // brick's light history too (vkvol/bricks.h; 32f precision).
+                             const RenderSettings& settings, const BrickFrame& brick, RenderStats* stats = nullptr);
+  // Half-angle: the brick's light passes alone (every slice's), returning the light leaving the
+  // brick, brick.light_in (or 1) times its transmittance (with light_in empty: the brick's own
+  // transmittance map). With `history`, the brick's light history too (vkvol/bricks.h; 32f).
   Result<LightMap> brick_light(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
                                const RenderSettings& settings, const BrickFrame& brick,
                                LightHistory* history = nullptr, RenderStats* stats = nullptr);

@@ -89,7 +89,7 @@ Result<Image> render_bricked(Engine& engine, const VolumeView& volume, glm::ivec
       frame.light_from_history = true;
     }
     RenderStats s;
-    VKVOL_ASSIGN(images[k], engine.render_brick(tf, camera, lights, s32, frame, nullptr, &s));
+    VKVOL_ASSIGN(images[k], engine.render_brick(tf, camera, lights, s32, frame, &s));
     count(s);
   }
   const std::vector<int> front_to_back = eye_order(grid, owned, camera);

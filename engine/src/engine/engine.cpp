@@ -312,12 +312,11 @@ Result<void> Engine::render(const TransferFunction& tf, const Camera& camera, st
 }
 
 Result<Image> Engine::render_brick(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
-                                   const RenderSettings& settings, const BrickFrame& brick, LightMap* light_out,
-                                   RenderStats* stats) {
+                                   const RenderSettings& settings, const BrickFrame& brick, RenderStats* stats) {
   if (!impl_) return moved_from("render_brick");
   std::lock_guard lock(impl_->mutex);
   Image image;
-  const Impl::BrickPass pass{brick, false, light_out};
+  const Impl::BrickPass pass{brick, false, nullptr};
   // Transparent black under the brick: the background goes under the composited image once.
   VKVOL_TRY(impl_->render(
       tf, camera, lights, settings, stats,
@@ -538,7 +537,6 @@ Result<FrameReplay::Results> Engine::Impl::record_frame(const TransferFunction& 
                                                   double(settings.width) / double(settings.height));
   VKVOL_TRY(eye.ensure(*ctx, settings.width, settings.height, render::eye_format(settings.precision)));
   VKVOL_ASSIGN(plan::FramePlan plan, make_plan(tf, baked, camera, matrices, lights, chosen, brick));
-  plan.light_to_end = brick && brick->light_out;
   plan.record_history = brick && brick->history_out;
   plan.light_from_history = brick && brick->frame.light_from_history;
   if (brick && (brick->light_out || plan.light_from_history) && plan.technique != Technique::HalfAngle)

@@ -118,12 +118,9 @@ struct FramePlan {
   // Half-angle: the slices that meet the brick (grown by the light passes' margin), first and
   // count: the layers of its light history; brick_light_rect is the history's texels.
   int brick_first_slice = 0, brick_slice_count = 0;
-  // Half-angle slicing of a brick: only the light passes, every slice's, so the light buffer ends
-  // holding the brick's whole attenuation (its transmittance map, vkvol/bricks.h).
+  // Half-angle slicing of a brick: only the light passes, the last slice's too, so the light
+  // buffer ends holding the light leaving the brick (its transmittance map, vkvol/bricks.h).
   bool light_only = false;
-  // Half-angle: the last slice's light pass is drawn too, so the light buffer ends holding the
-  // light that leaves the volume (a brick's light for the bricks behind it).
-  bool light_to_end = false;
   // A brick's light history (vkvol/bricks.h): a light-only frame records, before every slice's
   // light pass, the light at the texels that pass takes; an eye frame reads its light from the
   // history instead and draws no light passes.

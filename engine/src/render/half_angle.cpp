@@ -225,7 +225,7 @@ Result<void> HalfAngle::record(Frame& frame, const plan::FramePlan& plan) {
     }
     // Nothing reads the light buffer after the last slice, except a brick's transmittance map;
     // an eye frame lit from the history draws no light passes.
-    if (i + 1 == n && !plan.light_only && !plan.light_to_end) break;
+    if (i + 1 == n && !plan.light_only) break;
     if (!plan.light_passes || light_slices.count[i] == 0 || plan.light_from_history) continue;
     // Light pass: slice i attenuates the light for the slices behind it.
     vk::BarrierBatch to_light;
