@@ -94,7 +94,6 @@ Result<void> HalfAngle::record(Frame& frame, const plan::FramePlan& plan) {
 
   // A brick's light history: recorded by a light-only frame, read by an eye frame (which then
   // draws no light passes); otherwise a stand-in fills its binding.
-  const std::size_t n_slices = plan.half_angle.offsets.size();
   const plan::ResourceNeed& light_need = *plan.resource(plan::Resource::LightBuffer);
   const slicing::PixelRect& window = plan.brick_light_rect;
   if (plan.record_history) {
