@@ -157,9 +157,10 @@ TEST(Distributed, FailingRankEndsTheJobWithOneLineAndNoOutput) {
 TEST(Distributed, KilledRankEndsTheJobWithNoOutput) {
   test::TempDir dir;
   const std::string out = dir.file("d.exr");
-  // A render long enough to be killed in (seconds on two cores); rank 1 is killed once running.
-  const Args slow = {"render", "--volume", "demo:cloud?n=96", "--size", "512x512", "--slices", "2048",
-                     "--technique", "half-angle", "--distributed", "--quiet", "-o", out};
+  // A render long enough to be killed in (about ten seconds on two cores); the newest rank is
+  // killed three seconds in.
+  const Args slow = {"render", "--volume", "demo:cloud?n=96", "--size", "1024x1024", "--slices", "4096",
+                     "--technique", "view-aligned", "--distributed", "--quiet", "-o", out};
   const std::string script = "{ (" + mpirun(2) + " " + command_line(slow) + "; echo \"rc=$?\") & sleep 3; " +
                              "pkill -9 -n -f -- '--distributed --quiet -o " + out + "'; wait; }";
   const auto r = test::run_command(script);
