@@ -11,6 +11,7 @@
 #include "plan_report.h"
 #include "render_command.h"
 #include "vkvol/engine.h"
+#include "vkvol/histogram.h"
 #include "vkvol/image.h"
 #include "vkvol/scene.h"
 #include "vkvol/volume_io.h"
@@ -77,90 +78,97 @@ int render_distributed_job(const RenderOptions& given) {
     return fail(std::string("--distributed renders view-aligned or half-angle slicing, not ") + to_string(technique),
                 kExitUsage);
 
-  // With the transfer function given, each rank reads only its brick, and what the scene needs of
-  // the whole volume (value range, visible box) is reduced over the ranks; a transfer function
-  // from the data needs the whole histogram, so then every rank loads the whole volume.
+  // Each rank reads only its brick; what the scene needs of the whole volume (value range,
+  // histogram, visible box) is reduced over the ranks.
   LoadedScene loaded;
-  Volume whole_volume;  // only when the histogram is needed
   VolumeView brick_voxels;
   BrickGrid grid;
   WholeVolume whole;
   glm::ivec3 counts(1);
-  const auto choose_counts = [&](glm::ivec3 dims) -> Result<void> {
+  // The ghost layer before the transfer function is known (it may come from the histogram):
+  // as for one with surfaces, which needs the most.
+  TransferFunction ghost_tf = read.transfer_function.value_or(TransferFunction{});
+  if (read.surface) ghost_tf.surface = *read.surface;
+  if (!read.transfer_function) ghost_tf.surface.weight = 1.0;
+  LoadOptions load = read.load;
+  load.region = [&](glm::ivec3 dims) -> Result<VoxelRegion> {
     counts = o.bricks.value_or(brick_counts_for(size, dims));
     if (counts.x * counts.y * counts.z != size)
       return make_error(ErrorCode::InvalidArgument,
                         "--bricks " + std::to_string(counts.x) + "," + std::to_string(counts.y) + "," +
                             std::to_string(counts.z) + " makes " + std::to_string(counts.x * counts.y * counts.z) +
                             " bricks for " + std::to_string(size) + " ranks: one brick per rank");
-    return {};
+    // The spacing is not known yet: the slab reach in voxels is taken for cubic voxels.
+    VKVOL_ASSIGN(grid, split_volume(dims, counts, ghost_voxels(ghost_tf, read.render, dims, glm::dvec3(1.0))));
+    const Brick& b = grid.bricks[std::size_t(rank)];
+    return VoxelRegion{b.stored_first, b.stored_end};
   };
-  if (scene_needs_histogram(read)) {
-    if (const auto failed = load_scene_volume(o, read, loaded)) return *failed;
-    whole_volume = std::move(loaded.volume);
-    if (auto r = choose_counts(whole_volume.dims()); !r.ok()) return fail(r.error(), kExitUsage);
-    auto split = split_volume(whole_volume.dims(), counts,
-                              ghost_voxels(loaded.resolved.tf, loaded.scene.render, whole_volume.dims(),
-                                           whole_volume.spacing()));
-    if (!split.ok()) return fail(split.error(), kExitUsage);
-    grid = std::move(split).value();
-    whole = describe_whole(whole_volume);
-    brick_voxels = brick_view(whole_volume, grid.bricks[std::size_t(rank)]);
-  } else {
-    TransferFunction given = *read.transfer_function;
-    if (read.surface) given.surface = *read.surface;
-    LoadOptions load = read.load;
-    load.region = [&](glm::ivec3 dims) -> Result<VoxelRegion> {
-      VKVOL_TRY(choose_counts(dims));
-      // The spacing is not known yet: the slab reach in voxels is taken for cubic voxels.
-      VKVOL_ASSIGN(grid, split_volume(dims, counts, ghost_voxels(given, read.render, dims, glm::dvec3(1.0))));
-      const Brick& b = grid.bricks[std::size_t(rank)];
-      return VoxelRegion{b.stored_first, b.stored_end};
-    };
-    auto brick = load_volume(read.volume, load);
-    if (auto r = agree_on(MPI_COMM_WORLD, brick.ok() ? Result<void>{} : Result<void>(brick.error())); !r.ok())
-      return fail(r.error());
-    loaded.volume = std::move(brick).value();
-    const Brick& mine = grid.bricks[std::size_t(rank)];
-    whole.dims = grid.dims;
-    whole.spacing = loaded.volume.spacing();
-    whole.origin = loaded.volume.origin() - glm::dvec3(mine.stored_first) * whole.spacing;
-    whole.bounds = {whole.origin, whole.origin + glm::dvec3(grid.dims - 1) * whole.spacing};
-    const WholeVolume part = describe_whole(loaded.volume);
-    MPI_Allreduce(&part.value_min, &whole.value_min, 1, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
-    MPI_Allreduce(&part.value_max, &whole.value_max, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
-    if (!o.quiet) {
-      const glm::ivec3 d = loaded.volume.dims();
-      std::cerr << "vkvol: loaded " << read.volume << " as " << counts.x << "x" << counts.y << "x" << counts.z
-                << " bricks of " << grid.dims.x << "x" << grid.dims.y << "x" << grid.dims.z << ", rank 0's "
-                << d.x << "x" << d.y << "x" << d.z << "\n";
-    }
-    VolumeFacts facts;
-    facts.bounds = whole.bounds;
-    facts.origin = whole.origin;
-    facts.spacing = whole.spacing;
-    facts.anatomy = loaded.volume.anatomy;
-    // The union of the bricks' visible parts, with the table baked over the whole range: the box
-    // one process finds in the whole volume (every visible voxel is in some brick).
-    facts.visible_bounds = [&](const TransferFunction& tf) {
-      const std::optional<Box> seen = visible_part(loaded.volume, tf, whole.value_min, whole.value_max);
-      const double lo[3] = {seen ? seen->min.x : INFINITY, seen ? seen->min.y : INFINITY, seen ? seen->min.z : INFINITY};
-      const double hi[3] = {seen ? seen->max.x : -INFINITY, seen ? seen->max.y : -INFINITY,
-                            seen ? seen->max.z : -INFINITY};
-      double all_lo[3], all_hi[3];
-      MPI_Allreduce(lo, all_lo, 3, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
-      MPI_Allreduce(hi, all_hi, 3, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
-      if (!(all_lo[0] <= all_hi[0])) return whole.bounds;  // nothing visible anywhere
-      return Box{{all_lo[0], all_lo[1], all_lo[2]}, {all_hi[0], all_hi[1], all_hi[2]}};
-    };
-    auto resolved = resolve_scene(read, facts);
-    if (!resolved.ok()) return fail(resolved.error());
-    loaded.resolved = std::move(resolved).value();
-    loaded.scene = read;
-    loaded.scene.lights = loaded.resolved.lights;
-    loaded.scene.render = loaded.resolved.settings;
-    brick_voxels = loaded.volume;
+  auto brick = load_volume(read.volume, load);
+  if (auto r = agree_on(MPI_COMM_WORLD, brick.ok() ? Result<void>{} : Result<void>(brick.error())); !r.ok())
+    return fail(r.error(), r.error().code == ErrorCode::InvalidArgument ? kExitUsage : kExitFailure);
+  loaded.volume = std::move(brick).value();
+  const Brick& mine = grid.bricks[std::size_t(rank)];
+  whole.dims = grid.dims;
+  whole.spacing = loaded.volume.spacing();
+  whole.origin = loaded.volume.origin() - glm::dvec3(mine.stored_first) * whole.spacing;
+  whole.bounds = {whole.origin, whole.origin + glm::dvec3(grid.dims - 1) * whole.spacing};
+  const WholeVolume part = describe_whole(loaded.volume);
+  MPI_Allreduce(&part.value_min, &whole.value_min, 1, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
+  MPI_Allreduce(&part.value_max, &whole.value_max, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  if (!o.quiet) {
+    const glm::ivec3 d = loaded.volume.dims();
+    std::cerr << "vkvol: loaded " << read.volume << " as " << counts.x << "x" << counts.y << "x" << counts.z
+              << " bricks of " << grid.dims.x << "x" << grid.dims.y << "x" << grid.dims.z << ", rank 0's " << d.x
+              << "x" << d.y << "x" << d.z << "\n";
   }
+  VolumeFacts facts;
+  facts.bounds = whole.bounds;
+  facts.origin = whole.origin;
+  facts.spacing = whole.spacing;
+  facts.anatomy = loaded.volume.anatomy;
+  // The histogram of the whole volume from every rank's own voxels (ghosts excluded: each voxel
+  // counted once), combined pass by pass.
+  Histogram histogram;
+  if (scene_needs_histogram(read)) {
+    Brick own;  // this brick's voxels within its stored ones
+    for (int a = 0; a < 3; ++a) {
+      const bool last = mine.index[a] + 1 == grid.counts[a];
+      own.stored_first[a] = mine.first[a] - mine.stored_first[a];
+      own.stored_end[a] = (last ? grid.dims[a] : mine.end[a]) - mine.stored_first[a];
+    }
+    Histogram::Combine combine;
+    combine.doubles = [](std::span<double> v, Histogram::CombineOp op) {
+      MPI_Allreduce(MPI_IN_PLACE, v.data(), int(v.size()), MPI_DOUBLE,
+                    op == Histogram::CombineOp::Sum ? MPI_SUM : op == Histogram::CombineOp::Min ? MPI_MIN : MPI_MAX,
+                    MPI_COMM_WORLD);
+    };
+    combine.sum_counts = [](std::span<std::uint64_t> v) {
+      MPI_Allreduce(MPI_IN_PLACE, v.data(), int(v.size()), MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
+    };
+    histogram = Histogram::of_parts(brick_view(loaded.volume, own), combine);
+    facts.histogram = &histogram;
+  }
+  // The union of the bricks' visible parts, with the table baked over the whole range: the box
+  // one process finds in the whole volume (every visible voxel is in some brick).
+  facts.visible_bounds = [&](const TransferFunction& tf) {
+    const std::optional<Box> seen = visible_part(loaded.volume, tf, whole.value_min, whole.value_max);
+    const double lo[3] = {seen ? seen->min.x : INFINITY, seen ? seen->min.y : INFINITY, seen ? seen->min.z : INFINITY};
+    const double hi[3] = {seen ? seen->max.x : -INFINITY, seen ? seen->max.y : -INFINITY,
+                          seen ? seen->max.z : -INFINITY};
+    double all_lo[3], all_hi[3];
+    MPI_Allreduce(lo, all_lo, 3, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
+    MPI_Allreduce(hi, all_hi, 3, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+    if (!(all_lo[0] <= all_hi[0])) return whole.bounds;  // nothing visible anywhere
+    return Box{{all_lo[0], all_lo[1], all_lo[2]}, {all_hi[0], all_hi[1], all_hi[2]}};
+  };
+  auto resolved = resolve_scene(read, facts);
+  if (!resolved.ok()) return fail(resolved.error());
+  loaded.resolved = std::move(resolved).value();
+  if (!o.quiet) std::cerr << "vkvol: transfer function: " << loaded.resolved.tf_source << "\n";
+  loaded.scene = read;
+  loaded.scene.lights = loaded.resolved.lights;
+  loaded.scene.render = loaded.resolved.settings;
+  brick_voxels = loaded.volume;
   const TransferFunction& tf = loaded.resolved.tf;
   const RenderSettings& settings = loaded.scene.render;
 
@@ -177,18 +185,18 @@ int render_distributed_job(const RenderOptions& given) {
                                   loaded.scene.lights, settings, *compositor, &stats);
   if (!image.ok()) return fail(image.error());
   if (o.validate) {
-    const std::uint64_t mine = engine->validation_message_count();
+    const std::uint64_t messages = engine->validation_message_count();
     std::uint64_t all = 0;
-    MPI_Allreduce(&mine, &all, 1, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
+    MPI_Allreduce(&messages, &all, 1, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
     if (all > 0) return fail(std::to_string(all) + " validation message(s) across the ranks; no image written", kExitFailure);
   }
 
   // What the job cost, the largest over the ranks.
-  const std::uint64_t mine[5] = {peak_rss_bytes(), stats.brick.device_bytes,
+  const std::uint64_t costs[5] = {peak_rss_bytes(), stats.brick.device_bytes,
                                  stats.composite.bytes_sent + stats.composite.bytes_received, stats.history_bytes,
                                  stats.history_bytes_exchanged};
   std::uint64_t most[5] = {0, 0, 0, 0, 0};
-  MPI_Reduce(mine, most, 5, MPI_UINT64_T, MPI_MAX, 0, MPI_COMM_WORLD);
+  MPI_Reduce(costs, most, 5, MPI_UINT64_T, MPI_MAX, 0, MPI_COMM_WORLD);
   double composite_ms = stats.composite.ms, slowest_composite = 0.0;
   MPI_Reduce(&composite_ms, &slowest_composite, 1, MPI_DOUBLE, MPI_MAX, 0, MPI_COMM_WORLD);
   int written = 1;

@@ -127,16 +127,31 @@ TEST(Distributed, RanksReadOnlyTheirBricks) {
   test::write_bytes(dir.file("tf.json"),
                    R"({"points": [{"value": 0.0, "color": [1, 0.8, 0.6], "alpha": 0.0},)"
                    R"( {"value": 0.4, "color": [1, 0.7, 0.5], "alpha": 0.7}, {"value": 2.0, "color": [0.9, 0.9, 1], "alpha": 1}]})");
-  for (const std::string technique : {"view-aligned", "half-angle"}) {
-    const Args base = {"render", "--volume", dir.file("v.raw"), "--raw-dims", "30,30,30", "--raw-type", "float32",
-                       "--tf", dir.file("tf.json"), "--technique", technique, "--size", "64x64", "--slices", "64",
-                       "--precision", "32f", "--termination-opacity", "1", "--exr-float", "--light-dir", "0.2,-1,0.3"};
-    ASSERT_EQ(test::run_vkvol(with(base, {"--quiet", "-o", dir.file("single.exr")})).exit_code, 0);
-    const auto r = test::run_command(mpirun(4) + " " + command_line(with(base, {"--distributed", "-o", dir.file("d.exr")})));
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_NE(r.err.find("as 2x2x1 bricks of 30x30x30, rank 0's 17x17x30"), std::string::npos) << r.err;
-    EXPECT_LT(relative_rmse(dir.file("d.exr"), dir.file("single.exr")), 1e-5) << technique;
-  }
+  // With the transfer function given, and with the default one from the histogram (combined
+  // over the ranks pass by pass: the same transfer function as one process finds).
+  for (const bool given : {true, false})
+    for (const std::string technique : {"view-aligned", "half-angle"}) {
+      Args base = {"render", "--volume", dir.file("v.raw"), "--raw-dims", "30,30,30", "--raw-type", "float32",
+                   "--technique", technique, "--size", "64x64", "--slices", "64", "--precision", "32f",
+                   "--termination-opacity", "1", "--exr-float", "--light-dir", "0.2,-1,0.3"};
+      if (given) base = with(base, {"--tf", dir.file("tf.json")});
+      const auto single = test::run_vkvol(with(base, {"-o", dir.file("single.exr")}));
+      ASSERT_EQ(single.exit_code, 0) << single.err;
+      const auto r =
+          test::run_command(mpirun(4) + " " + command_line(with(base, {"--distributed", "-o", dir.file("d.exr")})));
+      ASSERT_EQ(r.exit_code, 0) << r.err;
+      // Rank 0 holds its brick, not the volume: 15 voxels across, a ghost voxel for trilinear
+      // samples, one for a slab's reach, and one more where the transfer function (not known
+      // before the histogram) might shade surfaces.
+      const bool surfaces_possible = !given && technique == "half-angle";
+      EXPECT_NE(r.err.find(std::string("as 2x2x1 bricks of 30x30x30, rank 0's ") +
+                           (surfaces_possible ? "18x18x30" : "17x17x30")),
+                std::string::npos)
+          << r.err;
+      const auto tf_line = [](const std::string& err) { return err.substr(err.find("transfer function:")); };
+      if (!given) EXPECT_EQ(tf_line(r.err).substr(0, 120), tf_line(single.err).substr(0, 120));
+      EXPECT_LT(relative_rmse(dir.file("d.exr"), dir.file("single.exr")), 1e-5) << technique << " " << given;
+    }
 }
 
 TEST(Distributed, FailingRankEndsTheJobWithOneLineAndNoOutput) {

@@ -8,6 +8,8 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <span>
 #include <vector>
 
 namespace vkvol {
@@ -35,6 +37,18 @@ class Histogram {
   // an empty histogram.
   static Histogram of(const VolumeView& view);
 
+  // The histogram of a volume no process holds whole (vkvol/distributed.h): each process passes
+  // the voxels it owns (every voxel on exactly one process), and `combine` merges each pass's
+  // partial results over all of them in place (an MPI_Allreduce), so every process gets
+  // Histogram::of of the whole volume (its mean and spread up to rounding). Collective: every
+  // process calls it with the same element type.
+  enum class CombineOp { Min, Max, Sum };
+  struct Combine {
+    std::function<void(std::span<double> values, CombineOp op)> doubles;
+    std::function<void(std::span<std::uint64_t> values)> sum_counts;
+  };
+  static Histogram of_parts(const VolumeView& owned, const Combine& combine);
+
   double value_min() const { return min_; }
   double value_max() const { return max_; }
   bool integer_valued() const { return integer_; }
@@ -61,7 +75,7 @@ class Histogram {
 
  private:
   template <class ForEachValue>
-  static Histogram build(bool integer, const ForEachValue& for_each_value);
+  static Histogram build(bool integer, const ForEachValue& for_each_value, const Combine* combine = nullptr);
 
   double min_ = 0.0, max_ = 0.0, mean_ = 0.0, stddev_ = 0.0;
   double low_ = 0.0, high_ = 1.0;

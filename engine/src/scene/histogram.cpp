@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "vkvol/volume.h"
 
@@ -40,13 +41,17 @@ Histogram Histogram::of(const Volume& volume) {
   return build(volume.type() != VoxelType::Float32, [&](const auto& f) { volume.for_each_value(f); });
 }
 
+namespace {
+
+bool integer_type(ElementType t) { return t != ElementType::Float16 && t != ElementType::Float32 && t != ElementType::Float64; }
+
+}  // namespace
+
 Histogram Histogram::of(const VolumeView& view) {
   if (!view.validate().ok()) return build(false, [](const auto&) {});
   const VoxelRows rows(view);
-  const bool integer = view.type != ElementType::Float16 && view.type != ElementType::Float32 &&
-                       view.type != ElementType::Float64;
   std::vector<double> row(std::size_t(view.dims.x));
-  return build(integer, [&](const auto& f) {
+  return build(integer_type(view.type), [&](const auto& f) {
     for (int k = 0; k < view.dims.z; ++k)
       for (int j = 0; j < view.dims.y; ++j) {
         rows.read(j, k, row.data());
@@ -55,23 +60,64 @@ Histogram Histogram::of(const VolumeView& view) {
   });
 }
 
+Histogram Histogram::of_parts(const VolumeView& owned, const Combine& combine) {
+  // An invalid part still takes part in every pass, with no values.
+  std::optional<VoxelRows> rows;
+  if (owned.validate().ok()) rows.emplace(owned);
+  std::vector<double> row(std::size_t(rows ? owned.dims.x : 0));
+  return build(
+      integer_type(owned.type),
+      [&](const auto& f) {
+        if (!rows) return;
+        for (int k = 0; k < owned.dims.z; ++k)
+          for (int j = 0; j < owned.dims.y; ++j) {
+            rows->read(j, k, row.data());
+            for (double v : row) f(v);
+          }
+      },
+      &combine);
+}
+
 template <class ForEachValue>
-Histogram Histogram::build(bool integer, const ForEachValue& for_each_value) {
+Histogram Histogram::build(bool integer, const ForEachValue& for_each_value, const Combine* combine) {
   Histogram h;
   h.integer_ = integer;
   // Range, mean and spread in one pass (shifted by the first value against cancellation).
   double lo = INFINITY, hi = -INFINITY, shift = NAN, sum = 0.0, sum_sq = 0.0;
   std::uint64_t n = 0;
-  for_each_value([&](double v) {
-    if (!std::isfinite(v)) return;
-    if (std::isnan(shift)) shift = v;
-    lo = std::min(lo, v);
-    hi = std::max(hi, v);
-    const double d = v - shift;
-    sum += d;
-    sum_sq += d * d;
-    ++n;
-  });
+  if (combine) {
+    // Parts: the range first, then the sums shifted by the common minimum.
+    for_each_value([&](double v) {
+      if (!std::isfinite(v)) return;
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+      ++n;
+    });
+    double range[2] = {lo, -hi};
+    combine->doubles(range, CombineOp::Min);
+    lo = range[0], hi = -range[1];
+    combine->sum_counts({&n, 1});
+    shift = std::isfinite(lo) ? lo : 0.0;
+    for_each_value([&](double v) {
+      if (!std::isfinite(v)) return;
+      sum += v - shift;
+      sum_sq += (v - shift) * (v - shift);
+    });
+    double sums[2] = {sum, sum_sq};
+    combine->doubles(sums, CombineOp::Sum);
+    sum = sums[0], sum_sq = sums[1];
+  } else {
+    for_each_value([&](double v) {
+      if (!std::isfinite(v)) return;
+      if (std::isnan(shift)) shift = v;
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+      const double d = v - shift;
+      sum += d;
+      sum_sq += d * d;
+      ++n;
+    });
+  }
   h.total_ = n;
   if (n == 0) {
     h.counts_.assign(1, 0);
@@ -111,6 +157,12 @@ Histogram Histogram::build(bool integer, const ForEachValue& for_each_value) {
         ++h.counts_[std::size_t(b)];
       }
     });
+    if (combine) {
+      combine->sum_counts(h.counts_);
+      std::uint64_t outside[2] = {h.below_, h.above_};
+      combine->sum_counts(outside);
+      h.below_ = outside[0], h.above_ = outside[1];
+    }
     // Narrow to the bins holding the central 99.9 % when it covers too few of them (integer
     // data already one bin per value cannot gain resolution).
     if (h.integer_ && h.bin_width() <= 1.0) break;
