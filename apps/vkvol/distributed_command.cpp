@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <iostream>
 #include <string>
 
@@ -152,9 +153,9 @@ int render_distributed_job(const RenderOptions& given) {
   // one process finds in the whole volume (every visible voxel is in some brick).
   facts.visible_bounds = [&](const TransferFunction& tf) {
     const std::optional<Box> seen = visible_part(loaded.volume, tf, whole.value_min, whole.value_max);
-    const double lo[3] = {seen ? seen->min.x : INFINITY, seen ? seen->min.y : INFINITY, seen ? seen->min.z : INFINITY};
-    const double hi[3] = {seen ? seen->max.x : -INFINITY, seen ? seen->max.y : -INFINITY,
-                          seen ? seen->max.z : -INFINITY};
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    const glm::dvec3 l = seen ? seen->min : glm::dvec3(inf), h = seen ? seen->max : glm::dvec3(-inf);
+    const double lo[3] = {l.x, l.y, l.z}, hi[3] = {h.x, h.y, h.z};
     double all_lo[3], all_hi[3];
     MPI_Allreduce(lo, all_lo, 3, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
     MPI_Allreduce(hi, all_hi, 3, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
@@ -199,10 +200,17 @@ int render_distributed_job(const RenderOptions& given) {
   MPI_Reduce(costs, most, 5, MPI_UINT64_T, MPI_MAX, 0, MPI_COMM_WORLD);
   double composite_ms = stats.composite.ms, slowest_composite = 0.0;
   MPI_Reduce(&composite_ms, &slowest_composite, 1, MPI_DOUBLE, MPI_MAX, 0, MPI_COMM_WORLD);
+  // Rank 0 writes; the others wait for it, so no rank leaves while another is in a collective.
   int written = 1;
+  Result<void> write;
   if (rank == 0) {
     const ExrPixelType exr_type = loaded.scene.exr_float ? ExrPixelType::Float : ExrPixelType::Half;
-    if (auto r = write_images(outputs, *image, exr_type); !r.ok()) return fail(r.error());
+    write = write_images(outputs, *image, exr_type);
+    written = write.ok() ? 1 : 0;
+  }
+  MPI_Bcast(&written, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  if (!written) return rank == 0 ? fail(write.error()) : kExitFailure;
+  if (rank == 0) {
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     if (!o.quiet)
       std::cerr << "vkvol: rendered " << settings.width << "x" << settings.height << ", " << settings.slices
@@ -216,7 +224,6 @@ int render_distributed_job(const RenderOptions& given) {
                 << "; peak memory per rank at most " << bytes_text(most[0]) << " (host), " << bytes_text(most[1])
                 << " (device)\n";
   }
-  MPI_Bcast(&written, 1, MPI_INT, 0, MPI_COMM_WORLD);
   return kExitOk;
 }
 
