@@ -169,6 +169,15 @@ TEST(Distributed, FailingRankEndsTheJobWithOneLineAndNoOutput) {
   EXPECT_EQ(lines, 1u) << r.err;
 }
 
+// Rank 0 cannot write: every rank learns it and the job ends (under a minute, not a hang).
+TEST(Distributed, FailedWriteEndsEveryRank) {
+  const auto r = test::run_command("timeout 60 " + mpirun(2) + " " +
+                                   command_line(with(scene("view-aligned"), {"--distributed", "-o", "/proc/no.exr"})));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.exit_code, 124) << "the job hung";
+  EXPECT_NE(r.err.find("vkvol: error: cannot write /proc/no.exr"), std::string::npos) << r.err;
+}
+
 TEST(Distributed, KilledRankEndsTheJobWithNoOutput) {
   test::TempDir dir;
   const std::string out = dir.file("d.exr");
