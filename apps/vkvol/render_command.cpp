@@ -387,8 +387,22 @@ int render(const RenderOptions& o) {
     if (bricks && verbose)
       std::cerr << "vkvol: " << bricks->x << "x" << bricks->y << "x" << bricks->z << " bricks of at most " << limit
                 << " voxels a side, rendered in turn\n";
-    if (!bricks)
-      if (auto r = engine->set_volume(volume); !r.ok()) return fail(r.error());
+    if (bricks) {
+      // Bricks draw view-aligned or half-angle slicing and are planned per brick: refused before
+      // anything asks the engine for the whole volume's plan.
+      const std::string who =
+          o.bricks ? std::string("--bricks: bricks")
+                   : "the volume exceeds " +
+                         (o.texture_limit ? "--texture-limit " + std::to_string(limit)
+                                          : "the device's 3D image limit (" + std::to_string(limit) + ")") +
+                         " and is split into bricks, which";
+      const int code = o.bricks ? kExitUsage : kExitFailure;
+      if (settings.technique != Technique::ViewAligned && settings.technique != Technique::HalfAngle)
+        return fail(who + " render view-aligned or half-angle slicing, not " + to_string(settings.technique), code);
+      if (o.error_target || o.explain) return fail(who + " exclude --error and --explain", code);
+    } else if (auto r = engine->set_volume(volume); !r.ok()) {
+      return fail(r.error());
+    }
     EngineTuning tuning;
     tuning.prune = !o.no_prune;
     set_tuning(*engine, tuning);

@@ -64,6 +64,22 @@ TEST(Bricks, VolumeOverTheTextureLimitIsBricked) {
   EXPECT_LT(relative_rmse(dir.file("limited.exr"), dir.file("whole.exr")), 1e-5);
 }
 
+// Translucency is not drawn in bricks: asked for, or forced by the texture limit, it is one line,
+// before anything renders, and no file.
+TEST(Bricks, TranslucencyIsRefusedInOneLine) {
+  test::TempDir dir;
+  const Args translucent = with(scene("translucent"), {"-o", dir.file("t.exr")});
+  const auto asked = test::run_vkvol(with(translucent, {"--bricks", "2,1,1"}));
+  EXPECT_EQ(asked.exit_code, 2);
+  EXPECT_NE(asked.err.find("bricks render view-aligned or half-angle slicing, not translucent"), std::string::npos)
+      << asked.err;
+  const auto forced = test::run_vkvol(with(translucent, {"--texture-limit", "16"}));
+  EXPECT_EQ(forced.exit_code, 1);
+  EXPECT_NE(forced.err.find("the volume exceeds --texture-limit 16 and is split into bricks"), std::string::npos)
+      << forced.err;
+  EXPECT_FALSE(fs::exists(dir.file("t.exr")));
+}
+
 // Half-angle across bricks, lights along the faces and past the 90° flip included.
 TEST(Bricks, OneProcessHalfAngleEqualsTheWholeRender) {
   test::TempDir dir;

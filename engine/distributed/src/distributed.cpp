@@ -31,7 +31,12 @@ Window overlap(const Window& a, const Window& b) {
   return {std::max(a.x0, b.x0), std::max(a.y0, b.y0), std::min(a.x1, b.x1),
           std::min(a.y1, b.y1), std::max(a.s0, b.s0), std::min(a.s1, b.s1)};
 }
-std::size_t texels(const Window& w) { return std::size_t(w.x1 - w.x0) * std::size_t(w.y1 - w.y0) * std::size_t(w.s1 - w.s0); }
+// An empty history over `w` (0 everywhere): add_history into it copies that part of another.
+LightHistory empty_history(const Window& w) {
+  LightHistory h{w.x0, w.y0, w.x1 - w.x0, w.y1 - w.y0, w.s0, w.s1 - w.s0, {}};
+  h.attenuation.assign(std::size_t(h.width) * std::size_t(h.height) * std::size_t(h.layers), 0.0f);
+  return h;
+}
 
 // Adds to this rank's light history what every rank whose window overlaps it recorded there
 // (vkvol/bricks.h: each texel of a slice is one rank's, 0 in the others, so the sum is exact).
@@ -44,33 +49,25 @@ Result<void> add_neighbours_histories(MPI_Comm comm, LightHistory& history, Dist
   const Window mine = window_of(history);
   std::vector<Window> all(static_cast<std::size_t>(size));
   MPI_Allgather(&mine, 6, MPI_INT, all.data(), 6, MPI_INT, comm);
-  std::vector<std::vector<float>> out(static_cast<std::size_t>(size)), in(static_cast<std::size_t>(size));
+  std::vector<LightHistory> out(static_cast<std::size_t>(size)), in(static_cast<std::size_t>(size));
   std::vector<MPI_Request> requests;
   for (int r = 0; r < size; ++r) {
     const Window both = overlap(mine, all[std::size_t(r)]);
     if (r == rank || both.empty()) continue;
-    std::vector<float>& send = out[std::size_t(r)];
-    send.reserve(texels(both));
-    for (int sl = both.s0; sl < both.s1; ++sl)
-      for (int y = both.y0; y < both.y1; ++y)
-        for (int x = both.x0; x < both.x1; ++x) send.push_back(history.attenuation[history.index(x, y, sl)]);
-    in[std::size_t(r)].resize(send.size());
+    LightHistory& send = out[std::size_t(r)] = empty_history(both);
+    add_history(send, history);
+    LightHistory& receive = in[std::size_t(r)] = empty_history(both);
+    const int count = int(send.attenuation.size());
     requests.emplace_back();
-    MPI_Isend(send.data(), int(send.size()), MPI_FLOAT, r, 11, comm, &requests.back());
+    MPI_Isend(send.attenuation.data(), count, MPI_FLOAT, r, 11, comm, &requests.back());
     requests.emplace_back();
-    MPI_Irecv(in[std::size_t(r)].data(), int(send.size()), MPI_FLOAT, r, 11, comm, &requests.back());
-    stats.history_bytes_exchanged += 2 * send.size() * sizeof(float);
+    MPI_Irecv(receive.attenuation.data(), count, MPI_FLOAT, r, 11, comm, &requests.back());
+    stats.history_bytes_exchanged += 2 * std::uint64_t(count) * sizeof(float);
   }
   if (MPI_Waitall(int(requests.size()), requests.data(), MPI_STATUSES_IGNORE) != MPI_SUCCESS)
     return make_error(ErrorCode::Internal, "the light histories' exchange failed");
-  for (int r = 0; r < size; ++r) {
-    const Window both = overlap(mine, all[std::size_t(r)]);
-    if (r == rank || both.empty()) continue;
-    std::size_t i = 0;
-    for (int sl = both.s0; sl < both.s1; ++sl)
-      for (int y = both.y0; y < both.y1; ++y)
-        for (int x = both.x0; x < both.x1; ++x) history.attenuation[history.index(x, y, sl)] += in[std::size_t(r)][i++];
-  }
+  for (const LightHistory& theirs : in)
+    if (!theirs.attenuation.empty()) add_history(history, theirs);
   return {};
 }
 
