@@ -26,6 +26,7 @@ float phase(float cos_theta, float g) {
 }
 
 void main() {
+  if (outside_brick(world)) discard;
   float u = texture(volume_tex, texel).r * params.base.table_map.x + params.base.table_map.y;
   vec4 entry = texture(table_tex, u);
   float sigma = entry.a;

@@ -56,9 +56,9 @@ void main() {
   vec3 p = in_plane_point.xyz / in_plane_point.w;
   float direct = current.a;
   bool crosses = in_plane_sides.x * in_plane_sides.y <= 0.0;
-  if (crosses && all(greaterThanEqual(p, params.grown_box_min.xyz)) && all(lessThanEqual(p, params.grown_box_max.xyz))) {
+  if (light_sample_inside(p, crosses)) {
     vec3 dir = light_direction(p);
-    float u = table_coordinate(p);
+    float u = kLightSamples ? texelFetch(light_samples, ivec3(texel, int(slice.layer.x)), 0).r : table_coordinate(p);
     // (τ_i rgb, σ), or for the physical model (albedo rgb, σ): one fetch either way.
     vec4 extinction = physical ? texture(table_tex, u) : texture(indirect_tex, u);
     float sigma = extinction.a;

@@ -75,9 +75,8 @@ int render_distributed_job(const RenderOptions& given) {
   for (const std::string& output : outputs)
     if (auto r = check_output_path(output); !r.ok()) return fail(r.error(), kExitUsage);
   const Technique technique = read.render.technique;
-  if (technique != Technique::ViewAligned && technique != Technique::HalfAngle)
-    return fail(std::string("--distributed renders view-aligned or half-angle slicing, not ") + to_string(technique),
-                kExitUsage);
+  if (technique == Technique::AxisAligned)
+    return fail("--distributed renders view-aligned, half-angle or translucent slicing, not axis-aligned", kExitUsage);
 
   // Each rank reads only its brick; what the scene needs of the whole volume (value range,
   // histogram, visible box) is reduced over the ranks.

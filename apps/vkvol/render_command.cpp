@@ -388,8 +388,8 @@ int render(const RenderOptions& o) {
       std::cerr << "vkvol: " << bricks->x << "x" << bricks->y << "x" << bricks->z << " bricks of at most " << limit
                 << " voxels a side, rendered in turn\n";
     if (bricks) {
-      // Bricks draw view-aligned or half-angle slicing and are planned per brick: refused before
-      // anything asks the engine for the whole volume's plan.
+      // Bricks draw view-aligned, half-angle or translucent slicing and are planned per brick:
+      // refused before anything asks the engine for the whole volume's plan.
       const std::string who =
           o.bricks ? std::string("--bricks: bricks")
                    : "the volume exceeds " +
@@ -397,8 +397,8 @@ int render(const RenderOptions& o) {
                                           : "the device's 3D image limit (" + std::to_string(limit) + ")") +
                          " and is split into bricks, which";
       const int code = o.bricks ? kExitUsage : kExitFailure;
-      if (settings.technique != Technique::ViewAligned && settings.technique != Technique::HalfAngle)
-        return fail(who + " render view-aligned or half-angle slicing, not " + to_string(settings.technique), code);
+      if (settings.technique == Technique::AxisAligned)
+        return fail(who + " render view-aligned, half-angle or translucent slicing, not axis-aligned", code);
       if (o.error_target || o.explain) return fail(who + " exclude --error and --explain", code);
     } else if (auto r = engine->set_volume(volume); !r.ok()) {
       return fail(r.error());
@@ -422,7 +422,7 @@ int render(const RenderOptions& o) {
       if (verbose) std::cerr << "vkvol: --error " << *o.error_target << ": " << describe(*choice) << "\n";
       if (o.explain) std::cout << "error target: " << describe(*choice) << "\n";
     }
-    if (o.explain || settings.technique == Technique::Translucent) {
+    if (!bricks && (o.explain || settings.technique == Technique::Translucent)) {
       auto plan = engine->plan(tf, camera, scene.lights, settings);
       if (!plan.ok()) return fail(plan.error());
       if (settings.technique == Technique::Translucent && !plan->indirect_light && !plan->surface_shading)

@@ -13,6 +13,17 @@ layout(set = 0, binding = 2, std140) uniform Params { TranslucentParams params; 
 layout(set = 0, binding = 3) uniform sampler2D light_tex;      // current light buffer: 1 − (T_i rgb, T_d)
 layout(set = 0, binding = 4) uniform sampler1D indirect_tex;   // (τ_i rgb, σ)
 layout(set = 0, binding = 5) uniform sampler3D gradient_tex;   // (∇f, |∇f|); bound only with surfaces
+// A brick's frame (vkvol/bricks.h): the transfer-table coordinate of every light-pass sample, each
+// written by the brick that holds it; layer i for slice i. Its light passes read them
+// (kLightSamples) instead of sampling a volume that holds only its own part.
+layout(set = 0, binding = 6) uniform sampler2DArray light_samples;
+layout(constant_id = 6) const bool kLightSamples = false;
+
+// Whether light pass i samples the volume at p: where the texel's ray crosses the plane between
+// the light's near and far planes, inside the grown box.
+bool light_sample_inside(vec3 p, bool crosses) {
+  return crosses && all(greaterThanEqual(p, params.grown_box_min.xyz)) && all(lessThanEqual(p, params.grown_box_max.xyz));
+}
 
 float table_coordinate(vec3 world) {
   vec3 tex = world * params.base.world_to_texel_scale.xyz + params.base.world_to_texel_offset.xyz;

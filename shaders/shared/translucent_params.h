@@ -17,12 +17,13 @@ struct TranslucentParams {
 // The light pass's slice plane, per slice: dot(normal, p) = offset.
 struct LightSlicePush {
   vec4 plane;  // xyz: unit slice axis h; w: offset
+  vec4 layer;  // x: the slice's index, its layer of a brick frame's light samples; yzw unused
 };
 
 VKVOL_GPU_NAMESPACE_END
 
 #ifdef __cplusplus
 static_assert(sizeof(vkvol::gpu::TranslucentParams) == sizeof(vkvol::gpu::HalfAngleParams) + 64 + 3 * 16);
-static_assert(sizeof(vkvol::gpu::LightSlicePush) == 16);
+static_assert(sizeof(vkvol::gpu::LightSlicePush) == 32);
 #endif
 #endif

@@ -64,16 +64,42 @@ TEST(Bricks, VolumeOverTheTextureLimitIsBricked) {
   EXPECT_LT(relative_rmse(dir.file("limited.exr"), dir.file("whole.exr")), 1e-5);
 }
 
-// Translucency is not drawn in bricks: asked for, or forced by the texture limit, it is one line,
-// before anything renders, and no file.
-TEST(Bricks, TranslucencyIsRefusedInOneLine) {
+// Translucency's two indirect models: the wax block's hand-set transport colours and blur
+// (Kniss), and the demo cloud with the physical model; the light across and along brick faces.
+std::vector<Args> translucent_scenes() {
+  const Args common = {"--size", "64x56", "--slices", "80", "--precision", "32f", "--termination-opacity", "1",
+                       "--exr-float", "--quiet"};
+  return {with({"render", std::string(VKVOL_SOURCE_DIR) + "/scenes/wax.json", "--volume", "demo:wax?n=40"}, common),
+          with({"render", "--volume", "demo:cloud?n=40", "--technique", "translucent", "--indirect", "physical"},
+               common)};
+}
+
+// Translucency in bricks: the light passes of every brick run from all bricks' light samples.
+TEST(Bricks, OneProcessTranslucentEqualsTheWholeRender) {
   test::TempDir dir;
-  const Args translucent = with(scene("translucent"), {"-o", dir.file("t.exr")});
-  const auto asked = test::run_vkvol(with(translucent, {"--bricks", "2,1,1"}));
+  for (const Args& scene : translucent_scenes())
+    for (const std::string light : {"0.3,-1,0.2", "1,0,0"}) {
+      const Args lit = with(scene, {"--light-dir", light});
+      ASSERT_EQ(test::run_vkvol(with(lit, {"-o", dir.file("whole.exr")})).exit_code, 0);
+      for (const std::string bricks : {"2,1,1", "2,2,2"}) {
+        const auto r = test::run_vkvol(with(lit, {"--bricks", bricks, "-o", dir.file("b.exr")}));
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+        EXPECT_LT(relative_rmse(dir.file("b.exr"), dir.file("whole.exr")), 1e-5) << scene[1] << " " << light << " " << bricks;
+      }
+    }
+}
+
+// Axis-aligned slicing is not drawn in bricks: asked for, or forced by the texture limit, it is
+// one line, before anything renders, and no file.
+TEST(Bricks, AxisAlignedIsRefusedInOneLine) {
+  test::TempDir dir;
+  const Args axis = with(scene("axis-aligned"), {"-o", dir.file("t.exr")});
+  const auto asked = test::run_vkvol(with(axis, {"--bricks", "2,1,1"}));
   EXPECT_EQ(asked.exit_code, 2);
-  EXPECT_NE(asked.err.find("bricks render view-aligned or half-angle slicing, not translucent"), std::string::npos)
+  EXPECT_NE(asked.err.find("bricks render view-aligned, half-angle or translucent slicing, not axis-aligned"),
+            std::string::npos)
       << asked.err;
-  const auto forced = test::run_vkvol(with(translucent, {"--texture-limit", "16"}));
+  const auto forced = test::run_vkvol(with(axis, {"--texture-limit", "16"}));
   EXPECT_EQ(forced.exit_code, 1);
   EXPECT_NE(forced.err.find("the volume exceeds --texture-limit 16 and is split into bricks"), std::string::npos)
       << forced.err;
@@ -126,6 +152,20 @@ TEST(Distributed, RanksEqualTheSingleProcessRender) {
     }
 }
 
+TEST(Distributed, TranslucentRanksEqualTheSingleProcessRender) {
+  test::TempDir dir;
+  for (const Args& scene : translucent_scenes()) {
+    const Args base = with(scene, {"--light-dir", "0.3,-1,0.2"});
+    ASSERT_EQ(test::run_vkvol(with(base, {"-o", dir.file("single.exr")})).exit_code, 0);
+    for (const auto& [ranks, bricks] : std::vector<std::pair<int, std::string>>{{2, "2,1,1"}, {4, "1,2,2"}, {8, "2,2,2"}}) {
+      const auto r = test::run_command(
+          mpirun(ranks) + " " + command_line(with(base, {"--distributed", "--bricks", bricks, "-o", dir.file("d.exr")})));
+      ASSERT_EQ(r.exit_code, 0) << r.err;
+      EXPECT_LT(relative_rmse(dir.file("d.exr"), dir.file("single.exr")), 1e-5) << scene[1] << " " << bricks;
+    }
+  }
+}
+
 // With the transfer function given, each rank reads only its brick's voxels from the file (a raw
 // volume here), and the value range and visible box are reduced over the ranks.
 TEST(Distributed, RanksReadOnlyTheirBricks) {
@@ -165,7 +205,9 @@ TEST(Distributed, RanksReadOnlyTheirBricks) {
                 std::string::npos)
           << r.err;
       const auto tf_line = [](const std::string& err) { return err.substr(err.find("transfer function:")); };
-      if (!given) EXPECT_EQ(tf_line(r.err).substr(0, 120), tf_line(single.err).substr(0, 120));
+      if (!given) {
+        EXPECT_EQ(tf_line(r.err).substr(0, 120), tf_line(single.err).substr(0, 120));
+      }
       EXPECT_LT(relative_rmse(dir.file("d.exr"), dir.file("single.exr")), 1e-5) << technique << " " << given;
     }
 }

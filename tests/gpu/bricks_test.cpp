@@ -153,6 +153,56 @@ TEST_F(Bricked, PreintegratedEqualsTheWholeRender) {
   }
 }
 
+// Translucency's blur crosses the inner faces: every brick's light passes run whole, from all
+// bricks' light samples. Kniss's hand-set model and the physical one; a directional light across
+// and along the faces and past the 90° flip, and a point light.
+TEST_F(Bricked, TranslucentEqualsTheWholeRender) {
+  settings_.technique = Technique::Translucent;
+  settings_.slices = 64;
+  tf_.points.back().transport = glm::dvec3(0.9, 0.7, 0.5);
+  tf_.indirect.blur_angle_deg = 25.0;
+  tf_.indirect.blur_reference_distance = 4.0;
+  const glm::dvec3 view(0.3, -0.4, -1.0);
+  std::vector<Light> lights;
+  for (glm::dvec3 dir : {glm::dvec3(0.2, -1.0, 0.1), glm::dvec3(1.0, 0.0, 0.0), -view + glm::dvec3(0.05, 0.0, 0.0)}) {
+    Light light;
+    light.direction = dir;
+    light.intensity = 12.0;
+    lights.push_back(light);
+  }
+  Light point;
+  point.type = LightType::Point;
+  point.position = volume_.bounds().center() + glm::dvec3(1.5, 2.0, 0.5);
+  point.intensity = 40.0;
+  lights.push_back(point);
+  const Camera camera = Camera::fit(volume_.bounds(), view, Projection::Perspective, 1.0);
+  for (IndirectModel model : {IndirectModel::Kniss, IndirectModel::Physical}) {
+    tf_.indirect.model = model;
+    for (const Light& light : lights)
+      for (glm::ivec3 counts : {glm::ivec3(2, 1, 1), glm::ivec3(2, 2, 2)})
+        EXPECT_LT(error(counts, camera, &light), 1e-5)
+            << (model == IndirectModel::Physical ? "physical" : "kniss")
+            << (light.type == LightType::Point ? " point" : " directional") << " (" << light.direction.x << " "
+            << light.direction.y << " " << light.direction.z << ") bricks " << counts.x << counts.y << counts.z;
+  }
+}
+
+// A brick's translucent frame without the bricks' light samples has no light to draw: refused.
+TEST_F(Bricked, TranslucentFrameNeedsTheLightSamples) {
+  settings_.technique = Technique::Translucent;
+  tf_.indirect.blur_angle_deg = 25.0;
+  Light light;
+  const Camera camera = Camera::fit(volume_.bounds(), {0, 0, -1}, Projection::Orthographic, 1.0);
+  auto grid = split_volume(volume_.dims(), {2, 1, 1}, 1);
+  ASSERT_TRUE(grid.ok());
+  const WholeVolume whole = describe_whole(volume_);
+  ASSERT_TRUE(engine().set_volume(brick_view(volume_, grid->bricks[0])).ok());
+  engine().clear_light_samples();
+  auto image = engine().render_brick(tf_, camera, {&light, 1}, settings_, {whole, owned_boxes(*grid, whole)[0], {}});
+  ASSERT_FALSE(image.ok());
+  EXPECT_NE(image.error().message.find("no light samples"), std::string::npos) << image.error().message;
+}
+
 // The history's light is the light buffer's own: 32f, and not for view-aligned slicing.
 TEST_F(Bricked, HalfAngleNeedsThirtyTwoBitLight) {
   settings_.technique = Technique::HalfAngle;

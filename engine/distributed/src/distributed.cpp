@@ -113,11 +113,18 @@ Result<Image> render_distributed(Engine& engine, MPI_Comm comm, const BrickGrid&
   // product of the maps of the ranks before it in the light's order (one exclusive scan over a
   // communicator in that order); from it the brick's light history, and the eye passes lit from
   // the sum of every rank's history.
-  const bool lit = settings.technique == Technique::HalfAngle;
+  const bool lit = settings.technique != Technique::ViewAligned;
   RenderSettings s = settings;
   if (lit && s.precision == Precision::Auto) s.precision = Precision::Float32;  // the history is 32f
+  // Translucency without its indirect terms is drawn as half-angle slicing (the plan says).
+  Technique drawn = settings.technique;
+  if (drawn == Technique::Translucent) {
+    auto plan = engine.plan(tf, camera, lights, s);
+    VKVOL_TRY(agree_on(comm, status_of(plan)));
+    drawn = plan->technique;
+  }
   BrickFrame frame = frame_of_brick;
-  if (lit) {
+  if (drawn == Technique::HalfAngle) {
     auto map = engine.brick_light(tf, camera, lights, s, frame_of_brick, nullptr, &local.brick);
     VKVOL_TRY(agree_on(comm, status_of(map)));
     const auto scan_start = std::chrono::steady_clock::now();
@@ -146,6 +153,23 @@ Result<Image> render_distributed(Engine& engine, MPI_Comm comm, const BrickGrid&
     local.history_bytes = history.attenuation.size() * sizeof(float);
     VKVOL_TRY(agree_on(comm, engine.set_light_history(history)));
     frame.light_from_history = true;
+  } else if (drawn == Technique::Translucent) {
+    // Translucency (vkvol/bricks.h): this rank's light samples, summed with every other rank's
+    // (each sample is one rank's and 0 on the others, so the sum is exact), then the brick's frame
+    // with the whole light passes from them.
+    engine.clear_light_samples();
+    LightSamples samples;
+    VKVOL_TRY(agree_on(comm, engine.brick_light_samples(tf, camera, lights, s, frame_of_brick, &samples, &local.brick)));
+    const auto sum_start = std::chrono::steady_clock::now();
+    constexpr std::size_t kChunk = std::size_t(1) << 28;  // MPI counts are ints
+    for (std::size_t at = 0; at < samples.coordinates.size(); at += kChunk) {
+      const int count = int(std::min(kChunk, samples.coordinates.size() - at));
+      MPI_Allreduce(MPI_IN_PLACE, samples.coordinates.data() + at, count, MPI_FLOAT, MPI_SUM, comm);
+    }
+    local.light_exchange_ms = ms_since(sum_start);
+    local.history_bytes = samples.coordinates.size() * sizeof(float);
+    local.history_bytes_exchanged = 2 * local.history_bytes;  // at least: all of it in, all of it out
+    VKVOL_TRY(agree_on(comm, engine.set_light_samples(samples)));
   }
   RenderStats eye_stats;
   auto eye = engine.render_brick(tf, camera, lights, s, frame, &eye_stats);

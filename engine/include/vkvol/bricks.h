@@ -18,6 +18,12 @@
 //     the neighbouring brick. Exact at faces too: each brick records its light history (the
 //     light before every slice at the texels it takes), the histories are added, and the eye
 //     passes read the sum (docs/DISTRIBUTED.md).
+//   - Translucency: its blur mixes neighbouring light texels on every slice, so a brick's light
+//     depends on the other bricks' light everywhere, not only where it enters. But a light pass
+//     reads the volume at one point per texel and nothing else of it: each brick writes the
+//     transfer-table coordinates of the light-pass samples it owns (LightSamples), and every
+//     brick's frame runs the whole volume's light passes from all of them, the arithmetic of the
+//     single-process render.
 #pragma once
 
 #include <span>
@@ -98,6 +104,7 @@ struct BrickFrame {
   std::span<const float> light_in;
   // Half-angle: the eye passes read their light from the engine's light history
   // (Engine::set_light_history) and no light passes are drawn; light_in is then unused.
+  // (Translucent brick frames always take their light from the bricks' light samples.)
   bool light_from_history = false;
 };
 
@@ -120,6 +127,17 @@ struct LightHistory {
 };
 // into += from where their windows overlap.
 void add_history(LightHistory& into, const LightHistory& from);
+
+// Translucency's light samples: for every slice i and light-buffer texel, the transfer-table
+// coordinate of the volume where the texel's light ray meets slice i's plane (inside the grown
+// box; 0 where the light pass does not sample), written by the brick that owns that point.
+// Every point has one owner and the others leave it 0, so the bricks' samples add up exactly
+// (in any order, over MPI ranks too). Row-major, slice after slice; a float per light texel and
+// slice, so they cost what the light buffer costs times the slices.
+struct LightSamples {
+  int width = 0, height = 0, layers = 0;
+  std::vector<float> coordinates;
+};
 
 // Transmittance per light-buffer texel.
 struct LightMap {
@@ -145,8 +163,10 @@ void add_background(Image& image, glm::dvec4 background);
 // time, and composites them; Engine::render's image of the whole volume up to float
 // reassociation. Half-angle: two frames per brick, its light history in the light's order, then
 // its eye passes lit from the histories' sum (32f precision; a history holds the light buffer
-// over the brick's window for every slice that meets it). Leaves the engine's volume holding the
-// last brick (set_volume before the next render). View-aligned and half-angle slicing.
+// over the brick's window for every slice that meets it). Translucency: two frames per brick,
+// its light samples, then its eye passes with the whole light passes from every brick's samples
+// (32f). Leaves the engine's volume holding the last brick (set_volume before the next render).
+// View-aligned, half-angle and translucent slicing.
 Result<Image> render_bricked(Engine& engine, const VolumeView& volume, glm::ivec3 counts, const TransferFunction& tf,
                              const Camera& camera, std::span<const Light> lights, const RenderSettings& settings,
                              RenderStats* stats = nullptr);

@@ -115,8 +115,10 @@ class Engine {
 
   // A brick of a larger volume (vkvol/bricks.h): the current volume holds the brick's stored
   // voxels; the frame is planned for `brick.whole` and keeps the brick's samples. The image is
-  // premultiplied RGBA over transparent black (no background), for compositing. View-aligned and
-  // half-angle; no replay, early termination or tight bounds (each would differ per brick).
+  // premultiplied RGBA over transparent black (no background), for compositing. View-aligned,
+  // half-angle (lit from the light history: BrickFrame::light_from_history) and translucent (its
+  // light passes from the bricks' light samples on the device); lit ones need 32f. No replay,
+  // early termination or tight bounds (each would differ per brick).
   Result<Image> render_brick(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
                              const RenderSettings& settings, const BrickFrame& brick, RenderStats* stats = nullptr);
   // Half-angle: the brick's light passes alone (every slice's), returning the light leaving the
@@ -128,6 +130,16 @@ class Engine {
   // The light history eye frames of bricks read (BrickFrame::light_from_history), kept on the
   // device until replaced.
   Result<void> set_light_history(const LightHistory& history);
+  // Translucency: writes the brick's light samples into those kept on the device (zeros when
+  // there are none of this frame's size; vkvol/bricks.h), drawing nothing else; with `samples`,
+  // reads them all back after. 32f.
+  Result<void> brick_light_samples(const TransferFunction& tf, const Camera& camera, std::span<const Light> lights,
+                                   const RenderSettings& settings, const BrickFrame& brick,
+                                   LightSamples* samples = nullptr, RenderStats* stats = nullptr);
+  // Replaces the light samples kept on the device (the ranks' sum, vkvol/distributed.h), or
+  // drops them, so the next brick_light_samples starts from zeros.
+  Result<void> set_light_samples(const LightSamples& samples);
+  void clear_light_samples();
 
   // The same render on a thread of its own, returned at once: progress by chunk, cancel, wait.
   // The arguments are copied. The Engine must outlive the task (or its wait()); calls on the

@@ -4,6 +4,7 @@
 
 #include "vkvol/bricks.h"
 #include "vkvol/engine.h"
+#include "vkvol/render_plan.h"
 
 namespace vkvol {
 
@@ -39,21 +40,27 @@ Result<Image> render_bricked(Engine& engine, const VolumeView& volume, glm::ivec
                              const Camera& camera, std::span<const Light> lights, const RenderSettings& settings,
                              RenderStats* stats) {
   VKVOL_TRY(volume.validate());
-  if (settings.technique != Technique::ViewAligned && settings.technique != Technique::HalfAngle)
-    return make_error(ErrorCode::InvalidArgument, std::string("bricked rendering draws view-aligned or half-angle "
-                                                              "slicing, not ") + to_string(settings.technique));
+  if (settings.technique == Technique::AxisAligned)
+    return make_error(ErrorCode::InvalidArgument, "bricked rendering draws view-aligned, half-angle or translucent "
+                                                  "slicing, not axis-aligned");
   VKVOL_ASSIGN(const BrickGrid grid, split_volume(volume.dims, counts, ghost_voxels(tf, settings, volume.dims, volume.spacing)));
   const WholeVolume whole = describe_whole(volume);
   const std::vector<Box> owned = owned_boxes(grid, whole);
-  const bool lit = settings.technique == Technique::HalfAngle;
+  const bool lit = settings.technique != Technique::ViewAligned;
   RenderSettings s32 = settings;
   if (lit && s32.precision == Precision::Auto) s32.precision = Precision::Float32;  // the history is 32f
   const std::vector<Light> world_lights = lights_in_world(lights, camera);
   if (lit && world_lights.size() != 1)
-    return make_error(ErrorCode::InvalidArgument, "half-angle slicing needs exactly one light");
+    return make_error(ErrorCode::InvalidArgument, std::string(to_string(settings.technique)) +
+                                                      " slicing needs exactly one light");
+  // Translucency without its indirect terms is drawn as half-angle slicing (the plan says).
+  Technique drawn = settings.technique;
+  if (drawn == Technique::Translucent) {
+    VKVOL_TRY(engine.set_volume(brick_view(volume, grid.bricks[0])));
+    VKVOL_ASSIGN(const RenderPlan plan, engine.plan(tf, camera, lights, s32));
+    drawn = plan.technique;
+  }
 
-  // Half-angle, in the light's order: each brick's light history, starting from the light the
-  // bricks before it let through; then every brick's eye passes, lit from the histories' sum.
   std::vector<Image> images(grid.bricks.size());
   RenderStats total;
   const auto count = [&](const RenderStats& s) {
@@ -66,8 +73,10 @@ Result<Image> render_bricked(Engine& engine, const VolumeView& volume, glm::ivec
     total.technique = s.technique;
     total.light_passes += s.light_passes;
   };
-  std::vector<LightHistory> histories(lit ? grid.bricks.size() : 0);
-  if (lit) {
+  std::vector<LightHistory> histories(drawn == Technique::HalfAngle ? grid.bricks.size() : 0);
+  if (drawn == Technique::HalfAngle) {
+    // Half-angle, in the light's order: each brick's light history, starting from the light the
+    // bricks before it let through; then every brick's eye passes, lit from the histories' sum.
     LightMap light;
     for (int i : light_order(grid, owned, world_lights[0])) {
       const auto k = std::size_t(i);
@@ -77,11 +86,21 @@ Result<Image> render_bricked(Engine& engine, const VolumeView& volume, glm::ivec
                                              &histories[k], &s));
       count(s);
     }
+  } else if (drawn == Technique::Translucent) {
+    // Translucency: every brick's light samples, in any order, into the engine's; then every
+    // brick's frame draws the whole light passes from them.
+    engine.clear_light_samples();
+    for (std::size_t k = 0; k < grid.bricks.size(); ++k) {
+      VKVOL_TRY(engine.set_volume(brick_view(volume, grid.bricks[k])));
+      RenderStats s;
+      VKVOL_TRY(engine.brick_light_samples(tf, camera, lights, s32, {whole, owned[k], {}}, nullptr, &s));
+      count(s);
+    }
   }
   for (std::size_t k = 0; k < grid.bricks.size(); ++k) {
     VKVOL_TRY(engine.set_volume(brick_view(volume, grid.bricks[k])));
     BrickFrame frame{whole, owned[k], {}};
-    if (lit) {
+    if (drawn == Technique::HalfAngle) {
       LightHistory sum = histories[k];  // its own window, the neighbours' light added
       for (std::size_t j = 0; j < histories.size(); ++j)
         if (j != k) add_history(sum, histories[j]);

@@ -55,6 +55,7 @@ struct Engine::Impl {
     bool light_only = false;
     LightMap* light_out = nullptr;
     LightHistory* history_out = nullptr;  // a light-only frame's light history
+    LightSamples* samples_out = nullptr;  // translucency: the light samples after a light-only frame
   };
   // The volume a frame is planned for: the whole one for a brick, else the current one.
   plan::VolumeDesc frame_volume(const BrickPass* brick) const {
@@ -351,6 +352,33 @@ Result<void> Engine::set_light_history(const LightHistory& history) {
   return half_angle->set_history(*impl_->ctx, impl_->commands, history);
 }
 
+Result<void> Engine::brick_light_samples(const TransferFunction& tf, const Camera& camera,
+                                         std::span<const Light> lights, const RenderSettings& settings,
+                                         const BrickFrame& brick, LightSamples* samples, RenderStats* stats) {
+  if (!impl_) return moved_from("brick_light_samples");
+  std::lock_guard lock(impl_->mutex);
+  if (settings.technique != Technique::Translucent)
+    return make_error(ErrorCode::InvalidArgument, "Engine::brick_light_samples: light samples are translucency's");
+  const Impl::BrickPass pass{brick, true, nullptr, nullptr, samples};
+  return impl_->render(
+      tf, camera, lights, settings, stats, [](const render::EyeTarget&) -> Result<void> { return {}; }, nullptr,
+      &pass);
+}
+
+Result<void> Engine::set_light_samples(const LightSamples& samples) {
+  if (!impl_) return moved_from("set_light_samples");
+  std::lock_guard lock(impl_->mutex);
+  impl_->replay.forget();
+  VKVOL_ASSIGN(render::Translucent * translucent, impl_->techniques.translucent(*impl_->ctx));
+  return translucent->set_samples(*impl_->ctx, impl_->commands, samples);
+}
+
+void Engine::clear_light_samples() {
+  if (!impl_) return;
+  std::lock_guard lock(impl_->mutex);
+  if (render::Translucent* translucent = impl_->techniques.translucent()) translucent->clear_samples();
+}
+
 // ---- render_async ----------------------------------------------------------------------------
 
 struct RenderTask::State {
@@ -537,11 +565,17 @@ Result<FrameReplay::Results> Engine::Impl::record_frame(const TransferFunction& 
                                                   double(settings.width) / double(settings.height));
   VKVOL_TRY(eye.ensure(*ctx, settings.width, settings.height, render::eye_format(settings.precision)));
   VKVOL_ASSIGN(plan::FramePlan plan, make_plan(tf, baked, camera, matrices, lights, chosen, brick));
+  const bool lit = plan.technique == Technique::HalfAngle || plan.technique == Technique::Translucent;
+  if (brick && (brick->light_out || brick->frame.light_from_history) && plan.technique != Technique::HalfAngle)
+    return make_error(ErrorCode::InvalidArgument, "a brick's light history is half-angle slicing's");
+  if (brick && brick->samples_out && plan.technique != Technique::Translucent)
+    return make_error(ErrorCode::InvalidArgument, "light samples are translucency's (this frame is planned as " +
+                                                      std::string(to_string(plan.technique)) + ")");
   plan.record_history = brick && brick->history_out;
-  plan.light_from_history = brick && brick->frame.light_from_history;
-  if (brick && (brick->light_out || plan.light_from_history) && plan.technique != Technique::HalfAngle)
-    return make_error(ErrorCode::InvalidArgument, "a brick's light is half-angle slicing's");
-  if ((plan.record_history || plan.light_from_history) && settings.precision != Precision::Float32)
+  // A translucent brick's light passes always read the bricks' light samples.
+  plan.light_from_history = brick && (plan.technique == Technique::Translucent ? !brick->light_only
+                                                                               : brick->frame.light_from_history);
+  if (brick && lit && settings.precision != Precision::Float32)
     return make_error(ErrorCode::InvalidArgument, "a brick's light history needs 32f precision");
   if (brick && plan.preintegrated) VKVOL_TRY(check_slab_reach(plan, camera, settings, brick->frame.owned));
   VKVOL_TRY(prepare(baked, plan));
@@ -570,14 +604,18 @@ Result<FrameReplay::Results> Engine::Impl::record_frame(const TransferFunction& 
   eye.record_readback(frame.cmd);
   frame_commands.write_end_timestamp();
   VKVOL_TRY(submit_frame(false, chunking));
-  if (brick && brick->light_out) {
+  if (brick && plan.technique == Technique::HalfAngle) {
     VKVOL_ASSIGN(render::HalfAngle * half_angle, techniques.half_angle(*ctx));
-    VKVOL_ASSIGN(brick->light_out->transmittance, half_angle->read_transmittance(*ctx, commands));
-    brick->light_out->width = plan.light_view.width, brick->light_out->height = plan.light_view.height;
-  }
-  if (brick && brick->history_out) {
-    VKVOL_ASSIGN(render::HalfAngle * half_angle, techniques.half_angle(*ctx));
-    VKVOL_ASSIGN(*brick->history_out, half_angle->read_history(*ctx, commands));
+    if (brick->light_out) {
+      VKVOL_ASSIGN(brick->light_out->transmittance, half_angle->read_transmittance(*ctx, commands));
+      brick->light_out->width = plan.light_view.width, brick->light_out->height = plan.light_view.height;
+    }
+    if (brick->history_out) {
+      VKVOL_ASSIGN(*brick->history_out, half_angle->read_history(*ctx, commands));
+    }
+  } else if (brick && brick->samples_out) {
+    VKVOL_ASSIGN(render::Translucent * translucent, techniques.translucent(*ctx));
+    VKVOL_ASSIGN(*brick->samples_out, translucent->read_samples(*ctx, commands));
   }
   return FrameReplay::Results{plan.slices,   plan.slice_spacing_world, plan.fragments, frame.light_passes_drawn,
                               plan.draw_box, plan.technique};

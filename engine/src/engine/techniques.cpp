@@ -29,6 +29,7 @@ Result<void> Techniques::record(vk::Context& ctx, render::Frame& frame, const pl
 }
 
 Result<render::HalfAngle*> Techniques::half_angle(vk::Context& ctx) { return lazily(ctx, half_angle_); }
+Result<render::Translucent*> Techniques::translucent(vk::Context& ctx) { return lazily(ctx, translucent_); }
 
 Result<void> Techniques::record_probe(vk::Context& ctx, render::Frame& frame, const plan::FramePlan& plan,
                                       ProbeShader shader) {

@@ -21,8 +21,9 @@ class Techniques {
   // The throughput probe: a view-aligned plan drawn with a reduced shader.
   Result<void> record_probe(vk::Context& ctx, render::Frame& frame, const plan::FramePlan& plan, ProbeShader shader);
   render::Translucent* translucent() { return translucent_ ? &*translucent_ : nullptr; }
-  // Made on first use: a brick's light is loaded into it before its frame records.
+  // Made on first use: a brick's light is loaded into them before its frame records.
   Result<render::HalfAngle*> half_angle(vk::Context& ctx);
+  Result<render::Translucent*> translucent(vk::Context& ctx);
   render::PipelineCache& pipelines() { return pipelines_; }
 
  private:

@@ -364,9 +364,9 @@ Result<FramePlan> derive_plan(const PlanInputs& given) {
   const Box box = in.volume.bounds;
   plan.draw_box = in.draw_region.box;
   if (in.brick) {
-    if (s.technique != Technique::ViewAligned && s.technique != Technique::HalfAngle)
-      return make_error(ErrorCode::InvalidArgument, std::string("a brick of a larger volume renders view-aligned or "
-                                                                "half-angle slicing, not ") + to_string(s.technique));
+    if (s.technique == Technique::AxisAligned)
+      return make_error(ErrorCode::InvalidArgument, "a brick of a larger volume renders view-aligned, half-angle or "
+                                                    "translucent slicing, not axis-aligned");
     plan.brick = in.brick;
     plan.light_only = in.light_only;
     const glm::dvec3 lo = in.brick->min, hi = in.brick->max;
@@ -374,7 +374,9 @@ Result<FramePlan> derive_plan(const PlanInputs& given) {
                        "keeps the samples in [" + short_number(lo.x) + ", " + short_number(hi.x) + ") x [" +
                            short_number(lo.y) + ", " + short_number(hi.y) + ") x [" + short_number(lo.z) + ", " +
                            short_number(hi.z) + ") of the whole volume's slices" +
-                           (in.light_only ? "; light passes only (its transmittance map)" : "")});
+                           (!in.light_only                           ? ""
+                            : s.technique == Technique::Translucent ? "; its light samples only"
+                                                                     : "; light passes only (its transmittance map)")});
   }
 
   // Terms. Without pruning every term of the requested technique is on (the full model).
@@ -476,16 +478,24 @@ Result<FramePlan> derive_plan(const PlanInputs& given) {
       return Box{glm::max(plan.brick->min, box.min - grow), glm::min(plan.brick->max, box.max + grow)};
     };
     plan.brick_eye_rect = slicing::project_box_rect(in.matrices.view_proj, within(0.0), s.width, s.height, 1.0);
-    if (is_lit(plan.technique)) {
+    if (plan.technique == Technique::Translucent) {
+      // The texels whose light samples the brick can own (light_sample_inside in the shaders),
+      // on every slice; the samples array is the whole light buffer's (vkvol/bricks.h).
+      const LightView& lv = plan.light_view;
+      plan.brick_light_rect = slicing::project_box_rect(lv.matrices.view_proj, within(lv.grow_world), lv.width,
+                                                        lv.height, 2.0);
+      plan.brick_first_slice = 0;
+      plan.brick_slice_count = int(plan.half_angle.offsets.size());
+    } else if (is_lit(plan.technique)) {
       // Two texels more than the box: an eye sample's bilinear light lookup reaches one beyond.
-      const Box lit = within(plan.light_view.grow_world);
-      plan.brick_light_rect = slicing::project_box_rect(plan.light_view.matrices.view_proj, lit,
+      const Box lit_box = within(plan.light_view.grow_world);
+      plan.brick_light_rect = slicing::project_box_rect(plan.light_view.matrices.view_proj, lit_box,
                                                         plan.light_view.width, plan.light_view.height, 2.0);
       const glm::dvec3 h = plan.half_angle.axis;
       double lo = INFINITY, hi = -INFINITY;
       for (int c = 0; c < 8; ++c) {
-        const glm::dvec3 corner((c & 1) ? lit.max.x : lit.min.x, (c & 2) ? lit.max.y : lit.min.y,
-                                (c & 4) ? lit.max.z : lit.min.z);
+        const glm::dvec3 corner((c & 1) ? lit_box.max.x : lit_box.min.x, (c & 2) ? lit_box.max.y : lit_box.min.y,
+                                (c & 4) ? lit_box.max.z : lit_box.min.z);
         lo = std::min(lo, glm::dot(h, corner)), hi = std::max(hi, glm::dot(h, corner));
       }
       const std::vector<double>& offsets = plan.half_angle.offsets;
@@ -533,6 +543,14 @@ Result<FramePlan> derive_plan(const PlanInputs& given) {
                        table_size));
   if (plan.surface_shading)
     res.push_back(need(Resource::GradientVolume, "gradient volume", TexelFormat::Rgba32Float, d.x, d.y, d.z));
+  if (plan.brick && plan.technique == Technique::Translucent) {
+    res.push_back(need(Resource::LightSamples, "light samples", TexelFormat::R32Float, light_w, light_h, 1,
+                       std::max(plan.brick_slice_count, 2)));
+    if (plan.light_only)
+      res.push_back(need(Resource::LightSamples, "light samples (one slice)", TexelFormat::R32Float, light_w, light_h));
+  } else if (plan.brick && plan.technique == Technique::HalfAngle)
+    res.push_back(need(Resource::LightHistory, "light history", light_format(s.precision), plan.brick_light_rect.width,
+                       plan.brick_light_rect.height, 1, std::max(plan.brick_slice_count, 2)));
   const std::size_t vertices = plan.eye.vertices.size() + plan.light.vertices.size();
   res.push_back(need(Resource::SliceVertices, "slice vertices", TexelFormat::Rgb32Float, int(vertices)));
   for (const ResourceNeed& n : res) {

@@ -47,7 +47,8 @@ VolumeDesc describe(const VolumeView& volume);
 // The device resources a frame uses. Each role appears at most once in FramePlan::resources.
 enum class Resource {
   Volume, AxisStacks, TransferTable, EyeBuffer, EyeReadback, TerminationMask, LightBuffer,
-  TranslucencyLightBuffers, IndirectTable, GradientVolume, PreintegratedTable, SliceVertices,
+  TranslucencyLightBuffers, IndirectTable, GradientVolume, PreintegratedTable, SliceVertices, LightHistory,
+  LightSamples,
 };
 struct ResourceNeed {
   Resource role;
@@ -115,15 +116,18 @@ struct FramePlan {
   // Where a brick's samples can fall: its box (within the volume's, grown for the light passes)
   // projected to the eye image and to the light buffer; its draws are scissored to these.
   slicing::PixelRect brick_eye_rect, brick_light_rect;
-  // Half-angle: the slices that meet the brick (grown by the light passes' margin), first and
-  // count: the layers of its light history; brick_light_rect is the history's texels.
+  // The layers of its light history, first and count. Half-angle: the slices that meet the brick
+  // (grown by the light passes' margin), brick_light_rect being the history's texels;
+  // translucency: every slice, of its light samples (brick_light_rect: the texels it can own).
   int brick_first_slice = 0, brick_slice_count = 0;
-  // Half-angle slicing of a brick: only the light passes, the last slice's too, so the light
-  // buffer ends holding the light leaving the brick (its transmittance map, vkvol/bricks.h).
+  // A brick's light passes alone. Half-angle: the last slice's too, so the light buffer ends
+  // holding the light leaving the brick (its transmittance map, vkvol/bricks.h); translucency:
+  // none, it writes its light samples (vkvol/bricks.h).
   bool light_only = false;
-  // A brick's light history (vkvol/bricks.h): a light-only frame records, before every slice's
-  // light pass, the light at the texels that pass takes; an eye frame reads its light from the
-  // history instead and draws no light passes.
+  // A brick's light history (vkvol/bricks.h): a half-angle light-only frame records, before
+  // every slice's light pass, the light at the texels that pass takes; an eye frame reads its
+  // light from the history instead and draws no light passes. Translucency: every frame of a
+  // brick but its light-only one reads the bricks' light samples in its light passes.
   bool record_history = false, light_from_history = false;
   int slices = 0;                 // planned
   double slice_spacing_world = 0.0;

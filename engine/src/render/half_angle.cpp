@@ -312,22 +312,7 @@ Result<LightHistory> HalfAngle::read_history(vk::Context& ctx, vk::Commands& com
     return make_error(ErrorCode::InvalidArgument, "a light history is kept at 32f light precision");
   const VkExtent3D e = history_.extent();
   const VkDeviceSize layer_bytes = VkDeviceSize(e.width) * e.height * sizeof(float);
-  VKVOL_ASSIGN(vk::Buffer readback, vk::Buffer::create(ctx, layer_bytes * history_.layers(), VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                                                       vk::BufferKind::Readback, "light history readback"));
-  VKVOL_ASSIGN(VkCommandBuffer cmd, commands.begin());
-  vk::BarrierBatch to_src;
-  to_src.transition(history_, vk::ImageUse::TransferSrc);
-  to_src.record(cmd);
-  VkBufferImageCopy region{};
-  region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, history_.layers()};
-  region.imageExtent = e;
-  vkCmdCopyImageToBuffer(cmd, history_.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback.get(), 1, &region);
-  vk::BarrierBatch after;
-  after.transition(history_, vk::ImageUse::SampledFragment);
-  after.buffer_to_host(readback.get());
-  after.record(cmd);
-  VKVOL_TRY(commands.submit_and_wait());
-  VKVOL_TRY(readback.invalidate(ctx));
+  VKVOL_ASSIGN(vk::Buffer readback, vk::download_image(ctx, commands, history_, vk::ImageUse::SampledFragment));
   LightHistory h;
   h.x0 = history_x0_, h.y0 = history_y0_, h.first_slice = history_first_slice_;
   h.width = int(e.width), h.height = int(e.height), h.layers = int(history_.layers());

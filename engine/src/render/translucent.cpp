@@ -14,9 +14,9 @@ namespace vkvol::render {
 
 Result<Translucent> Translucent::create(vk::Context& ctx) {
   Translucent t;
-  // Bindings 3-5: the light buffer read, the indirect extinction table, the gradient volume; one
-  // set per light buffer.
-  VKVOL_ASSIGN(t.bindings_, TechniqueBindings::create(ctx, {.extra_textures = 3,
+  // Bindings 3-6: the light buffer read, the indirect extinction table, the gradient volume, a
+  // brick's light samples; one set per light buffer.
+  VKVOL_ASSIGN(t.bindings_, TechniqueBindings::create(ctx, {.extra_textures = 4,
                                                             .params_bytes = sizeof(gpu::TranslucentParams),
                                                             .params_name = "translucency parameters",
                                                             .sets = 2,
@@ -39,6 +39,20 @@ Result<void> Translucent::record(Frame& frame, const plan::FramePlan& plan) {
     VKVOL_TRY(ensure_image(ctx, *plan.resource(plan::Resource::TranslucencyLightBuffers),
                            VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
                            image));
+  // A brick's frames share the light samples kept on the device: its light-only frame writes its
+  // own, its eye frame's light passes read them all. Other frames bind a stand-in.
+  const std::size_t n = hp.offsets.size();
+  bool fresh = false;
+  if (plan.brick) {
+    if (light_[0].format() != VK_FORMAT_R32G32B32A32_SFLOAT)
+      return make_error(ErrorCode::InvalidArgument, "a brick's translucent frame needs 32f precision");
+    VKVOL_TRY(ensure_samples(ctx, lv.width, lv.height, int(std::max<std::size_t>(n, 2)), fresh));
+    if (fresh && !plan.light_only)
+      return make_error(ErrorCode::InvalidArgument, "no light samples for this brick's frame: the bricks' light-only "
+                                                    "frames have not run (vkvol/bricks.h)");
+  } else if (!samples_.get()) {
+    VKVOL_TRY(ensure_samples(ctx, 1, 1, 2, fresh));
+  }
   const bool surface = gradient != nullptr;
   VKVOL_ASSIGN(EarlyTermination termination, EarlyTermination::start(frame, plan));
   const VkPipelineLayout layout = bindings_.layout.get();
@@ -84,6 +98,7 @@ Result<void> Translucent::record(Frame& frame, const plan::FramePlan& plan) {
         .sampled_image(3, sampler, light_[k].view())
         .sampled_image(4, sampler, indirect_table.image().view())
         .sampled_image(5, sampler, gradient_view)
+        .sampled_image(6, sampler, samples_.view())
         .update(ctx.device(), bindings_.set(std::size_t(k)));
   const VkBuffer vb = bindings_.vertices.get();
 
@@ -97,7 +112,18 @@ Result<void> Translucent::record(Frame& frame, const plan::FramePlan& plan) {
   start.transition(frame.table.image(), vk::ImageUse::SampledFragment);
   start.transition(indirect_table.image(), vk::ImageUse::SampledFragment);
   if (gradient) start.transition(gradient->image(), vk::ImageUse::SampledFragment);
+  if (fresh && plan.light_only) start.transition_discarding(samples_, vk::ImageUse::TransferDst);
   start.record(cmd);
+  if (fresh && plan.light_only) {
+    // No brick has written its samples yet: zeros, which the sum over ranks keeps exact.
+    const VkClearColorValue zero{{0.0f, 0.0f, 0.0f, 0.0f}};
+    const VkImageSubresourceRange all{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, samples_.layers()};
+    vkCmdClearColorImage(cmd, samples_.get(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &zero, 1, &all);
+  }
+  vk::BarrierBatch samples_ready;
+  samples_ready.transition(samples_, vk::ImageUse::SampledFragment);
+  samples_ready.record(cmd);
+  if (plan.light_only) return record_samples(frame, plan, layout, &specialization, bindings_.set(0));
   // Both start fully lit (no attenuation, A = 0). Light pass i draws only the texels passes 0..i
   // can have changed (the plan's pass rectangles); outside them the buffer it writes holds the
   // right value already, since the two buffers differ only where the last pass changed texels.
@@ -108,8 +134,9 @@ Result<void> Translucent::record(Frame& frame, const plan::FramePlan& plan) {
   begin_scope(cmd, frame.eye.image(), VK_ATTACHMENT_LOAD_OP_CLEAR, {{0.0f, 0.0f, 0.0f, 0.0f}}, termination.mask());
   end_scope(cmd);
 
+  VkRect2D eye_rect;
+  const VkRect2D* eye_scissor = brick_scissor(plan, plan.brick_eye_rect, eye_rect);
   int cur = 0;
-  const std::size_t n = hp.offsets.size();
   for (std::size_t i = 0; i < n; ++i) {
     VKVOL_TRY(frame.slice_done(i, n));
     cmd = frame.cmd;
@@ -120,7 +147,8 @@ Result<void> Translucent::record(Frame& frame, const plan::FramePlan& plan) {
     termination.to_eye_pass(to_eye);
     to_eye.record(cmd);
     if (frame.timer) frame.timer->begin(cmd, PassKind::Eye);
-    draw_in_scope(cmd, frame.eye.image(), {eye, layout, bindings_.set(std::size_t(cur)), vb, slices.first[i], slices.count[i]},
+    draw_in_scope(cmd, frame.eye.image(),
+                  {eye, layout, bindings_.set(std::size_t(cur)), vb, slices.first[i], slices.count[i], eye_scissor},
                   termination.mask());
     if (frame.timer) frame.timer->end(cmd);
     termination.after_eye_pass(cmd, i + 1 < n);  // every few slices: stop the saturated pixels
@@ -140,7 +168,7 @@ Result<void> Translucent::record(Frame& frame, const plan::FramePlan& plan) {
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, light_pass);
     const VkDescriptorSet current = bindings_.set(std::size_t(cur));
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 0, 1, &current, 0, nullptr);
-    const gpu::LightSlicePush push{glm::vec4(glm::vec3(hp.axis), float(hp.offsets[i]))};
+    const gpu::LightSlicePush push{glm::vec4(glm::vec3(hp.axis), float(hp.offsets[i])), glm::vec4(float(i), 0, 0, 0)};
     vkCmdPushConstants(cmd, layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(push), &push);
     vkCmdDraw(cmd, 3, 1, 0, 0);
     end_scope(cmd);
@@ -151,6 +179,96 @@ Result<void> Translucent::record(Frame& frame, const plan::FramePlan& plan) {
   last_written_ = cur;
   last_physical_ = physical;
   return {};
+}
+
+Result<void> Translucent::record_samples(Frame& frame, const plan::FramePlan& plan, VkPipelineLayout layout,
+                                         const VkSpecializationInfo* specialization, VkDescriptorSet set) {
+  vk::Context& ctx = frame.ctx;
+  const plan::LightView& lv = plan.light_view;
+  const slicing::PixelRect& window = plan.brick_light_rect;
+  VKVOL_TRY(ensure_image(ctx, {plan::Resource::LightSamples, "light samples", plan::TexelFormat::R32Float, lv.width, lv.height},
+                         VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, samples_scratch_));
+  VKVOL_ASSIGN(VkPipeline samples_pass, frame.pipelines.fullscreen(ctx, shaders::translucent_light_vert(),
+                                                                    shaders::translucent_samples_frag(), layout,
+                                                                    samples_scratch_.format(), specialization));
+  // Light pass i samples the plane of slice i at the texels of its pass rectangle; the last slice
+  // has none.
+  const std::size_t n = plan.half_angle.offsets.size();
+  for (std::size_t i = 0; i + 1 < n && plan.light_passes; ++i) {
+    VKVOL_TRY(frame.slice_done(i, n));
+    VkCommandBuffer cmd = frame.cmd;
+    const slicing::PixelRect rect = slicing::intersection(lv.pass_rects[i], window);
+    if (rect.area() <= 0.0) continue;
+    vk::BarrierBatch to_draw;
+    to_draw.transition_discarding(samples_scratch_, vk::ImageUse::ColorAttachment);
+    to_draw.record(cmd);
+    begin_scope(cmd, samples_scratch_, VK_ATTACHMENT_LOAD_OP_DONT_CARE);
+    const VkRect2D scissor{{rect.x, rect.y}, {std::uint32_t(rect.width), std::uint32_t(rect.height)}};
+    vkCmdSetScissor(cmd, 0, 1, &scissor);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, samples_pass);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 0, 1, &set, 0, nullptr);
+    const gpu::LightSlicePush push{glm::vec4(glm::vec3(plan.half_angle.axis), float(plan.half_angle.offsets[i])),
+                                   glm::vec4(float(i), 0, 0, 0)};
+    vkCmdPushConstants(cmd, layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(push), &push);
+    vkCmdDraw(cmd, 3, 1, 0, 0);
+    end_scope(cmd);
+    // The rectangle into layer i: the other bricks' texels in it come back as they were.
+    vk::BarrierBatch to_copy;
+    to_copy.transition(samples_scratch_, vk::ImageUse::TransferSrc);
+    to_copy.transition(samples_, vk::ImageUse::TransferDst);
+    to_copy.record(cmd);
+    VkImageCopy region{};
+    region.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    region.srcOffset = {rect.x, rect.y, 0};
+    region.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, std::uint32_t(i), 1};
+    region.dstOffset = {rect.x, rect.y, 0};
+    region.extent = {std::uint32_t(rect.width), std::uint32_t(rect.height), 1};
+    vkCmdCopyImage(cmd, samples_scratch_.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, samples_.get(),
+                   VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+    vk::BarrierBatch after;
+    after.transition(samples_, vk::ImageUse::SampledFragment);
+    after.record(cmd);
+  }
+  // Nothing drawn into the eye buffer; leave it as a frame does (ColorAttachment) for the readback.
+  return {};
+}
+
+Result<void> Translucent::ensure_samples(vk::Context& ctx, int width, int height, int layers, bool& fresh) {
+  const VkExtent3D e = samples_.extent();
+  fresh = false;
+  if (samples_.get() && int(e.width) == width && int(e.height) == height && samples_.layers() == std::uint32_t(layers))
+    return {};
+  vk::ImageDesc desc;
+  desc.format = VK_FORMAT_R32_SFLOAT;
+  desc.extent = {std::uint32_t(width), std::uint32_t(height), 1};
+  desc.layers = std::uint32_t(layers);  // two at least: the shaders read an array
+  desc.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+  desc.what = "light samples";
+  samples_ = vk::Image();  // free the old one first
+  VKVOL_ASSIGN(samples_, vk::Image::create(ctx, desc));
+  fresh = true;
+  return {};
+}
+
+Result<LightSamples> Translucent::read_samples(vk::Context& ctx, vk::Commands& commands) {
+  if (!samples_.get() || samples_.layers() < 2 || samples_.extent().width < 2)
+    return make_error(ErrorCode::InvalidArgument, "no brick's light samples have been drawn");
+  const VkExtent3D e = samples_.extent();
+  VKVOL_ASSIGN(vk::Buffer readback, vk::download_image(ctx, commands, samples_, vk::ImageUse::SampledFragment));
+  LightSamples samples{int(e.width), int(e.height), int(samples_.layers()), {}};
+  const auto* src = static_cast<const float*>(readback.mapped());
+  samples.coordinates.assign(src, src + std::size_t(e.width) * e.height * samples_.layers());
+  return samples;
+}
+
+Result<void> Translucent::set_samples(vk::Context& ctx, vk::Commands& commands, const LightSamples& samples) {
+  const std::size_t values = std::size_t(samples.width) * std::size_t(samples.height) * std::size_t(samples.layers);
+  if (samples.width < 1 || samples.height < 1 || samples.layers < 2 || samples.coordinates.size() != values)
+    return make_error(ErrorCode::InvalidArgument, "light samples need width x height x layers (>= 2) values");
+  bool fresh = false;
+  VKVOL_TRY(ensure_samples(ctx, samples.width, samples.height, samples.layers, fresh));
+  const auto* bytes = reinterpret_cast<const std::byte*>(samples.coordinates.data());
+  return vk::upload_image(ctx, commands, samples_, {bytes, values * sizeof(float)}, vk::ImageUse::SampledFragment);
 }
 
 Result<Image> Translucent::read_light_buffer(vk::Context& ctx, vk::Commands& commands) {

@@ -55,7 +55,7 @@ Result<void> upload_image_slabs(Context& ctx, Commands& commands, Image& image, 
 
 Result<Buffer> download_image(Context& ctx, Commands& commands, Image& image, ImageUse final_use) {
   const VkExtent3D e = image.extent();
-  const VkDeviceSize bytes = VkDeviceSize(e.width) * e.height * e.depth * texel_bytes(image.format());
+  const VkDeviceSize bytes = VkDeviceSize(e.width) * e.height * e.depth * image.layers() * texel_bytes(image.format());
   VKVOL_ASSIGN(Buffer readback, Buffer::create(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, BufferKind::Readback,
                                                "image readback"));
   VKVOL_ASSIGN(VkCommandBuffer cmd, commands.begin());
@@ -63,7 +63,7 @@ Result<Buffer> download_image(Context& ctx, Commands& commands, Image& image, Im
   to_src.transition(image, ImageUse::TransferSrc);
   to_src.record(cmd);
   VkBufferImageCopy region{};
-  region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+  region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, image.layers()};
   region.imageExtent = e;
   vkCmdCopyImageToBuffer(cmd, image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback.get(), 1, &region);
   BarrierBatch after;

@@ -24,7 +24,7 @@ using SlabFill = std::function<void(int z0, int z1, std::span<std::byte> dst)>;
 Result<void> upload_image_slabs(Context& ctx, Commands& commands, Image& image, const SlabFill& fill,
                                 ImageUse final_use, std::size_t staging_bytes = std::size_t(16) << 20);
 
-// Copies the whole of `image` (one layer, tightly packed) to a new host-visible buffer and leaves
+// Copies the whole of `image` (every layer, tightly packed, layer after layer) to a new host-visible buffer and leaves
 // the image in `final_use`. Enters: any use. Waits for completion; the buffer is ready to read.
 Result<Buffer> download_image(Context& ctx, Commands& commands, Image& image, ImageUse final_use);
 

@@ -46,8 +46,12 @@ std::unique_ptr<Compositor> make_radix_k_compositor();
 struct DistributedStats {
   RenderStats brick;             // this rank's brick frames
   Compositor::Stats composite;   // this rank's compositing
-  double light_exchange_ms = 0.0;  // half-angle: the scan of transmittance maps and the history sum
-  std::uint64_t history_bytes = 0;  // half-angle: this rank's light history (its window)
+  // Half-angle: the scan of transmittance maps and the history sum; translucency: the sum of the
+  // light samples.
+  double light_exchange_ms = 0.0;
+  // Half-angle: this rank's light history (its window); translucency: the light samples (the
+  // whole light buffer, every slice).
+  std::uint64_t history_bytes = 0;
   std::uint64_t history_bytes_exchanged = 0;  // sent and received to sum it with the others'
   std::uint64_t brick_voxels = 0;  // stored by this rank, ghosts included
 };
@@ -63,7 +67,9 @@ Result<void> agree_on(MPI_Comm comm, const Result<void>& mine);
 // each rank renders its brick's transmittance map; an exclusive product scan over the ranks in
 // the light's order gives each the light reaching its brick, from which it records its light
 // history; each rank adds the histories of the ranks whose windows overlap its own (bricks near
-// in the light's view) and its eye passes read the sum.
+// in the light's view) and its eye passes read the sum. Translucency (32f): each rank writes its
+// brick's light samples, an MPI_Allreduce sums them, and each rank's frame draws the whole light
+// passes from the sum.
 // Collective; an error on any rank is returned on every rank, naming the rank and its error.
 Result<Image> render_distributed(Engine& engine, MPI_Comm comm, const BrickGrid& grid, const VolumeView& brick_voxels,
                                  const WholeVolume& whole, const TransferFunction& tf, const Camera& camera,
