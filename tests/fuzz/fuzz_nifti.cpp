@@ -6,6 +6,6 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const bool gzip = size >= 2 && data[0] == 0x1f && data[1] == 0x8b;
   const std::string path = vkvol::fuzz::write_input(data, size, gzip ? ".nii.gz" : ".nii");
-  vkvol::fuzz::check_volume(vkvol::io::load_nifti_volume(path, size % 2 ? 0 : -1));
+  vkvol::fuzz::check_volume(vkvol::io::load_nifti_volume(path, {.component = size % 2 ? 0 : -1}));
   return 0;
 }

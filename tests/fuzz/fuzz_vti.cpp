@@ -5,6 +5,6 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = vkvol::fuzz::write_input(data, size, ".vti");
-  vkvol::fuzz::check_volume(vkvol::io::load_vti(path, size % 2 ? 0 : -1));
+  vkvol::fuzz::check_volume(vkvol::io::load_vti(path, {.component = size % 2 ? 0 : -1}));
   return 0;
 }

@@ -816,13 +816,20 @@ TEST(Loaders, DemoSourcesGoThroughLoadVolume) {
 }
 
 // A region (a brick, vkvol/bricks.h) equals the same voxels of the whole volume, at the same
-// world positions, in every format: read alone (raw, NRRD, MetaImage, legacy VTK; raw and
-// compressed, flipped axes too) or loaded whole and cut (VTI, NIfTI, demo).
+// world positions, in every format: read alone (raw, NRRD, MetaImage, legacy VTK, VTI in each of
+// its encodings, NIfTI plain and gzipped; raw and compressed, flipped axes too) or generated
+// whole and cut (demo).
 TEST(Loaders, RegionEqualsThatPartOfTheWholeVolume) {
   TempDir dir;
   const glm::ivec3 dims(7, 5, 6);
   auto image = make_image(dims, VTK_FLOAT);
   write_vti(dir.file("v.vti"), image);
+  write_vti(dir.file("ascii.vti"), image, test::VtiEncoding::Ascii);
+  write_vti(dir.file("binary.vti"), image, test::VtiEncoding::Binary);
+  write_vti(dir.file("raw.vti"), image, test::VtiEncoding::AppendedRaw);
+  write_vti(dir.file("zlib.vti"), image, test::VtiEncoding::Compressed);
+  test::write_nifti(dir.file("v.nii"), image);
+  test::write_nifti(dir.file("v.nii.gz"), image);
   write_legacy(dir.file("v.vtk"), image);
   write_mha(dir.file("v.mha"), image);
   std::vector<float> values(std::size_t(dims.x * dims.y * dims.z));
@@ -834,7 +841,8 @@ TEST(Loaders, RegionEqualsThatPartOfTheWholeVolume) {
   write_bytes(dir.file("gz.nrrd"), nrrd + "encoding: gzip\n\n" + gzip_of(raw_bytes(values)));
 
   const VoxelRegion part{{1, 2, 1}, {5, 4, 6}};
-  for (const std::string name : {"v.vti", "v.vtk", "v.mha", "v.raw", "raw.nrrd", "gz.nrrd", "demo:cloud?n=9"}) {
+  for (const std::string name : {"v.vti", "ascii.vti", "binary.vti", "raw.vti", "zlib.vti", "v.vtk", "v.mha", "v.raw",
+                                 "raw.nrrd", "gz.nrrd", "v.nii", "v.nii.gz", "demo:cloud?n=9"}) {
     LoadOptions options;
     if (name == "v.raw") options.raw = {dims, "float32"};
     const std::string source = name.rfind("demo:", 0) == 0 ? name : dir.file(name);

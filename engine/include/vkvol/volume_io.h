@@ -35,9 +35,9 @@ struct LoadOptions {
   int component = -1;   // multi-component data: which one; -1 requires a single component
   // Part of the volume to keep, chosen once the file says how large it is (a brick of it,
   // vkvol/bricks.h): the loaded volume is that part, its origin at the part's first voxel. Raw,
-  // NRRD, MetaImage and legacy VTK files hold only the part in memory, and read only its bytes
-  // where the samples are raw (compressed and ASCII data are decoded whole, the rest dropped as it
-  // streams by); VTI, NIfTI, DICOM and demo volumes are loaded whole and then cut.
+  // NRRD, MetaImage, legacy VTK, VTI and NIfTI files hold only the part in memory, and read only
+  // its z slab where the samples are raw (compressed, base64 and ASCII data are decoded whole,
+  // the rest dropped as it streams by); DICOM series and demo volumes are loaded whole and cut.
   std::function<Result<VoxelRegion>(glm::ivec3 dims)> region;
 };
 

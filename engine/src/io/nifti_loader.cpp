@@ -201,7 +201,7 @@ Result<SampleType> sample_type(int datatype, const std::string& path) {
 
 }  // namespace
 
-Result<Volume> load_nifti_volume(const std::string& path, int component) {
+Result<Volume> load_nifti_volume(const std::string& path, const LoadOptions& options) {
   VKVOL_ASSIGN(const util::InputFile file, util::InputFile::open(path, "volume"));
   std::byte magic[2] = {};
   VKVOL_ASSIGN(const std::size_t got, file.read_some(0, magic));
@@ -217,11 +217,16 @@ Result<Volume> load_nifti_volume(const std::string& path, int component) {
     else volumes *= h.dim[i];
   }
   if (volumes > (1 << 20)) return parse_error(path, "more than 2^20 volumes");
-  VKVOL_ASSIGN(const int chosen, choose_component(int(volumes), component, path));
+  VKVOL_ASSIGN(const int chosen, choose_component(int(volumes), options.component, path));
 
   std::vector<std::string> notes;
   const SourceGeometry geometry = nifti_geometry(h, dims, notes);
-  VKVOL_ASSIGN(const PlacedGeometry placed, place_axis_aligned(geometry, path));
+  VKVOL_ASSIGN(const PlacedGeometry whole, place_axis_aligned(geometry, path));
+  // A part (LoadOptions::region): uncompressed files are read over the part's z slab only,
+  // compressed ones decoded as they stream; either keeps only the part.
+  VKVOL_ASSIGN(const RegionRead part, region_read(whole, options, path));
+  const PlacedGeometry& placed = part.placed;
+  const glm::ivec3 kept = part.file ? part.file->end - part.file->first : dims;
 
   const std::uint64_t voxel_bytes = std::uint64_t(dims.x) * std::uint64_t(dims.y) * std::uint64_t(dims.z) *
                                     sample_size(type);
@@ -239,9 +244,10 @@ Result<Volume> load_nifti_volume(const std::string& path, int component) {
 
   // Scaled data is float whatever it was stored as.
   VKVOL_ASSIGN(Volume volume,
-               Volume::create(dims, scaled ? VoxelType::Float32 : storage_type(type), placed.spacing, placed.origin));
+               Volume::create(kept, scaled ? VoxelType::Float32 : storage_type(type), placed.spacing, placed.origin));
   const bool file_big_endian = (std::endian::native == std::endian::big) != h.swap;
-  SampleDecoder decoder(volume, type, 1, 0, file_big_endian);
+  SampleDecoder decoder = part.file ? SampleDecoder(volume, type, 1, 0, file_big_endian, dims, *part.file)
+                                    : SampleDecoder(volume, type, 1, 0, file_big_endian);
   if (gzip) {
     // The samples sit at an offset of the decompressed stream.
     std::uint64_t position = 0;
@@ -251,9 +257,14 @@ Result<Volume> load_nifti_volume(const std::string& path, int component) {
       position += chunk.size();
     }));
   } else {
+    const std::uint64_t slice_samples = std::uint64_t(dims.x) * std::uint64_t(dims.y);
+    const std::uint64_t z0 = part.file ? std::uint64_t(part.file->first.z) : 0;
+    const std::uint64_t z1 = part.file ? std::uint64_t(part.file->end.z) : std::uint64_t(dims.z);
+    decoder.start_at(z0 * slice_samples);
+    const std::uint64_t slab_end = begin + z1 * slice_samples * sample_size(type);
     std::vector<std::byte> chunk(std::size_t(std::min<std::uint64_t>(voxel_bytes, 1u << 20)));
-    for (std::uint64_t at = begin; at < end;) {
-      const std::size_t n = std::size_t(std::min<std::uint64_t>(chunk.size(), end - at));
+    for (std::uint64_t at = begin + z0 * slice_samples * sample_size(type); at < slab_end;) {
+      const std::size_t n = std::size_t(std::min<std::uint64_t>(chunk.size(), slab_end - at));
       VKVOL_TRY(file.read_exact(at, std::span(chunk).first(n)));
       decoder.feed(std::span(chunk).first(n));
       at += n;

@@ -9,10 +9,12 @@
 
 #include "vkvol/result.h"
 #include "vkvol/volume.h"
+#include "vkvol/volume_io.h"
 
 namespace vkvol::io {
 
-// `component` selects one volume of a 4D (or higher) file; -1 requires a single one.
-Result<Volume> load_nifti_volume(const std::string& path, int component);
+// LoadOptions::component selects one volume of a 4D (or higher) file (-1 requires a single one);
+// LoadOptions::region keeps a part (an uncompressed file is read over the part's z slab only).
+Result<Volume> load_nifti_volume(const std::string& path, const LoadOptions& options);
 
 }  // namespace vkvol::io

@@ -84,17 +84,11 @@ Result<Volume> load_whole_or_part(const std::string& source, const LoadOptions& 
                         source + ": a raw volume needs its dims and type (--raw-dims, --raw-type)");
     return io::load_raw_volume(source, options.raw, options);
   }
-  if (ext == ".vti") {
-    VKVOL_ASSIGN(Volume vti, io::load_vti(source, options.component));
-    return io::cut_region(std::move(vti), options, source);
-  }
+  if (ext == ".vti") return io::load_vti(source, options);
   if (ext == ".vtk") return io::load_legacy_vtk(source, options);
   if (ext == ".mha" || ext == ".mhd") return io::load_meta_image(source, options);
   if (ext == ".nrrd" || ext == ".nhdr") return io::load_nrrd_volume(source, options);
-  if (ext == ".nii" || ext == ".nii.gz") {
-    VKVOL_ASSIGN(Volume nifti, io::load_nifti_volume(source, options.component));
-    return io::cut_region(std::move(nifti), options, source);
-  }
+  if (ext == ".nii" || ext == ".nii.gz") return io::load_nifti_volume(source, options);
   std::string supported;
   for (std::string_view e : kExtensions) supported += std::string(e) + " ";
   return make_error(ErrorCode::InvalidArgument,

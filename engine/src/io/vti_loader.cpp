@@ -168,7 +168,7 @@ Result<void> decode_compressed(std::span<const std::byte> header, std::span<cons
 
 }  // namespace
 
-Result<Volume> load_vti(const std::string& path, int component) {
+Result<Volume> load_vti(const std::string& path, const LoadOptions& options) {
   const auto fail = [&](const std::string& what) { return make_error(ErrorCode::Parse, util::printable(path) + ": " + what); };
   VKVOL_ASSIGN(const util::InputFile file, util::InputFile::open(path, "volume"));
   // The XML reaches the appended section's marker; the binary after it is read from the file.
@@ -247,7 +247,7 @@ Result<Volume> load_vti(const std::string& path, int component) {
     if (c[0] < 1 || c[0] > (1 << 16)) return fail("NumberOfComponents must be 1 to 65536");
     components = c[0];
   }
-  VKVOL_ASSIGN(const int chosen, choose_component(components, component, path));
+  VKVOL_ASSIGN(const int chosen, choose_component(components, options.component, path));
 
   SourceGeometry geometry;
   geometry.dims = dims;
@@ -271,7 +271,12 @@ Result<Volume> load_vti(const std::string& path, int component) {
     for (int c = 0; c < 3; ++c) p += geometry.direction[std::size_t(r * 3 + c)] * geometry.spacing[c] * first_index[c];
     geometry.origin[r] = p;
   }
-  VKVOL_ASSIGN(const PlacedGeometry placed, place_axis_aligned(geometry, path));
+  VKVOL_ASSIGN(const PlacedGeometry whole_placed, place_axis_aligned(geometry, path));
+  // A part (LoadOptions::region): every encoding decodes as it streams and keeps only the part;
+  // raw appended data reads only the part's slab of the file.
+  VKVOL_ASSIGN(const RegionRead part, region_read(whole_placed, options, path));
+  const PlacedGeometry& placed = part.placed;
+  const glm::ivec3 kept = part.file ? part.file->end - part.file->first : dims;
 
   const std::uint64_t voxels = std::uint64_t(dims.x) * std::uint64_t(dims.y) * std::uint64_t(dims.z);
   if (voxels > kMaxVoxels) return make_error(ErrorCode::DeviceLimit, util::printable(path) + ": the volume exceeds the host limit");
@@ -361,13 +366,15 @@ Result<Volume> load_vti(const std::string& path, int component) {
     p.component = chosen;
     p.big_endian = big_endian;
     p.offset = *raw_offset + std::uint64_t(header_bytes);
+    p.region = part.file;
     read = read_payload(file, p, placed.spacing, placed.origin);
   } else {
     if (compressed && layout.bytes > max_inflated_bytes(blocks.size()))
       return fail("declares " + std::to_string(layout.bytes) + " bytes of data but holds only " +
                   std::to_string(blocks.size()) + " compressed bytes (deflate cannot expand more than 1032:1)");
-    VKVOL_ASSIGN(Volume volume, Volume::create(dims, storage_type(layout.type), placed.spacing, placed.origin));
-    SampleDecoder decoder(volume, layout.type, components, chosen, big_endian);
+    VKVOL_ASSIGN(Volume volume, Volume::create(kept, storage_type(layout.type), placed.spacing, placed.origin));
+    SampleDecoder decoder = part.file ? SampleDecoder(volume, layout.type, components, chosen, big_endian, dims, *part.file)
+                                      : SampleDecoder(volume, layout.type, components, chosen, big_endian);
     if (form == "ascii") {
       VKVOL_TRY(decode_ascii(array->text, 1.0, decoder, path));
     } else if (compressed) {

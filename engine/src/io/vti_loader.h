@@ -8,10 +8,13 @@
 
 #include "vkvol/result.h"
 #include "vkvol/volume.h"
+#include "vkvol/volume_io.h"
 
 namespace vkvol::io {
 
-// `component` selects one of several components; -1 requires a single one.
-Result<Volume> load_vti(const std::string& path, int component);
+// LoadOptions::component selects one of several components (-1 requires a single one);
+// LoadOptions::region keeps a part: raw appended data is read only over the part's slab, the
+// other encodings are decoded as they stream and only the part is kept.
+Result<Volume> load_vti(const std::string& path, const LoadOptions& options);
 
 }  // namespace vkvol::io
