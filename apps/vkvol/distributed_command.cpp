@@ -217,8 +217,9 @@ int render_distributed_job(const RenderOptions& given) {
                 << counts.y << "x" << counts.z << " bricks) in " << static_cast<long>(ms) << " ms; radix-k "
                 << stats.composite.rounds << " round(s), " << static_cast<long>(slowest_composite)
                 << " ms, at most " << bytes_text(most[2]) << " exchanged per rank"
-                << (most[3] ? "; light history at most " + bytes_text(most[3]) + " a rank, " + bytes_text(most[4]) +
-                                  " exchanged"
+                << (most[3] ? std::string(stats.brick.technique == Technique::Translucent ? "; light samples"
+                                                                                           : "; light history") +
+                                  " at most " + bytes_text(most[3]) + " a rank, " + bytes_text(most[4]) + " exchanged"
                             : "")
                 << "; peak memory per rank at most " << bytes_text(most[0]) << " (host), " << bytes_text(most[1])
                 << " (device)\n";
