@@ -478,16 +478,10 @@ Result<FramePlan> derive_plan(const PlanInputs& given) {
       return Box{glm::max(plan.brick->min, box.min - grow), glm::min(plan.brick->max, box.max + grow)};
     };
     plan.brick_eye_rect = slicing::project_box_rect(in.matrices.view_proj, within(0.0), s.width, s.height, 1.0);
-    if (plan.technique == Technique::Translucent) {
-      // The texels whose light samples the brick can own (light_sample_inside in the shaders),
-      // on every slice; the samples array is the whole light buffer's (vkvol/bricks.h).
-      const LightView& lv = plan.light_view;
-      plan.brick_light_rect = slicing::project_box_rect(lv.matrices.view_proj, within(lv.grow_world), lv.width,
-                                                        lv.height, 2.0);
-      plan.brick_first_slice = 0;
-      plan.brick_slice_count = int(plan.half_angle.offsets.size());
-    } else if (is_lit(plan.technique)) {
+    if (is_lit(plan.technique)) {
       // Two texels more than the box: an eye sample's bilinear light lookup reaches one beyond.
+      // For translucency these are also the texels whose light samples the brick can own
+      // (light_sample_inside in the shaders: the box grown by grow_world).
       const Box lit_box = within(plan.light_view.grow_world);
       plan.brick_light_rect = slicing::project_box_rect(plan.light_view.matrices.view_proj, lit_box,
                                                         plan.light_view.width, plan.light_view.height, 2.0);
@@ -545,7 +539,7 @@ Result<FramePlan> derive_plan(const PlanInputs& given) {
     res.push_back(need(Resource::GradientVolume, "gradient volume", TexelFormat::Rgba32Float, d.x, d.y, d.z));
   if (plan.brick && plan.technique == Technique::Translucent) {
     res.push_back(need(Resource::LightSamples, "light samples", TexelFormat::R32Float, light_w, light_h, 1,
-                       std::max(plan.brick_slice_count, 2)));
+                       std::max(int(plan.half_angle.offsets.size()), 2)));
     if (plan.light_only)
       res.push_back(need(Resource::LightSamples, "light samples (one slice)", TexelFormat::R32Float, light_w, light_h));
   } else if (plan.brick && plan.technique == Technique::HalfAngle)

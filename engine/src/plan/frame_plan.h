@@ -116,9 +116,10 @@ struct FramePlan {
   // Where a brick's samples can fall: its box (within the volume's, grown for the light passes)
   // projected to the eye image and to the light buffer; its draws are scissored to these.
   slicing::PixelRect brick_eye_rect, brick_light_rect;
-  // The layers of its light history, first and count. Half-angle: the slices that meet the brick
-  // (grown by the light passes' margin), brick_light_rect being the history's texels;
-  // translucency: every slice, of its light samples (brick_light_rect: the texels it can own).
+  // The slices that meet the brick (grown by the light passes' margin), first and count.
+  // Half-angle: the layers of its light history, brick_light_rect being the history's texels.
+  // Translucency: the slices its eye passes draw; brick_light_rect holds the texels whose light
+  // samples it can own.
   int brick_first_slice = 0, brick_slice_count = 0;
   // A brick's light passes alone. Half-angle: the last slice's too, so the light buffer ends
   // holding the light leaving the brick (its transmittance map, vkvol/bricks.h); translucency:

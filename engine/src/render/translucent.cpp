@@ -137,36 +137,52 @@ Result<void> Translucent::record(Frame& frame, const plan::FramePlan& plan) {
   VkRect2D eye_rect;
   const VkRect2D* eye_scissor = brick_scissor(plan, plan.brick_eye_rect, eye_rect);
   int cur = 0;
-  for (std::size_t i = 0; i < n; ++i) {
+  // A brick draws its eye passes on the slices that meet it, and no light passes after its last:
+  // light pass i then draws only the texels the brick's later eye passes can depend on, its light
+  // window grown by the blur's reach once per slice still to come (the rest is never read).
+  const std::size_t first_eye = plan.brick ? std::size_t(plan.brick_first_slice) : 0;
+  const std::size_t end_eye = plan.brick ? first_eye + std::size_t(plan.brick_slice_count) : n;
+  const int reach = lv.blur_tap_weight > 0.0 ? lv.blur_tap_offset + 1 : 0;  // +1: fractional taps filter
+  for (std::size_t i = 0; i < end_eye; ++i) {
     VKVOL_TRY(frame.slice_done(i, n));
     cmd = frame.cmd;
-    // Eye pass: slice i lit by the light in `cur` (what passed slices 0..i−1).
-    vk::BarrierBatch to_eye;
-    to_eye.transition(light_[cur], vk::ImageUse::SampledFragment);
-    to_eye.transition(frame.eye.image(), vk::ImageUse::ColorAttachment);  // orders blends across scopes
-    termination.to_eye_pass(to_eye);
-    to_eye.record(cmd);
-    if (frame.timer) frame.timer->begin(cmd, PassKind::Eye);
-    draw_in_scope(cmd, frame.eye.image(),
-                  {eye, layout, bindings_.set(std::size_t(cur)), vb, slices.first[i], slices.count[i], eye_scissor},
-                  termination.mask());
-    if (frame.timer) frame.timer->end(cmd);
-    termination.after_eye_pass(cmd, i + 1 < n);  // every few slices: stop the saturated pixels
+    if (i >= first_eye) {
+      // Eye pass: slice i lit by the light in `cur` (what passed slices 0..i−1).
+      vk::BarrierBatch to_eye;
+      to_eye.transition(light_[cur], vk::ImageUse::SampledFragment);
+      to_eye.transition(frame.eye.image(), vk::ImageUse::ColorAttachment);  // orders blends across scopes
+      termination.to_eye_pass(to_eye);
+      to_eye.record(cmd);
+      if (frame.timer) frame.timer->begin(cmd, PassKind::Eye);
+      draw_in_scope(cmd, frame.eye.image(),
+                    {eye, layout, bindings_.set(std::size_t(cur)), vb, slices.first[i], slices.count[i], eye_scissor},
+                    termination.mask());
+      if (frame.timer) frame.timer->end(cmd);
+      termination.after_eye_pass(cmd, i + 1 < n);  // every few slices: stop the saturated pixels
+    }
     // Nothing reads the light after the last slice, nor a dark light's (its radiance is zero).
-    if (i + 1 == n || !plan.light_passes) continue;
+    if (i + 1 >= end_eye || !plan.light_passes) continue;
 
-    // Light pass: cur → next through slice i; then the two swap roles.
+    // Light pass: cur → next through slice i; then the two swap roles. A skipped pass leaves
+    // `next` two passes old only outside the pass rectangle, where both buffers are unattenuated.
     const int next = 1 - cur;
+    slicing::PixelRect rect = lv.pass_rects[i];
+    if (plan.brick) {
+      const long grow = long(reach) * long(end_eye - i - 2);
+      rect = slicing::intersection(rect, slicing::grown(plan.brick_light_rect, int(std::min(grow, long(1) << 20))));
+    }
+    cur = next;
+    if (rect.area() <= 0.0) continue;
     vk::BarrierBatch to_light;
+    to_light.transition(light_[1 - next], vk::ImageUse::SampledFragment);  // the eye pass's already, unless skipped
     to_light.transition(light_[next], vk::ImageUse::ColorAttachment);  // kept outside the pass rectangle
     to_light.record(cmd);
     if (frame.timer) frame.timer->begin(cmd, PassKind::Light);
     begin_scope(cmd, light_[next], VK_ATTACHMENT_LOAD_OP_LOAD);
-    const slicing::PixelRect& rect = lv.pass_rects[i];
     const VkRect2D scissor{{rect.x, rect.y}, {std::uint32_t(rect.width), std::uint32_t(rect.height)}};
     vkCmdSetScissor(cmd, 0, 1, &scissor);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, light_pass);
-    const VkDescriptorSet current = bindings_.set(std::size_t(cur));
+    const VkDescriptorSet current = bindings_.set(std::size_t(1 - next));
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 0, 1, &current, 0, nullptr);
     const gpu::LightSlicePush push{glm::vec4(glm::vec3(hp.axis), float(hp.offsets[i])), glm::vec4(float(i), 0, 0, 0)};
     vkCmdPushConstants(cmd, layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(push), &push);
@@ -174,7 +190,6 @@ Result<void> Translucent::record(Frame& frame, const plan::FramePlan& plan) {
     end_scope(cmd);
     ++frame.light_passes_drawn;
     if (frame.timer) frame.timer->end(cmd);
-    cur = next;
   }
   last_written_ = cur;
   last_physical_ = physical;
