@@ -576,7 +576,8 @@ Result<FrameReplay::Results> Engine::Impl::record_frame(const TransferFunction& 
   plan.light_from_history = brick && (plan.technique == Technique::Translucent ? !brick->light_only
                                                                                : brick->frame.light_from_history);
   if (brick && lit && settings.precision != Precision::Float32)
-    return make_error(ErrorCode::InvalidArgument, "a brick's light history needs 32f precision");
+    return make_error(ErrorCode::InvalidArgument,
+                      "a brick's light (its history, or translucency's light samples) needs 32f precision");
   if (brick && plan.preintegrated) VKVOL_TRY(check_slab_reach(plan, camera, settings, brick->frame.owned));
   VKVOL_TRY(prepare(baked, plan));
   if (brick && !brick->frame.light_in.empty() && plan.technique == Technique::HalfAngle) {
