@@ -541,7 +541,8 @@ Result<FramePlan> derive_plan(const PlanInputs& given) {
     res.push_back(need(Resource::LightSamples, "light samples", TexelFormat::R32Float, light_w, light_h, 1,
                        std::max(int(plan.half_angle.offsets.size()), 2)));
     if (plan.light_only)
-      res.push_back(need(Resource::LightSamples, "light samples (one slice)", TexelFormat::R32Float, light_w, light_h));
+      res.push_back(
+          need(Resource::LightSamplesSlice, "light samples (one slice)", TexelFormat::R32Float, light_w, light_h));
   } else if (plan.brick && plan.technique == Technique::HalfAngle)
     res.push_back(need(Resource::LightHistory, "light history", light_format(s.precision), plan.brick_light_rect.width,
                        plan.brick_light_rect.height, 1, std::max(plan.brick_slice_count, 2)));

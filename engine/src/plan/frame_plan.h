@@ -48,7 +48,7 @@ VolumeDesc describe(const VolumeView& volume);
 enum class Resource {
   Volume, AxisStacks, TransferTable, EyeBuffer, EyeReadback, TerminationMask, LightBuffer,
   TranslucencyLightBuffers, IndirectTable, GradientVolume, PreintegratedTable, SliceVertices, LightHistory,
-  LightSamples,
+  LightSamples, LightSamplesSlice,
 };
 struct ResourceNeed {
   Resource role;

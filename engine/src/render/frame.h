@@ -73,8 +73,9 @@ Result<gpu::ClipParams> clip_params(const plan::FramePlan& plan);
 // (translucency's surface shading); 1, how many clip half-spaces apply, so a frame without
 // clipping compiles none of it; 2, pre-integrated classification; 3, a perspective eye; 4, a point
 // light (lit techniques; shaders/include/frame_constants.glsl); 5, a brick of a larger volume
-// (shaders/include/clip.glsl); 6, a brick's eye passes lit from its light history. info() points into this object,
-// which must outlive its use.
+// (shaders/include/clip.glsl); 6, a brick's eye passes lit from its light history (half-angle) or
+// its light passes reading the bricks' light samples (translucency). info() points into this
+// object, which must outlive its use.
 class FragmentConstants {
  public:
   explicit FragmentConstants(const Frame& frame, const plan::FramePlan& plan, bool own_switch = false);

@@ -201,7 +201,7 @@ Result<void> Translucent::record_samples(Frame& frame, const plan::FramePlan& pl
   vk::Context& ctx = frame.ctx;
   const plan::LightView& lv = plan.light_view;
   const slicing::PixelRect& window = plan.brick_light_rect;
-  VKVOL_TRY(ensure_image(ctx, {plan::Resource::LightSamples, "light samples", plan::TexelFormat::R32Float, lv.width, lv.height},
+  VKVOL_TRY(ensure_image(ctx, *plan.resource(plan::Resource::LightSamplesSlice),
                          VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, samples_scratch_));
   VKVOL_ASSIGN(VkPipeline samples_pass, frame.pipelines.fullscreen(ctx, shaders::translucent_light_vert(),
                                                                     shaders::translucent_samples_frag(), layout,
