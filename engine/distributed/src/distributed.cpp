@@ -161,7 +161,8 @@ Result<Image> render_distributed(Engine& engine, MPI_Comm comm, const BrickGrid&
     LightSamples samples;
     VKVOL_TRY(agree_on(comm, engine.brick_light_samples(tf, camera, lights, s, frame_of_brick, &samples, &local.brick)));
     const auto sum_start = std::chrono::steady_clock::now();
-    constexpr std::size_t kChunk = std::size_t(1) << 28;  // MPI counts are ints
+    // In chunks: MPI counts are ints, and a reduction may hold a temporary copy of what it sums.
+    constexpr std::size_t kChunk = std::size_t(1) << 24;
     for (std::size_t at = 0; at < samples.coordinates.size(); at += kChunk) {
       const int count = int(std::min(kChunk, samples.coordinates.size() - at));
       MPI_Allreduce(MPI_IN_PLACE, samples.coordinates.data() + at, count, MPI_FLOAT, MPI_SUM, comm);

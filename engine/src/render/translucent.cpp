@@ -1,5 +1,7 @@
 #include "render/translucent.h"
 
+#include <cstring>
+
 #include "scene/diffusion.h"
 
 #include "render/early_termination.h"
@@ -269,10 +271,16 @@ Result<LightSamples> Translucent::read_samples(vk::Context& ctx, vk::Commands& c
   if (!samples_.get() || samples_.layers() < 2 || samples_.extent().width < 2)
     return make_error(ErrorCode::InvalidArgument, "no brick's light samples have been drawn");
   const VkExtent3D e = samples_.extent();
-  VKVOL_ASSIGN(vk::Buffer readback, vk::download_image(ctx, commands, samples_, vk::ImageUse::SampledFragment));
   LightSamples samples{int(e.width), int(e.height), int(samples_.layers()), {}};
-  const auto* src = static_cast<const float*>(readback.mapped());
-  samples.coordinates.assign(src, src + std::size_t(e.width) * e.height * samples_.layers());
+  const std::size_t layer_values = std::size_t(e.width) * e.height;
+  samples.coordinates.resize(layer_values * samples_.layers());
+  // A slab at a time: the host holds the samples once, not twice.
+  VKVOL_TRY(vk::download_image_slabs(
+      ctx, commands, samples_,
+      [&](int z0, int, std::span<const std::byte> src) {
+        std::memcpy(samples.coordinates.data() + std::size_t(z0) * layer_values, src.data(), src.size());
+      },
+      vk::ImageUse::SampledFragment));
   return samples;
 }
 
@@ -282,8 +290,13 @@ Result<void> Translucent::set_samples(vk::Context& ctx, vk::Commands& commands, 
     return make_error(ErrorCode::InvalidArgument, "light samples need width x height x layers (>= 2) values");
   bool fresh = false;
   VKVOL_TRY(ensure_samples(ctx, samples.width, samples.height, samples.layers, fresh));
-  const auto* bytes = reinterpret_cast<const std::byte*>(samples.coordinates.data());
-  return vk::upload_image(ctx, commands, samples_, {bytes, values * sizeof(float)}, vk::ImageUse::SampledFragment);
+  const std::size_t layer_values = std::size_t(samples.width) * std::size_t(samples.height);
+  return vk::upload_image_slabs(
+      ctx, commands, samples_,
+      [&](int z0, int, std::span<std::byte> dst) {
+        std::memcpy(dst.data(), samples.coordinates.data() + std::size_t(z0) * layer_values, dst.size());
+      },
+      vk::ImageUse::SampledFragment);
 }
 
 Result<Image> Translucent::read_light_buffer(vk::Context& ctx, vk::Commands& commands) {

@@ -53,6 +53,38 @@ Result<void> upload_image_slabs(Context& ctx, Commands& commands, Image& image, 
   return {};
 }
 
+Result<void> download_image_slabs(Context& ctx, Commands& commands, Image& image, const SlabRead& read,
+                                  ImageUse final_use, std::size_t readback_bytes) {
+  const VkExtent3D e = image.extent();
+  const std::size_t slice_bytes = std::size_t(e.width) * e.height * texel_bytes(image.format());
+  const bool layered = e.depth == 1;
+  const int slices = layered ? int(image.layers()) : int(e.depth);
+  const int slab = std::clamp(int(readback_bytes / std::max<std::size_t>(slice_bytes, 1)), 1, slices);
+  VKVOL_ASSIGN(Buffer readback, Buffer::create(ctx, slice_bytes * std::size_t(slab), VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                               BufferKind::Readback, "image readback"));
+  for (int z0 = 0; z0 < slices; z0 += slab) {
+    const int z1 = std::min(slices, z0 + slab);
+    VKVOL_ASSIGN(VkCommandBuffer cmd, commands.begin());
+    BarrierBatch to_src;
+    to_src.transition(image, ImageUse::TransferSrc);
+    to_src.record(cmd);
+    VkBufferImageCopy region{};
+    const std::uint32_t count = std::uint32_t(z1 - z0);
+    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, layered ? std::uint32_t(z0) : 0u, layered ? count : 1u};
+    region.imageOffset = {0, 0, layered ? 0 : z0};
+    region.imageExtent = {e.width, e.height, layered ? 1u : count};
+    vkCmdCopyImageToBuffer(cmd, image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback.get(), 1, &region);
+    BarrierBatch after;
+    if (z1 == slices) after.transition(image, final_use);
+    after.buffer_to_host(readback.get());
+    after.record(cmd);
+    VKVOL_TRY(commands.submit_and_wait());
+    VKVOL_TRY(readback.invalidate(ctx));
+    read(z0, z1, {static_cast<const std::byte*>(readback.mapped()), slice_bytes * std::size_t(z1 - z0)});
+  }
+  return {};
+}
+
 Result<Buffer> download_image(Context& ctx, Commands& commands, Image& image, ImageUse final_use) {
   const VkExtent3D e = image.extent();
   const VkDeviceSize bytes = VkDeviceSize(e.width) * e.height * e.depth * image.layers() * texel_bytes(image.format());

@@ -27,5 +27,10 @@ Result<void> upload_image_slabs(Context& ctx, Commands& commands, Image& image, 
 // Copies the whole of `image` (every layer, tightly packed, layer after layer) to a new host-visible buffer and leaves
 // the image in `final_use`. Enters: any use. Waits for completion; the buffer is ready to read.
 Result<Buffer> download_image(Context& ctx, Commands& commands, Image& image, ImageUse final_use);
+// The same a slab of slices at a time through one readback buffer of at most about
+// `readback_bytes` (one slice at least): read(z0, z1, src) gets slices z0..z1−1, tightly packed.
+using SlabRead = std::function<void(int z0, int z1, std::span<const std::byte> src)>;
+Result<void> download_image_slabs(Context& ctx, Commands& commands, Image& image, const SlabRead& read,
+                                  ImageUse final_use, std::size_t readback_bytes = std::size_t(16) << 20);
 
 }  // namespace vkvol::vk
