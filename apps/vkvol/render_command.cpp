@@ -816,7 +816,8 @@ Command render_command(RenderOptions& o) {
            flag::on("--validate", "Khronos validation; any message fails the run", o.validate),
            {"--bricks", "X,Y,Z",
             "split the volume into X*Y*Z bricks, rendered one after another and composited in visibility order "
-            "(view-aligned and half-angle; docs/DISTRIBUTED.md); with --distributed, one brick per MPI rank",
+            "(view-aligned, half-angle and translucent; docs/DISTRIBUTED.md); with --distributed, one brick per MPI "
+            "rank",
             "one brick, or as many as --texture-limit needs (with --distributed: the rank count, factored)",
             [&o](std::string_view v) -> Result<void> {
               VKVOL_ASSIGN(const std::vector<std::int64_t> n, value::integers("--bricks", v, 3, 1, 4096));
