@@ -83,6 +83,25 @@ class Bricked : public GpuTest {
     settings_.background = {0.1, 0.2, 0.3, 1.0};
     tf_ = test::ramp_tf(0.6, 0.05);
   }
+  // Lights that cross the brick faces, run along them, pass the 90° half-angle flip (for an eye
+  // along `view`), and a point light.
+  std::vector<Light> lights_for(glm::dvec3 view, bool oblique = true) const {
+    std::vector<Light> lights;
+    std::vector<glm::dvec3> directions = {{0.2, -1.0, 0.1}, {1.0, 0.0, 0.0}, -view + glm::dvec3(0.05, 0.0, 0.0)};
+    if (oblique) directions.push_back({-0.6, 0.3, 0.9});
+    for (glm::dvec3 dir : directions) {
+      Light light;
+      light.direction = dir;
+      light.intensity = 12.0;
+      lights.push_back(light);
+    }
+    Light point;
+    point.type = LightType::Point;
+    point.position = volume_.bounds().center() + glm::dvec3(1.5, 2.0, 0.5);
+    point.intensity = 40.0;
+    lights.push_back(point);
+    return lights;
+  }
   // The bricked render's relative RMSE against the whole volume's, both from the same engine.
   double error(glm::ivec3 counts, const Camera& camera, const Light* light) {
     std::span<const Light> lights = light ? std::span<const Light>(light, 1) : std::span<const Light>();
@@ -117,19 +136,7 @@ TEST_F(Bricked, ViewAlignedEqualsTheWholeRender) {
 TEST_F(Bricked, HalfAngleEqualsTheWholeRender) {
   settings_.technique = Technique::HalfAngle;
   const glm::dvec3 view(0.3, -0.4, -1.0);
-  std::vector<Light> lights;
-  for (glm::dvec3 dir : {glm::dvec3(0.2, -1.0, 0.1), glm::dvec3(1.0, 0.0, 0.0), glm::dvec3(-0.6, 0.3, 0.9),
-                         -view + glm::dvec3(0.05, 0.0, 0.0)}) {
-    Light light;
-    light.direction = dir;
-    light.intensity = 12.0;
-    lights.push_back(light);
-  }
-  Light point;
-  point.type = LightType::Point;
-  point.position = volume_.bounds().center() + glm::dvec3(1.5, 2.0, 0.5);
-  point.intensity = 40.0;
-  lights.push_back(point);
+  const std::vector<Light> lights = lights_for(view);
   for (auto projection : {Projection::Orthographic, Projection::Perspective}) {
     const Camera camera = Camera::fit(volume_.bounds(), view, projection, 1.0);
     for (const Light& light : lights)
@@ -163,18 +170,7 @@ TEST_F(Bricked, TranslucentEqualsTheWholeRender) {
   tf_.indirect.blur_angle_deg = 25.0;
   tf_.indirect.blur_reference_distance = 4.0;
   const glm::dvec3 view(0.3, -0.4, -1.0);
-  std::vector<Light> lights;
-  for (glm::dvec3 dir : {glm::dvec3(0.2, -1.0, 0.1), glm::dvec3(1.0, 0.0, 0.0), -view + glm::dvec3(0.05, 0.0, 0.0)}) {
-    Light light;
-    light.direction = dir;
-    light.intensity = 12.0;
-    lights.push_back(light);
-  }
-  Light point;
-  point.type = LightType::Point;
-  point.position = volume_.bounds().center() + glm::dvec3(1.5, 2.0, 0.5);
-  point.intensity = 40.0;
-  lights.push_back(point);
+  const std::vector<Light> lights = lights_for(view, false);
   const Camera camera = Camera::fit(volume_.bounds(), view, Projection::Perspective, 1.0);
   for (IndirectModel model : {IndirectModel::Kniss, IndirectModel::Physical}) {
     tf_.indirect.model = model;

@@ -210,17 +210,7 @@ Result<void> HalfAngle::record(Frame& frame, const plan::FramePlan& plan) {
       record_draw(cmd, {export_pass, layout, set, vb, std::uint32_t(eye_vertices) + light_slices.first[i],
                         light_slices.count[i], light_scissor});
       end_scope(cmd);
-      vk::BarrierBatch to_copy;
-      to_copy.transition(export_, vk::ImageUse::TransferSrc);
-      to_copy.transition(history_, vk::ImageUse::TransferDst);
-      to_copy.record(cmd);
-      VkImageCopy region{};
-      region.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-      region.srcOffset = {window.x, window.y, 0};
-      region.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, std::uint32_t(layer), 1};
-      region.extent = {std::uint32_t(window.width), std::uint32_t(window.height), 1};
-      vkCmdCopyImage(cmd, export_.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, history_.get(),
-                     VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+      copy_rect_to_layer(cmd, export_, window, history_, std::uint32_t(layer), {0, 0});
     }
     // Nothing reads the light buffer after the last slice, except a brick's transmittance map;
     // an eye frame lit from the history draws no light passes.

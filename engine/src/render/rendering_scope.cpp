@@ -1,5 +1,7 @@
 #include "render/rendering_scope.h"
 
+#include "vk/barriers.h"
+
 namespace vkvol::render {
 
 namespace {
@@ -14,6 +16,22 @@ VkRenderingAttachmentInfo stencil_attachment(const vk::Image& stencil, VkAttachm
 }
 
 }  // namespace
+
+void copy_rect_to_layer(VkCommandBuffer cmd, vk::Image& source, const slicing::PixelRect& rect, vk::Image& target,
+                        std::uint32_t layer, VkOffset2D target_corner) {
+  vk::BarrierBatch to_copy;
+  to_copy.transition(source, vk::ImageUse::TransferSrc);
+  to_copy.transition(target, vk::ImageUse::TransferDst);
+  to_copy.record(cmd);
+  VkImageCopy region{};
+  region.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+  region.srcOffset = {rect.x, rect.y, 0};
+  region.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, layer, 1};
+  region.dstOffset = {target_corner.x, target_corner.y, 0};
+  region.extent = {std::uint32_t(rect.width), std::uint32_t(rect.height), 1};
+  vkCmdCopyImage(cmd, source.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, target.get(),
+                 VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+}
 
 void set_viewport_and_scissor(VkCommandBuffer cmd, VkExtent3D extent) {
   const VkViewport viewport{0.0f, 0.0f, float(extent.width), float(extent.height), 0.0f, 1.0f};

@@ -2,6 +2,7 @@
 // recorded in (Granite-style "step, barrier, step").
 #pragma once
 
+#include "slicing/screen_rect.h"
 #include "vk/image.h"
 
 namespace vkvol::render {
@@ -11,6 +12,11 @@ namespace vkvol::render {
 // early ray termination's mask) is attached too, loaded or cleared to 0 alike.
 void begin_scope(VkCommandBuffer cmd, const vk::Image& image, VkAttachmentLoadOp load,
                  VkClearColorValue clear = {{0.0f, 0.0f, 0.0f, 0.0f}}, const vk::Image* stencil = nullptr);
+// Copies `rect` of the 2D image `source` into layer `layer` of the array image `target`, with the
+// rectangle's corner at `target_corner` there. Leaves source in TransferSrc use, target in
+// TransferDst (a brick's light history or light samples, slice by slice).
+void copy_rect_to_layer(VkCommandBuffer cmd, vk::Image& source, const slicing::PixelRect& rect, vk::Image& target,
+                        std::uint32_t layer, VkOffset2D target_corner);
 // A scope with only a stencil attachment (loaded), for the saturation pass.
 void begin_stencil_scope(VkCommandBuffer cmd, const vk::Image& stencil);
 inline void end_scope(VkCommandBuffer cmd) { vkCmdEndRendering(cmd); }

@@ -230,18 +230,7 @@ Result<void> Translucent::record_samples(Frame& frame, const plan::FramePlan& pl
     vkCmdDraw(cmd, 3, 1, 0, 0);
     end_scope(cmd);
     // The rectangle into layer i: the other bricks' texels in it come back as they were.
-    vk::BarrierBatch to_copy;
-    to_copy.transition(samples_scratch_, vk::ImageUse::TransferSrc);
-    to_copy.transition(samples_, vk::ImageUse::TransferDst);
-    to_copy.record(cmd);
-    VkImageCopy region{};
-    region.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-    region.srcOffset = {rect.x, rect.y, 0};
-    region.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, std::uint32_t(i), 1};
-    region.dstOffset = {rect.x, rect.y, 0};
-    region.extent = {std::uint32_t(rect.width), std::uint32_t(rect.height), 1};
-    vkCmdCopyImage(cmd, samples_scratch_.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, samples_.get(),
-                   VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+    copy_rect_to_layer(cmd, samples_scratch_, rect, samples_, std::uint32_t(i), {rect.x, rect.y});
     vk::BarrierBatch after;
     after.transition(samples_, vk::ImageUse::SampledFragment);
     after.record(cmd);
