@@ -143,7 +143,9 @@ Result<void> Translucent::record(Frame& frame, const plan::FramePlan& plan) {
   // light pass i then draws only the texels the brick's later eye passes can depend on, its light
   // window grown by the blur's reach once per slice still to come (the rest is never read).
   const std::size_t first_eye = plan.brick ? std::size_t(plan.brick_first_slice) : 0;
-  const std::size_t end_eye = plan.brick ? first_eye + std::size_t(plan.brick_slice_count) : n;
+  const std::size_t end_eye = !plan.brick                  ? n
+                              : plan.brick_slice_count > 0 ? first_eye + std::size_t(plan.brick_slice_count)
+                                                           : 0;  // no slice meets it: nothing to draw
   const int reach = lv.blur_tap_weight > 0.0 ? lv.blur_tap_offset + 1 : 0;  // +1: fractional taps filter
   for (std::size_t i = 0; i < end_eye; ++i) {
     VKVOL_TRY(frame.slice_done(i, n));
@@ -165,18 +167,18 @@ Result<void> Translucent::record(Frame& frame, const plan::FramePlan& plan) {
     // Nothing reads the light after the last slice, nor a dark light's (its radiance is zero).
     if (i + 1 >= end_eye || !plan.light_passes) continue;
 
-    // Light pass: cur → next through slice i; then the two swap roles. A skipped pass leaves
-    // `next` two passes old only outside the pass rectangle, where both buffers are unattenuated.
-    const int next = 1 - cur;
+    // Light pass: read → next through slice i; then the two swap roles, drawn or not (a skipped
+    // pass leaves `next` two passes old only where both buffers are still unattenuated).
+    const int read = cur, next = 1 - cur;
+    cur = next;
     slicing::PixelRect rect = lv.pass_rects[i];
     if (plan.brick) {
       const long grow = long(reach) * long(end_eye - i - 2);
       rect = slicing::intersection(rect, slicing::grown(plan.brick_light_rect, int(std::min(grow, long(1) << 20))));
     }
-    cur = next;
     if (rect.area() <= 0.0) continue;
     vk::BarrierBatch to_light;
-    to_light.transition(light_[1 - next], vk::ImageUse::SampledFragment);  // the eye pass's already, unless skipped
+    to_light.transition(light_[read], vk::ImageUse::SampledFragment);  // the eye pass's already, unless skipped
     to_light.transition(light_[next], vk::ImageUse::ColorAttachment);  // kept outside the pass rectangle
     to_light.record(cmd);
     if (frame.timer) frame.timer->begin(cmd, PassKind::Light);
@@ -184,7 +186,7 @@ Result<void> Translucent::record(Frame& frame, const plan::FramePlan& plan) {
     const VkRect2D scissor{{rect.x, rect.y}, {std::uint32_t(rect.width), std::uint32_t(rect.height)}};
     vkCmdSetScissor(cmd, 0, 1, &scissor);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, light_pass);
-    const VkDescriptorSet current = bindings_.set(std::size_t(1 - next));
+    const VkDescriptorSet current = bindings_.set(std::size_t(read));
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 0, 1, &current, 0, nullptr);
     const gpu::LightSlicePush push{glm::vec4(glm::vec3(hp.axis), float(hp.offsets[i])), glm::vec4(float(i), 0, 0, 0)};
     vkCmdPushConstants(cmd, layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(push), &push);
