@@ -8,6 +8,10 @@ target_include_directories(vkvol_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(vkvol_test_support PUBLIC vkvol::engine GTest::gtest vkvol_warnings ${VTK_LIBRARIES} ZLIB::ZLIB)
 target_compile_definitions(vkvol_test_support PUBLIC
   VKVOL_CLI_PATH="$<TARGET_FILE:vkvol>" VKVOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Parsing GoogleTest and the standard library is half of a test file's compile time: each test
+# binary compiles them once (its own precompiled header; the binaries' flags differ).
+target_precompile_headers(vkvol_test_support PUBLIC <gtest/gtest.h> <glm/glm.hpp> <algorithm> <cmath>
+                          <filesystem> <functional> <memory> <optional> <span> <string> <vector>)
 
 # CPU-only tests: no Vulkan device needed.
 file(GLOB UNIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
@@ -63,7 +67,7 @@ target_link_libraries(vkvol_fuzz_seeds PRIVATE vkvol_test_support)
 
 # The public API with random values (tests/fuzz/fuzz_api.cpp) on the engine of this build: under
 # libFuzzer with Clang's fuzz build, otherwise fed by a seeded random driver (tools/sanitize.sh
-# runs it in the GCC ASan+UBSan build).
+# runs it in the ASan+UBSan build).
 if(NOT VKVOL_FUZZ)
   add_executable(vkvol_fuzz_api fuzz/fuzz_api.cpp fuzz/random_driver.cpp)
   target_link_libraries(vkvol_fuzz_api PRIVATE vkvol::engine vkvol_warnings)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Sanitizer and fuzzing pass: builds the unit and stability tests with AddressSanitizer +
+# Sanitizer and fuzzing pass: builds the unit and stability tests with Clang, AddressSanitizer and
 # UndefinedBehaviorSanitizer into build-asan/ and runs them and the API fuzzer, then builds the libFuzzer targets
 # with Clang into build-fuzz/ and runs each for VKVOL_FUZZ_SECONDS (default 12) on its seed
 # corpus, one per core at a time. Called by tools/test.sh; VKVOL_SKIP_SANITIZE=1 skips it.
@@ -15,32 +15,36 @@ export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 
 say_time() { echo "vkvol sanitize: $1 in $((SECONDS - phase)) s" >&2; phase=$SECONDS; }
 phase=$SECONDS
-# -O1 with line tables only (NDEBUG as in the main build): less compile time than RelWithDebInfo, and reports
-# still name functions and lines.
-cmake -S "$root" -B "$root/build-asan" -G Ninja -DVKVOL_SANITIZE=address,undefined -DCMAKE_BUILD_TYPE=Asan \
-  -DCMAKE_CXX_FLAGS_ASAN="-O1 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_ASAN="-O1 -g1 -DNDEBUG" >/dev/null
-cmake --build "$root/build-asan" -j "$jobs" --target vkvol_unit_tests vkvol_stability_tests vkvol_fuzz_api
-say_time "built the ASan+UBSan tests"
-ctest --test-dir "$root/build-asan" --output-on-failure -j "$jobs" --timeout 900 -L 'unit|stability'
-say_time "ran them"
-# The public API with random values through set_volume, plan and render, on the engine built
-# with the sanitizers and validation on (a seeded random driver: GCC has no libFuzzer).
-echo "vkvol sanitize: driving the API with random values for ${seconds}s" >&2
-VKVOL_FUZZ_REPORT=1 "$root/build-asan/tests/vkvol_fuzz_api" -seconds="$seconds" -seed="${VKVOL_FUZZ_SEED:-1}" >&2
-say_time "drove the API"
-
 installed="$(dpkg-query -W -f='${Status}\n' clang-14 libclang-rt-14-dev 2>/dev/null | grep -c "install ok installed" || true)"
 if [ "$installed" -ne 2 ]; then
-  echo "vkvol sanitize: installing clang-14 and its runtimes for libFuzzer" >&2
+  echo "vkvol sanitize: installing clang-14 and its runtimes (the sanitizer build and libFuzzer)" >&2
   sudo=""
   [ "$(id -u)" -eq 0 ] || sudo="sudo"
   $sudo apt-get update -q
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends clang-14 libclang-rt-14-dev
 fi
+# Clang, not GCC: it compiles the instrumented engine and tests in 222 s against GCC's 268 s here,
+# and the suite then sees both compilers (the main build is GCC's). -O1 with line tables only
+# (NDEBUG as in the main build): reports still name functions and lines.
+asan="$root/build-asan"
+grep -qs "CMAKE_CXX_COMPILER:.*clang++-14" "$asan/CMakeCache.txt" || rm -rf "$asan"
+CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$asan" -G Ninja -DVKVOL_SANITIZE=address,undefined \
+  -DCMAKE_BUILD_TYPE=Asan -DCMAKE_CXX_FLAGS_ASAN="-O1 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_ASAN="-O1 -g1 -DNDEBUG" >/dev/null
+cmake --build "$asan" -j "$jobs" --target vkvol_unit_tests vkvol_stability_tests vkvol_fuzz_api
+say_time "installed Clang and built the ASan+UBSan tests"
+ctest --test-dir "$root/build-asan" --output-on-failure -j "$jobs" --timeout 900 -L 'unit|stability'
+say_time "ran them"
+# The public API with random values through set_volume, plan and render, on the engine built
+# with the sanitizers and validation on (a seeded random driver: libFuzzer instruments the fuzz
+# build below, which has no Vulkan).
+echo "vkvol sanitize: driving the API with random values for ${seconds}s" >&2
+VKVOL_FUZZ_REPORT=1 "$root/build-asan/tests/vkvol_fuzz_api" -seconds="$seconds" -seed="${VKVOL_FUZZ_SEED:-1}" >&2
+say_time "drove the API"
+
 CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$root/build-fuzz" -G Ninja -DVKVOL_FUZZ=ON >/dev/null
 targets=(scene_json tf_json tf_import raw_volume nrrd_header nrrd_volume meta_image vti legacy_vtk nifti)
 cmake --build "$root/build-fuzz" -j "$jobs" --target "${targets[@]/#/vkvol_fuzz_}"
-say_time "installed Clang and built the fuzz targets"
+say_time "built the fuzz targets"
 # Seeds for the loaders: small valid files of every encoding, from the test suite's own writers
 # (built in build/ by tools/test.sh).
 seeds="$root/build-fuzz/seeds"

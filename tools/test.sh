@@ -12,7 +12,10 @@ timed() {
   "$@"
   echo "vkvol test: $(basename "$1") took $((SECONDS - start)) s" >&2
 }
-timed "$root/tools/build.sh"
+# Line tables only (-g1): failures still name functions and lines, and full debug info would
+# double the compile time (measured 16 s against 9 s on the largest file).
+timed "$root/tools/build.sh" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
+  -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG"
 timed ctest --test-dir "$root/build" --output-on-failure -j "$(nproc)" --timeout 900 "$@"
 if [ $# -eq 0 ]; then
   timed "$root/tools/python.sh"

@@ -55,7 +55,9 @@ TEST(Diffusion, CoefficientsStayFiniteAndTheFluenceNonNegative) {
       EXPECT_GE(s, 0.0) << a << " " << g;
       EXPECT_GE(x.x, diffusion::kMinTransportRatio);
       // The boundary term goes negative only for strong forward scattering (the sum is clamped).
-      if (g <= 0.5) EXPECT_GE(b, 0.0) << a << " " << g;
+      if (g <= 0.5) {
+        EXPECT_GE(b, 0.0) << a << " " << g;
+      }
     }
   EXPECT_EQ(diffusion::source_gain(glm::dvec3(0.0), 0.4).x, 0.0);
   EXPECT_NEAR(diffusion::step_source(2.0, 2.0, 0.1), 0.1 * std::exp(-0.2), 1e-12);  // σ = σ_tr
