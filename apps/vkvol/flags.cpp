@@ -267,10 +267,12 @@ Flag reference_step(std::string help, std::string default_text, double& target) 
 
 Flag reference_light_rays(int& target) {
   return {"--reference-light-rays", "N",
-          "the CPU reference's light grid for shadows and translucency: N x N rays from the light; thin, "
-          "sharp structures need more than the default (docs/PERFORMANCE.md), at N^2 times the steps in memory",
+          "the CPU reference's light grid for shadows and translucency: N x N rays from the light; 0 follows "
+          "the data (rays no farther apart than a voxel or a pixel, at least 192, within 512 MiB; "
+          "translucency: 192)",
           std::to_string(target), [&target](std::string_view v) -> Result<void> {
-            VKVOL_ASSIGN(const std::int64_t n, value::integer("--reference-light-rays", v, 2, 4096));
+            VKVOL_ASSIGN(const std::int64_t n, value::integer("--reference-light-rays", v, 0, 4096));
+            if (n == 1) return value::usage("--reference-light-rays: must be 0 (follow the data) or at least 2");
             target = int(n);
             return {};
           }};

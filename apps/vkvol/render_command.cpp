@@ -362,6 +362,11 @@ int render(const RenderOptions& o) {
       ReferenceOptions ref;
       ref.step_world = o.reference_step;
       ref.light_rays = o.reference_light_rays;
+      ref.on_light_grid = [&, k](int rays, std::size_t values) {
+        if (verbose && k == 0)
+          std::cerr << "vkvol: reference light grid " << rays << " x " << rays << " rays, "
+                    << format_number(double(values) * 4.0 / double(1 << 20)) << " MiB\n";
+      };
       ref.on_progress = [&](int done, int height) {
         rows.update(double(done), std::to_string(done) + " of " + std::to_string(height) + " rows");
       };

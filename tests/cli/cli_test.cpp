@@ -206,19 +206,31 @@ TEST(Cli, PathTraceRendersMultipleScatteringAndSaysItsNoise) {
   EXPECT_TRUE(image->all_finite());
 }
 
-// --reference-light-rays reaches the reference: a coarser light grid shadows differently.
+// --reference-light-rays reaches the reference, and says what it built: a coarser light grid
+// shadows differently (shadow edges march, but a grid this coarse misses whole features), and 0
+// follows the data (two rays per pixel of a 128² image here: more than the 192 floor).
 TEST(Cli, ReferenceLightRaysChangeTheShadows) {
   test::TempDir dir;
-  auto render = [&](const std::string& rays) {
-    const std::string out = dir.file("rays" + rays + ".exr");
-    const auto r = run_vkvol({"render", "--volume", "demo:shell?n=16", "--technique", "half-angle", "--size", "16x16",
-                              "--reference", "--reference-light-rays", rays, "--quiet", "-o", out});
+  auto render = [&](const std::string& rays, const std::string& size, std::string& err) {
+    const std::string out = dir.file("rays" + rays + "_" + size + ".exr");
+    const auto r = run_vkvol({"render", "--volume", "demo:shell?n=16", "--technique", "half-angle", "--size", size,
+                              "--reference", "--reference-light-rays", rays, "-o", out});
     EXPECT_EQ(r.exit_code, 0) << r.err;
+    err = r.err;
     return read_exr(out);
   };
-  const auto coarse = render("8"), fine = render("192");
+  std::string err;
+  const auto coarse = render("4", "16x16", err);
+  EXPECT_NE(err.find("reference light grid 4 x 4 rays"), std::string::npos) << err;
+  const auto fine = render("192", "16x16", err);
+  EXPECT_NE(err.find("reference light grid 192 x 192 rays"), std::string::npos) << err;
   ASSERT_TRUE(coarse && fine);
   EXPECT_GT(compare_images(*coarse, *fine).relative_rmse, 1e-3);
+  const auto tied = render("0", "128x128", err);
+  ASSERT_TRUE(tied);
+  const std::size_t at = err.find("reference light grid ");
+  ASSERT_NE(at, std::string::npos) << err;
+  EXPECT_GT(std::stoi(err.substr(at + 21)), 192) << err;
 }
 
 TEST(Cli, FlagsOverrideTheScene) {

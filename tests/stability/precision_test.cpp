@@ -65,10 +65,13 @@ TEST_F(StabilityTest, AutoPrecisionErrorNeverGrowsWithTheSliceCount) {
       const Image image = gpu(*cloud, tf, camera, settings, {&light, 1});
       const double err = compare_images(image, ref).relative_rmse;
       VKVOL_MEASURED("%s, precision auto, %4d slices: relative RMSE %.3e\n", to_string(technique), slices, err);
-      // 2 % slack where the error flattens at the reference's own step; translucency's two
-      // discrete blurs (five taps per slice, a sampled Gaussian per reference step) leave a floor
-      // of ~2e-3 it may approach from below (Translucent.ConvergesToTheReference).
-      const double floor = technique == Technique::Translucent ? 2.5e-3 : 0.0;
+      // 2 % slack where the error flattens at the reference's own step. Floors the error may
+      // wander within once the slices are no longer what limits it: translucency's two discrete
+      // blurs (five taps per slice, a sampled Gaussian per reference step) leave ~2e-3
+      // (Translucent.ConvergesToTheReference); half-angle's 256² light buffer, bilinear, is
+      // 1.02e-3 to 1.09e-3 off the reference (whose light grid follows the data) from 256 slices on.
+      // A 16F buffer's growth (2.4 % from 256 to 1024 slices) is far above both.
+      const double floor = technique == Technique::Translucent ? 2.5e-3 : technique == Technique::HalfAngle ? 1.2e-3 : 0.0;
       EXPECT_LE(err, std::max(previous * 1.02, floor)) << to_string(technique) << " at " << slices << " slices";
       previous = err;
     }

@@ -3,6 +3,7 @@
 // marches each pixel with a fine step; its own error falls as O(step) and is checked in tests.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <span>
@@ -22,9 +23,13 @@ struct ReferenceOptions {
   int threads = 0;                // 0: all hardware threads
   // Single scattering: transmittance to the light is tabulated along a square bundle of
   // `light_rays` × `light_rays` rays from the light, marched with `light_step_world` (0: the eye
-  // step) — see reference/light_transmittance.h.
+  // step) — see reference/light_transmittance.h. 0 follows the data: rays no farther apart than a
+  // voxel or the image's pixel at the volume, whichever is finer, at least 192 and within a memory
+  // budget (translucency's dense light field takes 192).
   double light_step_world = 0.0;
-  int light_rays = 192;
+  int light_rays = 0;
+  // Called once the light's table is built, with its rays per side and the values it stores.
+  std::function<void(int light_rays, std::size_t stored_values)> on_light_grid;
   // Called as image rows finish, with the rows done and the rows in all, from one worker thread
   // at a time (the light's tables are built before the first row).
   std::function<void(int rows_done, int rows)> on_progress;

@@ -6,6 +6,8 @@
 #include <limits>
 #include <thread>
 
+#include "reference/sharp_steps.h"
+
 namespace vkvol::reference {
 namespace {
 
@@ -30,6 +32,57 @@ void perpendicular_basis(glm::dvec3 n, glm::dvec3& e1, glm::dvec3& e2) {
   e2 = glm::cross(n, e1);
 }
 
+// The bundle's frame: where its rays start, their axis and half-width, how far they go.
+struct Bundle {
+  glm::dvec3 origin, axis, e1, e2;
+  double half_width;  // directional: world units; point: tan units
+  double length;
+  double width_at_volume;  // the bundle's width where it meets the volume's centre, world units
+};
+
+Bundle bundle_for(const Volume& volume, const Light& light) {
+  const Box box = volume.bounds();
+  const glm::dvec3 c = box.center();
+  const double r = std::max(0.5 * box.diagonal(), 1e-12);
+  Bundle b{};
+  if (light.type == LightType::Directional) {
+    b.axis = glm::normalize(light.direction);
+    perpendicular_basis(b.axis, b.e1, b.e2);
+    b.half_width = r;
+    b.origin = c - b.axis * r;
+    b.length = 2.0 * r;
+    b.width_at_volume = 2.0 * r;
+  } else {
+    const glm::dvec3 to_c = c - light.position;
+    const double dist = glm::length(to_c);
+    b.axis = dist > 0.0 ? to_c / dist : glm::dvec3(0, -1, 0);
+    perpendicular_basis(b.axis, b.e1, b.e2);
+    // Rays through the sphere's silhouette; from inside the sphere, a 160° bundle (the rest
+    // falls back to direct marching).
+    b.half_width = dist > r * 1.0001 ? 1.02 * r / std::sqrt(dist * dist - r * r) : std::tan(glm::radians(80.0));
+    b.origin = light.position;
+    b.length = dist + r;
+    b.width_at_volume = 2.0 * b.half_width * std::max(dist, r);
+  }
+  return b;
+}
+
+// [t_in, t_out] of origin + t·d inside the box; empty (t_in >= t_out) if it misses.
+void box_interval(const Box& box, glm::dvec3 o, glm::dvec3 d, double& t_in, double& t_out) {
+  t_in = 0.0;
+  t_out = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < 3; ++a) {
+    if (d[a] == 0.0) {
+      if (o[a] < box.min[a] || o[a] > box.max[a]) t_out = -1.0;
+      continue;
+    }
+    double t0 = (box.min[a] - o[a]) / d[a], t1 = (box.max[a] - o[a]) / d[a];
+    if (t0 > t1) std::swap(t0, t1);
+    t_in = std::max(t_in, t0);
+    t_out = std::min(t_out, t1);
+  }
+}
+
 }  // namespace
 
 double optical_depth_to_light(const Volume& volume, const TransferTable& table, const MediumRegion& region,
@@ -47,52 +100,65 @@ double optical_depth_to_light(const Volume& volume, const TransferTable& table, 
     towards = d / dist;
     length = std::min(dist, exit_distance(box, p, towards));
   }
-  double tau = 0.0;
+  auto sigma = [&](double t) { return extinction(volume, table, region, p + towards * t); };
+  auto middle = [&](double s) { return 0.5 * (s + std::min(s + h, length)); };
+  double current = sigma(middle(0.0)), before = current, tau = 0.0;
   for (double s = 0.0; s < length; s += h) {
-    const double e = std::min(s + h, length);
-    tau += extinction(volume, table, region, p + towards * (0.5 * (s + e))) * (e - s);
+    const double e = std::min(s + h, length), after = e < length ? sigma(middle(e)) : 0.0;
+    tau += step_depth(sigma, s, e, current, substeps(e - s, before, current, after));
+    before = current;
+    current = after;
   }
   return tau;
 }
 
+int TransmittanceGrid::rays_for(const Volume& volume, const MajorantGrid& majorants, const Light& light,
+                                double pixel_world, double step_world) {
+  const glm::dvec3 spacing = volume.spacing();
+  double finest = std::min({spacing.x, spacing.y, spacing.z});
+  if (pixel_world > 0.0) finest = std::min(finest, pixel_world);
+  const Bundle bundle = bundle_for(volume, light);
+  const double wanted = std::ceil(kRaysPerFinest * bundle.width_at_volume / finest) + 1.0;
+  // Stored values ≈ the medium's volume over each ray's cross-section times the step.
+  const double occupied = majorants.occupied_volume();
+  const double affordable =
+      occupied > 0.0 ? bundle.width_at_volume * std::sqrt(kMaxStoredValues * step_world / occupied) + 1.0 : wanted;
+  const double rays = std::min(wanted, affordable);
+  return int(std::clamp(rays, double(kMinRays), double(kMaxRays)));
+}
+
 TransmittanceGrid TransmittanceGrid::build(const Volume& volume, const TransferTable& table, const MediumRegion& region,
-                                           const Light& light, int rays_per_side, double step_world, int threads) {
+                                           const MajorantGrid& majorants, const Light& light, int rays_per_side,
+                                           double step_world, int threads) {
   TransmittanceGrid g;
   g.volume_ = &volume;
   g.table_ = table;
   g.region_ = region;
+  g.majorants_ = majorants;
   g.light_ = light;
   g.step_ = step_world;
-  const Box box = volume.bounds();
-  const glm::dvec3 c = box.center();
-  const double r = std::max(0.5 * box.diagonal(), 1e-12);
   g.rays_ = std::max(rays_per_side, 2);
-
-  double length;
-  if (light.type == LightType::Directional) {
-    g.axis_ = glm::normalize(light.direction);
-    perpendicular_basis(g.axis_, g.e1_, g.e2_);
-    g.half_width_ = r;
-    g.origin_ = c - g.axis_ * r;
-    length = 2.0 * r;
-  } else {
-    const glm::dvec3 to_c = c - light.position;
-    const double dist = glm::length(to_c);
-    g.axis_ = dist > 0.0 ? to_c / dist : glm::dvec3(0, -1, 0);
-    perpendicular_basis(g.axis_, g.e1_, g.e2_);
-    // Rays through the sphere's silhouette; from inside the sphere, a 160° bundle (the rest
-    // falls back to direct marching).
-    g.half_width_ = dist > r * 1.0001 ? 1.02 * r / std::sqrt(dist * dist - r * r) : std::tan(glm::radians(80.0));
-    g.origin_ = light.position;
-    length = dist + r;
-  }
-  g.steps_ = int(std::ceil(length / step_world)) + 1;
-  g.values_.assign(std::size_t(g.rays_) * g.rays_ * g.steps_, 1.0f);
+  const Bundle bundle = bundle_for(volume, light);
+  g.origin_ = bundle.origin;
+  g.axis_ = bundle.axis;
+  g.e1_ = bundle.e1;
+  g.e2_ = bundle.e2;
+  g.half_width_ = bundle.half_width;
+  g.steps_ = int(std::ceil(bundle.length / step_world)) + 1;
+  g.rows_.resize(std::size_t(g.rays_));
+  const Box box = volume.bounds();
+  const double h = step_world;
+  // A run of unchanged steps shorter than this joins the spans either side: fewer spans to
+  // search, at a few repeated values.
+  constexpr int kJoinGap = 8;
 
   std::atomic<int> next{0};
   auto work = [&] {
-    for (int j = next++; j < g.rays_; j = next++)
+    for (int j = next++; j < g.rays_; j = next++) {
+      Row& row = g.rows_[std::size_t(j)];
+      row.ray_spans.reserve(std::size_t(g.rays_) + 1);
       for (int i = 0; i < g.rays_; ++i) {
+        row.ray_spans.push_back(std::uint32_t(row.spans.size()));
         const double a = -g.half_width_ + 2.0 * g.half_width_ * i / (g.rays_ - 1);
         const double b = -g.half_width_ + 2.0 * g.half_width_ * j / (g.rays_ - 1);
         glm::dvec3 o, d;
@@ -103,20 +169,78 @@ TransmittanceGrid TransmittanceGrid::build(const Volume& volume, const TransferT
           o = g.origin_;
           d = glm::normalize(g.axis_ + g.e1_ * a + g.e2_ * b);
         }
-        float* out = &g.values_[(std::size_t(j) * g.rays_ + i) * g.steps_];
-        double tau = 0.0;
-        out[0] = 1.0f;
-        for (int k = 1; k < g.steps_; ++k) {
-          tau += extinction(volume, table, region, o + d * ((k - 0.5) * step_world)) * step_world;
-          out[k] = float(std::exp(-tau));
-        }
+        double t_in, t_out;
+        box_interval(box, o, d, t_in, t_out);
+        t_out = std::min(t_out, (g.steps_ - 1) * h);
+        if (!(t_in < t_out)) continue;
+        const std::size_t first_span = row.spans.size();
+        auto sigma = [&](double t) { return extinction(volume, table, region, o + d * t); };
+        auto middle = [&](int k) { return sigma((k - 0.5) * h); };
+        double tau = 0.0, before = 0.0, current = 0.0;  // σ at steps k − 1 and k's midpoints
+        int next_k = 1;
+        // Step k's value integrates over ((k − 1)h, kh); only steps that overlap bricks with a
+        // positive majorant can change it, each taken once.
+        majorants.traverse(o, d, t_in, t_out, [&](double ta, double tb, double sigma_max) {
+          if (!(sigma_max > 0.0)) return true;
+          const int k_begin = std::max(next_k, int(std::floor(ta / h)) + 1);
+          const int k_end = std::min(g.steps_, int(std::ceil(tb / h)) + 1);
+          for (int k = k_begin; k < k_end; ++k) {
+            // Following the previous step, its samples are at hand.
+            if (k != next_k || k == 1) {
+              before = middle(k - 1);
+              current = middle(k);
+            }
+            const double after = middle(k + 1);
+            const double depth = step_depth(sigma, (k - 1) * h, k * h, current, substeps(h, before, current, after));
+            before = current;
+            current = after;
+            next_k = k + 1;
+            if (!(depth > 0.0)) continue;
+            tau += depth;
+            const float value = float(std::exp(-tau));
+            Span* last = row.spans.size() > first_span ? &row.spans.back() : nullptr;
+            if (last && k - (last->first + last->count) <= kJoinGap) {
+              const float held = row.values.back();
+              while (last->first + last->count < k) {
+                row.values.push_back(held);
+                ++last->count;
+              }
+            } else {
+              row.spans.push_back({k, 0, std::uint32_t(row.values.size())});
+              last = &row.spans.back();
+            }
+            row.values.push_back(value);
+            ++last->count;
+          }
+          return true;
+        });
       }
+      row.ray_spans.push_back(std::uint32_t(row.spans.size()));
+      row.spans.shrink_to_fit();
+      row.values.shrink_to_fit();
+    }
   };
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) pool.emplace_back(work);
   work();
   for (auto& t : pool) t.join();
   return g;
+}
+
+std::size_t TransmittanceGrid::stored_values() const {
+  std::size_t n = 0;
+  for (const Row& row : rows_) n += row.values.size();
+  return n;
+}
+
+float TransmittanceGrid::value(int u, int v, int k) const {
+  const Row& row = rows_[std::size_t(v)];
+  const auto begin = row.spans.begin() + row.ray_spans[std::size_t(u)];
+  const auto end = row.spans.begin() + row.ray_spans[std::size_t(u) + 1];
+  auto it = std::upper_bound(begin, end, k, [](int step, const Span& span) { return step < span.first; });
+  if (it == begin) return 1.0f;
+  --it;
+  return row.values[it->offset + std::uint32_t(std::min(k - it->first, it->count - 1))];
 }
 
 bool TransmittanceGrid::grid_coordinates(glm::dvec3 p, glm::dvec3& uvt) const {
@@ -141,28 +265,90 @@ bool TransmittanceGrid::grid_coordinates(glm::dvec3 p, glm::dvec3& uvt) const {
 }
 
 double TransmittanceGrid::march(glm::dvec3 p) const {
-  return std::exp(-optical_depth_to_light(*volume_, table_, region_, light_, p, step_));
+  glm::dvec3 towards;
+  double length = std::numeric_limits<double>::infinity();
+  if (light_.type == LightType::Directional) {
+    towards = -glm::normalize(light_.direction);
+  } else {
+    const glm::dvec3 d = light_.position - p;
+    length = glm::length(d);
+    if (!(length > 0.0)) return 1.0;
+    towards = d / length;
+  }
+  double t_in, t_out;
+  box_interval(volume_->bounds(), p, towards, t_in, t_out);
+  t_out = std::min(t_out, length);
+  if (!(t_in < t_out)) return 1.0;
+  // Steps from p as optical_depth_to_light takes them (sharp ones split), over the bricks that can
+  // hold medium; stops once nothing of the light is left to resolve.
+  constexpr double kOpaqueDepth = 40.0;
+  const double h = step_;
+  double tau = 0.0;
+  auto sigma = [&](double t) { return extinction(*volume_, table_, region_, p + towards * t); };
+  // Step k covers (kh, (k + 1)h), cut at t_out; each is taken once.
+  auto middle = [&](double k) { return sigma(0.5 * (k * h + std::min((k + 1) * h, t_out))); };
+  double next_k = 0.0, before = 0.0, current = 0.0;  // σ at steps k − 1 and k's midpoints
+  majorants_.traverse(p, towards, t_in, t_out, [&](double ta, double tb, double sigma_max) {
+    if (!(sigma_max > 0.0)) return true;
+    const double k_end = std::ceil(tb / h);
+    for (double k = std::max(next_k, std::floor(ta / h)); k < k_end; ++k) {
+      const double a = k * h, b = std::min((k + 1) * h, t_out);
+      if (!(b > a)) break;
+      if (k != next_k || k == 0) {
+        current = middle(k);
+        before = k > 0 ? middle(k - 1) : current;
+      }
+      const double after = b < t_out ? middle(k + 1) : 0.0;
+      tau += step_depth(sigma, a, b, current, substeps(b - a, before, current, after));
+      before = current;
+      current = after;
+      next_k = k + 1;
+    }
+    return tau < kOpaqueDepth;
+  });
+  return std::exp(-tau);
 }
 
 double TransmittanceGrid::at(glm::dvec3 p) const {
   glm::dvec3 uvt;
   if (!grid_coordinates(p, uvt)) return march(p);
+  const double t = interpolate(uvt, true);
+  return std::isnan(t) ? march(p) : t;
+}
+
+double TransmittanceGrid::table_at(glm::dvec3 p) const {
+  glm::dvec3 uvt;
+  return grid_coordinates(p, uvt) ? interpolate(uvt, false) : march(p);
+}
+
+double TransmittanceGrid::interpolate(glm::dvec3 uvt, bool refuse_edges) const {
   int i0[3], i1[3];
   double c[3];
-  const int hi[3] = {rays_ - 1, rays_ - 1, steps_ - 1};
+  const int last[3] = {rays_ - 1, rays_ - 1, steps_ - 1};
   for (int a = 0; a < 3; ++a) {
     const double f = std::floor(uvt[a]);
-    i0[a] = std::min(int(f), hi[a]);
-    i1[a] = std::min(i0[a] + 1, hi[a]);
+    i0[a] = std::min(int(f), last[a]);
+    i1[a] = std::min(i0[a] + 1, last[a]);
     c[a] = uvt[a] - f;
   }
-  auto v = [&](int i, int j, int k) { return double(values_[(std::size_t(j) * rays_ + i) * steps_ + k]); };
-  const double x00 = v(i0[0], i0[1], i0[2]) + c[0] * (v(i1[0], i0[1], i0[2]) - v(i0[0], i0[1], i0[2]));
-  const double x10 = v(i0[0], i1[1], i0[2]) + c[0] * (v(i1[0], i1[1], i0[2]) - v(i0[0], i1[1], i0[2]));
-  const double x01 = v(i0[0], i0[1], i1[2]) + c[0] * (v(i1[0], i0[1], i1[2]) - v(i0[0], i0[1], i1[2]));
-  const double x11 = v(i0[0], i1[1], i1[2]) + c[0] * (v(i1[0], i1[1], i1[2]) - v(i0[0], i1[1], i1[2]));
-  const double y0 = x00 + c[1] * (x10 - x00), y1 = x01 + c[1] * (x11 - x01);
-  return y0 + c[2] * (y1 - y0);
+  // corner[k][j][i]: the four rays around the point at the steps before and after it.
+  double corner[2][2][2];
+  for (int k = 0; k < 2; ++k)
+    for (int j = 0; j < 2; ++j)
+      for (int i = 0; i < 2; ++i) corner[k][j][i] = value(i ? i1[0] : i0[0], j ? i1[1] : i0[1], k ? i1[2] : i0[2]);
+  if (refuse_edges)
+    for (const auto& level : corner) {
+      const double lo = std::min({level[0][0], level[0][1], level[1][0], level[1][1]});
+      const double hi = std::max({level[0][0], level[0][1], level[1][0], level[1][1]});
+      if (hi - lo > kEdgeSpread) return std::numeric_limits<double>::quiet_NaN();
+    }
+  double y[2];
+  for (int k = 0; k < 2; ++k) {
+    const double x0 = corner[k][0][0] + c[0] * (corner[k][0][1] - corner[k][0][0]);
+    const double x1 = corner[k][1][0] + c[0] * (corner[k][1][1] - corner[k][1][0]);
+    y[k] = x0 + c[1] * (x1 - x0);
+  }
+  return y[0] + c[2] * (y[1] - y[0]);
 }
 
 }  // namespace vkvol::reference

@@ -43,4 +43,9 @@ MajorantGrid MajorantGrid::build(const Volume& volume, const TransferTable& tabl
   return grid;
 }
 
+double MajorantGrid::occupied_volume() const {
+  const auto occupied = std::count_if(sigma_max_.begin(), sigma_max_.end(), [](double s) { return s > 0.0; });
+  return double(occupied) * brick_world_.x * brick_world_.y * brick_world_.z;
+}
+
 }  // namespace vkvol::reference

@@ -29,6 +29,8 @@ class MajorantGrid {
   void traverse(glm::dvec3 origin, glm::dvec3 direction, double t0, double t1, Segment segment) const;
 
   double largest() const { return largest_; }
+  // World volume of the bricks with a positive majorant: an upper bound on where the medium is.
+  double occupied_volume() const;
 
  private:
   glm::ivec3 dims_{0};

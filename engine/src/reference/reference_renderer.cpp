@@ -11,8 +11,10 @@
 
 #include "reference/eye_ray.h"
 #include "reference/light_transmittance.h"
+#include "reference/majorant_grid.h"
 #include "reference/phase_function.h"
 #include "reference/pixel_rows.h"
+#include "reference/sharp_steps.h"
 #include "reference/translucent_light_field.h"
 #include "scene/diffusion.h"
 #include "scene/frame_validation.h"
@@ -49,6 +51,15 @@ struct Setup {
 };
 
 constexpr double kPi = 3.14159265358979323846;
+
+// World size of one image pixel at the box's centre: the finest detail the image can show there.
+double pixel_world(const Camera& camera, const Box& box, int height) {
+  const double view_height =
+      camera.projection == Projection::Orthographic
+          ? camera.ortho_height
+          : 2.0 * glm::length(box.center() - camera.position) * std::tan(glm::radians(camera.fov_y_deg) * 0.5);
+  return view_height / double(std::max(height, 1));
+}
 
 // Central-difference gradient of the data at voxel (i, j, k) in world units, one-sided at faces.
 glm::dvec3 voxel_gradient(const Volume& volume, int i, int j, int k) {
@@ -156,14 +167,21 @@ Result<Setup> prepare(const Volume& volume, const TransferFunction& tf, const Ca
     s.lighting = Setup::Lighting{light, light.color * light.intensity, settings.phase_g, {}, {},
                                  tf.indirect.model == IndirectModel::Physical, tf.surface};
     if (settings.technique == Technique::HalfAngle) {
-      s.lighting->transmittance = TransmittanceGrid::build(volume, s.table, s.region, light, options.light_rays, light_step,
-                                                           s.threads);
+      const MajorantGrid majorants = MajorantGrid::build(volume, s.table);
+      const int rays = options.light_rays > 0
+                           ? options.light_rays
+                           : TransmittanceGrid::rays_for(volume, majorants, light,
+                                                         pixel_world(camera, s.region.box, settings.height), light_step);
+      s.lighting->transmittance =
+          TransmittanceGrid::build(volume, s.table, s.region, majorants, light, rays, light_step, s.threads);
+      if (options.on_light_grid) options.on_light_grid(rays, s.lighting->transmittance->stored_values());
     } else {
       if (light.type != LightType::Directional)
         return make_error(ErrorCode::Unsupported, "render_reference: translucency is implemented for directional lights only");
+      const int rays = options.light_rays > 0 ? options.light_rays : TransmittanceGrid::kMinRays;
       s.lighting->translucent =
-          TranslucentLightField::build(volume, s.table, s.region, tf.indirect, settings.phase_g, light, options.light_rays,
-                                       light_step);
+          TranslucentLightField::build(volume, s.table, s.region, tf.indirect, settings.phase_g, light, rays, light_step);
+      if (options.on_light_grid) options.on_light_grid(rays, s.lighting->translucent->stored_values());
     }
   }
   return s;
@@ -178,46 +196,59 @@ glm::dvec4 shade_pixel(const Volume& volume, const Setup& s, int x, int y, int w
   const double t0 = segment->t0, t1 = segment->t1;
 
   // Front to back: C += T·α·c, T *= 1 − α (emission–absorption, α = 1 − exp(−σh)), midpoint
-  // samples, the last step shortened to end exactly at the exit point.
+  // samples, the last step shortened to end exactly at the exit point, and a step across which
+  // the transfer function turns sharply split into substeps (reference/sharp_steps.h).
   const double h = s.step_world;
   glm::dvec3 color(0.0);
   double transmittance = 1.0;
+  auto classify = [&](double t) { return s.table.lookup(volume.sample_voxel(volume.world_to_voxel(p0 + dir * t))); };
+  auto middle_of = [&](double step_start) { return classify(0.5 * (step_start + std::min(step_start + h, t1))); };
+  double before = 0.0;  // σ at the previous step's midpoint
+  glm::dvec4 middle = middle_of(t0);
   for (long long i = 0;; ++i) {
-    const double sa = t0 + double(i) * h;
-    if (sa >= t1) break;
-    const double sb = std::min(sa + h, t1);
-    const glm::dvec3 p = p0 + dir * (0.5 * (sa + sb));
-    const glm::dvec4 e = s.table.lookup(volume.sample_voxel(volume.world_to_voxel(p)));
-    const double alpha = alpha_from_extinction(e.a, sb - sa);
-    glm::dvec3 emitted(e);
-    if (s.lighting) {
-      const Light& light = s.lighting->light;
-      glm::dvec3 l, radiance = s.lighting->radiance;
-      if (light.type == LightType::Directional) {
-        l = glm::normalize(light.direction);
-      } else {
-        const glm::dvec3 d = p - light.position;
-        const double r2 = glm::dot(d, d);
-        l = r2 > 0.0 ? d / std::sqrt(r2) : glm::dvec3(0.0, -1.0, 0.0);
-        radiance /= std::max(r2, 1e-12);
+    const double step_start = t0 + double(i) * h;
+    if (step_start >= t1) break;
+    const double step_end = std::min(step_start + h, t1);
+    const glm::dvec4 next = step_end < t1 ? middle_of(step_end) : glm::dvec4(0.0);
+    const int n = substeps(step_end - step_start, i > 0 ? before : middle.a, middle.a, step_end < t1 ? next.a : middle.a);
+    for (int sub = 0; sub < n && transmittance >= kOpaqueTransmittance; ++sub) {
+      const double sa = step_start + (step_end - step_start) * sub / n;
+      const double sb = sub + 1 == n ? step_end : step_start + (step_end - step_start) * (sub + 1) / n;
+      const glm::dvec3 p = p0 + dir * (0.5 * (sa + sb));
+      const glm::dvec4 e = n == 1 ? middle : classify(0.5 * (sa + sb));
+      const double alpha = alpha_from_extinction(e.a, sb - sa);
+      glm::dvec3 emitted(e);
+      if (s.lighting) {
+        const Light& light = s.lighting->light;
+        glm::dvec3 l, radiance = s.lighting->radiance;
+        if (light.type == LightType::Directional) {
+          l = glm::normalize(light.direction);
+        } else {
+          const glm::dvec3 d = p - light.position;
+          const double r2 = glm::dot(d, d);
+          l = r2 > 0.0 ? d / std::sqrt(r2) : glm::dvec3(0.0, -1.0, 0.0);
+          radiance /= std::max(r2, 1e-12);
+        }
+        double shading = phase_hg(glm::dot(l, -dir), s.lighting->phase_g);
+        const SurfaceShading& surface = s.lighting->surface;
+        if (surface.weight > 0.0) shading = surface_shading(volume, surface, p, l, dir, shading);
+        if (s.lighting->transmittance) {
+          emitted *= shading * radiance * s.lighting->transmittance->at(p);
+        } else if (s.lighting->physical) {
+          // docs/MODEL.md: L = L0·(shading·T_d + (φ_m + K(B − 1)·T_d)/4π), the diffuse part isotropic.
+          const glm::dvec4 field = s.lighting->translucent->at(p);
+          const glm::dvec3 boundary = diffusion::boundary_gain(glm::dvec3(e), s.lighting->phase_g);
+          emitted *= radiance * (shading * field.a + kInvFourPi * glm::max(glm::dvec3(field) + boundary * field.a, 0.0));
+        } else {
+          const glm::dvec4 field = s.lighting->translucent->at(p);
+          emitted *= shading * radiance * glm::max(glm::dvec3(field.a), glm::dvec3(field));  // L = L0·max(T_d, T_i)
+        }
       }
-      double shading = phase_hg(glm::dot(l, -dir), s.lighting->phase_g);
-      const SurfaceShading& surface = s.lighting->surface;
-      if (surface.weight > 0.0) shading = surface_shading(volume, surface, p, l, dir, shading);
-      if (s.lighting->transmittance) {
-        emitted *= shading * radiance * s.lighting->transmittance->at(p);
-      } else if (s.lighting->physical) {
-        // docs/MODEL.md: L = L0·(shading·T_d + (φ_m + K(B − 1)·T_d)/4π), the diffuse part isotropic.
-        const glm::dvec4 field = s.lighting->translucent->at(p);
-        const glm::dvec3 boundary = diffusion::boundary_gain(glm::dvec3(e), s.lighting->phase_g);
-        emitted *= radiance * (shading * field.a + kInvFourPi * glm::max(glm::dvec3(field) + boundary * field.a, 0.0));
-      } else {
-        const glm::dvec4 field = s.lighting->translucent->at(p);
-        emitted *= shading * radiance * glm::max(glm::dvec3(field.a), glm::dvec3(field));  // L = L0·max(T_d, T_i)
-      }
+      color += transmittance * alpha * emitted;
+      transmittance *= 1.0 - alpha;
     }
-    color += transmittance * alpha * emitted;
-    transmittance *= 1.0 - alpha;
+    before = middle.a;
+    middle = next;
     if (transmittance < kOpaqueTransmittance) break;
   }
   return {color + transmittance * glm::dvec3(s.background),

@@ -12,6 +12,7 @@
 
 #include <glm/glm.hpp>
 
+#include <cstddef>
 #include <vector>
 
 #include "reference/medium_region.h"
@@ -29,6 +30,7 @@ class TranslucentLightField {
   // (T_i r, g, b, T_d), or for the physical model (φ_m r, g, b, T_d), at a world point; outside the
   // field what the light is before it meets the medium: (1,1,1,1), or (0,0,0,1).
   glm::dvec4 at(glm::dvec3 world) const;
+  std::size_t stored_values() const { return 4 * values_.size(); }
 
  private:
   glm::dvec3 origin_{0.0}, axis_{0.0}, e1_{0.0}, e2_{0.0};
