@@ -41,9 +41,7 @@ echo "vkvol sanitize: driving the API with random values for ${seconds}s" >&2
 VKVOL_FUZZ_REPORT=1 "$root/build-asan/tests/vkvol_fuzz_api" -seconds="$seconds" -seed="${VKVOL_FUZZ_SEED:-1}" >&2
 say_time "drove the API"
 
-# Line tables only here too: crash reports name lines, and the build takes half the time.
-CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$root/build-fuzz" -G Ninja -DVKVOL_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" >/dev/null
+CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$root/build-fuzz" -G Ninja -DVKVOL_FUZZ=ON >/dev/null
 targets=(scene_json tf_json tf_import raw_volume nrrd_header nrrd_volume meta_image vti legacy_vtk nifti)
 cmake --build "$root/build-fuzz" -j "$jobs" --target "${targets[@]/#/vkvol_fuzz_}"
 say_time "built the fuzz targets"

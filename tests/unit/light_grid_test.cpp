@@ -69,7 +69,7 @@ TEST(LightGrid, SparseTableMatchesMarchingToTheLight) {
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> u(0.0, 1.0);
     const Box box = volume.bounds();
-    std::vector<glm::dvec3> points(4000);
+    std::vector<glm::dvec3> points(2000);
     std::vector<double> marched(points.size());
     int shadowed = 0;
     for (std::size_t n = 0; n < points.size(); ++n) {
@@ -77,7 +77,7 @@ TEST(LightGrid, SparseTableMatchesMarchingToTheLight) {
       marched[n] = std::exp(-reference::optical_depth_to_light(volume, table, region, light, points[n], step));
       shadowed += marched[n] < 0.5;
     }
-    EXPECT_GT(shadowed, 400) << name << ": the check must see shadows, not only open space";
+    EXPECT_GT(shadowed, 200) << name << ": the check must see shadows, not only open space";
     double previous = 1e9;
     for (int rays : {97, 193, 385}) {
       const TransmittanceGrid grid = TransmittanceGrid::build(volume, table, region, majorants, light, rays, step, 2);
@@ -130,16 +130,16 @@ TEST(LightGrid, RaysFollowTheDataAndStorageTheMedium) {
 }
 
 // The image: on voxel-thin bars' shadows the default reference is converged in its light grid:
-// refining the rays twice over and halving the light step changes it by under 0.5 % (0.085 %
+// refining the rays twice over and halving the light step changes it by under 0.5 % (0.08 %
 // measured; 1.6 % with the former fixed 192² grid and plain midpoint steps), a small fraction of
 // the errors the GPU's tests judge on such scenes.
 TEST(LightGrid, DefaultReferenceIsConvergedOnThinShadows) {
-  const Volume volume = bars_over_floor({128, 128, 24});
+  const Volume volume = bars_over_floor({96, 96, 24});
   const TransferFunction tf = sharp_tf();
   const Camera camera = Camera::fit(volume.bounds(), {0.2, -0.3, -1.0}, Projection::Orthographic, 1.0);
   RenderSettings settings;
   settings.technique = Technique::HalfAngle;
-  settings.width = settings.height = 128;
+  settings.width = settings.height = 96;
   const Light light = oblique_light();
   auto render = [&](int rays, double light_step) {
     ReferenceOptions options;

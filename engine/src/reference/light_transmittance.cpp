@@ -233,14 +233,19 @@ std::size_t TransmittanceGrid::stored_values() const {
   return n;
 }
 
-float TransmittanceGrid::value(int u, int v, int k) const {
+void TransmittanceGrid::values(int u, int v, int k0, int k1, double& t0, double& t1) const {
   const Row& row = rows_[std::size_t(v)];
   const auto begin = row.spans.begin() + row.ray_spans[std::size_t(u)];
   const auto end = row.spans.begin() + row.ray_spans[std::size_t(u) + 1];
-  auto it = std::upper_bound(begin, end, k, [](int step, const Span& span) { return step < span.first; });
-  if (it == begin) return 1.0f;
-  --it;
-  return row.values[it->offset + std::uint32_t(std::min(k - it->first, it->count - 1))];
+  // The last span starting at or before k0; k1 = k0 or k0 + 1 lies in it or starts the next.
+  auto it = std::upper_bound(begin, end, k0, [](int step, const Span& span) { return step < span.first; });
+  auto at = [&](decltype(it) span, int k) {
+    return span == begin ? 1.0
+                         : double(row.values[std::prev(span)->offset +
+                                             std::uint32_t(std::min(k - std::prev(span)->first, std::prev(span)->count - 1))]);
+  };
+  t0 = at(it, k0);
+  t1 = it != end && it->first <= k1 ? at(it + 1, k1) : at(it, k1);
 }
 
 bool TransmittanceGrid::grid_coordinates(glm::dvec3 p, glm::dvec3& uvt) const {
@@ -333,9 +338,9 @@ double TransmittanceGrid::interpolate(glm::dvec3 uvt, bool refuse_edges) const {
   }
   // corner[k][j][i]: the four rays around the point at the steps before and after it.
   double corner[2][2][2];
-  for (int k = 0; k < 2; ++k)
-    for (int j = 0; j < 2; ++j)
-      for (int i = 0; i < 2; ++i) corner[k][j][i] = value(i ? i1[0] : i0[0], j ? i1[1] : i0[1], k ? i1[2] : i0[2]);
+  for (int j = 0; j < 2; ++j)
+    for (int i = 0; i < 2; ++i)
+      values(i ? i1[0] : i0[0], j ? i1[1] : i0[1], i0[2], i1[2], corner[0][j][i], corner[1][j][i]);
   if (refuse_edges)
     for (const auto& level : corner) {
       const double lo = std::min({level[0][0], level[0][1], level[1][0], level[1][1]});

@@ -49,7 +49,7 @@ class TransmittanceGrid {
   // rays around the point differ by more than kEdgeSpread), a march from the point itself.
   // Interpolating across an edge converges only at first order in the ray spacing (on voxel-thin
   // bars the table alone leaves the image 1.6 % off its refinement at 192² rays and 0.76 % at two
-  // rays per voxel); marching there leaves it 0.085 % off (light_grid_test.cpp).
+  // rays per voxel); marching there leaves it 0.08 % off (light_grid_test.cpp).
   double at(glm::dvec3 world) const;
   double table_at(glm::dvec3 world) const;  // the interpolation alone, edges included (tests)
   int rays_per_side() const { return rays_; }
@@ -67,7 +67,8 @@ class TransmittanceGrid {
     std::vector<Span> spans;
     std::vector<float> values;
   };
-  float value(int u, int v, int k) const;
+  // T of ray (u, v) at steps k0 and k1 (k0 or k0 + 1), one search for both.
+  void values(int u, int v, int k0, int k1, double& t0, double& t1) const;
 
   // Continuous (u, v, t) grid coordinates of a world point; false if outside the bundle.
   bool grid_coordinates(glm::dvec3 world, glm::dvec3& uvt) const;
