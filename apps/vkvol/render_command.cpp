@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <functional>
 #include <iostream>
@@ -365,7 +366,7 @@ int render(const RenderOptions& o) {
       ref.on_light_grid = [&, k](int rays, std::size_t values) {
         if (verbose && k == 0)
           std::cerr << "vkvol: reference light grid " << rays << " x " << rays << " rays, "
-                    << format_number(double(values) * 4.0 / double(1 << 20)) << " MiB\n";
+                    << format_number(std::round(double(values) * 40.0 / double(1 << 20)) / 10.0) << " MiB\n";
       };
       ref.on_progress = [&](int done, int height) {
         rows.update(double(done), std::to_string(done) + " of " + std::to_string(height) + " rows");
