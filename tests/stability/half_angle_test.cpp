@@ -38,7 +38,13 @@ class HalfAngleStability : public StabilityTest {
     const double max_color = light.type == LightType::Point ? std::numeric_limits<double>::infinity()
                                                                : std::max(1.0, light.intensity);
     expect_sane(image, name, 1e-6, max_color);
-    const Image ref = reference(volume_, tf_, camera_, settings, 0.004, lights);
+    // The light's table at a quarter voxel and its minimum 192² rays: 1.2e-5 from one at the eye
+    // step with the 453² rays a point light inside asks for, a tenth of the time.
+    ReferenceOptions options;
+    options.step_world = 0.004;
+    options.light_step_world = 0.25 * volume_.spacing().x;
+    options.light_rays = 192;
+    const Image ref = reference(volume_, tf_, camera_, settings, options, lights);
     const double err = compare_images(image, ref).relative_rmse;
     VKVOL_MEASURED("half-angle, %s: relative RMSE %.3e (bound %.2g)\n", name, err, bound);
     EXPECT_LT(err, bound) << name;

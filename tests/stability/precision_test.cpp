@@ -58,7 +58,13 @@ TEST_F(StabilityTest, AutoPrecisionErrorNeverGrowsWithTheSliceCount) {
     RenderSettings settings = small_settings(32, 1024, Precision::Auto);
     settings.technique = technique;
     settings.light_buffer_width = settings.light_buffer_height = 256;
-    const Image ref = reference(*cloud, tf, camera, settings, 0.001, {&light, 1});
+    // The eye step is finer than 1024 slices; the light's needs only follow the voxels (1/32):
+    // at 1/8 voxel it is 5.6e-5 (half-angle) and 7.9e-5 (translucent) from a light step of 0.001,
+    // far below the floors below, and four times faster (the sanitizer pass's longest test).
+    ReferenceOptions options;
+    options.step_world = 0.001;
+    options.light_step_world = 0.004;
+    const Image ref = reference(*cloud, tf, camera, settings, options, {&light, 1});
     double previous = 1e30;
     for (int slices : {64, 128, 256, 512, 1024}) {
       settings.slices = slices;

@@ -33,6 +33,11 @@ class StabilityTest : public test::GpuTest {
                          const RenderSettings& settings, double step, std::span<const Light> lights = {}) {
     ReferenceOptions options;
     options.step_world = step;
+    return reference(volume, tf, camera, settings, options, lights);
+  }
+  static Image reference(const Volume& volume, const TransferFunction& tf, const Camera& camera,
+                         const RenderSettings& settings, const ReferenceOptions& options,
+                         std::span<const Light> lights = {}) {
     auto image = render_reference(volume, tf, camera, lights, settings, options);
     EXPECT_TRUE(image.ok()) << image.error().message;
     return image.ok() ? std::move(image).value() : Image(settings.width, settings.height);
