@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "test_support.h"
 
@@ -31,7 +32,7 @@ TEST(Bench, SweepWritesCsvJsonTableAndPlotAndCachesTheReference) {
             "tight_bounds,frames,gpu_ms_median,gpu_ms_min,gpu_ms_max,host_ms_median,host_ms_min,host_ms_max,eye_ms,"
             "light_ms,other_ms,fragments,fragments_per_s,ceiling_fraction,fetch_ceiling_fraction,drawn_box_fraction,"
             "rel_rmse,psnr_db,max_abs_r,max_abs_g,max_abs_b,max_abs_a,device_bytes,pareto,error_target,predicted_error,"
-            "target_met,calibration_ms,variant,replayed,error_size,reference,reference_noise");
+            "target_met,calibration_ms,variant,replayed,error_size,reference,reference_noise,reference_change");
   int rows = 0;
   for (char c : csv) rows += c == '\n';
   EXPECT_EQ(rows, 1 + 2 + 2 * 2) << "header, 2 view-aligned and 2×2 half-angle points\n" << csv;
@@ -44,6 +45,12 @@ TEST(Bench, SweepWritesCsvJsonTableAndPlotAndCachesTheReference) {
   const std::string md = test::read_text(std::filesystem::path(out) / "bench.md");
   EXPECT_NE(md.find("| half-angle | 24 | 16f |"), std::string::npos) << md;
   EXPECT_NE(md.find("Throughput ceiling"), std::string::npos) << md;
+  // Each CPU reference was checked against its refinement, and the check says so.
+  EXPECT_NE(md.find("Reference check — demo-cloud, single scattering at 24x24: refining the CPU reference (steps "
+                    "halved, light rays doubled) changes it by "),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("Reference check — demo-cloud, emission-absorption at 24x24"), std::string::npos) << md;
   const std::string svg = test::read_text(std::filesystem::path(out) / "bench-demo-cloud.svg");
   EXPECT_EQ(svg.rfind("<svg", 0), 0u);
   EXPECT_NE(svg.find("Pareto front"), std::string::npos);
@@ -52,6 +59,32 @@ TEST(Bench, SweepWritesCsvJsonTableAndPlotAndCachesTheReference) {
   const auto again = run_vkvol(args);
   ASSERT_EQ(again.exit_code, 0) << again.err;
   EXPECT_EQ(again.err.find("CPU reference"), std::string::npos) << again.err;
+}
+
+// A reference as coarse as the errors it judges: bench says so in bench.md and on stderr, and the
+// point carries what refining changed (nonzero); --no-reference-check skips the refinement.
+TEST(Bench, ReferenceCheckWarnsWhenTheReferenceIsAsCoarseAsTheErrors) {
+  test::TempDir dir;
+  const std::string out = dir.file("bench"), cache = dir.file("cache");
+  std::vector<std::string> args = {"bench", "--volume", "demo:cloud?n=24", "--size", "48x48", "--error-size", "24x24",
+                                   "--sweep", "technique=view-aligned", "--sweep", "slices=256", "--sweep",
+                                   "precision=32f", "--frames", "1", "--no-ceiling", "--reference-step", "0.1",
+                                   "--out", out, "--cache", cache};
+  const auto r = run_vkvol(args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("vkvol bench: warning: demo-cloud, emission-absorption at 24x24"), std::string::npos) << r.err;
+  const std::string md = test::read_text(std::filesystem::path(out) / "bench.md");
+  EXPECT_NE(md.find("errors near it measure the reference, not the renderer"), std::string::npos) << md;
+  const std::string csv = test::read_text(std::filesystem::path(out) / "bench.csv");
+  const std::string row = csv.substr(csv.find('\n') + 1);
+  const double change = std::stod(row.substr(row.rfind(',') + 1));
+  EXPECT_GT(change, 0.0) << csv;
+
+  args.push_back("--no-reference-check");
+  const auto unchecked = run_vkvol(args);
+  ASSERT_EQ(unchecked.exit_code, 0) << unchecked.err;
+  EXPECT_EQ(unchecked.err.find("warning"), std::string::npos) << unchecked.err;
+  EXPECT_EQ(test::read_text(std::filesystem::path(out) / "bench.md").find("Reference check"), std::string::npos);
 }
 
 // --reference ms: the lit techniques against the path tracer (cached, with its noise), the
@@ -76,12 +109,17 @@ TEST(Bench, MultipleScatteringReferenceForTheLitTechniques) {
   };
   const std::string lit = row("half-angle"), unlit = row("view-aligned");
   ASSERT_FALSE(lit.empty() || unlit.empty()) << csv;
-  // The last two columns: reference, reference_noise.
-  const auto noise_of = [](const std::string& line) { return std::stod(line.substr(line.rfind(',') + 1)); };
+  // The last three columns: reference, reference_noise, reference_change.
+  const auto last = [](std::string line, int from_end) {
+    for (int i = 0; i < from_end; ++i) line.erase(line.rfind(','));
+    return std::stod(line.substr(line.rfind(',') + 1));
+  };
   EXPECT_NE(lit.find(",ms,"), std::string::npos) << lit;
-  EXPECT_GT(noise_of(lit), 0.0) << "a path-traced reference has noise: " << lit;
+  EXPECT_GT(last(lit, 1), 0.0) << "a path-traced reference has noise: " << lit;
+  EXPECT_EQ(last(lit, 0), 0.0) << "and is not refined: " << lit;
   EXPECT_NE(unlit.find(",cpu,"), std::string::npos) << unlit;
-  EXPECT_EQ(noise_of(unlit), 0.0) << unlit;
+  EXPECT_EQ(last(unlit, 1), 0.0) << unlit;
+  EXPECT_GT(last(unlit, 0), 0.0) << "the CPU reference is checked: " << unlit;
   const std::string md = test::read_text(std::filesystem::path(dir.file("bench")) / "bench.md");
   EXPECT_NE(md.find("against multiple scattering"), std::string::npos) << md;
   const auto again = run_vkvol(args);

@@ -73,8 +73,12 @@ TEST(ErrorTargetCli, BenchReportsEachTargetAndWhetherItWasMet) {
     EXPECT_GT(std::stod(cell(i, "predicted_error")), 0.0) << lines[i];
     EXPECT_EQ(cell(i, "target_met"), "1") << "target not met: " << lines[i];
     EXPECT_EQ(cell(i, "error_size"), "48x48") << lines[i];
+    EXPECT_GT(std::stod(cell(i, "reference_change")), 0.0) << "the timed-size reference is checked: " << lines[i];
   }
   const std::string md = test::read_text(std::filesystem::path(out) / "bench.md");
+  // Only the reference at the timed size is rendered and checked: no point is judged at 24x24.
+  EXPECT_NE(md.find("Reference check — demo-cloud, emission-absorption at 48x48"), std::string::npos) << md;
+  EXPECT_EQ(md.find("at 24x24"), std::string::npos) << md;
   // The error-target table: one view-aligned row per target, the target in its own cell.
   int rows_with_target[2] = {0, 0};
   std::istringstream md_lines(md);

@@ -117,6 +117,9 @@ TEST(LightGrid, RaysFollowTheDataAndStorageTheMedium) {
   const Volume small = bars_over_floor({24, 24, 24});
   const MajorantGrid small_majorants = MajorantGrid::build(small, table);
   EXPECT_EQ(TransmittanceGrid::rays_for(small, small_majorants, light, 0.0, 0.25), TransmittanceGrid::kMinRays);
+  // A refined reference asks for twice the rays per side, its floor too.
+  EXPECT_EQ(TransmittanceGrid::rays_for(volume, majorants, light, 0.0, 0.25, 2.0), int(std::ceil(4.0 * diagonal)) + 1);
+  EXPECT_EQ(TransmittanceGrid::rays_for(small, small_majorants, light, 0.0, 0.25, 2.0), 2 * TransmittanceGrid::kMinRays);
 
   const Volume medium = bars_over_floor({128, 128, 24});
   const MajorantGrid medium_majorants = MajorantGrid::build(medium, table);
@@ -159,6 +162,40 @@ TEST(LightGrid, DefaultReferenceIsConvergedOnThinShadows) {
               change);
   EXPECT_GT(rays, TransmittanceGrid::kMinRays);
   EXPECT_LT(change, 5e-3);
+}
+
+// ReferenceOptions::refinement is the same reference with every resolution doubled: exactly the
+// image of half the eye and light steps and twice the light rays, given explicitly; out of range
+// it is refused.
+TEST(LightGrid, RefinementHalvesTheStepsAndDoublesTheRays) {
+  const Volume volume = bars_over_floor({24, 24, 12});
+  const TransferFunction tf = sharp_tf();
+  const Camera camera = Camera::fit(volume.bounds(), {0.2, -0.3, -1.0}, Projection::Orthographic, 1.0);
+  RenderSettings settings;
+  settings.technique = Technique::HalfAngle;
+  settings.width = settings.height = 24;
+  const Light light = oblique_light();
+  ReferenceOptions options;
+  options.step_world = 0.5;
+  options.light_step_world = 0.4;
+  options.light_rays = 100;
+  options.threads = 2;
+  ReferenceOptions refined = options;
+  refined.refinement = 1;
+  int refined_rays = 0;
+  refined.on_light_grid = [&](int r, std::size_t) { refined_rays = r; };
+  ReferenceOptions explicit_options = options;
+  explicit_options.step_world = 0.25, explicit_options.light_step_world = 0.2, explicit_options.light_rays = 200;
+  const Image a = render_reference(volume, tf, camera, {&light, 1}, settings, refined).value();
+  const Image b = render_reference(volume, tf, camera, {&light, 1}, settings, explicit_options).value();
+  const Image coarse = render_reference(volume, tf, camera, {&light, 1}, settings, options).value();
+  EXPECT_EQ(refined_rays, 200);
+  EXPECT_EQ(compare_images(a, b).relative_rmse, 0.0);
+  EXPECT_GT(compare_images(a, coarse).relative_rmse, 0.0);
+  refined.refinement = 5;
+  auto refused = render_reference(volume, tf, camera, {&light, 1}, settings, refined);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_EQ(refused.error().code, ErrorCode::InvalidArgument);
 }
 
 }  // namespace

@@ -68,6 +68,8 @@ int run_bench(std::span<const std::string> args) {
   if (auto r = run_sweep(*engine, cases, plan, o, frames, seconds); !r.ok()) return fail(r.error());
 
   mark_pareto(plan.points);
+  for (const ReferenceCheck& check : reference_checks(plan.points))
+    if (!check.trusted) std::cerr << "vkvol bench: warning: " << reference_check_text(check) << "\n";
   const fs::path out(o.out_dir);
   const std::string md = markdown_text(plan.points, context);
   Result<void> written = write_text_file((out / "bench.csv").string(), csv_text(plan.points));

@@ -18,6 +18,7 @@ namespace vkvol::cli {
 
 struct BenchOptions {
   bool quick = false, no_ceiling = false;
+  bool no_reference_check = false;  // --no-reference-check: skip refining each CPU reference
   std::vector<std::string> scenes;  // empty: the built-in demo cloud scene
   std::optional<std::string> volume;
   std::optional<std::vector<Technique>> techniques;
@@ -44,6 +45,8 @@ struct BenchOptions {
 };
 
 Command bench_command(BenchOptions& options);
+// A CPU reference is trusted for errors at least this many times what refining it changes it by.
+inline constexpr double kReferenceCheckFactor = 4.0;
 // `args` are the words after "bench". Progress on stderr, the table on stdout.
 int run_bench(std::span<const std::string> args);
 

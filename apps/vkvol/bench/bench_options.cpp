@@ -129,6 +129,11 @@ Command bench_command(BenchOptions& o) {
               return {};
             }},
            flag::on("--no-ceiling", "skip the throughput-ceiling probe", o.no_ceiling),
+           flag::on("--no-reference-check",
+                    "skip the check of each CPU reference against one with its steps halved and light rays doubled "
+                    "(cached like it; bench.md then says whether every error it judges is at least 4 times what "
+                    "refining changed)",
+                    o.no_reference_check),
            flag::device(o.device),
        }});
   return c;

@@ -57,7 +57,7 @@ std::string reference_key(const SceneCase& c, const Camera& camera, const Render
     for (const Light& l : lights_in_world(c.lights, camera))  // camera-space lights as this view places them
       h.num(double(int(l.type))), h.vec(l.direction), h.vec(l.position), h.vec(l.color), h.num(l.intensity);
   }
-  h.num(ro.step_world), h.num(ro.light_step_world), h.num(ro.light_rays);
+  h.num(ro.step_world), h.num(ro.light_step_world), h.num(ro.light_rays), h.num(ro.refinement);
   return hex(h.h);
 }
 

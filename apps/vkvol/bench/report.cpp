@@ -1,5 +1,6 @@
 #include "bench/report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -134,6 +135,7 @@ std::vector<Column> make_columns() {
        }},
       {"reference", [](const Point& p) -> Cell { return p.reference; }, 6, "ref.", "ref."},
       {"reference_noise", [](const Point& p) -> Cell { return p.reference_noise; }, 4},
+      {"reference_change", [](const Point& p) -> Cell { return p.reference_change; }, 4},
   };
   return c;
 }
@@ -163,6 +165,40 @@ std::string markdown_table(const std::vector<const Point*>& points, std::string 
 }
 
 }  // namespace
+
+std::vector<ReferenceCheck> reference_checks(const std::vector<Point>& points) {
+  std::vector<ReferenceCheck> checks;
+  for (const Point& p : points) {
+    if (p.reference != "cpu" || !(p.reference_change > 0.0)) continue;
+    const int model = reference_model(p.technique);
+    const std::string name = model == 2 ? "translucency" : model == 1 ? "single scattering" : "emission-absorption";
+    auto same = [&](const ReferenceCheck& c) {
+      return c.scene == p.scene && c.model == name && c.width == p.error_width && c.height == p.error_height;
+    };
+    auto it = std::find_if(checks.begin(), checks.end(), same);
+    if (it == checks.end()) {
+      checks.push_back({p.scene, name, p.error_width, p.error_height, p.reference_change, p.rel_rmse, false});
+      it = checks.end() - 1;
+    }
+    it->smallest_error = std::min(it->smallest_error, p.rel_rmse);
+  }
+  for (ReferenceCheck& c : checks) c.trusted = c.smallest_error >= kReferenceCheckFactor * c.change;
+  return checks;
+}
+
+std::string reference_check_text(const ReferenceCheck& c) {
+  const std::string head = c.scene + ", " + c.model + " at " + std::to_string(c.width) + "x" +
+                           std::to_string(c.height) + ": refining the CPU reference (" +
+                           (c.model == "translucency"        ? "steps halved, its 192² light rays kept"
+                            : c.model == "single scattering" ? "steps halved, light rays doubled"
+                                                             : "step halved") +
+                           ") changes it by " + fixed("%.3g%%", 100.0 * c.change) +
+                           "; the smallest error it judges is " + fixed("%.3g%%", 100.0 * c.smallest_error);
+  return c.trusted ? head + ", at least " + number(kReferenceCheckFactor, 3) + " times that: trusted"
+                   : head + ", less than " + number(kReferenceCheckFactor, 3) +
+                         " times that: errors near it measure the reference, not the renderer (refine it with "
+                         "--reference-step and --reference-light-rays)";
+}
 
 const std::vector<Column>& bench_columns() {
   static const std::vector<Column> columns = make_columns();
@@ -222,6 +258,8 @@ std::string markdown_text(const std::vector<Point>& points, const BenchContext& 
       out << "Lit techniques (ref. ms) against multiple scattering, path traced on the CPU; error over RGB; the "
              "reference's own estimated noise "
           << fixed("%.2f%%", 100.0 * ms_noise) << " relative RMSE.\n\n";
+    for (const ReferenceCheck& check : reference_checks(points))
+      if (check.scene == c.name) out << "Reference check — " << reference_check_text(check) << ".\n\n";
     if (!sweep.empty()) out << markdown_table(sweep, &Column::sweep_header) << "\n";
     if (!targets.empty())
       out << "Error targets (`--error-targets`): the settings `choose_for_error` picked, its predicted error and the "

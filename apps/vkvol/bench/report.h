@@ -33,6 +33,18 @@ struct BenchContext {
   const std::vector<SceneCase>* cases = nullptr;
 };
 
+// The check of one CPU reference (a scene's optical model at one image size): what refining it
+// changed, the smallest error it judged, and whether that error is kReferenceCheckFactor times
+// the change or more.
+struct ReferenceCheck {
+  std::string scene, model;
+  int width = 0, height = 0;
+  double change = 0, smallest_error = 0;
+  bool trusted = false;
+};
+std::vector<ReferenceCheck> reference_checks(const std::vector<Point>& points);
+std::string reference_check_text(const ReferenceCheck& check);
+
 std::string csv_text(const std::vector<Point>& points);
 std::string json_text(const std::vector<Point>& points, const BenchContext& context);
 std::string markdown_text(const std::vector<Point>& points, const BenchContext& context);

@@ -200,10 +200,12 @@ Result<void> run_sweep(Engine& engine, std::vector<SceneCase>& cases, SweepPlan&
     // References, one per optical model, at the error size; error-target points are measured at
     // the timed size (what --error promises), against references of their own there.
     std::map<int, Image> references, timed_references;
-    std::map<int, double> noise, timed_noise;  // the path tracer's estimates, by model
-    // One reference of `model` at `size`, from the cache or rendered (and cached).
+    // The references' own errors, by model: the path tracer's noise estimate, or what refining
+    // the CPU reference changes.
+    std::map<int, double> own_error, timed_own_error;
+    // One reference of `model` at `size`, from the cache or rendered (and cached), and its own error.
     auto reference_for = [&](Technique t, glm::ivec2 size, const Camera& cam, const std::string& what,
-                             std::map<int, Image>& images, std::map<int, double>& noises) -> Result<void> {
+                             std::map<int, Image>& images, std::map<int, double>& own_errors) -> Result<void> {
       const int model = error_model(t, o);
       RenderSettings s = base;
       s.technique = t;
@@ -221,33 +223,37 @@ Result<void> run_sweep(Engine& engine, std::vector<SceneCase>& cases, SweepPlan&
                      cache.get_multiple_scattering(c, cam, s, traced_options,
                                                    [&] { progress.update(done_work, label + ", cached afterwards"); }));
         images[model] = std::move(traced.image);
-        noises[model] = traced.relative_noise;
+        own_errors[model] = traced.relative_noise;
         return {};
       }
       const std::string name = model == 2 ? "translucency" : lit(t) ? "single scattering" : "emission-absorption";
       VKVOL_ASSIGN(images[model], cache.get(c, cam, s, ref_options, [&] {
                      progress.update(done_work, c.name + ": CPU reference (" + name + ")" + what + ", cached afterwards");
                    }));
+      if (o.no_reference_check) return {};
+      ReferenceOptions refined = ref_options;
+      refined.refinement = 1;
+      VKVOL_ASSIGN(const Image finer, cache.get(c, cam, s, refined, [&] {
+                     progress.update(done_work, c.name + ": refined CPU reference (" + name + ", to check it)" +
+                                                    what + ", cached afterwards");
+                   }));
+      own_errors[model] = compare_images(images[model], finer).relative_rmse;
       return {};
     };
     for (std::size_t i = next; i < points.size() && points[i].scene == c.name; ++i) {
       const Technique t = points[i].technique;
-      if (references.count(error_model(t, o))) continue;
       if (external_reference) {
         references[reference_model(t)] = *external_reference;
         continue;
       }
-      VKVOL_TRY(reference_for(t, error_size, error_camera, "", references, noise));
-    }
-    for (std::size_t i = next; i < points.size() && points[i].scene == c.name; ++i) {
-      const Technique t = points[i].technique;
-      if (points[i].error_target <= 0 || external_reference || timed_references.count(error_model(t, o))) continue;
-      if (sz == error_size) {
-        timed_references[error_model(t, o)] = references[error_model(t, o)];
-        timed_noise[error_model(t, o)] = noise[error_model(t, o)];
-        continue;
+      if (points[i].error_target > 0) {
+        if (timed_references.count(error_model(t, o))) continue;
+        // At the error size too, the cache hands over what a sweep point of this model rendered.
+        VKVOL_TRY(reference_for(t, sz, camera, sz == error_size ? "" : " at the timed size, for --error-targets",
+                                timed_references, timed_own_error));
+      } else if (!references.count(error_model(t, o))) {
+        VKVOL_TRY(reference_for(t, error_size, error_camera, "", references, own_error));
       }
-      VKVOL_TRY(reference_for(t, sz, camera, " at the timed size, for --error-targets", timed_references, timed_noise));
     }
 
     for (; next < points.size() && points[next].scene == c.name; next += nv) {
@@ -341,9 +347,12 @@ Result<void> run_sweep(Engine& engine, std::vector<SceneCase>& cases, SweepPlan&
         p.error_width = measured_size.x, p.error_height = measured_size.y;
         p.rel_rmse = e.relative_rmse, p.psnr = e.psnr_db;
         p.reference = external_reference ? "file" : model == kMultipleScattering ? "ms" : "cpu";
+        const std::map<int, double>& own = timed ? timed_own_error : own_error;
         if (model == kMultipleScattering) {
           p.rel_rmse = relative_rmse_rgb(measured, against);
-          p.reference_noise = (timed ? timed_noise : noise)[model];
+          p.reference_noise = own.at(model);
+        } else if (!external_reference && own.count(model)) {
+          p.reference_change = own.at(model);
         }
         std::copy(std::begin(e.max_abs), std::end(e.max_abs), p.max_abs);
         done_work += work_of(p.slices, p.technique, frames, o.warmup);

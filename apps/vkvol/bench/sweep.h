@@ -50,6 +50,9 @@ struct Point {
   // relative noise of that reference (the path tracer's; 0 for the others).
   std::string reference = "cpu";
   double reference_noise = 0;
+  // "cpu": the relative RMSE between the reference and one with its steps halved and light rays
+  // doubled (ReferenceOptions::refinement; 0 with --no-reference-check).
+  double reference_change = 0;
 };
 
 // The reference's optical model: emission–absorption (view- and axis-aligned), single scattering

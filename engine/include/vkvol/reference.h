@@ -28,6 +28,10 @@ struct ReferenceOptions {
   // budget (translucency's dense light field takes 192).
   double light_step_world = 0.0;
   int light_rays = 0;
+  // Each level halves the eye and light steps and doubles the light rays per side, explicit or
+  // automatic (within the memory budget; translucency keeps its rays): the finer reference a
+  // convergence check compares with, from the same options.
+  int refinement = 0;
   // Called once the light's table is built, with its rays per side and the values it stores.
   std::function<void(int light_rays, std::size_t stored_values)> on_light_grid;
   // Called as image rows finish, with the rows done and the rows in all, from one worker thread

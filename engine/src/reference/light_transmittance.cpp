@@ -113,10 +113,11 @@ double optical_depth_to_light(const Volume& volume, const TransferTable& table, 
 }
 
 int TransmittanceGrid::rays_for(const Volume& volume, const MajorantGrid& majorants, const Light& light,
-                                double pixel_world, double step_world) {
+                                double pixel_world, double step_world, double finer) {
   const glm::dvec3 spacing = volume.spacing();
   double finest = std::min({spacing.x, spacing.y, spacing.z});
   if (pixel_world > 0.0) finest = std::min(finest, pixel_world);
+  finest /= finer;
   const Bundle bundle = bundle_for(volume, light);
   const double wanted = std::ceil(kRaysPerFinest * bundle.width_at_volume / finest) + 1.0;
   // Stored values ≈ the medium's volume over each ray's cross-section times the step.
@@ -124,7 +125,7 @@ int TransmittanceGrid::rays_for(const Volume& volume, const MajorantGrid& majora
   const double affordable =
       occupied > 0.0 ? bundle.width_at_volume * std::sqrt(kMaxStoredValues * step_world / occupied) + 1.0 : wanted;
   const double rays = std::min(wanted, affordable);
-  return int(std::clamp(rays, double(kMinRays), double(kMaxRays)));
+  return int(std::clamp(rays, std::min(kMinRays * finer, double(kMaxRays)), double(kMaxRays)));
 }
 
 TransmittanceGrid TransmittanceGrid::build(const Volume& volume, const TransferTable& table, const MediumRegion& region,

@@ -34,13 +34,14 @@ class TransmittanceGrid {
   // and `pixel_world` (the eye's pixel at the volume, 0 to ignore), never fewer than the former
   // fixed 192, within kMaxStoredValues for the medium the majorants say is there. Two per voxel:
   // interpolating across a soft shadow edge (below kEdgeSpread, so not marched) converges at
-  // first order in the spacing.
+  // first order in the spacing. `finer` > 1 asks for that many times more rays per side (a
+  // refined reference), the floor too, within the same budget.
   static constexpr int kMinRays = 192, kMaxRays = 4096;
   static constexpr double kRaysPerFinest = 2.0;
   static constexpr double kEdgeSpread = 0.05;
   static constexpr double kMaxStoredValues = double(1 << 27);  // 512 MiB of floats
   static int rays_for(const Volume& volume, const MajorantGrid& majorants, const Light& light, double pixel_world,
-                      double step_world);
+                      double step_world, double finer = 1.0);
 
   static TransmittanceGrid build(const Volume& volume, const TransferTable& table, const MediumRegion& region,
                                  const MajorantGrid& majorants, const Light& light, int rays_per_side,

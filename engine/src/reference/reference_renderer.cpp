@@ -133,10 +133,12 @@ Result<Setup> prepare(const Volume& volume, const TransferFunction& tf, const Ca
   VKVOL_TRY(validate_frame(volume.bounds(), tf, camera, lights, settings));
   const glm::dvec4 bg = settings.background;
 
+  if (options.refinement < 0 || options.refinement > 4)
+    return make_error(ErrorCode::InvalidArgument, "render_reference: refinement must be in [0, 4]");
+  const double finer = double(1 << options.refinement);
   const glm::dvec3 spacing = volume.spacing();
-  const double step = options.step_world == 0.0
-                          ? 0.25 * std::min({spacing.x, spacing.y, spacing.z})
-                          : options.step_world;
+  const double step = (options.step_world == 0.0 ? 0.25 * std::min({spacing.x, spacing.y, spacing.z})
+                                                  : options.step_world) / finer;
   if (!(step > 0.0) || !std::isfinite(step))
     return make_error(ErrorCode::InvalidArgument,
                       "render_reference: step_world must be finite and >= 0 (0: automatic)");
@@ -163,15 +165,16 @@ Result<Setup> prepare(const Volume& volume, const TransferFunction& tf, const Ca
       return make_error(ErrorCode::InvalidArgument, std::string("render_reference: ") + to_string(settings.technique) +
                                                         " needs exactly one light (got " + std::to_string(lights.size()) + ")");
     const Light& light = lights[0];
-    const double light_step = options.light_step_world > 0.0 ? options.light_step_world : step;
+    const double light_step = options.light_step_world > 0.0 ? options.light_step_world / finer : step;
     s.lighting = Setup::Lighting{light, light.color * light.intensity, settings.phase_g, {}, {},
                                  tf.indirect.model == IndirectModel::Physical, tf.surface};
     if (settings.technique == Technique::HalfAngle) {
       const MajorantGrid majorants = MajorantGrid::build(volume, s.table);
       const int rays = options.light_rays > 0
-                           ? options.light_rays
+                           ? std::min(int(options.light_rays * finer), TransmittanceGrid::kMaxRays)
                            : TransmittanceGrid::rays_for(volume, majorants, light,
-                                                         pixel_world(camera, s.region.box, settings.height), light_step);
+                                                         pixel_world(camera, s.region.box, settings.height),
+                                                         light_step, finer);
       s.lighting->transmittance =
           TransmittanceGrid::build(volume, s.table, s.region, majorants, light, rays, light_step, s.threads);
       if (options.on_light_grid) options.on_light_grid(rays, s.lighting->transmittance->stored_values());
