@@ -130,9 +130,9 @@ Command bench_command(BenchOptions& o) {
             }},
            flag::on("--no-ceiling", "skip the throughput-ceiling probe", o.no_ceiling),
            flag::on("--no-reference-check",
-                    "skip the check of each CPU reference against one with its steps halved and light rays doubled "
-                    "(cached like it; bench.md then says whether every error it judges is at least 4 times what "
-                    "refining changed)",
+                    "skip the reference check: by default each CPU reference is rendered again with its steps "
+                    "halved and light rays doubled (cached alike), and bench.md says whether every error it judges "
+                    "is at least " + format_number(kReferenceCheckFactor) + " times what that changed",
                     o.no_reference_check),
            flag::device(o.device),
        }});

@@ -189,7 +189,7 @@ std::vector<ReferenceCheck> reference_checks(const std::vector<Point>& points) {
 std::string reference_check_text(const ReferenceCheck& c) {
   const std::string head = c.scene + ", " + c.model + " at " + std::to_string(c.width) + "x" +
                            std::to_string(c.height) + ": refining the CPU reference (" +
-                           (c.model == "translucency"        ? "steps halved, its 192² light rays kept"
+                           (c.model == "translucency"        ? "steps halved, its light rays kept"
                             : c.model == "single scattering" ? "steps halved, light rays doubled"
                                                              : "step halved") +
                            ") changes it by " + fixed("%.3g%%", 100.0 * c.change) +
