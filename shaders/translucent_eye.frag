@@ -46,7 +46,7 @@ void main() {
                               params.base.surface_specular.x);
   }
   vec3 lit;  // L / L0, times the shading
-  if (params.blur_taps.z > 0.5) {
+  if (kPhysical) {
     vec3 x = diffusion_ratio(entry.rgb, g);
     vec3 fluence = max(attenuation.rgb, 0.0) * transmit(sigma * x * half_path) +
                    sigma * diffusion_source(entry.rgb, x, g) * arriving * diffusion_step_source(sigma, sigma * x, half_path);

@@ -7,7 +7,7 @@
 // The buffers hold A = 1 − T: faint attenuation near T = 1 is then a small number, which half
 // floats keep (1 − 0.001 rounds to 1 in 16F, 0.001 does not). A' = A + (1 − A)·(1 − exp(−τΔ)).
 //
-// The physical model (params.blur_taps.z = 1) keeps the marched diffuse fluence φ_m in rgb
+// The physical model (kPhysical) keeps the marched diffuse fluence φ_m in rgb
 // instead (0 before the medium, so the buffers clear alike): blurred, then
 //   φ_m' = φ_m·exp(−σ_tr·Δ) + σ·S·T_d·∫_0^Δ e^{−σs}·e^{−σ_tr(Δ−s)} ds   (diffusion.glsl),
 // and where σ = 0 decaying at the escape rate params.blur_taps.w: diffuse light leaving the medium.
@@ -22,7 +22,6 @@ layout(location = 1) noperspective in vec2 in_plane_sides;
 layout(location = 0) out vec4 out_light;
 
 void main() {
-  bool physical = params.blur_taps.z > 0.5;
   // Texels are read at their centres, so fetches need no filtering; borders clamp, as the
   // sampler's edge mode would.
   ivec2 texel = ivec2(gl_FragCoord.xy);
@@ -33,7 +32,7 @@ void main() {
   // plan's per-slice variance).
   float w = params.blur_taps.x;
   vec3 indirect = current.rgb;
-  if (w > 0.0 && physical) {
+  if (w > 0.0 && kPhysical) {
     // Fractional offsets, filtered: the physical model's wide blurs (frame_plan.h).
     vec2 size = vec2(textureSize(light_tex, 0));
     vec2 centre = (vec2(texel) + 0.5) / size;
@@ -60,11 +59,11 @@ void main() {
     vec3 dir = light_direction(p);
     float u = kLightSamples ? texelFetch(light_samples, ivec3(texel, int(slice.layer.x)), 0).r : table_coordinate(p);
     // (τ_i rgb, σ), or for the physical model (albedo rgb, σ): one fetch either way.
-    vec4 extinction = physical ? texture(table_tex, u) : texture(indirect_tex, u);
+    vec4 extinction = kPhysical ? texture(table_tex, u) : texture(indirect_tex, u);
     float sigma = extinction.a;
     vec3 tau_i = extinction.rgb;
     float path = kept_light_path(p, dir);  // the light pass is full-screen: clipping happens here
-    if (physical) {
+    if (kPhysical) {
       vec3 albedo = extinction.rgb;
       float g = params.base.light_radiance_phase_g.w;
       vec3 x = diffusion_ratio(albedo, g);
@@ -77,10 +76,10 @@ void main() {
                                           alpha_from_extinction(tau_i.b, path));
     }
     direct += (1.0 - direct) * alpha_from_extinction(sigma, path);
-  } else if (physical) {
+  } else if (kPhysical) {
     // Outside the (grown) data box σ = 0 too: the light leaving the medium decays there alike, over
     // the slab's path (a point light's ray may miss the plane: its slab spacing, the shortest path).
     indirect *= exp(-params.blur_taps.w * (kPointLight ? params.base.half_axis_spacing.w : params.base.light_path.x));
   }
-  out_light = vec4(physical ? max(indirect, 0.0) : clamp(indirect, 0.0, 1.0), clamp(direct, 0.0, 1.0));
+  out_light = vec4(kPhysical ? max(indirect, 0.0) : clamp(indirect, 0.0, 1.0), clamp(direct, 0.0, 1.0));
 }

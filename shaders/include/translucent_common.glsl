@@ -18,6 +18,9 @@ layout(set = 0, binding = 5) uniform sampler3D gradient_tex;   // (∇f, |∇f|)
 // (kLightSamples) instead of sampling a volume that holds only its own part.
 layout(set = 0, binding = 6) uniform sampler2DArray light_samples;
 layout(constant_id = 6) const bool kLightSamples = false;
+// The physical indirect model (diffusion.glsl) instead of Kniss's hand-set one: a constant, not a
+// uniform, since a CPU driver runs both sides of a branch for every fragment.
+layout(constant_id = 7) const bool kPhysical = false;
 
 // Whether light pass i samples the volume at p: where the texel's ray crosses the plane between
 // the light's near and far planes, inside the grown box.

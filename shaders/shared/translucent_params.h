@@ -11,7 +11,9 @@ struct TranslucentParams {
   mat4 inv_light_view_proj;   // light clip → world, for the light pass's per-texel rays
   vec4 grown_box_min;         // xyz: the box grown by a light texel (see half_angle.cpp); w: unused
   vec4 grown_box_max;
-  vec4 blur_taps;             // x: the blur's outer tap weight, y: their offset in texels; zw unused
+  vec4 blur_taps;             // x: the blur's outer tap weight, y: their offset in texels (the physical
+                              // model: its distance, fractional); z unused; w: the physical model's
+                              // escape rate outside the medium
 };
 
 // The light pass's slice plane, per slice: dot(normal, p) = offset.

@@ -40,7 +40,10 @@ FragmentConstants::FragmentConstants(const Frame& frame, const plan::FramePlan& 
             frame.camera.projection == Projection::Perspective ? VK_TRUE : VK_FALSE,
             is_lit(plan.technique) && !frame.lights.empty() && frame.lights[0].type == LightType::Point ? VK_TRUE
                                                                                                    : VK_FALSE,
-            plan.brick ? VK_TRUE : VK_FALSE, plan.light_from_history ? VK_TRUE : VK_FALSE} {}
+            plan.brick ? VK_TRUE : VK_FALSE, plan.light_from_history ? VK_TRUE : VK_FALSE,
+            plan.technique == Technique::Translucent && frame.tf && frame.tf->indirect.model == IndirectModel::Physical
+                ? VK_TRUE
+                : VK_FALSE} {}
 
 VkSpecializationInfo FragmentConstants::info() const {
   return {std::uint32_t(entries_.size()), entries_.data(), sizeof(Data), &data_};

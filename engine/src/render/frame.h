@@ -74,8 +74,9 @@ Result<gpu::ClipParams> clip_params(const plan::FramePlan& plan);
 // clipping compiles none of it; 2, pre-integrated classification; 3, a perspective eye; 4, a point
 // light (lit techniques; shaders/include/frame_constants.glsl); 5, a brick of a larger volume
 // (shaders/include/clip.glsl); 6, a brick's eye passes lit from its light history (half-angle) or
-// its light passes reading the bricks' light samples (translucency). info() points into this
-// object, which must outlive its use.
+// its light passes reading the bricks' light samples (translucency); 7, translucency's physical
+// indirect model (shaders/include/diffusion.glsl). info() points into this object, which must
+// outlive its use.
 class FragmentConstants {
  public:
   explicit FragmentConstants(const Frame& frame, const plan::FramePlan& plan, bool own_switch = false);
@@ -92,14 +93,16 @@ class FragmentConstants {
     VkBool32 point_light;
     VkBool32 brick;
     VkBool32 light_history;
+    VkBool32 physical_indirect;
   } data_;
-  std::array<VkSpecializationMapEntry, 7> entries_{{{0, offsetof(Data, own), sizeof(VkBool32)},
+  std::array<VkSpecializationMapEntry, 8> entries_{{{0, offsetof(Data, own), sizeof(VkBool32)},
                                                     {1, offsetof(Data, clip_half_spaces), sizeof(std::int32_t)},
                                                     {2, offsetof(Data, preintegrated), sizeof(VkBool32)},
                                                     {3, offsetof(Data, perspective_eye), sizeof(VkBool32)},
                                                     {4, offsetof(Data, point_light), sizeof(VkBool32)},
                                                     {5, offsetof(Data, brick), sizeof(VkBool32)},
-                                                    {6, offsetof(Data, light_history), sizeof(VkBool32)}}};
+                                                    {6, offsetof(Data, light_history), sizeof(VkBool32)},
+                                                    {7, offsetof(Data, physical_indirect), sizeof(VkBool32)}}};
 };
 
 }  // namespace vkvol::render

@@ -79,12 +79,11 @@ Result<void> Translucent::record(Frame& frame, const plan::FramePlan& plan) {
   // Grown by a light texel so silhouette texels are attenuated (see half_angle.cpp).
   params.grown_box_min = glm::vec4(glm::vec3(draw_box.min - glm::dvec3(lv.grow_world)), 0.0f);
   params.grown_box_max = glm::vec4(glm::vec3(draw_box.max + glm::dvec3(lv.grow_world)), 0.0f);
-  // z: the physical indirect model (shaders/include/diffusion.glsl), uniform over the frame; w: its
-  // escape rate outside the medium.
+  // w: the physical indirect model's escape rate outside the medium (that model is specialization
+  // constant 7: a uniform switch made llvmpipe run both models' code, 1.5x the frame).
   const bool physical = frame.tf && frame.tf->indirect.model == IndirectModel::Physical;
   params.blur_taps = glm::vec4(float(lv.blur_tap_weight), float(physical ? lv.blur_tap_distance : lv.blur_tap_offset),
-                               physical ? 1.0f : 0.0f,
-                               physical ? float(diffusion::escape_rate(frame.table_data)) : 0.0f);
+                               0.0f, physical ? float(diffusion::escape_rate(frame.table_data)) : 0.0f);
   VKVOL_TRY(bindings_.write_params(ctx, params));
   VKVOL_TRY(bindings_.write_vertices(ctx, slices.vertices));
 
