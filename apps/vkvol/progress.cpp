@@ -32,21 +32,28 @@ void Progress::update(double done, const std::string& what) {
     if (!options_.line_per_step && tenth <= last_tenth_) return;
     last_tenth_ = tenth;
   }
-  const double left = done > 0 ? elapsed * (total_ - done) / done : 0.0;
+  char left[48] = "";
+  if (done > 0)
+    std::snprintf(left, sizeof left, ", ~%.0fs left", std::max(elapsed - aside_, 0.0) * std::max(total_ - done, 0.0) / done);
   char line[320];
   if (tty_) {
     constexpr int kWidth = 30;
     std::string bar(std::size_t(frac * kWidth), '#');
     bar.resize(kWidth, '.');
-    std::snprintf(line, sizeof line, "vkvol: %s [%s] %3d%% %4.0fs, ~%.0fs left  %s", label_.c_str(), bar.c_str(),
-                  int(frac * 100), elapsed, std::max(left, 0.0), what.c_str());
+    std::snprintf(line, sizeof line, "vkvol: %s [%s] %3d%% %4.0fs%s  %s", label_.c_str(), bar.c_str(), int(frac * 100),
+                  elapsed, left, what.c_str());
     std::cerr << "\r" << line << "\033[K" << std::flush;
   } else {
-    std::snprintf(line, sizeof line, "vkvol: %s %3d%% after %.1fs, ~%.0fs left%s%s", label_.c_str(), int(frac * 100),
-                  elapsed, std::max(left, 0.0), what.empty() ? "" : ": ", what.c_str());
+    std::snprintf(line, sizeof line, "vkvol: %s %3d%% after %.1fs%s%s%s", label_.c_str(), int(frac * 100), elapsed, left,
+                  what.empty() ? "" : ": ", what.c_str());
     std::cerr << line << "\n" << std::flush;
   }
   drawn_ = true;
+}
+
+void Progress::set_aside(double seconds) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  aside_ += std::max(seconds, 0.0);
 }
 
 void Progress::finish() {

@@ -24,8 +24,12 @@ class Progress {
   Progress(const Progress&) = delete;
   Progress& operator=(const Progress&) = delete;
 
-  // Safe from several threads (the reference's row workers).
+  // Safe from several threads (the reference's row workers). Until some work is done there is no
+  // estimate of the time left, and none is printed.
   void update(double done, const std::string& what = "");
+  // Time spent on work the total does not count (the bench's CPU references): the estimate of the
+  // time left leaves it out of the rate.
+  void set_aside(double seconds);
   // Ends the bar's line; called by the destructor too.
   void finish();
   double seconds() const;
@@ -37,6 +41,7 @@ class Progress {
   bool tty_;
   std::chrono::steady_clock::time_point start_;
   double last_draw_ = -1.0;  // seconds, tty
+  double aside_ = 0.0;       // seconds of work outside the total
   int last_tenth_ = 0;       // pipe: the tenths reported (the first line at 10 %)
   bool drawn_ = false, finished_ = false;
   std::mutex mutex_;

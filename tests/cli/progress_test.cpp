@@ -57,6 +57,27 @@ TEST(Progress, TerminalGetsOneBarRedrawnInPlace) {
   EXPECT_NE(text.find("left"), std::string::npos) << "an estimate of the time left";
 }
 
+// No work done yet, no estimate; time spent on work outside the total (the bench's references)
+// stays out of the estimate: after 1.2 s set aside, half the work done predicts ~0 s, not ~1 s.
+TEST(Progress, EstimateStartsWithTheWorkAndLeavesOutTimeSetAside) {
+  auto run = [](bool set_aside) {
+    return captured([&] {
+      Progress p("work", 2.0, {.quiet = false, .delay_seconds = 0.0, .tty = 0, .line_per_step = true});
+      p.update(0.0, "references");
+      const double started = p.seconds();
+      while (p.seconds() - started < 1.2) usleep(50000);
+      if (set_aside) p.set_aside(p.seconds() - started);
+      p.update(1.0, "frames");
+    });
+  };
+  const std::string counted = run(false), aside = run(true);
+  const std::string first = counted.substr(0, counted.find('\n'));
+  EXPECT_NE(first.find("s: references"), std::string::npos) << first;
+  EXPECT_EQ(first.find("left"), std::string::npos) << "no estimate before any work is done: " << first;
+  EXPECT_NE(counted.find(", ~1s left: frames"), std::string::npos) << counted;
+  EXPECT_NE(aside.find(", ~0s left: frames"), std::string::npos) << aside;
+}
+
 TEST(Progress, QuietAndQuickWorkPrintNothing) {
   EXPECT_EQ(captured([] {
               Progress p("work", 10.0, {.quiet = true, .delay_seconds = 0.0, .tty = 1});

@@ -145,6 +145,19 @@ SweepPlan plan_sweep(const std::vector<SceneCase>& cases, const BenchOptions& o,
   return plan;
 }
 
+namespace {
+
+// The progress total counts the points' frames only: work outside it (the ceiling probe, the
+// references) stays out of the estimate of the time left.
+struct SetAside {
+  explicit SetAside(Progress& p) : progress(p), started(p.seconds()) {}
+  ~SetAside() { progress.set_aside(progress.seconds() - started); }
+  Progress& progress;
+  double started;
+};
+
+}  // namespace
+
 Result<void> run_sweep(Engine& engine, std::vector<SceneCase>& cases, SweepPlan& plan, const BenchOptions& o,
                        int frames, double& seconds) {
   std::optional<Image> external_reference;
@@ -181,6 +194,7 @@ Result<void> run_sweep(Engine& engine, std::vector<SceneCase>& cases, SweepPlan&
 
     // Throughput ceiling: view-aligned slices at the image size, 256 of them.
     if (!o.no_ceiling) {
+      const SetAside aside(progress);
       progress.update(done_work, c.name + ": throughput ceiling");
       RenderSettings s = base;
       s.width = sz.x, s.height = sz.y, s.slices = 256;
@@ -206,6 +220,7 @@ Result<void> run_sweep(Engine& engine, std::vector<SceneCase>& cases, SweepPlan&
     // One reference of `model` at `size`, from the cache or rendered (and cached), and its own error.
     auto reference_for = [&](Technique t, glm::ivec2 size, const Camera& cam, const std::string& what,
                              std::map<int, Image>& images, std::map<int, double>& own_errors) -> Result<void> {
+      const SetAside aside(progress);
       const int model = error_model(t, o);
       RenderSettings s = base;
       s.technique = t;
