@@ -16,6 +16,10 @@
 #include "diffusion.glsl"
 
 layout(push_constant) uniform Push { LightSlicePush slice; };
+// Texels whose ray cannot meet the slice inside the grown box (around the plan's footprint of the
+// slice): the same pass with no medium, blur and escape only. A constant, so no fragment pays for
+// the sampling code it skips (a CPU driver runs both sides of a branch).
+layout(constant_id = 0) const bool kBlurOnly = false;
 
 layout(location = 0) noperspective in vec4 in_plane_point;  // translucent_light.vert
 layout(location = 1) noperspective in vec2 in_plane_sides;
@@ -55,7 +59,7 @@ void main() {
   vec3 p = in_plane_point.xyz / in_plane_point.w;
   float direct = current.a;
   bool crosses = in_plane_sides.x * in_plane_sides.y <= 0.0;
-  if (light_sample_inside(p, crosses)) {
+  if (!kBlurOnly && light_sample_inside(p, crosses)) {
     vec3 dir = light_direction(p);
     float u = kLightSamples ? texelFetch(light_samples, ivec3(texel, int(slice.layer.x)), 0).r : table_coordinate(p);
     // (τ_i rgb, σ), or for the physical model (albedo rgb, σ): one fetch either way.

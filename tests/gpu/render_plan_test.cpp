@@ -92,21 +92,29 @@ TEST_F(RenderPlanTest, HalfAnglePathEqualsTheTranslucentModel) {
   }
 }
 
-// Each light pass draws only what passes up to it can have changed; the image is the one every
-// pass drawing the light's whole view of the box gives, bit for bit, from fewer fragments.
+// Each light pass draws only what passes up to it can have changed, and samples the medium only
+// over its slice's footprint; the image is the one every pass sampling the light's whole view of
+// the box gives, bit for bit, from fewer fragments.
 TEST_F(RenderPlanTest, LightPassRectanglesEqualTheWholeRegion) {
-  TransferFunction tf = wax_tf(glm::dvec3(0.97, 0.88, 0.72), 30.0);
-  tf.surface.weight = 0.5;  // every term on, so pruning changes only the pass rectangles
-  for (const glm::dvec3 direction : {glm::dvec3(0.0, -1.0, -0.6), glm::dvec3(0.7, -0.5, 0.4)}) {
-    light_.direction = glm::normalize(direction);
-    RenderStats pruned_stats, full_stats;
-    const Image pruned = render(tf, true, &pruned_stats), full = render(tf, false, &full_stats);
-    const double err = compare_images(pruned, full).relative_rmse;
-    std::printf("light (%.1f %.1f %.1f): pass rectangles vs whole region %.3e, fragments %.0f vs %.0f\n", direction.x,
-                direction.y, direction.z, err, pruned_stats.fragments, full_stats.fragments);
-    EXPECT_EQ(pruned_stats.technique, Technique::Translucent);
-    EXPECT_EQ(err, 0.0);
-    EXPECT_LT(pruned_stats.fragments, 0.95 * full_stats.fragments);
+  TransferFunction kniss = wax_tf(glm::dvec3(0.97, 0.88, 0.72), 30.0);
+  kniss.surface.weight = 0.5;  // every term on, so pruning changes only the pass rectangles
+  TransferFunction physical = kniss;
+  physical.indirect.model = IndirectModel::Physical;  // its light decays outside the medium too
+  for (const TransferFunction& tf : {kniss, physical}) {
+    for (const glm::dvec3 direction : {glm::dvec3(0.0, -1.0, -0.6), glm::dvec3(0.7, -0.5, 0.4)}) {
+      light_.direction = glm::normalize(direction);
+      RenderStats pruned_stats, full_stats;
+      const Image pruned = render(tf, true, &pruned_stats), full = render(tf, false, &full_stats);
+      const double err = compare_images(pruned, full).relative_rmse;
+      std::printf("%s, light (%.1f %.1f %.1f): pass rectangles vs whole region %.3e, fragments %.0f vs %.0f\n",
+                  tf.indirect.model == IndirectModel::Physical ? "physical" : "Kniss", direction.x, direction.y,
+                  direction.z, err, pruned_stats.fragments, full_stats.fragments);
+      EXPECT_EQ(pruned_stats.technique, Technique::Translucent);
+      EXPECT_EQ(err, 0.0);
+      // The physical model's wider blur spreads over most of the region within a few passes.
+      const bool wide_blur = tf.indirect.model == IndirectModel::Physical;
+      EXPECT_LT(pruned_stats.fragments, (wide_blur ? 1.0 : 0.95) * full_stats.fragments);
+    }
   }
 }
 

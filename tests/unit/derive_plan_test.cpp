@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 #include <set>
 #include <string>
@@ -351,6 +352,17 @@ TEST_F(DerivePlan, TranslucentLightRegionCoversTheBlur) {
     }
   }
   EXPECT_LT(lv.pass_rects.front().area(), lv.region.area());
+  // Each pass samples the medium over its slice's footprint only, a part of its rectangle; most of
+  // the rectangles' texels only blur once the blur has spread.
+  ASSERT_EQ(lv.pass_footprints.size(), lv.pass_rects.size());
+  double sampled = 0.0, drawn = 0.0;
+  for (std::size_t i = 0; i < lv.pass_rects.size(); ++i) {
+    EXPECT_EQ(slicing::intersection(lv.pass_footprints[i], lv.pass_rects[i]), lv.pass_footprints[i]) << i;
+    sampled += lv.pass_footprints[i].area();
+    drawn += lv.pass_rects[i].area();
+  }
+  std::printf("light passes: %.0f texels drawn, %.0f of them sample the medium\n", drawn, sampled);
+  EXPECT_LT(sampled, 0.8 * drawn);
   EXPECT_NEAR(2.0 * lv.blur_tap_weight * lv.blur_tap_offset * lv.blur_tap_offset, lv.blur_variance_texels, 1e-12);
   EXPECT_LE(lv.blur_tap_weight, 0.25);
   EXPECT_EQ(sharp.light_view.blur_tap_weight, 0.0);

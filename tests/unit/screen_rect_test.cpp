@@ -53,5 +53,24 @@ TEST(ScreenRect, UnionIntersectionAndGrowth) {
   EXPECT_EQ(grown(empty, 3), PixelRect{});
 }
 
+// The four rectangles around an inner one tile the outer exactly: every pixel of outer is in the
+// inner one or in exactly one of them, and none lies outside outer.
+TEST(ScreenRect, OutsideTilesWhatTheInnerLeaves) {
+  const PixelRect outer{10, 20, 30, 25};
+  const auto contains = [](const PixelRect& r, int x, int y) {
+    return x >= r.x && x < r.x + r.width && y >= r.y && y < r.y + r.height;
+  };
+  for (const PixelRect inner : {PixelRect{15, 25, 10, 5}, PixelRect{0, 0, 15, 100}, PixelRect{10, 20, 30, 25},
+                                PixelRect{35, 40, 20, 20}, PixelRect{100, 100, 5, 5}, PixelRect{}}) {
+    const std::array<PixelRect, 4> parts = outside(outer, inner);
+    for (int y = 0; y < 60; ++y)
+      for (int x = 0; x < 60; ++x) {
+        int count = contains(inner, x, y) && contains(outer, x, y) ? 1 : 0;
+        for (const PixelRect& part : parts) count += contains(part, x, y) ? 1 : 0;
+        EXPECT_EQ(count, contains(outer, x, y) ? 1 : 0) << x << " " << y << " inner " << inner.x << " " << inner.y;
+      }
+  }
+}
+
 }  // namespace
 }  // namespace vkvol::slicing

@@ -204,7 +204,9 @@ void plan_storage_terms(const PlanInputs& in, FramePlan& plan) {
 // grown box) and texels the blur reaches from ones changed before; both light buffers start
 // unattenuated and each pass rewrites all its predecessor changed, so outside that growing
 // rectangle the buffer written holds the right value already. Early passes, near the box corner
-// closest to the light, draw a small part of the region. Unpruned, every pass draws the region.
+// closest to the light, draw a small part of the region. Within a pass's rectangle only the slice's
+// own texels sample the medium; the rest (most of it, once the blur has spread) only blur.
+// Unpruned, every pass draws the region and samples it all.
 void plan_translucent_light_passes(const slicing::HalfAngleSlicing& hp, std::size_t passes, bool prune,
                                    bool fractional_taps, LightView& lv, const Box& draw_box) {
   const double v = lv.blur_variance_texels;
@@ -235,6 +237,7 @@ void plan_translucent_light_passes(const slicing::HalfAngleSlicing& hp, std::siz
         slicing::project_points_rect(lv.matrices.view_proj, slice, lv.width, lv.height, 1.0);
     changed = slicing::bounding_union(slicing::grown(changed, lv.blur_tap_offset), covered);
     lv.pass_rects.push_back(prune ? slicing::intersection(changed, lv.region) : lv.region);
+    lv.pass_footprints.push_back(prune ? slicing::intersection(covered, lv.pass_rects.back()) : lv.region);
   }
 }
 

@@ -83,6 +83,9 @@ struct LightView {
   double blur_tap_distance = 0.0;
   // Per light pass, the texels it draws: what passes up to it can have changed (translucent.cpp).
   std::vector<slicing::PixelRect> pass_rects;
+  // Per light pass, the part of its rectangle where a texel's light ray can meet its slice inside
+  // the grown box: only there does it sample the medium; around it the pass only blurs.
+  std::vector<slicing::PixelRect> pass_footprints;
 };
 
 // Early ray termination's schedule.

@@ -60,6 +60,10 @@ Result<void> Translucent::record(Frame& frame, const plan::FramePlan& plan) {
   const VkPipelineLayout layout = bindings_.layout.get();
   const FragmentConstants constants(frame, plan, surface);  // surface shading, clip half-spaces
   const VkSpecializationInfo specialization = constants.info();
+  // The light pass samples the medium over its slice's footprint and only blurs around it.
+  const FragmentConstants sampling_constants(frame, plan, false), blurring_constants(frame, plan, true);
+  const VkSpecializationInfo sampling_specialization = sampling_constants.info(),
+                             blurring_specialization = blurring_constants.info();
   vk::SlicePipelineDesc eye_desc;
   eye_desc.vertex_spirv = shaders::slice_half_eye_vert();
   eye_desc.fragment_spirv = shaders::translucent_eye_frag();
@@ -69,9 +73,12 @@ Result<void> Translucent::record(Frame& frame, const plan::FramePlan& plan) {
   eye_desc.fragment_specialization = &specialization;
   eye_desc.stencil_format = termination.mask_format();
   VKVOL_ASSIGN(VkPipeline eye, frame.pipelines.slice(ctx, eye_desc));
-  VKVOL_ASSIGN(VkPipeline light_pass, frame.pipelines.fullscreen(ctx, shaders::translucent_light_vert(),
-                                                                  shaders::translucent_light_frag(), layout,
-                                                                  light_[0].format(), &specialization));
+  VKVOL_ASSIGN(VkPipeline sampling_pass, frame.pipelines.fullscreen(ctx, shaders::translucent_light_vert(),
+                                                                     shaders::translucent_light_frag(), layout,
+                                                                     light_[0].format(), &sampling_specialization));
+  VKVOL_ASSIGN(VkPipeline blur_pass, frame.pipelines.fullscreen(ctx, shaders::translucent_light_vert(),
+                                                                 shaders::translucent_light_frag(), layout,
+                                                                 light_[0].format(), &blurring_specialization));
 
   gpu::TranslucentParams params{};
   VKVOL_ASSIGN(params.base, half_angle_params(frame, plan));
@@ -182,14 +189,20 @@ Result<void> Translucent::record(Frame& frame, const plan::FramePlan& plan) {
     to_light.record(cmd);
     if (frame.timer) frame.timer->begin(cmd, PassKind::Light);
     begin_scope(cmd, light_[next], VK_ATTACHMENT_LOAD_OP_LOAD);
-    const VkRect2D scissor{{rect.x, rect.y}, {std::uint32_t(rect.width), std::uint32_t(rect.height)}};
-    vkCmdSetScissor(cmd, 0, 1, &scissor);
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, light_pass);
     const VkDescriptorSet current = bindings_.set(std::size_t(read));
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 0, 1, &current, 0, nullptr);
     const gpu::LightSlicePush push{glm::vec4(glm::vec3(hp.axis), float(hp.offsets[i])), glm::vec4(float(i), 0, 0, 0)};
     vkCmdPushConstants(cmd, layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(push), &push);
-    vkCmdDraw(cmd, 3, 1, 0, 0);
+    const auto draw = [&](VkPipeline pipeline, const slicing::PixelRect& r) {
+      if (r.area() <= 0.0) return;
+      const VkRect2D scissor{{r.x, r.y}, {std::uint32_t(r.width), std::uint32_t(r.height)}};
+      vkCmdSetScissor(cmd, 0, 1, &scissor);
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
+      vkCmdDraw(cmd, 3, 1, 0, 0);
+    };
+    const slicing::PixelRect footprint = slicing::intersection(rect, lv.pass_footprints[i]);
+    draw(sampling_pass, footprint);
+    for (const slicing::PixelRect& around : slicing::outside(rect, footprint)) draw(blur_pass, around);
     end_scope(cmd);
     ++frame.light_passes_drawn;
     if (frame.timer) frame.timer->end(cmd);

@@ -53,4 +53,16 @@ PixelRect grown(const PixelRect& r, int margin) {
   return {r.x - margin, r.y - margin, r.width + 2 * margin, r.height + 2 * margin};
 }
 
+std::array<PixelRect, 4> outside(const PixelRect& outer, const PixelRect& inner) {
+  const PixelRect in = intersection(outer, inner);
+  if (in.area() <= 0.0) return {outer, {}, {}, {}};
+  const int outer_right = outer.x + outer.width, outer_top = outer.y + outer.height;
+  const int in_right = in.x + in.width, in_top = in.y + in.height;
+  const auto rect = [](int x0, int y0, int x1, int y1) {
+    return x1 > x0 && y1 > y0 ? PixelRect{x0, y0, x1 - x0, y1 - y0} : PixelRect{};
+  };
+  return {rect(outer.x, outer.y, outer_right, in.y), rect(outer.x, in_top, outer_right, outer_top),
+          rect(outer.x, in.y, in.x, in_top), rect(in_right, in.y, outer_right, in_top)};
+}
+
 }  // namespace vkvol::slicing
