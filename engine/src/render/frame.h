@@ -70,13 +70,13 @@ const VkRect2D* brick_scissor(const plan::FramePlan& plan, const slicing::PixelR
 Result<gpu::ClipParams> clip_params(const plan::FramePlan& plan);
 
 // The slice fragment shaders' specialization constants: 0, a technique's own switch
-// (translucency's surface shading in its eye pass, a blur-only light pass in its light pass); 1, how many clip half-spaces apply, so a frame without
-// clipping compiles none of it; 2, pre-integrated classification; 3, a perspective eye; 4, a point
-// light (lit techniques; shaders/include/frame_constants.glsl); 5, a brick of a larger volume
-// (shaders/include/clip.glsl); 6, a brick's eye passes lit from its light history (half-angle) or
-// its light passes reading the bricks' light samples (translucency); 7, translucency's physical
-// indirect model (shaders/include/diffusion.glsl). info() points into this object, which must
-// outlive its use.
+// (translucency's surface shading in its eye pass, blurring only in its light pass); 1, how many
+// clip half-spaces apply, so a frame without clipping compiles none of it; 2, pre-integrated
+// classification; 3, a perspective eye; 4, a point light (lit techniques;
+// shaders/include/frame_constants.glsl); 5, a brick of a larger volume (shaders/include/clip.glsl);
+// 6, a brick's eye passes lit from its light history (half-angle) or its light passes reading the
+// bricks' light samples (translucency); 7, translucency's physical indirect model
+// (shaders/include/diffusion.glsl). info() points into this object, which must outlive its use.
 class FragmentConstants {
  public:
   explicit FragmentConstants(const Frame& frame, const plan::FramePlan& plan, bool own_switch = false);

@@ -34,8 +34,9 @@ PixelRect bounding_union(const PixelRect& a, const PixelRect& b);
 PixelRect intersection(const PixelRect& a, const PixelRect& b);
 // Grown by `margin` pixels on every side (empty stays empty); not clamped.
 PixelRect grown(const PixelRect& r, int margin);
-// The pixels of `outer` outside `inner`, as four disjoint rectangles (below, above, left and right
-// of inner's rows), any of them empty; all of outer when they do not meet.
+// The pixels of `outer` outside `inner`, as four disjoint rectangles (the rows before inner's,
+// the rows after, and left and right of inner within its rows), any of them empty; all of outer
+// when they do not meet.
 std::array<PixelRect, 4> outside(const PixelRect& outer, const PixelRect& inner);
 
 }  // namespace vkvol::slicing
