@@ -34,7 +34,8 @@ void Progress::update(double done, const std::string& what) {
   }
   char left[48] = "";
   if (done > 0)
-    std::snprintf(left, sizeof left, ", ~%.0fs left", std::max(elapsed - aside_, 0.0) * std::max(total_ - done, 0.0) / done);
+    std::snprintf(left, sizeof left, ", ~%.0fs left",
+                  std::max(elapsed - aside_, 0.0) * std::max(total_ - done, 0.0) / done);
   char line[320];
   if (tty_) {
     constexpr int kWidth = 30;

@@ -51,6 +51,29 @@ Light oblique_light() {
   return light;
 }
 
+// The bars seen from above at an angle, half-angle, in a square image of `side` pixels, lit by
+// the oblique light: the CPU reference's scene in the tests below.
+struct BarsView {
+  Volume volume;
+  TransferFunction tf = sharp_tf();
+  Camera camera;
+  RenderSettings settings;
+  Light light = oblique_light();
+
+  Result<Image> render(const ReferenceOptions& options) const {
+    return render_reference(volume, tf, camera, {&light, 1}, settings, options);
+  }
+};
+
+BarsView bars_view(glm::ivec3 dims, int side) {
+  BarsView view;
+  view.volume = bars_over_floor(dims);
+  view.camera = Camera::fit(view.volume.bounds(), {0.2, -0.3, -1.0}, Projection::Orthographic, 1.0);
+  view.settings.technique = Technique::HalfAngle;
+  view.settings.width = view.settings.height = side;
+  return view;
+}
+
 // The table must hold what marching to the light gives: against the march at random points, the
 // interpolation's mean error falls as the rays refine (a wrong span or offset would not), lookups
 // (which march across shadow edges) are several times closer still, and the threads that build
@@ -137,13 +160,7 @@ TEST(LightGrid, RaysFollowTheDataAndStorageTheMedium) {
 // measured; 1.6 % with the former fixed 192² grid and plain midpoint steps), a small fraction of
 // the errors the GPU's tests judge on such scenes.
 TEST(LightGrid, DefaultReferenceIsConvergedOnThinShadows) {
-  const Volume volume = bars_over_floor({96, 96, 24});
-  const TransferFunction tf = sharp_tf();
-  const Camera camera = Camera::fit(volume.bounds(), {0.2, -0.3, -1.0}, Projection::Orthographic, 1.0);
-  RenderSettings settings;
-  settings.technique = Technique::HalfAngle;
-  settings.width = settings.height = 96;
-  const Light light = oblique_light();
+  const BarsView view = bars_view({96, 96, 24}, 96);
   auto render = [&](int rays, double light_step) {
     ReferenceOptions options;
     options.light_rays = rays;
@@ -152,7 +169,7 @@ TEST(LightGrid, DefaultReferenceIsConvergedOnThinShadows) {
     options.threads = 2;
     int used = 0;
     options.on_light_grid = [&](int r, std::size_t) { used = r; };
-    Image image = render_reference(volume, tf, camera, {&light, 1}, settings, options).value();
+    Image image = view.render(options).value();
     return std::pair(std::move(image), used);
   };
   const auto [image, rays] = render(0, 0.0);
@@ -168,13 +185,7 @@ TEST(LightGrid, DefaultReferenceIsConvergedOnThinShadows) {
 // image of half the eye and light steps and twice the light rays, given explicitly; out of range
 // it is refused.
 TEST(LightGrid, RefinementHalvesTheStepsAndDoublesTheRays) {
-  const Volume volume = bars_over_floor({24, 24, 12});
-  const TransferFunction tf = sharp_tf();
-  const Camera camera = Camera::fit(volume.bounds(), {0.2, -0.3, -1.0}, Projection::Orthographic, 1.0);
-  RenderSettings settings;
-  settings.technique = Technique::HalfAngle;
-  settings.width = settings.height = 24;
-  const Light light = oblique_light();
+  const BarsView view = bars_view({24, 24, 12}, 24);
   ReferenceOptions options;
   options.step_world = 0.5;
   options.light_step_world = 0.4;
@@ -186,14 +197,14 @@ TEST(LightGrid, RefinementHalvesTheStepsAndDoublesTheRays) {
   refined.on_light_grid = [&](int r, std::size_t) { refined_rays = r; };
   ReferenceOptions explicit_options = options;
   explicit_options.step_world = 0.25, explicit_options.light_step_world = 0.2, explicit_options.light_rays = 200;
-  const Image a = render_reference(volume, tf, camera, {&light, 1}, settings, refined).value();
-  const Image b = render_reference(volume, tf, camera, {&light, 1}, settings, explicit_options).value();
-  const Image coarse = render_reference(volume, tf, camera, {&light, 1}, settings, options).value();
+  const Image a = view.render(refined).value();
+  const Image b = view.render(explicit_options).value();
+  const Image coarse = view.render(options).value();
   EXPECT_EQ(refined_rays, 200);
   EXPECT_EQ(compare_images(a, b).relative_rmse, 0.0);
   EXPECT_GT(compare_images(a, coarse).relative_rmse, 0.0);
   refined.refinement = 5;
-  auto refused = render_reference(volume, tf, camera, {&light, 1}, settings, refined);
+  auto refused = view.render(refined);
   ASSERT_FALSE(refused.ok());
   EXPECT_EQ(refused.error().code, ErrorCode::InvalidArgument);
 }

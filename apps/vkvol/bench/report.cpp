@@ -170,8 +170,7 @@ std::vector<ReferenceCheck> reference_checks(const std::vector<Point>& points) {
   std::vector<ReferenceCheck> checks;
   for (const Point& p : points) {
     if (p.reference != "cpu" || !(p.reference_change > 0.0)) continue;
-    const int model = reference_model(p.technique);
-    const std::string name = model == 2 ? "translucency" : model == 1 ? "single scattering" : "emission-absorption";
+    const std::string name = reference_model_name(p.technique);
     auto same = [&](const ReferenceCheck& c) {
       return c.scene == p.scene && c.model == name && c.width == p.error_width && c.height == p.error_height;
     };

@@ -54,6 +54,10 @@ double work_of(int slices, Technique t, int frames, int warmup) {
 
 int reference_model(Technique t) { return t == Technique::HalfAngle ? 1 : t == Technique::Translucent ? 2 : 0; }
 bool lit(Technique t) { return reference_model(t) != 0; }
+const char* reference_model_name(Technique t) {
+  const int model = reference_model(t);
+  return model == 2 ? "translucency" : model == 1 ? "single scattering" : "emission-absorption";
+}
 
 namespace {
 // The model a point's error is measured against: its own, or with --reference ms multiple
@@ -241,7 +245,7 @@ Result<void> run_sweep(Engine& engine, std::vector<SceneCase>& cases, SweepPlan&
         own_errors[model] = traced.relative_noise;
         return {};
       }
-      const std::string name = model == 2 ? "translucency" : lit(t) ? "single scattering" : "emission-absorption";
+      const std::string name = reference_model_name(t);
       VKVOL_ASSIGN(images[model], cache.get(c, cam, s, ref_options, [&] {
                      progress.update(done_work, c.name + ": CPU reference (" + name + ")" + what + ", cached afterwards");
                    }));

@@ -58,6 +58,8 @@ struct Point {
 // The reference's optical model: emission–absorption (view- and axis-aligned), single scattering
 // (half-angle) or translucency; techniques sharing a model share reference images.
 int reference_model(Technique t);
+// The CPU reference's optical model by name, as progress and bench.md say it.
+const char* reference_model_name(Technique t);
 bool lit(Technique t);
 
 Result<SceneCase> load_case(const std::string& path, const BenchOptions& o);

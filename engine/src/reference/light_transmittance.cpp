@@ -240,10 +240,11 @@ void TransmittanceGrid::values(int u, int v, int k0, int k1, double& t0, double&
   const auto end = row.spans.begin() + row.ray_spans[std::size_t(u) + 1];
   // The last span starting at or before k0; k1 = k0 or k0 + 1 lies in it or starts the next.
   auto it = std::upper_bound(begin, end, k0, [](int step, const Span& span) { return step < span.first; });
-  auto at = [&](decltype(it) span, int k) {
-    return span == begin ? 1.0
-                         : double(row.values[std::prev(span)->offset +
-                                             std::uint32_t(std::min(k - std::prev(span)->first, std::prev(span)->count - 1))]);
+  // T at step k, given the first span starting after k (none before it: unattenuated).
+  auto at = [&](decltype(it) after, int k) {
+    if (after == begin) return 1.0;
+    const Span& span = *std::prev(after);
+    return double(row.values[span.offset + std::uint32_t(std::min(k - span.first, span.count - 1))]);
   };
   t0 = at(it, k0);
   t1 = it != end && it->first <= k1 ? at(it + 1, k1) : at(it, k1);
