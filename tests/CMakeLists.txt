@@ -65,13 +65,10 @@ set_tests_properties(embed.run PROPERTIES FIXTURES_REQUIRED embed_built LABELS e
 add_executable(vkvol_fuzz_seeds fuzz/write_seeds.cpp)
 target_link_libraries(vkvol_fuzz_seeds PRIVATE vkvol_test_support)
 
-# The public API with random values (tests/fuzz/fuzz_api.cpp) on the engine of this build: under
-# libFuzzer with Clang's fuzz build, otherwise fed by a seeded random driver (tools/sanitize.sh
-# runs it in the ASan+UBSan build).
-if(NOT VKVOL_FUZZ)
-  add_executable(vkvol_fuzz_api fuzz/fuzz_api.cpp fuzz/random_driver.cpp)
-  target_link_libraries(vkvol_fuzz_api PRIVATE vkvol::engine vkvol_warnings)
-endif()
+# The public API with random values (tests/fuzz/fuzz_api.cpp) on the engine of this build, fed by
+# a seeded random driver (tools/sanitize.sh runs it in the ASan+UBSan build).
+add_executable(vkvol_fuzz_api fuzz/fuzz_api.cpp fuzz/random_driver.cpp)
+target_link_libraries(vkvol_fuzz_api PRIVATE vkvol::engine vkvol_warnings)
 
 # libFuzzer targets for the parsers (Clang only; see docs/TESTING.md).
 if(VKVOL_FUZZ)
