@@ -24,6 +24,7 @@ include(GNUInstallDirs)
 include(VkvolWarnings)
 include(VkvolShaders)
 include(VkvolSanitize)
+include(VkvolPrecompiledHeaders)
 
 find_package(Vulkan REQUIRED)
 find_package(glm REQUIRED)

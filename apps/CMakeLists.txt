@@ -5,6 +5,7 @@ list(REMOVE_ITEM VKVOL_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/vkvol/main.cpp)
 add_library(vkvol_cli STATIC ${VKVOL_CLI_SOURCES})
 target_include_directories(vkvol_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/vkvol)
 target_link_libraries(vkvol_cli PUBLIC vkvol::engine PRIVATE vkvol_warnings nlohmann_json::nlohmann_json)
+target_precompile_headers(vkvol_cli PRIVATE ${VKVOL_COMMON_HEADERS})
 # The viewer's window (vkvol view): GLFW, the Vulkan swapchain and a Dear ImGui panel (Debian's
 # libimgui-dev, a static library with its GLFW and Vulkan backends). Without them the viewer still
 # replays offscreen, and a window is refused with a clear error.

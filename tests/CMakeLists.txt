@@ -10,8 +10,7 @@ target_compile_definitions(vkvol_test_support PUBLIC
   VKVOL_CLI_PATH="$<TARGET_FILE:vkvol>" VKVOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Parsing GoogleTest and the standard library is half of a test file's compile time: each test
 # binary compiles them once (its own precompiled header; the binaries' flags differ).
-target_precompile_headers(vkvol_test_support PUBLIC <gtest/gtest.h> <glm/glm.hpp> <algorithm> <cmath>
-                          <filesystem> <functional> <memory> <optional> <span> <string> <vector>)
+target_precompile_headers(vkvol_test_support PUBLIC <gtest/gtest.h> ${VKVOL_COMMON_HEADERS})
 
 # CPU-only tests: no Vulkan device needed.
 file(GLOB UNIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
