@@ -42,6 +42,13 @@ if(TARGET vkvol_distributed)
 endif()
 gtest_discover_tests(vkvol_cli_tests PROPERTIES LABELS cli DISCOVERY_TIMEOUT 60)
 
+# Test files are long GoogleTest bodies whose run time is spent in the engine: at -O1 they compile
+# in about 60 % of -O2's time (loaders_test.cpp 18.1 -> 10.6 s, GCC 12). Optimised builds only; the
+# support library, which generates volumes and compares images, keeps the build's level.
+foreach(binary vkvol_unit_tests vkvol_gpu_tests vkvol_stability_tests vkvol_cli_tests)
+  target_compile_options(${binary} PRIVATE $<$<CONFIG:Release,RelWithDebInfo,MinSizeRel>:-O1>)
+endforeach()
+
 # Embedding: install into a staging prefix, then build and run apps/embed_example against it
 # with find_package(vkvol), exactly as a downstream project would.
 set(STAGE ${PROJECT_BINARY_DIR}/stage)

@@ -3,6 +3,7 @@
 // the transport equation for a homogeneous slab. Bounds come from the estimated Monte Carlo noise.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -135,7 +136,7 @@ struct SlabRadiance {
 };
 SlabRadiance solve_slab(double tau0, double albedo, double mu0, int cells) {
   const double h = tau0 / cells;
-  const auto size = static_cast<std::size_t>(cells);
+  const auto size = static_cast<std::size_t>(std::max(cells, 1));
   std::vector<double> kernel(size);  // kernel[|i − j|]: (1/2)∫_cell E1 around a centre
   kernel[0] = 1.0 - expint2(0.5 * h);
   for (int k = 1; k < cells; ++k) kernel[k] = 0.5 * (expint2((k - 0.5) * h) - expint2((k + 0.5) * h));
