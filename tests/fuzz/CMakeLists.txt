@@ -11,18 +11,21 @@ endif()
 # fuzzers alike. Their parser files get coverage instrumentation (coverage_allowlist.txt, less
 # coverage_ignorelist.txt); in the other executables the ASan runtime answers its callbacks. A
 # static archive links only the objects a fuzzer reaches, so none pulls in Vulkan or VTK.
-set(COVERAGE_LISTS ${CMAKE_CURRENT_SOURCE_DIR}/coverage_allowlist.txt ${CMAKE_CURRENT_SOURCE_DIR}/coverage_ignorelist.txt)
-set(COVERAGE_FLAGS -fsanitize=fuzzer-no-link -fsanitize-coverage-allowlist=${CMAKE_CURRENT_SOURCE_DIR}/coverage_allowlist.txt
-                   -fsanitize-coverage-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/coverage_ignorelist.txt)
+set(allowlist ${CMAKE_CURRENT_SOURCE_DIR}/coverage_allowlist.txt)
+set(ignorelist ${CMAKE_CURRENT_SOURCE_DIR}/coverage_ignorelist.txt)
+set(COVERAGE_FLAGS -fsanitize=fuzzer-no-link -fsanitize-coverage-allowlist=${allowlist}
+                   -fsanitize-coverage-ignorelist=${ignorelist})
 foreach(layer util scene io)
   target_compile_options(vkvol_layer_${layer} PRIVATE ${COVERAGE_FLAGS})
+  # An edited list rebuilds the files it instruments.
   get_target_property(sources vkvol_layer_${layer} SOURCES)
-  set_source_files_properties(${sources} TARGET_DIRECTORY vkvol_layer_${layer} PROPERTIES OBJECT_DEPENDS "${COVERAGE_LISTS}")
+  set_source_files_properties(${sources} TARGET_DIRECTORY vkvol_layer_${layer}
+                              PROPERTIES OBJECT_DEPENDS "${allowlist};${ignorelist}")
 endforeach()
 add_library(vkvol_fuzz_parsers STATIC $<TARGET_OBJECTS:vkvol_layer_util> $<TARGET_OBJECTS:vkvol_layer_scene>
                                       $<TARGET_OBJECTS:vkvol_layer_io>)
-set(ENGINE_SRC ${PROJECT_SOURCE_DIR}/engine/src)
-target_include_directories(vkvol_fuzz_parsers PUBLIC ${PROJECT_SOURCE_DIR}/engine/include ${VKVOL_GENERATED_INCLUDE} ${ENGINE_SRC})
+target_include_directories(vkvol_fuzz_parsers PUBLIC ${PROJECT_SOURCE_DIR}/engine/include ${VKVOL_GENERATED_INCLUDE}
+                                                  ${PROJECT_SOURCE_DIR}/engine/src)
 target_link_libraries(vkvol_fuzz_parsers PUBLIC glm::glm nlohmann_json::nlohmann_json ZLIB::ZLIB Threads::Threads)
 target_compile_options(vkvol_fuzz_parsers PUBLIC ${COVERAGE_FLAGS})
 
